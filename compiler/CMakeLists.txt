@@ -1,0 +1,11 @@
+# boomgov::compiler: site description in, certified constraint artifact out.
+find_package(yaml-cpp REQUIRED)
+find_package(CGAL REQUIRED)
+add_library(boomgov_compiler STATIC
+  src/maxdet_lmi.cpp
+  src/site_loader.cpp
+  src/site_setup.cpp
+)
+add_library(boomgov::compiler ALIAS boomgov_compiler)
+target_include_directories(boomgov_compiler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(boomgov_compiler PUBLIC boomgov::runtime PRIVATE yaml-cpp CGAL::CGAL boomgov_warnings)

@@ -1,0 +1,67 @@
+#pragma once
+// A site description (docs/formats.md, "Site file"): the crane, its controller, the limits, the
+// obstacles, the governor's tuning and named scenarios. Plain data; loaded by site_loader.hpp.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "boomgov/runtime/crane_parameters.hpp"
+#include "boomgov/runtime/erg_parameters.hpp"
+#include "boomgov/runtime/lqr.hpp"
+#include "boomgov/runtime/safety.hpp"
+#include "boomgov/runtime/scenario.hpp"
+#include "boomgov/runtime/simulator.hpp"
+
+namespace boomgov {
+
+struct ControllerDesign {
+  double design_pitch = 1.0471975511965976;  // theta3v of the LQR design point [rad] (pi/3)
+  LqrWeights weights;
+  std::optional<Matrix28> gain;              // a given K instead of the LQR design
+  bool gain_schedule = false;
+  int schedule_points = 57;                  // grid over the pitch range
+  double schedule_exclusion = 0.0349065850398866;  // no design within this of pi/2 [rad] (2 deg)
+};
+
+struct SiteLimits {
+  double pitch_min = 0.17453292519943295;  // pi/18 [rad]
+  double pitch_max = 2.792526803190927;    // 8 pi/9 [rad]
+  double swing = 0.08726646259971647;      // pi/36 [rad]
+  std::optional<double> yaw_min, yaw_max;  // a yaw range makes two linear constraints
+  std::optional<double> torque_u3, torque_u4;  // |u3| <= , |u4| <= [N m]
+};
+
+struct CompilerSettings {
+  double tolerance = 0.008726646259971648;  // 0.5 deg: how far a polygon edge may stand outside its image [rad]
+  double decay_rate = 0.0;                  // alpha of the Lyapunov LMI; 0 = a fraction of the slowest mode
+  double q_max = 10.0;                      // Q = P^-1 <= q_max I (normalised directions)
+  double yaw_span_min = -6.283185307179586; // yaw range the obstacle images must cover [rad]
+  double yaw_span_max = 6.283185307179586;
+};
+
+struct Site {
+  std::string path;          // as given on the command line
+  std::string content_hash;  // of the file's bytes
+  std::string name;
+  std::string description;
+  CraneParameters crane;
+  PlantModel design_kinematics = PlantModel::exact;  // model of the governor's one-step prediction
+  ControllerDesign controller;
+  SiteLimits limits;
+  double load_radius = 0.0;  // [m]
+  std::optional<double> ground_z;  // [m]
+  std::vector<Box> obstacles;
+  ErgParameters erg;
+  CompilerSettings compiler;
+  SimulationSettings simulation;
+  std::vector<Scenario> scenarios;
+
+  const Scenario* find_scenario(const std::string& scenario_name) const {
+    for (const Scenario& s : scenarios)
+      if (s.name == scenario_name) return &s;
+    return nullptr;
+  }
+};
+
+}  // namespace boomgov

@@ -1,0 +1,354 @@
+#include "boomgov/compiler/maxdet_lmi.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <vector>
+#include <cstdio>
+#include <cstdlib>
+
+#include <Eigen/Eigenvalues>
+
+#include "boomgov/runtime/riccati.hpp"
+
+namespace boomgov {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+constexpr double kInitialMu = 1.0;
+constexpr double kMuReduction = 10.0;
+constexpr double kRelativeGapTolerance = 1e-8;
+constexpr double kCenteredDecrement = 1e-6;   // quadratic convergence: one more step gives ~1e-12
+constexpr double kAcceptableDecrement = 1e-3;  // fallback when rounding stalls the last Newton steps
+constexpr double kQuadraticDecrement = 0.25;      // full Newton steps are feasible and converge quadratically
+constexpr double kArmijoFraction = 0.01;
+constexpr int kMaxNewtonPerCentering = 60;
+constexpr int kMaxNewtonTotal = 600;
+constexpr int kMaxBacktracks = 60;
+
+// F(x) = constant + sum_i x_i coefficients[i], to be kept positive definite.
+struct AffineLmi {
+  MatrixXd constant;
+  std::vector<MatrixXd> coefficients;
+
+  MatrixXd at(const VectorXd& x) const {
+    MatrixXd F = constant;
+    for (std::size_t i = 0; i < coefficients.size(); ++i) F += x(static_cast<Eigen::Index>(i)) * coefficients[i];
+    return F;
+  }
+  Eigen::Index size() const { return constant.rows(); }
+};
+
+// Orthonormal (Frobenius) basis of the symmetric n x n matrices, so that the
+// coordinates of P are equally scaled.
+std::vector<MatrixXd> symmetric_basis(Eigen::Index n) {
+  std::vector<MatrixXd> basis;
+  const double off_diagonal = std::sqrt(0.5);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = i; j < n; ++j) {
+      MatrixXd E = MatrixXd::Zero(n, n);
+      if (i == j) {
+        E(i, i) = 1.0;
+      } else {
+        E(i, j) = E(j, i) = off_diagonal;
+      }
+      basis.push_back(std::move(E));
+    }
+  }
+  return basis;
+}
+
+VectorXd identity_coordinates(Eigen::Index n) {
+  VectorXd x = VectorXd::Zero(n * (n + 1) / 2);
+  Eigen::Index index = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    x(index) = 1.0;  // diagonal entries come first in each row of the basis
+    index += n - i;
+  }
+  return x;
+}
+
+MatrixXd symmetrized(const MatrixXd& M) { return 0.5 * (M + M.transpose()); }
+
+std::string format_number(double value) {
+  std::ostringstream stream;
+  stream.precision(3);
+  stream << value;
+  return stream.str();
+}
+
+// log det F, or nullopt when F is not (numerically) positive definite.
+std::optional<double> log_det_if_positive(const MatrixXd& F) {
+  Eigen::LLT<MatrixXd> factor(F);
+  if (factor.info() != Eigen::Success) return std::nullopt;
+  const VectorXd diagonal = factor.matrixLLT().diagonal();
+  if (!(diagonal.minCoeff() > 0.0) || !diagonal.allFinite()) return std::nullopt;
+  return 2.0 * diagonal.array().log().sum();
+}
+
+// Barrier value sum_k -weight_k log det F_k(x); nullopt outside the domain.
+std::optional<double> barrier_value(const std::vector<AffineLmi>& lmis, const std::vector<double>& weights,
+                                    const VectorXd& x) {
+  double value = 0.0;
+  for (std::size_t k = 0; k < lmis.size(); ++k) {
+    const std::optional<double> log_det = log_det_if_positive(lmis[k].at(x));
+    if (!log_det) return std::nullopt;
+    value -= weights[k] * *log_det;
+  }
+  return value;
+}
+
+struct NewtonStep {
+  VectorXd direction;
+  double decrement = 0.0;
+  double max_step = std::numeric_limits<double>::infinity();  // to the boundary of the domain
+  bool ok = false;
+};
+
+// With S_i = L^-1 F_i L^-T (F = L L^T), the gradient of -w log det F is
+// -w tr(S_i) and the Hessian w <S_i, S_j>. Stacking sqrt(w) vec(S_i) as the
+// columns of J and sqrt(w) vec(I) as r gives H = J^T J and -g = J^T r, so the
+// Newton step is the least-squares solution of J dx = r: QR on J squares the
+// accuracy of forming and factoring H, which matters near the boundary.
+NewtonStep newton_step(const std::vector<AffineLmi>& lmis, const std::vector<double>& weights, const VectorXd& x) {
+  NewtonStep step;
+  const Eigen::Index variables = x.size();
+  Eigen::Index rows = 0;
+  for (const AffineLmi& lmi : lmis) rows += lmi.size() * lmi.size();
+  MatrixXd J(rows, variables);
+  VectorXd r(rows);
+  Eigen::Index offset = 0;
+  for (std::size_t k = 0; k < lmis.size(); ++k) {
+    const AffineLmi& lmi = lmis[k];
+    const Eigen::Index size = lmi.size();
+    const Eigen::Index block = size * size;
+    Eigen::LLT<MatrixXd> factor(lmi.at(x));
+    if (factor.info() != Eigen::Success) return step;
+    const double root_weight = std::sqrt(weights[k]);
+    for (Eigen::Index i = 0; i < variables; ++i) {
+      const MatrixXd half = factor.matrixL().solve(lmi.coefficients[static_cast<std::size_t>(i)]);
+      const MatrixXd whitened = factor.matrixL().solve(half.transpose());
+      J.block(offset, i, block, 1) = root_weight * whitened.reshaped();
+    }
+    r.segment(offset, block) = root_weight * MatrixXd::Identity(size, size).reshaped();
+    offset += block;
+  }
+  // Column equilibration: the variables' influence differs by orders of
+  // magnitude once some constraint is nearly active.
+  VectorXd column_scale = J.colwise().norm().transpose();
+  for (Eigen::Index i = 0; i < variables; ++i)
+    if (!(column_scale(i) > 0.0)) column_scale(i) = 1.0;
+  const MatrixXd scaled = J * column_scale.cwiseInverse().asDiagonal();
+  Eigen::ColPivHouseholderQR<MatrixXd> qr(scaled);
+  const VectorXd scaled_direction = qr.solve(r);
+  step.direction = scaled_direction.cwiseQuotient(column_scale);
+  const VectorXd change = J * step.direction;
+  step.decrement = change.norm();
+  step.ok = step.direction.allFinite() && std::isfinite(step.decrement);
+  // Block k of J dx is sqrt(w_k) L^-1 dF L^-T: F + s dF stays positive definite
+  // for s < -1 / lambda_min(L^-1 dF L^-T).
+  offset = 0;
+  for (std::size_t k = 0; k < lmis.size() && step.ok; ++k) {
+    const Eigen::Index size = lmis[k].size();
+    const MatrixXd whitened_change =
+        change.segment(offset, size * size).reshaped(size, size) / std::sqrt(weights[k]);
+    offset += size * size;
+    const double lowest = Eigen::SelfAdjointEigenSolver<MatrixXd>(symmetrized(whitened_change), Eigen::EigenvaluesOnly)
+                              .eigenvalues()
+                              .minCoeff();
+    if (lowest < 0.0) step.max_step = std::min(step.max_step, -1.0 / lowest);
+  }
+  return step;
+}
+
+double max_symmetric_eigenvalue(const MatrixXd& M) {
+  return Eigen::SelfAdjointEigenSolver<MatrixXd>(symmetrized(M), Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+}
+double min_symmetric_eigenvalue(const MatrixXd& M) {
+  return Eigen::SelfAdjointEigenSolver<MatrixXd>(symmetrized(M), Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
+}
+
+MaxDetCertificate evaluate_certificate(const MaxDetProblem& problem, const MatrixXd& Q) {
+  const Eigen::Index n = Q.rows();
+  MaxDetCertificate certificate;
+  certificate.lyapunov_max_eigenvalue =
+      max_symmetric_eigenvalue(problem.A * Q + Q * problem.A.transpose() + 2.0 * problem.alpha * Q);
+  certificate.bound_margin = problem.direction
+                                 ? problem.bound - problem.direction->dot(Q * *problem.direction)
+                                 : std::numeric_limits<double>::infinity();
+  certificate.q_max_margin = min_symmetric_eigenvalue(problem.q_max * MatrixXd::Identity(n, n) - Q);
+  certificate.q_min_eigenvalue = min_symmetric_eigenvalue(Q);
+  return certificate;
+}
+
+}  // namespace
+
+MaxDetResult solve_max_det(const MaxDetProblem& problem) {
+  MaxDetResult result;
+  const Eigen::Index n = problem.A.rows();
+  if (n == 0 || problem.A.cols() != n || !problem.A.allFinite()) {
+    result.message = "A must be a finite, non-empty square matrix";
+    return result;
+  }
+  if (!(problem.alpha >= 0.0) || !std::isfinite(problem.alpha) || !(problem.q_max > 0.0) ||
+      !std::isfinite(problem.q_max)) {
+    result.message = "need alpha >= 0 and q_max > 0, both finite";
+    return result;
+  }
+  if (problem.direction &&
+      (problem.direction->size() != n || !problem.direction->allFinite() || !(problem.bound > 0.0) ||
+       !std::isfinite(problem.bound))) {
+    result.message = "direction must be a finite n-vector and bound > 0 finite";
+    return result;
+  }
+  const MatrixXd identity = MatrixXd::Identity(n, n);
+  const MatrixXd shifted = problem.A + problem.alpha * identity;
+  const double spectral_abscissa =
+      Eigen::EigenSolver<MatrixXd>(shifted, false).eigenvalues().real().maxCoeff();
+  if (!(spectral_abscissa < 0.0)) {
+    result.message = "infeasible: A + alpha I is not Hurwitz (decay rate alpha too large)";
+    return result;
+  }
+
+  // Strictly feasible centre: (A + alpha I) Q0 + Q0 (A + alpha I)^T = -I, scaled
+  // to keep half of the q_max and bound margins.
+  const std::optional<MatrixXd> lyapunov = solve_lyapunov(shifted, identity);
+  if (!lyapunov) {
+    result.message = "infeasible: Lyapunov equation for the starting point is singular";
+    return result;
+  }
+  MatrixXd Q0 = *lyapunov;
+  double scale = 0.5 * problem.q_max / max_symmetric_eigenvalue(Q0);
+  if (problem.direction) {
+    const double along = problem.direction->dot(Q0 * *problem.direction);
+    if (along > 0.0) scale = std::min(scale, 0.5 * problem.bound / along);
+  }
+  Q0 *= scale;
+  Eigen::LLT<MatrixXd> q0_factor(Q0);
+  if (q0_factor.info() != Eigen::Success) {
+    result.message = "starting Lyapunov solution is not positive definite (A badly conditioned)";
+    return result;
+  }
+  // Work with Q = W P W^T, W W^T = Q0: the start is P = I and the Lyapunov LMI
+  // there is scale * I, so every constraint starts well conditioned whatever
+  // the scaling of A.
+  const MatrixXd W = q0_factor.matrixL();
+  const double log_det_w2 = 2.0 * W.diagonal().array().log().sum();
+
+  const std::vector<MatrixXd> basis = symmetric_basis(n);
+  std::vector<AffineLmi> lmis;
+  AffineLmi objective{MatrixXd::Zero(n, n), basis};  // P > 0, carries -log det P
+  AffineLmi decrease{MatrixXd::Zero(n, n), {}};      // -(A' Q + Q A'^T)
+  AffineLmi ceiling{problem.q_max * identity, {}};   // q_max I - Q
+  AffineLmi along{MatrixXd::Constant(1, 1, problem.bound), {}};  // t - e^T Q e
+  for (const MatrixXd& E : basis) {
+    const MatrixXd image = W * E * W.transpose();
+    decrease.coefficients.push_back(symmetrized(-(shifted * image + image * shifted.transpose())));
+    ceiling.coefficients.push_back(-image);
+    if (problem.direction)
+      along.coefficients.push_back(MatrixXd::Constant(1, 1, -problem.direction->dot(image * *problem.direction)));
+  }
+  lmis.push_back(std::move(objective));
+  lmis.push_back(std::move(decrease));
+  lmis.push_back(std::move(ceiling));
+  if (problem.direction) lmis.push_back(std::move(along));
+  const double constraint_size = static_cast<double>(2 * n + (problem.direction ? 1 : 0));
+
+  VectorXd x = identity_coordinates(n);
+  std::vector<double> weights(lmis.size(), 1.0);
+  double mu = kInitialMu;
+  int iterations = 0;
+  double decrement = std::numeric_limits<double>::infinity();
+  auto current_log_det = [&](const VectorXd& point) {
+    return log_det_if_positive(lmis[0].at(point)).value_or(-std::numeric_limits<double>::infinity()) + log_det_w2;
+  };
+
+  bool solved = false;
+  while (!solved) {
+    // Centering: minimise (1/mu)(-log det P) + barrier, self-concordant since 1/mu >= 1.
+    weights[0] = 1.0 / mu;
+    bool centred = false;
+    for (int inner = 0; inner < kMaxNewtonPerCentering && iterations < kMaxNewtonTotal; ++inner) {
+      const NewtonStep step = newton_step(lmis, weights, x);
+      if (!step.ok) {
+        result.message = "Newton step failed (iterate left the domain or the system is singular)";
+        break;
+      }
+      decrement = step.decrement;
+      if (std::getenv("MAXDET_DEBUG")) std::fprintf(stderr, "mu %.1e inner %d dec %.3e\n", mu, inner, decrement);
+      if (decrement < kCenteredDecrement) {
+        centred = true;
+        break;
+      }
+      ++iterations;
+      const double value = barrier_value(lmis, weights, x).value_or(std::numeric_limits<double>::infinity());
+      // Backtracking from the full step, or from 99% of the way to the
+      // boundary; feasibility is re-checked by Cholesky against rounding.
+      double length = std::min(1.0, 0.99 * step.max_step);
+      bool accepted = false;
+      for (int backtrack = 0; backtrack < kMaxBacktracks; ++backtrack) {
+        const VectorXd candidate = x + length * step.direction;
+        const std::optional<double> candidate_value = barrier_value(lmis, weights, candidate);
+        // Near the centre the decrease (~lambda^2 / 2) drowns in the rounding of
+        // the barrier value, and the quadratic-convergence region guarantees
+        // the full step anyway, so only feasibility is demanded there.
+        const bool near_centre = decrement < kQuadraticDecrement;
+        if (candidate_value &&
+            (near_centre || *candidate_value <= value - kArmijoFraction * length * decrement * decrement)) {
+          if (std::getenv("MAXDET_DEBUG")) std::fprintf(stderr, "  step %.3e max %.3e\n", length, step.max_step);
+          x = candidate;
+          accepted = true;
+          break;
+        }
+        length *= 0.5;
+      }
+      if (!accepted) {
+        // Rounding near the centre: accept the current point if nearly centred.
+        centred = decrement < kAcceptableDecrement;
+        if (!centred) result.message = "line search failed";
+        break;
+      }
+    }
+    if (!centred && decrement < kAcceptableDecrement) centred = true;
+    if (!centred) {
+      if (result.message.empty()) result.message = "centering did not converge";
+      break;
+    }
+    const double objective_value = current_log_det(x);
+    if (mu * (constraint_size + 1.0) < kRelativeGapTolerance * (std::abs(objective_value) + 1.0)) {
+      solved = true;
+      break;
+    }
+    mu /= kMuReduction;
+  }
+
+  const MatrixXd P = lmis[0].at(x);
+  result.Q = symmetrized(W * P * W.transpose());
+  result.log_det = current_log_det(x);
+  result.newton_iterations = iterations;
+  result.certificate = evaluate_certificate(problem, result.Q);
+  result.certificate.duality_gap = mu * constraint_size;
+  result.certificate.newton_decrement = decrement;
+  if (!solved) return result;
+
+  const MaxDetCertificate& c = result.certificate;
+  if (!(c.lyapunov_max_eigenvalue <= 0.0)) {
+    result.message = "certificate violated: Lyapunov LMI has a positive eigenvalue after rounding";
+  } else if (!(c.bound_margin >= 0.0)) {
+    result.message = "certificate violated: direction bound exceeded after rounding";
+  } else if (!(c.q_max_margin >= 0.0)) {
+    result.message = "certificate violated: Q exceeds q_max I after rounding";
+  } else if (!(c.q_min_eigenvalue > 0.0)) {
+    result.message = "certificate violated: Q is not positive definite";
+  } else {
+    result.ok = true;
+    result.message = "optimal within duality gap " + format_number(c.duality_gap) + " after " +
+                     std::to_string(iterations) + " Newton iterations";
+  }
+  return result;
+}
+
+}  // namespace boomgov

@@ -1,0 +1,398 @@
+#include "boomgov/compiler/site_loader.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include "boomgov/runtime/content_hash.hpp"
+
+namespace boomgov {
+namespace {
+
+enum class Unit { length, angle, plain };
+
+// Where we are in the file, for messages.
+struct Context {
+  std::string file;
+};
+
+[[noreturn]] void fail(const Context& ctx, const YAML::Node& at, const std::string& field, const std::string& problem) {
+  std::ostringstream out;
+  out << ctx.file;
+  if (at.IsDefined() && at.Mark().line >= 0) out << ':' << at.Mark().line + 1;
+  out << ": " << field << ": " << problem;
+  throw InputError(out.str());
+}
+
+// A YAML mapping whose keys must all be known: unknown keys are refused when finish() runs.
+class Mapping {
+ public:
+  Mapping(const Context& ctx, const YAML::Node& node, std::string path) : ctx_(ctx), node_(node), path_(std::move(path)) {
+    if (!node.IsMap()) fail(ctx, node, path_.empty() ? "(top level)" : path_, "must be a mapping of fields");
+  }
+  bool has(const std::string& key) {
+    seen_.insert(key);
+    return node_[key].IsDefined() && !node_[key].IsNull();
+  }
+  YAML::Node get(const std::string& key) {
+    seen_.insert(key);
+    return node_[key];
+  }
+  YAML::Node required(const std::string& key) {
+    if (!has(key)) fail(ctx_, node_, field(key), "missing (required)");
+    return node_[key];
+  }
+  std::string field(const std::string& key) const { return path_.empty() ? key : path_ + '.' + key; }
+  void finish() const {
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (!seen_.count(key)) fail(ctx_, kv.first, field(key), "unknown field");
+    }
+  }
+  const Context& context() const { return ctx_; }
+
+ private:
+  const Context& ctx_;
+  YAML::Node node_;
+  std::string path_;
+  std::set<std::string> seen_;
+};
+
+// A number, finite; angles may be written "59 deg" or "1.03 rad" (a bare number is radians).
+double number(const Context& ctx, const YAML::Node& node, const std::string& field, Unit unit) {
+  if (!node.IsScalar()) fail(ctx, node, field, "must be a number");
+  std::string text = node.Scalar();
+  double scale = 1.0;
+  auto strip_suffix = [&text](const std::string& suffix) {
+    if (text.size() > suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      text.erase(text.size() - suffix.size());
+      while (!text.empty() && text.back() == ' ') text.pop_back();
+      return true;
+    }
+    return false;
+  };
+  if (unit == Unit::angle) {
+    if (strip_suffix("deg")) scale = std::numbers::pi / 180.0;
+    else strip_suffix("rad");
+  }
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  while (used < text.size() && text[used] == ' ') ++used;
+  if (used == 0 || used != text.size()) {
+    fail(ctx, node, field, unit == Unit::angle ? "must be an angle (a number in rad, or 'N deg'), got '" + node.Scalar() + "'"
+                                               : "must be a number, got '" + node.Scalar() + "'");
+  }
+  if (!std::isfinite(value)) fail(ctx, node, field, "must be finite, got '" + node.Scalar() + "'");
+  return value * scale;
+}
+
+double field_number(Mapping& m, const std::string& key, Unit unit, double fallback) {
+  return m.has(key) ? number(m.context(), m.get(key), m.field(key), unit) : fallback;
+}
+double positive(Mapping& m, const std::string& key, Unit unit, double fallback, bool required = false) {
+  if (required) m.required(key);
+  const double v = field_number(m, key, unit, fallback);
+  if (!(v > 0.0)) fail(m.context(), m.get(key), m.field(key), "must be positive, got " + std::to_string(v));
+  return v;
+}
+double nonnegative(Mapping& m, const std::string& key, Unit unit, double fallback) {
+  const double v = field_number(m, key, unit, fallback);
+  if (v < 0.0) fail(m.context(), m.get(key), m.field(key), "must not be negative, got " + std::to_string(v));
+  return v;
+}
+
+std::vector<double> numbers(const Context& ctx, const YAML::Node& node, const std::string& field, Unit unit,
+                            std::size_t count) {
+  if (!node.IsSequence() || node.size() != count)
+    fail(ctx, node, field, "must be a list of " + std::to_string(count) + " numbers");
+  std::vector<double> out;
+  for (std::size_t i = 0; i < count; ++i) out.push_back(number(ctx, node[i], field + "[" + std::to_string(i) + "]", unit));
+  return out;
+}
+
+std::pair<double, double> range(Mapping& m, const std::string& key, Unit unit, std::pair<double, double> fallback) {
+  if (!m.has(key)) return fallback;
+  const auto v = numbers(m.context(), m.get(key), m.field(key), unit, 2);
+  if (!(v[1] > v[0])) fail(m.context(), m.get(key), m.field(key), "must be [min, max] with min < max");
+  return {v[0], v[1]};
+}
+
+CraneParameters read_crane(Mapping m) {
+  CraneParameters c;
+  c.boom_mass = positive(m, "boom_mass", Unit::plain, 0, true);
+  c.payload_mass = positive(m, "payload_mass", Unit::plain, 0, true);
+  c.ballast_mass = nonnegative(m, "ballast_mass", Unit::plain, c.ballast_mass);
+  c.boom_length = positive(m, "boom_length", Unit::length, 0, true);
+  c.rope_length = positive(m, "rope_length", Unit::length, 0, true);
+  c.ballast_length = nonnegative(m, "ballast_length", Unit::length, c.ballast_length);
+  c.gravity = positive(m, "gravity", Unit::plain, c.gravity);
+  c.inertia_x = nonnegative(m, "inertia_x", Unit::plain, c.inertia_x);
+  c.inertia_y = positive(m, "inertia_y", Unit::plain, c.inertia_y);
+  c.inertia_z = nonnegative(m, "inertia_z", Unit::plain, c.inertia_z);
+  c.ballast_inertia = nonnegative(m, "ballast_inertia", Unit::plain, c.ballast_inertia);
+  m.finish();
+  return c;
+}
+
+PlantModel read_kinematics(const Context& ctx, const YAML::Node& node, const std::string& field) {
+  const std::string s = node.IsScalar() ? node.Scalar() : "";
+  if (s == "exact") return PlantModel::exact;
+  if (s == "paper") return PlantModel::paper;
+  fail(ctx, node, field, "must be 'exact' or 'paper'");
+}
+
+ControllerDesign read_controller(Mapping m) {
+  ControllerDesign d;
+  d.design_pitch = field_number(m, "design_pitch", Unit::angle, d.design_pitch);
+  if (m.has("weights")) {
+    Mapping w(m.context(), m.get("weights"), m.field("weights"));
+    if (w.has("state")) {
+      const auto v = numbers(m.context(), w.get("state"), w.field("state"), Unit::plain, 8);
+      for (int i = 0; i < 8; ++i) {
+        if (!(v[static_cast<std::size_t>(i)] > 0)) fail(m.context(), w.get("state"), w.field("state"), "weights must be positive");
+        d.weights.state(i) = v[static_cast<std::size_t>(i)];
+      }
+    }
+    if (w.has("input")) {
+      const auto v = numbers(m.context(), w.get("input"), w.field("input"), Unit::plain, 2);
+      for (int i = 0; i < 2; ++i) {
+        if (!(v[static_cast<std::size_t>(i)] > 0)) fail(m.context(), w.get("input"), w.field("input"), "weights must be positive");
+        d.weights.input(i) = v[static_cast<std::size_t>(i)];
+      }
+    }
+    w.finish();
+  }
+  if (m.has("gain")) {
+    const YAML::Node g = m.get("gain");
+    if (!g.IsSequence() || g.size() != 2) fail(m.context(), g, m.field("gain"), "must be two rows of 8 numbers (K, 2 x 8)");
+    Matrix28 K;
+    for (int r = 0; r < 2; ++r) {
+      const auto row = numbers(m.context(), g[static_cast<std::size_t>(r)], m.field("gain") + "[" + std::to_string(r) + "]", Unit::plain, 8);
+      for (int c = 0; c < 8; ++c) K(r, c) = row[static_cast<std::size_t>(c)];
+    }
+    d.gain = K;
+  }
+  if (m.has("gain_schedule")) {
+    Mapping s(m.context(), m.get("gain_schedule"), m.field("gain_schedule"));
+    if (s.has("enabled")) d.gain_schedule = s.get("enabled").as<bool>(false);
+    if (s.has("points")) {
+      d.schedule_points = static_cast<int>(number(m.context(), s.get("points"), s.field("points"), Unit::plain));
+      if (d.schedule_points < 2 || d.schedule_points > 1000)
+        fail(m.context(), s.get("points"), s.field("points"), "must be between 2 and 1000");
+    }
+    d.schedule_exclusion = nonnegative(s, "exclusion", Unit::angle, d.schedule_exclusion);
+    s.finish();
+    if (d.gain_schedule && d.gain)
+      fail(m.context(), m.get("gain"), m.field("gain"), "a fixed gain and gain_schedule.enabled exclude each other");
+  }
+  m.finish();
+  return d;
+}
+
+SiteLimits read_limits(Mapping m) {
+  SiteLimits l;
+  std::tie(l.pitch_min, l.pitch_max) = range(m, "pitch", Unit::angle, {l.pitch_min, l.pitch_max});
+  if (l.pitch_min <= 0.0 || l.pitch_max >= std::numbers::pi)
+    fail(m.context(), m.get("pitch"), m.field("pitch"), "must lie inside (0, pi): the boom points up");
+  l.swing = positive(m, "swing", Unit::angle, l.swing);
+  if (l.swing >= 0.5) fail(m.context(), m.get("swing"), m.field("swing"), "must be below 0.5 rad (the model is a small-swing one)");
+  if (m.has("yaw")) {
+    const auto [lo, hi] = range(m, "yaw", Unit::angle, {0, 0});
+    l.yaw_min = lo;
+    l.yaw_max = hi;
+  }
+  if (m.has("torque")) {
+    Mapping t(m.context(), m.get("torque"), m.field("torque"));
+    if (t.has("u3")) l.torque_u3 = positive(t, "u3", Unit::plain, 0);
+    if (t.has("u4")) l.torque_u4 = positive(t, "u4", Unit::plain, 0);
+    t.finish();
+  }
+  m.finish();
+  return l;
+}
+
+Box read_box(const Context& ctx, const YAML::Node& node, const std::string& field) {
+  Mapping m(ctx, node, field);
+  Box b;
+  const YAML::Node name = m.required("name");
+  b.name = name.IsScalar() ? name.Scalar() : "";
+  if (b.name.empty()) fail(ctx, name, m.field("name"), "must be a non-empty string");
+  const auto lo = numbers(ctx, m.required("min"), m.field("min"), Unit::length, 3);
+  const auto hi = numbers(ctx, m.required("max"), m.field("max"), Unit::length, 3);
+  for (int i = 0; i < 3; ++i) {
+    b.min(i) = lo[static_cast<std::size_t>(i)];
+    b.max(i) = hi[static_cast<std::size_t>(i)];
+    if (!(b.max(i) > b.min(i)))
+      fail(ctx, m.get("max"), m.field("max"), std::string("must exceed min in ") + "xyz"[i] + " (zero-size or inverted box)");
+  }
+  b.yaw = field_number(m, "yaw", Unit::angle, 0.0);
+  m.finish();
+  return b;
+}
+
+ErgParameters read_erg(Mapping m) {
+  ErgParameters e;
+  e.k = positive(m, "k", Unit::plain, e.k);
+  e.eta = positive(m, "eta", Unit::angle, e.eta);
+  e.zeta = positive(m, "zeta", Unit::angle, e.zeta);
+  e.delta = positive(m, "delta", Unit::angle, e.delta);
+  if (!(e.zeta > e.delta)) fail(m.context(), m.get("zeta"), m.field("zeta"), "must exceed delta");
+  e.governor_period = positive(m, "governor_period", Unit::plain, e.governor_period);
+  e.stall_time = positive(m, "stall_time", Unit::plain, e.stall_time);
+  e.stall_tolerance = positive(m, "stall_tolerance", Unit::angle, e.stall_tolerance);
+  m.finish();
+  return e;
+}
+
+CompilerSettings read_compiler(Mapping m) {
+  CompilerSettings c;
+  c.tolerance = positive(m, "tolerance", Unit::angle, c.tolerance);
+  c.decay_rate = nonnegative(m, "decay_rate", Unit::plain, c.decay_rate);
+  c.q_max = positive(m, "q_max", Unit::plain, c.q_max);
+  std::tie(c.yaw_span_min, c.yaw_span_max) = range(m, "yaw_span", Unit::angle, {c.yaw_span_min, c.yaw_span_max});
+  m.finish();
+  return c;
+}
+
+void read_simulation(Mapping m, SimulationSettings& s) {
+  s.plant_step = positive(m, "plant_step", Unit::plain, s.plant_step);
+  auto period_in_steps = [&](const std::string& key, int fallback) {
+    if (!m.has(key)) return fallback;
+    const double period = positive(m, key, Unit::plain, 0);
+    const double ratio = period / s.plant_step;
+    if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 1)
+      fail(m.context(), m.get(key), m.field(key), "must be a whole multiple of plant_step");
+    return static_cast<int>(std::lround(ratio));
+  };
+  s.control_every = period_in_steps("control_period", s.control_every);
+  s.record_every = period_in_steps("record_period", s.record_every);
+  s.reach_tolerance = positive(m, "reach_tolerance", Unit::angle, s.reach_tolerance);
+  s.settle_swing = positive(m, "settle_swing", Unit::angle, s.settle_swing);
+  s.settle_hold = nonnegative(m, "settle_hold", Unit::plain, s.settle_hold);
+  m.finish();
+}
+
+Scenario read_scenario(const Context& ctx, const YAML::Node& node, const std::string& field) {
+  Mapping m(ctx, node, field);
+  Scenario s;
+  const YAML::Node name = m.required("name");
+  s.name = name.IsScalar() ? name.Scalar() : "";
+  if (s.name.empty()) fail(ctx, name, m.field("name"), "must be a non-empty string");
+  const auto x0 = numbers(ctx, m.required("initial_state"), m.field("initial_state"), Unit::angle, 8);
+  for (int i = 0; i < 8; ++i) s.initial_state(i) = x0[static_cast<std::size_t>(i)];
+  s.duration = positive(m, "duration", Unit::plain, 0, true);
+  const YAML::Node refs = m.required("references");
+  if (!refs.IsSequence() || refs.size() == 0) fail(ctx, refs, m.field("references"), "must be a non-empty list");
+  double last_time = 0.0;
+  for (std::size_t i = 0; i < refs.size(); ++i) {
+    const std::string rf = m.field("references") + "[" + std::to_string(i) + "]";
+    Mapping r(ctx, refs[i], rf);
+    ReferenceCommand c;
+    const auto target = numbers(ctx, r.required("target"), r.field("target"), Unit::angle, 2);
+    c.target = Vector2(target[0], target[1]);
+    const bool timed = r.has("at"), settled = r.has("after_settled");
+    if (timed == settled) fail(ctx, refs[i], rf, "needs exactly one of 'at: TIME' or 'after_settled: true'");
+    if (timed) {
+      c.trigger = ReferenceTrigger::at_time;
+      c.time = nonnegative(r, "at", Unit::plain, 0);
+      if (c.time < last_time) fail(ctx, r.get("at"), r.field("at"), "reference times must not decrease");
+      if (c.time > s.duration) fail(ctx, r.get("at"), r.field("at"), "lies after the scenario's duration");
+      last_time = c.time;
+    } else {
+      if (!r.get("after_settled").as<bool>(false)) fail(ctx, r.get("after_settled"), r.field("after_settled"), "must be true");
+      if (i == 0) fail(ctx, refs[i], rf, "the first reference needs 'at: TIME'");
+      c.trigger = ReferenceTrigger::after_settled;
+    }
+    r.finish();
+    s.references.push_back(c);
+  }
+  m.finish();
+  return s;
+}
+
+}  // namespace
+
+Site parse_site(const std::string& yaml_text, const std::string& path) {
+  const Context ctx{path};
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    std::ostringstream out;
+    out << path << ':' << e.mark.line + 1 << ": malformed YAML: " << e.msg;
+    throw InputError(out.str());
+  }
+  if (!root.IsDefined() || root.IsNull()) throw InputError(path + ": empty site file");
+  Site site;
+  site.path = path;
+  site.content_hash = content_hash(yaml_text);
+  try {
+    Mapping m(ctx, root, "");
+    const YAML::Node format = m.required("format");
+    if (!format.IsScalar() || format.Scalar() != "boomgov-site/1")
+      fail(ctx, format, "format", "must be 'boomgov-site/1', got '" + (format.IsScalar() ? format.Scalar() : "?") + "'");
+    const YAML::Node name = m.required("name");
+    site.name = name.IsScalar() ? name.Scalar() : "";
+    if (site.name.empty()) fail(ctx, name, "name", "must be a non-empty string");
+    if (m.has("description")) site.description = m.get("description").as<std::string>();
+    site.crane = read_crane(Mapping(ctx, m.required("crane"), "crane"));
+    if (m.has("design_kinematics")) site.design_kinematics = read_kinematics(ctx, m.get("design_kinematics"), "design_kinematics");
+    if (m.has("controller")) site.controller = read_controller(Mapping(ctx, m.get("controller"), "controller"));
+    if (m.has("limits")) site.limits = read_limits(Mapping(ctx, m.get("limits"), "limits"));
+    site.load_radius = nonnegative(m, "load_radius", Unit::length, 0.0);
+    if (m.has("ground_z")) site.ground_z = number(ctx, m.get("ground_z"), "ground_z", Unit::length);
+    if (m.has("obstacles")) {
+      const YAML::Node obstacles = m.get("obstacles");
+      if (!obstacles.IsSequence()) fail(ctx, obstacles, "obstacles", "must be a list");
+      for (std::size_t i = 0; i < obstacles.size(); ++i) {
+        site.obstacles.push_back(read_box(ctx, obstacles[i], "obstacles[" + std::to_string(i) + "]"));
+        for (std::size_t j = 0; j < i; ++j)
+          if (site.obstacles[j].name == site.obstacles[i].name)
+            fail(ctx, obstacles[i]["name"], "obstacles[" + std::to_string(i) + "].name", "duplicate name '" + site.obstacles[i].name + "'");
+      }
+    }
+    if (m.has("erg")) site.erg = read_erg(Mapping(ctx, m.get("erg"), "erg"));
+    if (m.has("compiler")) site.compiler = read_compiler(Mapping(ctx, m.get("compiler"), "compiler"));
+    if (m.has("simulation")) read_simulation(Mapping(ctx, m.get("simulation"), "simulation"), site.simulation);
+    {
+      const double ratio = site.erg.governor_period / site.simulation.plant_step;
+      if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 1)
+        fail(ctx, root["erg"], "erg.governor_period", "must be a whole multiple of simulation.plant_step");
+      site.simulation.governor_every = static_cast<int>(std::lround(ratio));
+    }
+    const YAML::Node scenarios = m.required("scenarios");
+    if (!scenarios.IsSequence() || scenarios.size() == 0) fail(ctx, scenarios, "scenarios", "must be a non-empty list");
+    for (std::size_t i = 0; i < scenarios.size(); ++i) {
+      site.scenarios.push_back(read_scenario(ctx, scenarios[i], "scenarios[" + std::to_string(i) + "]"));
+      for (std::size_t j = 0; j < i; ++j)
+        if (site.scenarios[j].name == site.scenarios[i].name)
+          fail(ctx, scenarios[i]["name"], "scenarios[" + std::to_string(i) + "].name", "duplicate name '" + site.scenarios[i].name + "'");
+    }
+    m.finish();
+  } catch (const YAML::Exception& e) {
+    std::ostringstream out;
+    out << path << ':' << e.mark.line + 1 << ": " << e.msg;
+    throw InputError(out.str());
+  }
+  return site;
+}
+
+Site load_site(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the site file (missing or unreadable)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(path + ": cannot read the site file");
+  return parse_site(text.str(), path);
+}
+
+}  // namespace boomgov

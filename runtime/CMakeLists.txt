@@ -1,0 +1,13 @@
+# boomgov::runtime: loads a compiled artifact and governs the crane.
+# Depends on Eigen and nlohmann_json only (no CGAL, OMPL, OctoMap, yaml-cpp).
+add_library(boomgov_runtime STATIC
+  src/crane_model.cpp
+  src/riccati.cpp
+  src/lqr.cpp
+  src/safety.cpp
+  src/simulator.cpp
+)
+add_library(boomgov::runtime ALIAS boomgov_runtime)
+target_include_directories(boomgov_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(boomgov_runtime PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE boomgov_warnings)

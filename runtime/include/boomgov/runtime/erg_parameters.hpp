@@ -1,0 +1,19 @@
+#pragma once
+// Tuning of the Explicit Reference Governor (paper section 3.2), with the paper's values as
+// defaults where they are usable; see docs/erg.md for what changed and why.
+
+#include <numbers>
+
+namespace boomgov {
+
+struct ErgParameters {
+  double k = 30.0;                              // DSM gain (eq 22)
+  double eta = 1e-3;                            // attraction smoothing radius (eq 26) [rad]
+  double zeta = 10.0 * std::numbers::pi / 180;  // repulsion influence distance (eqs 27-28) [rad]
+  double delta = 0.09;                          // static safety margin (eqs 27-28) [rad]
+  double governor_period = 0.01;                // Ts [s]
+  double stall_time = 5.0;                      // v still for this long, r not reached: stalled [s]
+  double stall_tolerance = 1e-6;                // |v(k) - v(k-1)| counted as still [rad]
+};
+
+}  // namespace boomgov

@@ -1,0 +1,35 @@
+#pragma once
+// The seam between the simulator (or a real crane's control loop) and whatever shapes the
+// applied reference v: nothing (v = r) or the Explicit Reference Governor.
+
+#include "boomgov/runtime/crane_model.hpp"
+
+namespace boomgov {
+
+enum class GovernorStatus {
+  ok,                // v moved towards r (or has reached it)
+  holding,           // the candidate failed the one-step check or the margin is zero: v kept
+  stalled,           // r not reached and v has not moved for the configured time
+  infeasible_start,  // the state violates a constraint already: nothing is run
+  invalid_input,     // non-finite state or reference
+};
+
+const char* to_string(GovernorStatus status);
+
+struct GovernorOutput {
+  Vector2 applied = Vector2::Zero();  // v = (theta3, theta4) [rad]
+  GovernorStatus status = GovernorStatus::ok;
+  double safety_margin = 0.0;         // dynamic safety margin Delta(x, v) (paper eq 22)
+  int limiting_constraint = -1;       // index of the constraint that sets it, -1 if none
+};
+
+class ReferenceGovernor {
+ public:
+  virtual ~ReferenceGovernor() = default;
+  // Starts from the state x0 with the applied reference v0 (typically the rest pose of x0).
+  virtual GovernorOutput reset(const Vector8& x0, const Vector2& v0) noexcept = 0;
+  // One governor period: must not allocate or throw.
+  virtual GovernorOutput step(const Vector8& x, const Vector2& requested) noexcept = 0;
+};
+
+}  // namespace boomgov

@@ -1,0 +1,73 @@
+#pragma once
+// Fixed-step RK4 simulation of the nonlinear crane under the LQR inner loop and an optional
+// reference governor; deterministic, inputs held over each control period.
+
+#include <string>
+#include <vector>
+
+#include "boomgov/runtime/controller.hpp"
+#include "boomgov/runtime/reference_governor.hpp"
+#include "boomgov/runtime/safety.hpp"
+#include "boomgov/runtime/scenario.hpp"
+
+namespace boomgov {
+
+// One RK4 step of length h with u held. False if the state left the model's domain.
+bool rk4_step(const CraneModel& model, Vector8& x, const Vector2& u, double h) noexcept;
+
+struct SimulationSettings {
+  double plant_step = 1e-3;      // [s]
+  int control_every = 1;         // controller period, in plant steps
+  int governor_every = 10;       // governor period, in plant steps
+  int record_every = 10;         // trajectory sample period, in plant steps
+  double reach_tolerance = 0.5 * 3.14159265358979323846 / 180.0;  // |theta3,4 - r| [rad]
+  double settle_swing = 0.5 * 3.14159265358979323846 / 180.0;     // |theta1,2| [rad]
+  double settle_hold = 1.0;      // [s] the settled condition must hold this long
+};
+
+struct TrajectorySample {
+  double time = 0.0;
+  Vector8 x = Vector8::Zero();
+  Vector2 u = Vector2::Zero();
+  Vector2 applied = Vector2::Zero(), requested = Vector2::Zero();
+  Vector3 load = Vector3::Zero();
+  GovernorStatus status = GovernorStatus::ok;
+  double safety_margin = 0.0;
+  int limiting_constraint = -1;
+};
+
+struct ReferenceOutcome {
+  Vector2 target = Vector2::Zero();
+  double requested_at = 0.0;     // [s]
+  bool reached = false;          // within tolerance, v = r and swing settled, for settle_hold
+  double time_to_within = -1.0;  // [s] after requested_at; -1 if never
+  double time_to_settled = -1.0; // [s] after requested_at; -1 if never
+};
+
+struct ViolationEvent {
+  std::string kind;   // swing_radial, swing_tangential, pitch, ground, obstacle
+  std::string name;   // obstacle name, or the limit
+  double start = 0.0, end = 0.0;  // [s]
+  double worst = 0.0;             // largest excess over the limit [rad or m]
+};
+
+struct SimulationResult {
+  std::vector<TrajectorySample> samples;
+  std::vector<ReferenceOutcome> references;
+  std::vector<ViolationEvent> violations;
+  std::vector<double> min_clearance;  // per box: min signed distance minus load radius [m]
+  double peak_theta1 = 0.0, peak_theta2 = 0.0;  // [rad]
+  double peak_u3 = 0.0, peak_u4 = 0.0;          // [N m]
+  double theta3_min = 0.0, theta3_max = 0.0;    // seen [rad]
+  std::vector<double> governor_step_seconds;    // wall time of each governor step
+  bool infeasible_start = false;
+  bool plant_failed = false;
+  std::string failure;
+  double end_time = 0.0;
+};
+
+SimulationResult simulate(const CraneModel& plant, const Controller& controller,
+                          const Scenario& scenario, const SafetyLimits& limits,
+                          const SimulationSettings& settings, ReferenceGovernor* governor);
+
+}  // namespace boomgov

@@ -1,0 +1,206 @@
+#include "boomgov/runtime/crane_model.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+namespace boomgov {
+namespace {
+
+// Height term w(theta1, theta2) of the load offset l*(theta1 e_r + theta2 e_t + w e_z) and its
+// first and second derivatives; the only place where the two kinematics differ.
+struct SwingHeight {
+  double w, w1, w2, w11, w12, w22;
+};
+
+SwingHeight swing_height(PlantModel kinematics, double theta1, double theta2) {
+  if (kinematics == PlantModel::paper) {
+    return {-1.0 + 0.5 * (theta1 * theta1 + theta2 * theta2), theta1, theta2, 1.0, 0.0, 1.0};
+  }
+  const double r = std::sqrt(1.0 - theta1 * theta1 - theta2 * theta2);
+  const double r3 = r * r * r;
+  return {-r, theta1 / r, theta2 / r, 1.0 / r + theta1 * theta1 / r3, theta1 * theta2 / r3,
+          1.0 / r + theta2 * theta2 / r3};
+}
+
+// Everything the dynamics need at (q, qd), computed once: the load Jacobian J and the
+// velocity-product acceleration Jdot*qd of the load.
+struct LoadTerms {
+  Matrix34 J;
+  Vector3 Jdot_qd;
+  double s3, c3;
+};
+
+LoadTerms load_terms(const CraneModel& model, const Vector4& q, const Vector4& qd) {
+  const double L = model.parameters.boom_length, l = model.parameters.rope_length;
+  const SwingHeight h = swing_height(model.kinematics, q(0), q(1));
+  const double s3 = std::sin(q(2)), c3 = std::cos(q(2)), s4 = std::sin(q(3)), c4 = std::cos(q(3));
+  const Vector3 e_r(c4, s4, 0.0), e_t(-s4, c4, 0.0), e_z(0.0, 0.0, 1.0);
+  const double a = L * s3 + l * q(0);  // radial distance of the load from the yaw axis
+  const double b = l * q(1);           // tangential offset
+  LoadTerms t;
+  t.s3 = s3;
+  t.c3 = c3;
+  t.J.col(0) = l * e_r + l * h.w1 * e_z;
+  t.J.col(1) = l * e_t + l * h.w2 * e_z;
+  t.J.col(2) = L * c3 * e_r - L * s3 * e_z;
+  t.J.col(3) = a * e_t - b * e_r;
+  const double omega = qd(3);
+  const double a_dot = l * qd(0) + L * c3 * qd(2), b_dot = l * qd(1);
+  const double w_quadratic = h.w11 * qd(0) * qd(0) + 2.0 * h.w12 * qd(0) * qd(1) + h.w22 * qd(1) * qd(1);
+  t.Jdot_qd = (-L * s3 * qd(2) * qd(2) - 2.0 * b_dot * omega - a * omega * omega) * e_r +
+              (2.0 * a_dot * omega - b * omega * omega) * e_t +
+              (-L * c3 * qd(2) * qd(2) + l * w_quadratic) * e_z;
+  return t;
+}
+
+// Boom + ballast yaw inertia Jb(theta3) = Jx sin^2 + Jz cos^2 + Ib and its theta3 derivative.
+double yaw_inertia(const CraneParameters& p, double s3, double c3) {
+  return p.inertia_x * s3 * s3 + p.inertia_z * c3 * c3 + p.ballast_inertia;
+}
+double yaw_inertia_derivative(const CraneParameters& p, double s3, double c3) {
+  return 2.0 * (p.inertia_x - p.inertia_z) * s3 * c3;
+}
+
+// g (M L/2 + m L - M1 L1/2): the gravity moment arm of the boom, load and ballast about the pivot.
+double gravity_moment(const CraneParameters& p) {
+  return p.gravity * (0.5 * p.boom_mass * p.boom_length + p.payload_mass * p.boom_length -
+                      0.5 * p.ballast_mass * p.ballast_length);
+}
+
+Matrix4 mass_matrix_from(const CraneParameters& p, const LoadTerms& t) {
+  Matrix4 M = p.payload_mass * t.J.transpose() * t.J;
+  M(2, 2) += p.inertia_y;
+  M(3, 3) += yaw_inertia(p, t.s3, t.c3);
+  return M;
+}
+
+Vector4 gravity_from(const CraneParameters& p, const LoadTerms& t) {
+  // m g J^T e_z for the load, plus the boom and ballast: V = g (M L/2 - M1 L1/2) cos theta3.
+  Vector4 g = p.payload_mass * p.gravity * t.J.row(2).transpose();
+  g(2) -= p.gravity * (0.5 * p.boom_mass * p.boom_length - 0.5 * p.ballast_mass * p.ballast_length) * t.s3;
+  return g;
+}
+
+bool in_domain(const CraneModel& model, const Vector8& x) {
+  if (!x.allFinite()) return false;
+  return model.kinematics == PlantModel::paper || x(0) * x(0) + x(1) * x(1) < 1.0;
+}
+
+}  // namespace
+
+Vector3 load_position(const CraneModel& model, const Vector4& q) {
+  const double L = model.parameters.boom_length, l = model.parameters.rope_length;
+  const SwingHeight h = swing_height(model.kinematics, q(0), q(1));
+  const double a = L * std::sin(q(2)) + l * q(0), b = l * q(1);
+  const double s4 = std::sin(q(3)), c4 = std::cos(q(3));
+  return {a * c4 - b * s4, a * s4 + b * c4, L * std::cos(q(2)) + l * h.w};
+}
+
+Matrix34 load_jacobian(const CraneModel& model, const Vector4& q) {
+  return load_terms(model, q, Vector4::Zero()).J;
+}
+
+Vector3 boom_tip(const CraneModel& model, const Vector4& q) {
+  const double L = model.parameters.boom_length;
+  return {L * std::sin(q(2)) * std::cos(q(3)), L * std::sin(q(2)) * std::sin(q(3)), L * std::cos(q(2))};
+}
+
+Matrix4 mass_matrix(const CraneModel& model, const Vector4& q) {
+  return mass_matrix_from(model.parameters, load_terms(model, q, Vector4::Zero()));
+}
+
+Matrix4 coriolis_matrix(const CraneModel& model, const Vector4& q, const Vector4& qd) {
+  const CraneParameters& p = model.parameters;
+  const double L = p.boom_length, l = p.rope_length;
+  const LoadTerms t = load_terms(model, q, qd);
+  const SwingHeight h = swing_height(model.kinematics, q(0), q(1));
+  const double s4 = std::sin(q(3)), c4 = std::cos(q(3));
+  const Vector3 e_r(c4, s4, 0.0), e_t(-s4, c4, 0.0), e_z(0.0, 0.0, 1.0);
+  const double a = L * t.s3 + l * q(0), b = l * q(1);
+  const double omega = qd(3), a_dot = l * qd(0) + L * t.c3 * qd(2), b_dot = l * qd(1);
+  // Jdot, column by column (time derivatives of the columns of J).
+  Matrix34 J_dot;
+  J_dot.col(0) = l * omega * e_t + l * (h.w11 * qd(0) + h.w12 * qd(1)) * e_z;
+  J_dot.col(1) = -l * omega * e_r + l * (h.w12 * qd(0) + h.w22 * qd(1)) * e_z;
+  J_dot.col(2) = -L * t.s3 * qd(2) * e_r + L * t.c3 * omega * e_t - L * t.c3 * qd(2) * e_z;
+  J_dot.col(3) = (-a * omega - b_dot) * e_r + (a_dot - b * omega) * e_t;
+  // A point mass gives C = m J^T Jdot (then Mdot - 2C = m (Jdot^T J - J^T Jdot), skew).
+  Matrix4 C = p.payload_mass * t.J.transpose() * J_dot;
+  const double dJb = yaw_inertia_derivative(p, t.s3, t.c3);
+  C(2, 3) += -0.5 * dJb * omega;
+  C(3, 2) += 0.5 * dJb * omega;
+  C(3, 3) += 0.5 * dJb * qd(2);
+  return C;
+}
+
+Vector4 gravity_vector(const CraneModel& model, const Vector4& q) {
+  return gravity_from(model.parameters, load_terms(model, q, Vector4::Zero()));
+}
+
+bool state_derivative(const CraneModel& model, const Vector8& x, const Vector2& u, Vector8& xdot) {
+  if (!in_domain(model, x) || !u.allFinite()) return false;
+  const CraneParameters& p = model.parameters;
+  const Vector4 q = x.head<4>(), qd = x.tail<4>();
+  const LoadTerms t = load_terms(model, q, qd);
+  const Matrix4 M = mass_matrix_from(p, t);
+  // C(q, qd) qd: the load's m J^T Jdot qd plus the boom's gyroscopic terms.
+  Vector4 coriolis = p.payload_mass * t.J.transpose() * t.Jdot_qd;
+  const double dJb = yaw_inertia_derivative(p, t.s3, t.c3);
+  coriolis(2) -= 0.5 * dJb * qd(3) * qd(3);
+  coriolis(3) += dJb * qd(2) * qd(3);
+  Vector4 rhs = -coriolis - gravity_from(p, t);
+  rhs(2) += u(0);
+  rhs(3) += u(1);
+  xdot.head<4>() = qd;
+  xdot.tail<4>() = M.llt().solve(rhs);
+  return true;
+}
+
+double kinetic_energy(const CraneModel& model, const Vector8& x) {
+  const Vector4 qd = x.tail<4>();
+  return 0.5 * qd.dot(mass_matrix(model, x.head<4>()) * qd);
+}
+
+double potential_energy(const CraneModel& model, const Vector4& q) {
+  const CraneParameters& p = model.parameters;
+  return p.gravity * (0.5 * p.boom_mass * p.boom_length - 0.5 * p.ballast_mass * p.ballast_length) *
+             std::cos(q(2)) +
+         p.payload_mass * p.gravity * load_position(model, q)(2);
+}
+
+Vector2 equilibrium_input(const CraneModel& model, double theta3) {
+  return {-gravity_moment(model.parameters) * std::sin(theta3), 0.0};
+}
+
+Vector8 equilibrium_state(const Vector2& reference) {
+  Vector8 x = Vector8::Zero();
+  x(2) = reference(0);
+  x(3) = reference(1);
+  return x;
+}
+
+Linearization linearize_at_equilibrium(const CraneModel& model, const Vector2& reference) {
+  const CraneParameters& p = model.parameters;
+  const Vector4 q(0.0, 0.0, reference(0), reference(1));
+  const Matrix4 M = mass_matrix(model, q);
+  // At rest Coriolis terms are quadratic in qd and drop out; M(q)^-1 multiplies B u - g(q) = 0,
+  // so only the gravity stiffness dg/dq remains (w11 = w22 = 1, w12 = 0 at theta1 = theta2 = 0
+  // for both kinematics).
+  Matrix4 stiffness = Matrix4::Zero();
+  stiffness(0, 0) = p.payload_mass * p.gravity * p.rope_length;
+  stiffness(1, 1) = p.payload_mass * p.gravity * p.rope_length;
+  stiffness(2, 2) = -gravity_moment(p) * std::cos(reference(0));
+  const Eigen::LLT<Matrix4> M_llt(M);
+  Linearization lin;
+  lin.A.setZero();
+  lin.A.topRightCorner<4, 4>().setIdentity();
+  lin.A.bottomLeftCorner<4, 4>() = -M_llt.solve(stiffness);
+  Eigen::Matrix<double, 4, 2> input_map = Eigen::Matrix<double, 4, 2>::Zero();
+  input_map(2, 0) = 1.0;
+  input_map(3, 1) = 1.0;
+  lin.B.setZero();
+  lin.B.bottomRows<4>() = M_llt.solve(input_map);
+  return lin;
+}
+
+}  // namespace boomgov

@@ -1,0 +1,58 @@
+#include "boomgov/runtime/lqr.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "boomgov/runtime/riccati.hpp"
+
+namespace boomgov {
+
+LqrDesign design_lqr(const CraneModel& model, double theta3, const LqrWeights& weights) {
+  const Linearization lin = linearize_at_equilibrium(model, Vector2(theta3, 0.0));
+  const Eigen::MatrixXd Q = weights.state.asDiagonal();
+  const Eigen::MatrixXd R = weights.input.asDiagonal();
+  const RiccatiResult care = solve_care(lin.A, lin.B, Q, R);
+  LqrDesign design;
+  design.theta3 = theta3;
+  design.relative_residual = care.relative_residual;
+  design.ok = care.ok;
+  design.message = care.message;
+  if (care.ok) design.K = care.K;
+  return design;
+}
+
+Matrix28 interpolate_gain(const GainSchedule& schedule, double theta3) {
+  const std::vector<double>& grid = schedule.theta3;
+  if (grid.size() == 1 || theta3 <= grid.front()) return schedule.gains.front();
+  if (theta3 >= grid.back()) return schedule.gains.back();
+  const auto upper = std::upper_bound(grid.begin(), grid.end(), theta3);
+  const std::size_t i = static_cast<std::size_t>(upper - grid.begin());
+  const double w = (theta3 - grid[i - 1]) / (grid[i] - grid[i - 1]);
+  return (1.0 - w) * schedule.gains[i - 1] + w * schedule.gains[i];
+}
+
+bool design_gain_schedule(const CraneModel& model, const LqrWeights& weights, double theta3_min,
+                          double theta3_max, int count, double exclusion, GainSchedule& schedule,
+                          std::string& error) {
+  schedule = {};
+  if (count < 2 || !(theta3_max > theta3_min)) {
+    error = "gain schedule needs at least 2 points over an increasing pitch range";
+    return false;
+  }
+  const double half_pi = std::numbers::pi / 2.0;
+  for (int i = 0; i < count; ++i) {
+    const double theta3 = theta3_min + (theta3_max - theta3_min) * i / (count - 1);
+    if (std::abs(theta3 - half_pi) < exclusion) continue;
+    const LqrDesign design = design_lqr(model, theta3, weights);
+    if (!design.ok) {
+      error = "LQR design failed at theta3 = " + std::to_string(theta3) + " rad: " + design.message;
+      return false;
+    }
+    schedule.theta3.push_back(theta3);
+    schedule.gains.push_back(design.K);
+  }
+  return true;
+}
+
+}  // namespace boomgov

@@ -1,0 +1,206 @@
+#include "boomgov/runtime/simulator.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace boomgov {
+
+const char* to_string(GovernorStatus status) {
+  switch (status) {
+    case GovernorStatus::ok: return "ok";
+    case GovernorStatus::holding: return "holding";
+    case GovernorStatus::stalled: return "stalled";
+    case GovernorStatus::infeasible_start: return "infeasible_start";
+    case GovernorStatus::invalid_input: return "invalid_input";
+  }
+  return "unknown";
+}
+
+bool rk4_step(const CraneModel& model, Vector8& x, const Vector2& u, double h) noexcept {
+  Vector8 k1, k2, k3, k4;
+  if (!state_derivative(model, x, u, k1)) return false;
+  if (!state_derivative(model, x + 0.5 * h * k1, u, k2)) return false;
+  if (!state_derivative(model, x + 0.5 * h * k2, u, k3)) return false;
+  if (!state_derivative(model, x + h * k3, u, k4)) return false;
+  x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  return x.allFinite();
+}
+
+namespace {
+
+// Tracks open violation intervals per monitored limit (a slot) and closes them when the
+// limit holds again. Slots are fixed up front so the per-step check does no string work.
+class ViolationLog {
+ public:
+  int add_slot(std::string kind, std::string name) {
+    slots_.push_back({std::move(kind), std::move(name), -1});
+    return static_cast<int>(slots_.size()) - 1;
+  }
+  void check(int slot, double excess, double time) {
+    Slot& s = slots_[static_cast<std::size_t>(slot)];
+    if (excess > 1e-12) {
+      if (s.open < 0) {
+        s.open = static_cast<long>(events_.size());
+        events_.push_back({s.kind, s.name, time, time, excess});
+      } else {
+        ViolationEvent& e = events_[static_cast<std::size_t>(s.open)];
+        e.end = time;
+        e.worst = std::max(e.worst, excess);
+      }
+    } else {
+      s.open = -1;
+    }
+  }
+  std::vector<ViolationEvent> take() { return std::move(events_); }
+
+ private:
+  struct Slot {
+    std::string kind, name;
+    long open;
+  };
+  std::vector<Slot> slots_;
+  std::vector<ViolationEvent> events_;
+};
+
+// The requested reference and its switching rules (scenario.hpp).
+class ReferenceSchedule {
+ public:
+  ReferenceSchedule(const Scenario& scenario, const SimulationSettings& settings)
+      : scenario_(scenario), settings_(settings) {
+    for (const ReferenceCommand& c : scenario.references) outcomes_.push_back({c.target, -1.0, false, -1.0, -1.0});
+    requested_ = Vector2(scenario.initial_state(2), scenario.initial_state(3));
+  }
+
+  // Advances the switching logic at time t; returns the requested reference.
+  const Vector2& update(double t, const Vector8& x, const Vector2& applied) {
+    track(t, x, applied);
+    const std::size_t next = static_cast<std::size_t>(active_ + 1);
+    if (next < scenario_.references.size()) {
+      const ReferenceCommand& c = scenario_.references[next];
+      const bool previous_settled = active_ < 0 || outcomes_[static_cast<std::size_t>(active_)].reached;
+      const bool due = c.trigger == ReferenceTrigger::at_time ? t >= c.time - 1e-12 : previous_settled;
+      if (due) {
+        active_ = static_cast<int>(next);
+        outcomes_[next].requested_at = t;
+        requested_ = c.target;
+        settled_since_ = -1.0;
+      }
+    }
+    return requested_;
+  }
+  std::vector<ReferenceOutcome> take() { return std::move(outcomes_); }
+
+ private:
+  void track(double t, const Vector8& x, const Vector2& applied) {
+    if (active_ < 0) return;
+    ReferenceOutcome& o = outcomes_[static_cast<std::size_t>(active_)];
+    const bool within = std::abs(x(2) - o.target(0)) <= settings_.reach_tolerance &&
+                        std::abs(x(3) - o.target(1)) <= settings_.reach_tolerance;
+    if (within && o.time_to_within < 0.0) o.time_to_within = t - o.requested_at;
+    const bool settled = within && (applied - o.target).norm() <= 1e-6 &&
+                         std::abs(x(0)) <= settings_.settle_swing && std::abs(x(1)) <= settings_.settle_swing;
+    if (!settled) {
+      settled_since_ = -1.0;
+      return;
+    }
+    if (settled_since_ < 0.0) settled_since_ = t;
+    if (!o.reached && t - settled_since_ >= settings_.settle_hold - 1e-12) {
+      o.reached = true;
+      o.time_to_settled = settled_since_ - o.requested_at;
+    }
+  }
+
+  const Scenario& scenario_;
+  const SimulationSettings& settings_;
+  std::vector<ReferenceOutcome> outcomes_;
+  Vector2 requested_;
+  int active_ = -1;
+  double settled_since_ = -1.0;
+};
+
+}  // namespace
+
+SimulationResult simulate(const CraneModel& plant, const Controller& controller,
+                          const Scenario& scenario, const SafetyLimits& limits,
+                          const SimulationSettings& settings, ReferenceGovernor* governor) {
+  SimulationResult result;
+  const double h = settings.plant_step;
+  const long steps = std::lround(scenario.duration / h);
+  result.samples.reserve(static_cast<std::size_t>(steps / std::max(1, settings.record_every) + 2));
+  result.governor_step_seconds.reserve(static_cast<std::size_t>(steps / std::max(1, settings.governor_every) + 2));
+  result.min_clearance.assign(limits.boxes.size(), 1e300);
+
+  Vector8 x = scenario.initial_state;
+  Vector2 applied(x(2), x(3));
+  ReferenceSchedule schedule(scenario, settings);
+  ViolationLog violations;
+  const int radial_slot = violations.add_slot("swing_radial", "theta1");
+  const int tangential_slot = violations.add_slot("swing_tangential", "theta2");
+  const int pitch_slot = violations.add_slot("pitch", "theta3");
+  const int ground_slot = violations.add_slot("ground", "ground");
+  std::vector<int> box_slots;
+  for (const Box& box : limits.boxes) box_slots.push_back(violations.add_slot("obstacle", box.name));
+  GovernorOutput governed{applied, GovernorStatus::ok, 0.0, -1};
+  if (governor != nullptr) {
+    governed = governor->reset(x, applied);
+    if (governed.status == GovernorStatus::infeasible_start) {
+      result.infeasible_start = true;
+      result.failure = "the initial state violates a constraint";
+    }
+  }
+  result.theta3_min = result.theta3_max = x(2);
+  Vector2 u = Vector2::Zero();
+
+  for (long step = 0; step <= steps && !result.infeasible_start; ++step) {
+    const double t = static_cast<double>(step) * h;
+    const Vector2 requested = schedule.update(t, x, applied);
+    if (step % settings.governor_every == 0) {
+      if (governor != nullptr) {
+        const auto begin = std::chrono::steady_clock::now();
+        governed = governor->step(x, requested);
+        result.governor_step_seconds.push_back(
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
+      } else {
+        governed.applied = requested;
+      }
+      applied = governed.applied;
+    }
+    if (step % settings.control_every == 0) u = controller.torque(x, applied);
+
+    // Checks at every plant step.
+    const Vector3 load = load_position(plant, x.head<4>());
+    result.peak_theta1 = std::max(result.peak_theta1, std::abs(x(0)));
+    result.peak_theta2 = std::max(result.peak_theta2, std::abs(x(1)));
+    result.peak_u3 = std::max(result.peak_u3, std::abs(u(0)));
+    result.peak_u4 = std::max(result.peak_u4, std::abs(u(1)));
+    result.theta3_min = std::min(result.theta3_min, x(2));
+    result.theta3_max = std::max(result.theta3_max, x(2));
+    violations.check(radial_slot, std::abs(x(0)) - limits.swing_limit, t);
+    violations.check(tangential_slot, std::abs(x(1)) - limits.swing_limit, t);
+    violations.check(pitch_slot, std::max(limits.theta3_min - x(2), x(2) - limits.theta3_max), t);
+    violations.check(ground_slot, limits.ground_z - (load(2) - limits.load_radius), t);
+    for (std::size_t b = 0; b < limits.boxes.size(); ++b) {
+      const double clearance = signed_distance(limits.boxes[b], load) - limits.load_radius;
+      result.min_clearance[b] = std::min(result.min_clearance[b], clearance);
+      violations.check(box_slots[b], -clearance, t);
+    }
+    if (step % settings.record_every == 0 || step == steps) {
+      result.samples.push_back({t, x, u, applied, requested, load, governed.status, governed.safety_margin,
+                                governed.limiting_constraint});
+    }
+    result.end_time = t;
+    if (step == steps) break;
+    if (!rk4_step(plant, x, u, h)) {
+      result.plant_failed = true;
+      result.failure = "the plant left its domain (swing beyond the pendulum's range or non-finite state) at t = " +
+                       std::to_string(t) + " s";
+      break;
+    }
+  }
+  result.references = schedule.take();
+  result.violations = violations.take();
+  return result;
+}
+
+}  // namespace boomgov

@@ -1,0 +1,17 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per file: tests/test_NAME.cpp -> boomgov_test_NAME.
+function(boomgov_add_test name)
+  add_executable(boomgov_test_${name} test_${name}.cpp ${ARGN})
+  target_link_libraries(boomgov_test_${name} PRIVATE boomgov::compiler boomgov::runtime boomgov::report
+    GTest::gtest_main boomgov_warnings)
+  target_compile_definitions(boomgov_test_${name} PRIVATE
+    BOOMGOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" BOOMGOV_CLI="$<TARGET_FILE:boomgov>")
+  gtest_discover_tests(boomgov_test_${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+boomgov_add_test(crane_model)
+boomgov_add_test(riccati)
+boomgov_add_test(maxdet_lmi)
+boomgov_add_test(svg)

@@ -1,0 +1,25 @@
+// boomgov: compile a site into a constraint artifact, govern the crane through its scenarios.
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+
+#include "boomgov/compiler/site_loader.hpp"
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"boomgov - constraint control of a boom crane (Explicit Reference Governor over an LQR)"};
+  app.require_subcommand(1);
+  boomgov::cli::add_run_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const boomgov::InputError& e) {
+    std::cerr << "boomgov: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "boomgov: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

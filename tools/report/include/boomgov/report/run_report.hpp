@@ -1,0 +1,26 @@
+#pragma once
+// The files a run writes (docs/formats.md): trajectory.csv, summary.json, the SVG figures and
+// report.html, plus the short table printed on the terminal.
+
+#include <string>
+#include <vector>
+
+#include "boomgov/runtime/simulator.hpp"
+
+namespace boomgov::report {
+
+struct RunDescription {
+  std::string site, scenario, governor, plant;
+  SafetyLimits limits;
+  double duration = 0.0;
+};
+
+std::string trajectory_csv(const SimulationResult& result);
+std::string summary_json(const RunDescription& run, const SimulationResult& result);
+// theta3/theta4 with references and limits, theta1/theta2 with the swing limits, u3/u4.
+std::string time_series_svg(const RunDescription& run, const SimulationResult& result);
+// The load's path seen from above and from the side, with the obstacle boxes.
+std::string operational_space_svg(const RunDescription& run, const SimulationResult& result);
+std::string terminal_table(const RunDescription& run, const SimulationResult& result);
+
+}  // namespace boomgov::report

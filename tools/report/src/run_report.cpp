@@ -1,0 +1,272 @@
+#include "boomgov/report/run_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+
+#include "boomgov/report/plot.hpp"
+
+namespace boomgov::report {
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+nlohmann::json time_or_null(double t) { return t < 0.0 ? nlohmann::json(nullptr) : nlohmann::json(t); }
+
+std::string fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+Series column(const SimulationResult& r, const std::string& label, const std::string& color, double scale,
+              double (*get)(const TrajectorySample&), const std::string& dash = "") {
+  Series s;
+  s.label = label;
+  s.style.color = color;
+  s.style.dash = dash;
+  for (const TrajectorySample& p : r.samples) {
+    s.x.push_back(p.time);
+    s.y.push_back(scale * get(p));
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string trajectory_csv(const SimulationResult& result) {
+  std::string out =
+      "t,theta1,theta2,theta3,theta4,dtheta1,dtheta2,dtheta3,dtheta4,u3,u4,"
+      "applied_theta3,applied_theta4,requested_theta3,requested_theta4,load_x,load_y,load_z,"
+      "governor_status,safety_margin,limiting_constraint\n";
+  out.reserve(result.samples.size() * 300);
+  char buf[64];
+  auto add = [&](double v) {
+    std::snprintf(buf, sizeof buf, "%.9g,", v);
+    out += buf;
+  };
+  for (const TrajectorySample& s : result.samples) {
+    add(s.time);
+    for (int i = 0; i < 8; ++i) add(s.x(i));
+    add(s.u(0));
+    add(s.u(1));
+    add(s.applied(0));
+    add(s.applied(1));
+    add(s.requested(0));
+    add(s.requested(1));
+    for (int i = 0; i < 3; ++i) add(s.load(i));
+    out += to_string(s.status);
+    out += ',';
+    add(s.safety_margin);
+    out += std::to_string(s.limiting_constraint);
+    out += '\n';
+  }
+  return out;
+}
+
+std::string summary_json(const RunDescription& run, const SimulationResult& result) {
+  nlohmann::json j;
+  j["format"] = "boomgov-summary/1";
+  j["site"] = run.site;
+  j["scenario"] = run.scenario;
+  j["governor"] = run.governor;
+  j["plant"] = run.plant;
+  j["duration"] = run.duration;
+  j["end_time"] = result.end_time;
+  j["infeasible_start"] = result.infeasible_start;
+  j["plant_failed"] = result.plant_failed;
+  j["failure"] = result.failure;
+  j["references"] = nlohmann::json::array();
+  for (const ReferenceOutcome& o : result.references) {
+    j["references"].push_back({{"target", {o.target(0), o.target(1)}},
+                               {"requested_at", o.requested_at < 0 ? nlohmann::json(nullptr) : nlohmann::json(o.requested_at)},
+                               {"reached", o.reached},
+                               {"time_to_within", time_or_null(o.time_to_within)},
+                               {"time_to_settled", time_or_null(o.time_to_settled)}});
+  }
+  j["peak"] = {{"theta1", result.peak_theta1}, {"theta2", result.peak_theta2}, {"u3", result.peak_u3}, {"u4", result.peak_u4}};
+  j["theta3_range"] = {result.theta3_min, result.theta3_max};
+  j["limits"] = {{"swing", run.limits.swing_limit}, {"pitch", {run.limits.theta3_min, run.limits.theta3_max}}};
+  j["min_clearance"] = nlohmann::json::object();
+  for (std::size_t b = 0; b < run.limits.boxes.size(); ++b) j["min_clearance"][run.limits.boxes[b].name] = result.min_clearance[b];
+  j["violations"] = nlohmann::json::array();
+  for (const ViolationEvent& v : result.violations)
+    j["violations"].push_back({{"kind", v.kind}, {"name", v.name}, {"start", v.start}, {"end", v.end}, {"worst", v.worst}});
+  j["violation_count"] = result.violations.size();
+  const auto& steps = result.governor_step_seconds;
+  j["governor_step"] = {{"count", steps.size()},
+                        {"median", median(steps)},
+                        {"max", steps.empty() ? 0.0 : *std::max_element(steps.begin(), steps.end())}};
+  return j.dump(2) + "\n";
+}
+
+std::string time_series_svg(const RunDescription& run, const SimulationResult& result) {
+  Figure f;
+  f.title = run.site + " / " + run.scenario + " - governor: " + run.governor + ", plant: " + run.plant;
+  f.columns = 2;
+  f.panel_width = 620;
+  f.panel_height = 280;
+  const LineStyle limit_style{"#444444", 1.0, "6 4", 1.0};
+
+  Panel pitch;
+  pitch.title = "Boom pitch theta3";
+  pitch.x_label = "time [s]";
+  pitch.y_label = "theta3 [deg]";
+  pitch.series.push_back(column(result, "requested r", "#d62728", kDeg, [](const TrajectorySample& s) { return s.requested(0); }, "5 3"));
+  pitch.series.push_back(column(result, "applied v", "#2ca02c", kDeg, [](const TrajectorySample& s) { return s.applied(0); }));
+  pitch.series.push_back(column(result, "theta3", "#1f77b4", kDeg, [](const TrajectorySample& s) { return s.x(2); }));
+  pitch.hlines.push_back({run.limits.theta3_min * kDeg, limit_style, "pitch limits"});
+  pitch.hlines.push_back({run.limits.theta3_max * kDeg, limit_style, ""});
+  f.panels.push_back(pitch);
+
+  Panel yaw;
+  yaw.title = "Boom yaw theta4";
+  yaw.x_label = "time [s]";
+  yaw.y_label = "theta4 [deg]";
+  yaw.series.push_back(column(result, "requested r", "#d62728", kDeg, [](const TrajectorySample& s) { return s.requested(1); }, "5 3"));
+  yaw.series.push_back(column(result, "applied v", "#2ca02c", kDeg, [](const TrajectorySample& s) { return s.applied(1); }));
+  yaw.series.push_back(column(result, "theta4", "#1f77b4", kDeg, [](const TrajectorySample& s) { return s.x(3); }));
+  f.panels.push_back(yaw);
+
+  for (int i = 0; i < 2; ++i) {
+    Panel swing;
+    swing.title = i == 0 ? "Radial swing theta1" : "Tangential swing theta2";
+    swing.x_label = "time [s]";
+    swing.y_label = i == 0 ? "theta1 [deg]" : "theta2 [deg]";
+    swing.series.push_back(i == 0 ? column(result, "theta1", "#1f77b4", kDeg, [](const TrajectorySample& s) { return s.x(0); })
+                                  : column(result, "theta2", "#1f77b4", kDeg, [](const TrajectorySample& s) { return s.x(1); }));
+    swing.hlines.push_back({run.limits.swing_limit * kDeg, limit_style, "swing limit"});
+    swing.hlines.push_back({-run.limits.swing_limit * kDeg, limit_style, ""});
+    f.panels.push_back(swing);
+  }
+  for (int i = 0; i < 2; ++i) {
+    Panel torque;
+    torque.title = i == 0 ? "Pitch torque u3" : "Yaw torque u4";
+    torque.x_label = "time [s]";
+    torque.y_label = i == 0 ? "u3 [N m]" : "u4 [N m]";
+    torque.series.push_back(i == 0 ? column(result, "u3", "#9467bd", 1.0, [](const TrajectorySample& s) { return s.u(0); })
+                                   : column(result, "u4", "#9467bd", 1.0, [](const TrajectorySample& s) { return s.u(1); }));
+    f.panels.push_back(torque);
+  }
+  return render_svg(f);
+}
+
+std::string operational_space_svg(const RunDescription& run, const SimulationResult& result) {
+  Figure f;
+  f.title = run.site + " / " + run.scenario + " - load path (" + run.governor + ")";
+  f.columns = 2;
+  f.panel_width = 560;
+  f.panel_height = 520;
+  Panel top, side;
+  top.title = "Seen from above";
+  top.x_label = "x [m]";
+  top.y_label = "y [m]";
+  side.title = "Seen from the side (horizontal distance from the pivot)";
+  side.x_label = "r = sqrt(x^2 + y^2) [m]";
+  side.y_label = "z [m]";
+  top.equal_aspect = side.equal_aspect = true;
+  for (std::size_t b = 0; b < run.limits.boxes.size(); ++b) {
+    const Box& box = run.limits.boxes[b];
+    Polygon p;
+    p.label = box.name;
+    p.style.color = palette(b + 3);
+    p.style.opacity = 0.3;
+    p.style.stroke = palette(b + 3);
+    const Vector3 centre = 0.5 * (box.min + box.max), half = 0.5 * (box.max - box.min);
+    const double c = std::cos(box.yaw), s = std::sin(box.yaw);
+    const double corners[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    for (const auto& k : corners) {
+      const double lx = k[0] * half(0), ly = k[1] * half(1);
+      p.x.push_back(centre(0) + c * lx - s * ly);
+      p.y.push_back(centre(1) + s * lx + c * ly);
+    }
+    top.polygons.push_back(p);
+  }
+  Series path_top, path_side;
+  path_top.label = path_side.label = "load";
+  for (const TrajectorySample& s : result.samples) {
+    path_top.x.push_back(s.load(0));
+    path_top.y.push_back(s.load(1));
+    path_side.x.push_back(std::hypot(s.load(0), s.load(1)));
+    path_side.y.push_back(s.load(2));
+  }
+  top.series.push_back(path_top);
+  side.series.push_back(path_side);
+  if (!result.samples.empty()) {
+    const Vector3& a = result.samples.front().load;
+    const Vector3& b = result.samples.back().load;
+    top.markers.push_back({"start", a(0), a(1), "#000000", "circle", 5});
+    top.markers.push_back({"end", b(0), b(1), "#d62728", "square", 5});
+    side.markers.push_back({"start", std::hypot(a(0), a(1)), a(2), "#000000", "circle", 5});
+    side.markers.push_back({"end", std::hypot(b(0), b(1)), b(2), "#d62728", "square", 5});
+  }
+  top.markers.push_back({"pivot", 0.0, 0.0, "#444444", "cross", 6});
+  // The side view unrolls the yaw, so boxes are drawn as their radial extent.
+  for (std::size_t b = 0; b < run.limits.boxes.size(); ++b) {
+    const Box& box = run.limits.boxes[b];
+    double r_min = 1e300, r_max = 0.0;
+    const Vector3 centre = 0.5 * (box.min + box.max), half = 0.5 * (box.max - box.min);
+    const double c = std::cos(box.yaw), s = std::sin(box.yaw);
+    for (int i = 0; i <= 20; ++i)
+      for (int k = 0; k <= 20; ++k) {
+        const double lx = (2.0 * i / 20 - 1) * half(0), ly = (2.0 * k / 20 - 1) * half(1);
+        const double r = std::hypot(centre(0) + c * lx - s * ly, centre(1) + s * lx + c * ly);
+        r_min = std::min(r_min, r);
+        r_max = std::max(r_max, r);
+      }
+    Polygon p;
+    p.label = box.name + " (radial extent)";
+    p.style.color = palette(b + 3);
+    p.style.opacity = 0.2;
+    p.style.stroke = palette(b + 3);
+    p.x = {r_min, r_max, r_max, r_min};
+    p.y = {box.min(2), box.min(2), box.max(2), box.max(2)};
+    side.polygons.push_back(p);
+  }
+  if (run.limits.ground_z > -1e8) side.hlines.push_back({run.limits.ground_z, {"#8c564b", 1.5, "", 1.0}, "ground"});
+  f.panels.push_back(top);
+  f.panels.push_back(side);
+  return render_svg(f);
+}
+
+std::string terminal_table(const RunDescription& run, const SimulationResult& result) {
+  std::ostringstream out;
+  out << run.site << " / " << run.scenario << "  governor " << run.governor << ", plant " << run.plant << "\n";
+  if (result.infeasible_start) out << "  INFEASIBLE START: " << result.failure << "\n";
+  if (result.plant_failed) out << "  PLANT FAILED: " << result.failure << "\n";
+  out << "  reference              reached  within 0.5 deg  settled\n";
+  for (const ReferenceOutcome& o : result.references) {
+    char line[160];
+    std::snprintf(line, sizeof line, "  (%6.1f, %6.1f) deg   %-7s  %-14s  %s\n", o.target(0) * kDeg, o.target(1) * kDeg,
+                  o.reached ? "yes" : "no", o.time_to_within < 0 ? "-" : (fixed(o.time_to_within, 2) + " s").c_str(),
+                  o.time_to_settled < 0 ? "-" : (fixed(o.time_to_settled, 2) + " s").c_str());
+    out << line;
+  }
+  out << "  peak |theta1| " << fixed(result.peak_theta1 * kDeg, 2) << " deg, |theta2| " << fixed(result.peak_theta2 * kDeg, 2)
+      << " deg (limit " << fixed(run.limits.swing_limit * kDeg, 2) << ")\n";
+  out << "  peak |u3| " << fixed(result.peak_u3, 1) << " N m, |u4| " << fixed(result.peak_u4, 1) << " N m\n";
+  for (std::size_t b = 0; b < run.limits.boxes.size(); ++b)
+    out << "  min clearance to " << run.limits.boxes[b].name << ": " << fixed(result.min_clearance[b], 3) << " m\n";
+  out << "  violations: " << result.violations.size();
+  for (std::size_t i = 0; i < std::min<std::size_t>(result.violations.size(), 5); ++i) {
+    const ViolationEvent& v = result.violations[i];
+    out << (i == 0 ? " (" : ", ") << v.kind << " " << v.name << " " << fixed(v.start, 2) << "-" << fixed(v.end, 2) << " s";
+  }
+  if (!result.violations.empty()) out << (result.violations.size() > 5 ? ", ...)" : ")");
+  out << "\n";
+  if (!result.governor_step_seconds.empty())
+    out << "  governor step: median " << fixed(median(result.governor_step_seconds) * 1e6, 2) << " us, max "
+        << fixed(*std::max_element(result.governor_step_seconds.begin(), result.governor_step_seconds.end()) * 1e6, 2) << " us\n";
+  return out.str();
+}
+
+}  // namespace boomgov::report
