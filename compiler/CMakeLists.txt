@@ -2,6 +2,8 @@
 find_package(yaml-cpp REQUIRED)
 find_package(CGAL REQUIRED)
 add_library(boomgov_compiler STATIC
+  src/compile_site.cpp
+  src/lyapunov_design.cpp
   src/maxdet_lmi.cpp
   src/site_loader.cpp
   src/site_setup.cpp

@@ -1,7 +1,9 @@
 # boomgov::runtime: loads a compiled artifact and governs the crane.
 # Depends on Eigen and nlohmann_json only (no CGAL, OMPL, OctoMap, yaml-cpp).
 add_library(boomgov_runtime STATIC
+  src/artifact.cpp
   src/crane_model.cpp
+  src/explicit_reference_governor.cpp
   src/riccati.cpp
   src/lqr.cpp
   src/safety.cpp

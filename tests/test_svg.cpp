@@ -304,6 +304,17 @@ TEST(NiceTicks, LabelsNeverNegativeZeroAndAreDistinct) {
   }
 }
 
+TEST(NiceTicks, ScientificLabels) {
+  const rep::Ticks t = rep::nice_ticks(0, 1e-4, 6);
+  ASSERT_EQ(t.labels.size(), 6u);
+  EXPECT_EQ(t.labels[0], "0");
+  EXPECT_EQ(t.labels[1], "2e-5");
+  EXPECT_EQ(t.labels[5], "1e-4");
+  const rep::Ticks big = rep::nice_ticks(2e6, 3.5e6, 4);
+  EXPECT_EQ(big.labels.front(), "2e6");
+  EXPECT_EQ(big.labels[1], "2.5e6");
+}
+
 TEST(NiceTicks, DegenerateRange) {
   const auto [lo, hi] = rep::padded_range(3.0, 3.0);
   EXPECT_LT(lo, 3.0);
@@ -558,6 +569,28 @@ TEST(RenderSvg, GridLayout) {
   EXPECT_NE(svg.find("viewBox=\"0 0 1000 534\""), std::string::npos) << svg.substr(0, 300);
   EXPECT_EQ(count(svg, "<g class=\"panel\">"), 3u);
   EXPECT_EQ(count(svg, "<clipPath"), 3u);
+}
+
+TEST(RenderSvg, StackedPanelsShareTheirPlotAreaColumns) {
+  rep::Figure f;  // one column; very different y tick label widths
+  rep::Panel a;
+  a.series.push_back(make_series("a", {0, 10}, {0, 1}, ""));
+  rep::Panel b;
+  b.series.push_back(make_series("b", {0, 10}, {-123456.5, 234567.25}, ""));
+  f.panels = {a, b};
+  const std::string svg = rep::render_svg(f);
+  std::vector<std::string> clip_rects;
+  const std::string tag = "<clipPath id=";
+  for (auto pos = svg.find(tag); pos != std::string::npos; pos = svg.find(tag, pos + 1)) {
+    const auto x = svg.find(" x=\"", pos);
+    const auto w = svg.find("\" y=", x);
+    const auto h = svg.find(" width=", w);
+    const auto e = svg.find(" height=", h);
+    clip_rects.push_back(svg.substr(x, w - x) + svg.substr(h, e - h));  // x and width
+  }
+  ASSERT_EQ(clip_rects.size(), 2u);
+  EXPECT_EQ(clip_rects[0], clip_rects[1]);
+  EXPECT_GT(rep::layout_panel(b, 0, 0, 640, 300).plot_x, rep::layout_panel(a, 0, 0, 640, 300).plot_x);
 }
 
 TEST(Palette, TenColoursCycling) {

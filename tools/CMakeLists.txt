@@ -1,6 +1,9 @@
 find_package(CLI11 REQUIRED)
 add_executable(boomgov
   boomgov/main.cpp
+  boomgov/artifact_source.cpp
+  boomgov/command_compile.cpp
+  boomgov/command_design.cpp
   boomgov/command_run.cpp
 )
 target_link_libraries(boomgov PRIVATE boomgov::compiler boomgov::runtime boomgov::report CLI11::CLI11 boomgov_warnings)

@@ -5,8 +5,6 @@
 #include <limits>
 #include <sstream>
 #include <vector>
-#include <cstdio>
-#include <cstdlib>
 
 #include <Eigen/Eigenvalues>
 
@@ -21,8 +19,14 @@ using Eigen::VectorXd;
 constexpr double kInitialMu = 1.0;
 constexpr double kMuReduction = 10.0;
 constexpr double kRelativeGapTolerance = 1e-8;
-constexpr double kCenteredDecrement = 1e-6;   // quadratic convergence: one more step gives ~1e-12
-constexpr double kAcceptableDecrement = 1e-3;  // fallback when rounding stalls the last Newton steps
+// Centering error costs about mu * decrement^2 / 2 in log det, against a gap of
+// mu * (sum of LMI sizes), and the reported gap comes from a dual point that
+// does not need exact centrality. Rounding in the nearly singular active LMI
+// puts a floor under the decrement that rises as mu falls; below
+// kAcceptableDecrement a step that no longer halves it ends the centering.
+constexpr double kCenteredDecrement = 1e-5;
+constexpr double kAcceptableDecrement = 0.1;
+constexpr double kAcceptedGap = 1e-6;  // relative to 1 + |log det Q|, when rounding stops short of the target
 constexpr double kQuadraticDecrement = 0.25;      // full Newton steps are feasible and converge quadratically
 constexpr double kArmijoFraction = 0.01;
 constexpr int kMaxNewtonPerCentering = 60;
@@ -105,6 +109,9 @@ struct NewtonStep {
   VectorXd direction;
   double decrement = 0.0;
   double max_step = std::numeric_limits<double>::infinity();  // to the boundary of the domain
+  // d x / d log(mu) on the central path through x: the least-squares solution
+  // of J dx = r without the objective block (x is assumed central).
+  VectorXd tangent;
   bool ok = false;
 };
 
@@ -143,11 +150,13 @@ NewtonStep newton_step(const std::vector<AffineLmi>& lmis, const std::vector<dou
     if (!(column_scale(i) > 0.0)) column_scale(i) = 1.0;
   const MatrixXd scaled = J * column_scale.cwiseInverse().asDiagonal();
   Eigen::ColPivHouseholderQR<MatrixXd> qr(scaled);
-  const VectorXd scaled_direction = qr.solve(r);
-  step.direction = scaled_direction.cwiseQuotient(column_scale);
+  step.direction = qr.solve(r).cwiseQuotient(column_scale);
+  VectorXd constraint_rhs = r;
+  constraint_rhs.head(lmis.front().size() * lmis.front().size()).setZero();
+  step.tangent = qr.solve(constraint_rhs).cwiseQuotient(column_scale);
   const VectorXd change = J * step.direction;
   step.decrement = change.norm();
-  step.ok = step.direction.allFinite() && std::isfinite(step.decrement);
+  step.ok = step.direction.allFinite() && step.tangent.allFinite() && std::isfinite(step.decrement);
   // Block k of J dx is sqrt(w_k) L^-1 dF L^-T: F + s dF stays positive definite
   // for s < -1 / lambda_min(L^-1 dF L^-T).
   offset = 0;
@@ -182,6 +191,118 @@ MaxDetCertificate evaluate_certificate(const MaxDetProblem& problem, const Matri
   certificate.q_max_margin = min_symmetric_eigenvalue(problem.q_max * MatrixXd::Identity(n, n) - Q);
   certificate.q_min_eigenvalue = min_symmetric_eigenvalue(Q);
   return certificate;
+}
+
+struct CentringOutcome {
+  bool centred = false;
+  double decrement = std::numeric_limits<double>::infinity();
+  VectorXd tangent;  // at the final point
+  int iterations = 0;
+  std::string failure;
+};
+
+// Newton's method on sum_k -weights[k] log det F_k(x) from x (updated in place).
+CentringOutcome centre_point(const std::vector<AffineLmi>& lmis, const std::vector<double>& weights, VectorXd& x,
+                             int iteration_budget) {
+  CentringOutcome outcome;
+  double previous_decrement = std::numeric_limits<double>::infinity();
+  for (int inner = 0; inner < kMaxNewtonPerCentering; ++inner) {
+    const NewtonStep step = newton_step(lmis, weights, x);
+    if (!step.ok) {
+      outcome.failure = "Newton system failed (iterate left the domain or the system is singular)";
+      return outcome;
+    }
+    outcome.decrement = step.decrement;
+    outcome.tangent = step.tangent;
+    // Rounding puts a floor under the decrement that rises as mu falls; once
+    // below kAcceptableDecrement, a step that no longer halves it means the
+    // floor is reached.
+    const bool stalled = step.decrement < kAcceptableDecrement && step.decrement > 0.5 * previous_decrement;
+    previous_decrement = step.decrement;
+    if (step.decrement < kCenteredDecrement || stalled) {
+      outcome.centred = true;
+      return outcome;
+    }
+    if (outcome.iterations >= iteration_budget) {
+      outcome.failure = "Newton iteration budget exhausted";
+      return outcome;
+    }
+    ++outcome.iterations;
+    const std::optional<double> value = barrier_value(lmis, weights, x);
+    if (!value) {
+      outcome.failure = "iterate left the domain";
+      return outcome;
+    }
+    // Far from the centre, try both the self-concordant damped step
+    // 1/(1 + lambda) (guaranteed decrease) and the longest step that stays
+    // 1% inside the boundary, and keep the better one; backtrack (Armijo) if
+    // neither decreases enough. Near the centre the full step is feasible and
+    // converges quadratically, and the decrease (~lambda^2 / 2) drowns in the
+    // rounding of the value, so only feasibility is checked there.
+    const double full = std::min(1.0, 0.99 * step.max_step);
+    const bool near_centre = step.decrement < kQuadraticDecrement;
+    auto sufficient = [&](double length, double candidate_value) {
+      return near_centre || candidate_value <= *value - kArmijoFraction * length * step.decrement * step.decrement;
+    };
+    double best_length = 0.0;
+    double best_value = std::numeric_limits<double>::infinity();
+    std::vector<double> trial_lengths{full};
+    if (!near_centre) trial_lengths.push_back(std::min(full, 1.0 / (1.0 + step.decrement)));
+    for (double length : trial_lengths) {
+      const std::optional<double> candidate_value = barrier_value(lmis, weights, x + length * step.direction);
+      if (candidate_value && sufficient(length, *candidate_value) && *candidate_value < best_value) {
+        best_value = *candidate_value;
+        best_length = length;
+      }
+    }
+    for (int backtrack = 0; best_length == 0.0 && backtrack < kMaxBacktracks; ++backtrack) {
+      const double length = trial_lengths.back() * std::pow(0.5, backtrack + 1);
+      const std::optional<double> candidate_value = barrier_value(lmis, weights, x + length * step.direction);
+      if (candidate_value && sufficient(length, *candidate_value)) best_length = length;
+    }
+    if (best_length == 0.0) {
+      // Rounding near the centre: the current point is as central as it gets.
+      outcome.centred = step.decrement < kAcceptableDecrement;
+      if (!outcome.centred) outcome.failure = "line search failed";
+      return outcome;
+    }
+    x += best_length * step.direction;
+  }
+  outcome.failure = "centering did not converge";
+  return outcome;
+}
+
+// Suboptimality bound from a dual feasible point. Weak duality for
+// max log det Q s.t. F_k(Q) >= 0: for Z_k >= 0 with
+// S = (A'^T Z1 + Z1 A') + Z2 + z3 e e^T > 0 (A' = A + alpha I), every feasible
+// Q has log det Q <= -log det S - n + q_max tr Z2 + t z3. Take Z_k = tau F_k(Q)^-1
+// (exact on the central path) and the tau that minimises the bound, tau = n / c.
+double certified_gap(const MaxDetProblem& problem, const MatrixXd& Q) {
+  const Eigen::Index n = Q.rows();
+  const MatrixXd identity = MatrixXd::Identity(n, n);
+  const MatrixXd shifted = problem.A + problem.alpha * identity;
+  const double infinity = std::numeric_limits<double>::infinity();
+  Eigen::LLT<MatrixXd> decrease(symmetrized(-(shifted * Q + Q * shifted.transpose())));
+  Eigen::LLT<MatrixXd> ceiling(symmetrized(problem.q_max * identity - Q));
+  const std::optional<double> log_det = log_det_if_positive(Q);
+  if (decrease.info() != Eigen::Success || ceiling.info() != Eigen::Success || !log_det) return infinity;
+  const MatrixXd Z1 = decrease.solve(identity);
+  const MatrixXd Z2 = ceiling.solve(identity);
+  MatrixXd S = shifted.transpose() * Z1 + Z1 * shifted + Z2;
+  double constant_term = problem.q_max * Z2.trace();
+  if (problem.direction) {
+    const VectorXd& e = *problem.direction;
+    const double slack = problem.bound - e.dot(Q * e);
+    if (!(slack > 0.0)) return infinity;
+    S += (e * e.transpose()) / slack;
+    constant_term += problem.bound / slack;
+  }
+  const std::optional<double> log_det_s = log_det_if_positive(symmetrized(S));
+  if (!log_det_s || !(constant_term > 0.0)) return infinity;
+  const double dimension = static_cast<double>(n);
+  const double tau = dimension / constant_term;
+  // -log det(tau S) - n + tau c - log det Q with tau c = n.
+  return std::max(0.0, -(*log_det_s + dimension * std::log(tau)) - *log_det);
 }
 
 }  // namespace
@@ -261,80 +382,66 @@ MaxDetResult solve_max_det(const MaxDetProblem& problem) {
   std::vector<double> weights(lmis.size(), 1.0);
   double mu = kInitialMu;
   int iterations = 0;
-  double decrement = std::numeric_limits<double>::infinity();
-  auto current_log_det = [&](const VectorXd& point) {
+  auto log_det_q = [&](const VectorXd& point) {
     return log_det_if_positive(lmis[0].at(point)).value_or(-std::numeric_limits<double>::infinity()) + log_det_w2;
   };
 
-  bool solved = false;
-  while (!solved) {
+  // The last point that was centred (within rounding); it is what is returned
+  // if rounding stops progress at a smaller mu.
+  std::optional<VectorXd> centre;
+  double centre_mu = mu;
+  double centre_decrement = 0.0;
+  bool reached_target = false;
+  std::string stop_reason;
+  while (true) {
     // Centering: minimise (1/mu)(-log det P) + barrier, self-concordant since 1/mu >= 1.
     weights[0] = 1.0 / mu;
-    bool centred = false;
-    for (int inner = 0; inner < kMaxNewtonPerCentering && iterations < kMaxNewtonTotal; ++inner) {
-      const NewtonStep step = newton_step(lmis, weights, x);
-      if (!step.ok) {
-        result.message = "Newton step failed (iterate left the domain or the system is singular)";
-        break;
-      }
-      decrement = step.decrement;
-      if (std::getenv("MAXDET_DEBUG")) std::fprintf(stderr, "mu %.1e inner %d dec %.3e\n", mu, inner, decrement);
-      if (decrement < kCenteredDecrement) {
-        centred = true;
-        break;
-      }
-      ++iterations;
-      const double value = barrier_value(lmis, weights, x).value_or(std::numeric_limits<double>::infinity());
-      // Backtracking from the full step, or from 99% of the way to the
-      // boundary; feasibility is re-checked by Cholesky against rounding.
-      double length = std::min(1.0, 0.99 * step.max_step);
-      bool accepted = false;
-      for (int backtrack = 0; backtrack < kMaxBacktracks; ++backtrack) {
-        const VectorXd candidate = x + length * step.direction;
-        const std::optional<double> candidate_value = barrier_value(lmis, weights, candidate);
-        // Near the centre the decrease (~lambda^2 / 2) drowns in the rounding of
-        // the barrier value, and the quadratic-convergence region guarantees
-        // the full step anyway, so only feasibility is demanded there.
-        const bool near_centre = decrement < kQuadraticDecrement;
-        if (candidate_value &&
-            (near_centre || *candidate_value <= value - kArmijoFraction * length * decrement * decrement)) {
-          if (std::getenv("MAXDET_DEBUG")) std::fprintf(stderr, "  step %.3e max %.3e\n", length, step.max_step);
-          x = candidate;
-          accepted = true;
-          break;
-        }
-        length *= 0.5;
-      }
-      if (!accepted) {
-        // Rounding near the centre: accept the current point if nearly centred.
-        centred = decrement < kAcceptableDecrement;
-        if (!centred) result.message = "line search failed";
-        break;
-      }
-    }
-    if (!centred && decrement < kAcceptableDecrement) centred = true;
-    if (!centred) {
-      if (result.message.empty()) result.message = "centering did not converge";
+    const CentringOutcome outcome = centre_point(lmis, weights, x, kMaxNewtonTotal - iterations);
+    iterations += outcome.iterations;
+    if (!outcome.centred) {
+      stop_reason = outcome.failure;
       break;
     }
-    const double objective_value = current_log_det(x);
-    if (mu * (constraint_size + 1.0) < kRelativeGapTolerance * (std::abs(objective_value) + 1.0)) {
-      solved = true;
+    centre = x;
+    centre_mu = mu;
+    centre_decrement = outcome.decrement;
+    if (mu * (constraint_size + 1.0) < kRelativeGapTolerance * (std::abs(log_det_q(x)) + 1.0)) {
+      reached_target = true;
       break;
     }
-    mu /= kMuReduction;
+    const double next_mu = mu / kMuReduction;
+    weights[0] = 1.0 / next_mu;
+    // Predictor: far along the path the centre is nearly affine in mu (slacks
+    // of active constraints shrink like mu), so extrapolate linearly in mu
+    // instead of letting Newton, which linearises in 1/mu, overshoot.
+    const VectorXd predictor = ((next_mu - mu) / mu) * outcome.tangent;
+    const std::optional<double> value = barrier_value(lmis, weights, x);
+    double length = 1.0;
+    for (int backtrack = 0; value && backtrack < 8; ++backtrack, length *= 0.5) {
+      const VectorXd candidate = x + length * predictor;
+      const std::optional<double> candidate_value = barrier_value(lmis, weights, candidate);
+      if (candidate_value && *candidate_value < *value) {
+        x = candidate;
+        break;
+      }
+    }
+    mu = next_mu;
+  }
+  result.newton_iterations = iterations;
+  if (!centre) {
+    result.message = "no central point found: " + stop_reason;
+    return result;
   }
 
-  const MatrixXd P = lmis[0].at(x);
+  const MatrixXd P = lmis[0].at(*centre);
   result.Q = symmetrized(W * P * W.transpose());
-  result.log_det = current_log_det(x);
-  result.newton_iterations = iterations;
+  result.log_det = log_det_q(*centre);
   result.certificate = evaluate_certificate(problem, result.Q);
-  result.certificate.duality_gap = mu * constraint_size;
-  result.certificate.newton_decrement = decrement;
-  if (!solved) return result;
+  result.certificate.duality_gap = certified_gap(problem, result.Q);
+  result.certificate.newton_decrement = centre_decrement;
 
   const MaxDetCertificate& c = result.certificate;
+  const double accepted_gap = kAcceptedGap * (1.0 + std::abs(result.log_det));
   if (!(c.lyapunov_max_eigenvalue <= 0.0)) {
     result.message = "certificate violated: Lyapunov LMI has a positive eigenvalue after rounding";
   } else if (!(c.bound_margin >= 0.0)) {
@@ -343,10 +450,14 @@ MaxDetResult solve_max_det(const MaxDetProblem& problem) {
     result.message = "certificate violated: Q exceeds q_max I after rounding";
   } else if (!(c.q_min_eigenvalue > 0.0)) {
     result.message = "certificate violated: Q is not positive definite";
+  } else if (!(c.duality_gap <= accepted_gap)) {
+    result.message = "duality gap " + format_number(c.duality_gap) + " too large at mu = " + format_number(centre_mu) +
+                     (reached_target ? "" : " (" + stop_reason + ")");
   } else {
     result.ok = true;
     result.message = "optimal within duality gap " + format_number(c.duality_gap) + " after " +
-                     std::to_string(iterations) + " Newton iterations";
+                     std::to_string(iterations) + " Newton iterations" +
+                     (reached_target ? "" : "; stopped at mu = " + format_number(centre_mu) + ": " + stop_reason);
   }
   return result;
 }

@@ -1,1 +1,7 @@
+# Google Benchmark programs (docs/performance.md gives the figures and the commands).
 find_package(benchmark REQUIRED)
+foreach(name plant governor compiler)
+  add_executable(boomgov_bench_${name} bench_${name}.cpp)
+  target_link_libraries(boomgov_bench_${name} PRIVATE boomgov::compiler boomgov::runtime benchmark::benchmark boomgov_warnings)
+  target_compile_definitions(boomgov_bench_${name} PRIVATE BOOMGOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

@@ -1,10 +1,12 @@
-// boomgov run: simulate a scenario of a site on the nonlinear crane, governed or not.
+// boomgov run: simulate a scenario on the nonlinear crane, governed by the ERG or not.
 #include <iostream>
 #include <memory>
+#include <optional>
 
+#include "artifact_source.hpp"
 #include "boomgov/compiler/site_loader.hpp"
-#include "boomgov/compiler/site_setup.hpp"
 #include "boomgov/report/run_report.hpp"
+#include "boomgov/runtime/explicit_reference_governor.hpp"
 #include "commands.hpp"
 #include "output_directory.hpp"
 
@@ -13,45 +15,58 @@ namespace {
 
 struct RunOptions {
   std::string input;
+  std::string site;
   std::string scenario = "paper";
-  std::string governor = "none";
+  std::string governor = "erg";
   std::string plant = "exact";
   std::string output = "out/run";
   bool gain_schedule = false;
 };
 
 void run(const RunOptions& options) {
-  Site site = load_site(options.input);
-  if (options.gain_schedule) site.controller.gain_schedule = true;
-  const Scenario* scenario = site.find_scenario(options.scenario);
+  const LoadedInput loaded = load_input(options.input, options.site);
+  const Artifact& artifact = loaded.artifact;
+  const Scenario* scenario = artifact.find_scenario(options.scenario);
   if (scenario == nullptr) {
     std::string names;
-    for (const Scenario& s : site.scenarios) names += (names.empty() ? "" : ", ") + s.name;
-    throw InputError(site.path + ": scenarios: no scenario named '" + options.scenario + "' (have: " + names + ")");
+    for (const Scenario& s : artifact.scenarios) names += (names.empty() ? "" : ", ") + s.name;
+    throw InputError(options.input + ": scenarios: no scenario named '" + options.scenario + "' (have: " + names + ")");
+  }
+  Controller controller = artifact.controller();
+  if (options.gain_schedule && controller.schedule.empty()) {
+    std::string error;
+    Site defaults;  // the schedule's grid settings (docs/formats.md: controller.gain_schedule)
+    if (!design_gain_schedule(controller.model, LqrWeights{}, artifact.limits.theta3_min, artifact.limits.theta3_max,
+                              defaults.controller.schedule_points, defaults.controller.schedule_exclusion,
+                              controller.schedule, error))
+      throw InputError(options.input + ": controller.gain_schedule: " + error);
   }
   const PlantModel plant_kinematics = options.plant == "paper" ? PlantModel::paper : PlantModel::exact;
-  if (options.governor != "none") throw InputError("--governor: '" + options.governor + "' needs a compiled artifact (not built yet)");
-  const Controller controller = design_controller(site);
-  const SafetyLimits limits = safety_limits(site);
+  const CraneModel plant{artifact.crane, plant_kinematics};
+  std::optional<ExplicitReferenceGovernor> erg;
+  if (options.governor == "erg") erg.emplace(artifact, controller, CraneModel{artifact.crane, artifact.design_kinematics});
   const SimulationResult result =
-      simulate(crane_model(site, plant_kinematics), controller, *scenario, limits, site.simulation, nullptr);
+      simulate(plant, controller, *scenario, artifact.limits, artifact.simulation, erg ? &*erg : nullptr);
 
-  const report::RunDescription description{site.name, scenario->name, options.governor, options.plant, limits,
-                                           scenario->duration};
+  report::RunDescription description{artifact.site_name, scenario->name, options.governor, options.plant, artifact.limits,
+                                     scenario->duration};
+  if (options.gain_schedule) description.governor += " (gain scheduled)";
   write_files(options.output, {{"trajectory.csv", report::trajectory_csv(result)},
                                {"summary.json", report::summary_json(description, result)},
                                {"time_series.svg", report::time_series_svg(description, result)},
                                {"operational_space.svg", report::operational_space_svg(description, result)}});
-  std::cout << report::terminal_table(description, result) << "  wrote " << options.output
-            << "/{trajectory.csv, summary.json, time_series.svg, operational_space.svg}\n";
+  std::cout << report::terminal_table(description, result);
+  if (erg && result.infeasible_start) std::cout << "  the start state violates a constraint: nothing was run\n";
+  std::cout << "  wrote " << options.output << "/{trajectory.csv, summary.json, time_series.svg, operational_space.svg}\n";
 }
 
 }  // namespace
 
 void add_run_command(CLI::App& app) {
   auto options = std::make_shared<RunOptions>();
-  CLI::App* cmd = app.add_subcommand("run", "Simulate a site's scenario on the nonlinear crane and write the report");
-  cmd->add_option("site", options->input, "Site description (YAML)")->required();
+  CLI::App* cmd = app.add_subcommand("run", "Simulate a scenario on the nonlinear crane and write the report");
+  cmd->add_option("input", options->input, "Site description (.yaml, compiled in memory) or compiled artifact (.json)")->required();
+  cmd->add_option("--site", options->site, "Site file the artifact must have been compiled from (stale check)");
   cmd->add_option("--scenario", options->scenario, "Scenario name")->capture_default_str();
   cmd->add_option("--governor", options->governor, "Reference governor")->check(CLI::IsMember({"none", "erg"}))->capture_default_str();
   cmd->add_option("--plant", options->plant, "Plant kinematics: exact pendulum or the paper's small-swing model")

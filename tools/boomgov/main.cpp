@@ -9,7 +9,9 @@
 int main(int argc, char** argv) {
   CLI::App app{"boomgov - constraint control of a boom crane (Explicit Reference Governor over an LQR)"};
   app.require_subcommand(1);
+  boomgov::cli::add_compile_command(app);
   boomgov::cli::add_run_command(app);
+  boomgov::cli::add_design_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

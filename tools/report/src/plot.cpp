@@ -86,11 +86,20 @@ std::string format_tick(double value, double step, double magnitude) {
   const int k = static_cast<int>(std::floor(std::log10(step) + 1e-9));
   char buf[64];
   if (magnitude >= 1e6 || magnitude < 1e-3) {
+    // Scientific, each value with just the mantissa digits the step needs
+    // ("5e-6", "1e-5", "1.5e-5").
     if (value == 0.0) return "0";
-    const int e = static_cast<int>(std::floor(std::log10(magnitude) + 1e-9));
+    const int e = static_cast<int>(std::floor(std::log10(std::fabs(value)) + 1e-9));
     const int decimals = std::clamp(e - k, 0, 8);
     std::snprintf(buf, sizeof buf, "%.*e", decimals, value);
-    return strip_negative_zero(compact_exponent(buf));
+    std::string label = compact_exponent(buf);
+    const auto epos = label.find('e');
+    std::string mantissa = label.substr(0, epos);
+    if (mantissa.find('.') != std::string::npos) {  // "1.0e-5" -> "1e-5"
+      while (mantissa.back() == '0') mantissa.pop_back();
+      if (mantissa.back() == '.') mantissa.pop_back();
+    }
+    return strip_negative_zero(mantissa + (epos == std::string::npos ? "" : label.substr(epos)));
   }
   const int decimals = std::clamp(-k, 0, 12);
   std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
@@ -394,8 +403,8 @@ void draw_legend(SvgWriter& w, const Panel& p, const PanelLayout& L) {
 
 // ---- One panel ----------------------------------------------------------------
 void draw_panel(SvgWriter& w, const Panel& p, std::size_t index, double cx, double cy, double cw,
-                double ch) {
-  const PanelLayout L = layout_panel(p, cx, cy, cw, ch);
+                double ch, double min_left, double min_right) {
+  const PanelLayout L = layout_panel(p, cx, cy, cw, ch, min_left, min_right);
   const Rect plot{L.plot_x, L.plot_y, L.plot_x + L.plot_width, L.plot_y + L.plot_height};
   w.begin_group({}, "panel");
 
@@ -523,10 +532,12 @@ void draw_panel(SvgWriter& w, const Panel& p, std::size_t index, double cx, doub
     t.size = kPanelTitleFont;
     t.bold = true;
     const double avail = cw - 16;
-    while (t.size > 9.0 && text_width(p.title, t.size, true) > avail) t.size -= 0.5;
-    const double tx = std::clamp((plot.x0 + plot.x1) / 2, cx + 8 + text_width(p.title, t.size, true) / 2,
-                                 cx + cw - 8 - text_width(p.title, t.size, true) / 2);
-    w.text(tx, cy + 19, fit_text(p.title, t.size, avail, true), t);
+    while (t.size > 10.5 && text_width(p.title, t.size, true) > avail) t.size -= 0.5;
+    const std::string title = fit_text(p.title, t.size, avail, true);
+    const double half = text_width(title, t.size, true) / 2;
+    // Centred over the plot area, but kept inside the cell.
+    const double tx = std::clamp((plot.x0 + plot.x1) / 2, cx + 8 + half, std::max(cx + 8 + half, cx + cw - 8 - half));
+    w.text(tx, cy + 19, title, t);
   }
 
   if (p.legend) draw_legend(w, p, L);
@@ -632,7 +643,8 @@ std::vector<Point> decimate_minmax(const std::vector<Point>& pts) {
   return out;
 }
 
-PanelLayout layout_panel(const Panel& p, double cx, double cy, double cw, double ch) {
+PanelLayout layout_panel(const Panel& p, double cx, double cy, double cw, double ch, double min_left,
+                         double min_right) {
   PanelLayout L;
   Bounds bx, by;
   data_bounds(p, bx, by);
@@ -642,8 +654,8 @@ PanelLayout layout_panel(const Panel& p, double cx, double cy, double cw, double
   const double top = p.title.empty() ? 14.0 : 30.0;
   const double bottom = kTickLength + 3 + kTickFont + 8 + (p.x_label.empty() ? 0.0 : kAxisTitleFont + 8);
   const double title_w = p.y_label.empty() ? 0.0 : kAxisTitleFont + 8;
-  double left = 8 + title_w + 20 + kTickLength + 3;
-  double right = 16.0;
+  double left = std::max(8 + title_w + 20 + kTickLength + 3, finite(min_left) ? min_left : 0.0);
+  double right = std::max(16.0, finite(min_right) ? min_right : 0.0);
 
   for (int iter = 0; iter < 6; ++iter) {
     L.plot_x = cx + left;
@@ -709,13 +721,25 @@ std::string render_svg(const Figure& figure) {
     t.bold = true;
     t.anchor = TextAnchor::middle;
     t.color = kTextColor;
-    while (t.size > 10.0 && text_width(figure.title, t.size, true) > width - 16) t.size -= 0.5;
+    while (t.size > 12.0 && text_width(figure.title, t.size, true) > width - 16) t.size -= 0.5;
     w.text(width / 2, 23, fit_text(figure.title, t.size, width - 16, true), t);
   }
+  // Panels stacked in one grid column share their left and right margins so
+  // that their plot areas line up.
+  std::vector<double> col_left(cols, 0.0), col_right(cols, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    const double cx = static_cast<double>(i % cols) * pw;
+    const std::size_t c = i % cols;
+    const double cx = static_cast<double>(c) * pw;
     const double cy = title_h + static_cast<double>(i / cols) * ph;
-    draw_panel(w, figure.panels[i], i, cx, cy, pw, ph);
+    const PanelLayout L = layout_panel(figure.panels[i], cx, cy, pw, ph);
+    col_left[c] = std::max(col_left[c], L.plot_x - cx);
+    col_right[c] = std::max(col_right[c], cx + pw - (L.plot_x + L.plot_width));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t c = i % cols;
+    const double cx = static_cast<double>(c) * pw;
+    const double cy = title_h + static_cast<double>(i / cols) * ph;
+    draw_panel(w, figure.panels[i], i, cx, cy, pw, ph, col_left[c], col_right[c]);
   }
   return w.str();
 }

@@ -135,7 +135,10 @@ Ticks nice_ticks(double lo, double hi, int max_ticks = 8);
 std::pair<double, double> padded_range(double lo, double hi);
 
 // Where a panel lands inside its cell of the figure: the plot area (figure
-// pixels), the final data ranges, and the ticks.  render_svg uses exactly this.
+// pixels), the final data ranges, and the ticks.  The left and right margins
+// are at least what the tick labels need, and at least min_left / min_right:
+// render_svg passes the largest margins of each grid column so that the plot
+// areas of panels stacked in one column line up (shared time axes).
 struct PanelLayout {
   double plot_x = 0.0, plot_y = 0.0, plot_width = 0.0, plot_height = 0.0;
   double x_min = 0.0, x_max = 1.0, y_min = 0.0, y_max = 1.0;
@@ -146,7 +149,7 @@ struct PanelLayout {
   double y_scale() const { return plot_height / (y_max - y_min); }  // pixels per y unit
 };
 PanelLayout layout_panel(const Panel& panel, double cell_x, double cell_y, double cell_width,
-                         double cell_height);
+                         double cell_height, double min_left = 0.0, double min_right = 0.0);
 
 // Min/max decimation of a polyline given in pixels: consecutive points that
 // fall in the same pixel column (floor(x)) are replaced by that column's

@@ -1,0 +1,33 @@
+#pragma once
+// The compiler's pipeline: site description in, certified constraint artifact out
+// (inflate -> map into joint space -> tangent embedding -> half-planes -> Lyapunov matrices ->
+// certify). Throws InputError for bad input; warnings are returned, not printed.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "boomgov/compiler/site.hpp"
+#include "boomgov/runtime/artifact.hpp"
+
+namespace boomgov {
+
+struct CompileReport {
+  std::vector<std::string> warnings;
+  int max_det_solves = 0;
+  bool decoupled = false;
+  double column_width = 0.0;  // of the joint-space images [rad]
+  double seconds_embedding = 0.0, seconds_lyapunov = 0.0, seconds_certify = 0.0, seconds_total = 0.0;
+  double worst_lyapunov_eigenvalue = 0.0;  // max over constraints (<= 0)
+  double worst_duality_gap = 0.0;
+};
+
+// progress(stage, done, total) is called during the long stages.
+using CompileProgress = std::function<void(const std::string& stage, std::size_t done, std::size_t total)>;
+
+Artifact compile_site(const Site& site, CompileReport& report, const CompileProgress& progress = {});
+
+// The version string the compiler writes into artifacts.
+const char* compiler_version();
+
+}  // namespace boomgov

@@ -1,0 +1,136 @@
+#include "boomgov/compiler/lyapunov_design.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+#include "boomgov/compiler/maxdet_lmi.hpp"
+
+namespace boomgov {
+namespace {
+
+Eigen::Matrix4d block_of(const Matrix8& M, int a, int b) {
+  Eigen::Matrix4d out;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) out(i, j) = M(kBlockIndices[a][i], kBlockIndices[b][j]);
+  return out;
+}
+
+Eigen::Vector4d block_vector(const Vector8& v, int block) {
+  Eigen::Vector4d out;
+  for (int i = 0; i < 4; ++i) out(i) = v(kBlockIndices[block][i]);
+  return out;
+}
+
+}  // namespace
+
+double default_decay_rate(const Matrix8& closed_loop) {
+  return -0.25 * Eigen::EigenSolver<Matrix8>(closed_loop).eigenvalues().real().maxCoeff();
+}
+
+bool certifies(const Matrix8& P, const Matrix8& closed_loop) {
+  const Matrix8 L = closed_loop.transpose() * P + P * closed_loop;
+  return Eigen::SelfAdjointEigenSolver<Matrix8>(0.5 * (L + L.transpose()), Eigen::EigenvaluesOnly).eigenvalues().maxCoeff() < 0.0;
+}
+
+LyapunovDesigner::LyapunovDesigner(const Matrix8& closed_loop, double alpha, double q_max)
+    : closed_loop_(closed_loop), alpha_(alpha), q_max_(q_max) {
+  const double scale = closed_loop.cwiseAbs().maxCoeff();
+  decoupled_ = block_of(closed_loop, 0, 1).cwiseAbs().maxCoeff() <= 1e-12 * scale &&
+               block_of(closed_loop, 1, 0).cwiseAbs().maxCoeff() <= 1e-12 * scale;
+}
+
+bool LyapunovDesigner::shape(int block, const Eigen::Vector4d& direction, const Shape*& out, std::string& error) {
+  // Key: the block and the unit direction rounded to 12 digits (zero vector = no direction).
+  std::vector<double> key{static_cast<double>(block)};
+  for (int i = 0; i < 4; ++i) key.push_back(std::round(direction(i) * 1e12) / 1e12);
+  const auto found = shapes_.find(key);
+  if (found != shapes_.end()) {
+    out = &found->second;
+    return true;
+  }
+  MaxDetProblem problem;
+  problem.A = block_of(closed_loop_, block, block);
+  problem.alpha = alpha_;
+  problem.q_max = q_max_;
+  problem.bound = 1.0;
+  if (direction.squaredNorm() > 0.0) problem.direction = Eigen::VectorXd(direction);
+  const MaxDetResult r = solve_max_det(problem);
+  ++solves_;
+  if (!r.ok) {
+    error = "Lyapunov LMI of block " + std::to_string(block + 1) + " has no solution: " + r.message;
+    return false;
+  }
+  out = &shapes_.emplace(key, Shape{r.Q, r.certificate.duality_gap}).first->second;
+  return true;
+}
+
+bool LyapunovDesigner::design(const Vector8& beta, LyapunovMatrix& out, std::string& error) {
+  const double beta_norm2 = beta.squaredNorm();
+  if (!(beta_norm2 > 0.0)) {
+    error = "constraint with a zero normal";
+    return false;
+  }
+  Matrix8 Q = Matrix8::Zero();
+  double gap = 0.0;
+  if (decoupled_) {
+    // Q = blockdiag(s1 Q1, s2 Q2), Qj the block's shape for the unit direction of beta's part
+    // in it (e^T Qj e <= 1). log det Q = 4 log s1 + 4 log s2 + const is maximised subject to
+    // s1 a1 + s2 a2 <= |beta|^2 (aj = |beta_j|^2 e^T Qj e) and sj <= 1 (keeps Q <= q_max I).
+    const Shape* shapes[2];
+    double a[2];
+    for (int b = 0; b < 2; ++b) {
+      const Eigen::Vector4d part = block_vector(beta, b);
+      const double norm = part.norm();
+      const Eigen::Vector4d direction = norm > 0.0 ? Eigen::Vector4d(part / norm) : Eigen::Vector4d::Zero();
+      if (!shape(b, direction, shapes[b], error)) return false;
+      a[b] = norm > 0.0 ? part.dot(shapes[b]->Q * part) : 0.0;
+      gap = std::max(gap, shapes[b]->gap);
+    }
+    double s[2] = {1.0, 1.0};
+    if (a[0] > 0.0 && a[1] > 0.0) {
+      s[0] = 0.5 * beta_norm2 / a[0];
+      s[1] = 0.5 * beta_norm2 / a[1];
+      for (int b = 0; b < 2; ++b) {
+        if (s[b] > 1.0) {  // this block saturates at q_max: give the other block the rest
+          s[b] = 1.0;
+          s[1 - b] = std::min(1.0, (beta_norm2 - a[b]) / a[1 - b]);
+        }
+      }
+    } else {
+      for (int b = 0; b < 2; ++b)
+        if (a[b] > 0.0) s[b] = std::min(1.0, beta_norm2 / a[b]);
+    }
+    for (int b = 0; b < 2; ++b)
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) Q(kBlockIndices[b][i], kBlockIndices[b][j]) = s[b] * shapes[b]->Q(i, j);
+  } else {
+    MaxDetProblem problem;
+    problem.A = closed_loop_;
+    problem.alpha = alpha_;
+    problem.q_max = q_max_;
+    problem.direction = Eigen::VectorXd(beta / std::sqrt(beta_norm2));
+    problem.bound = 1.0;
+    const MaxDetResult r = solve_max_det(problem);
+    ++solves_;
+    if (!r.ok) {
+      error = "Lyapunov LMI has no solution: " + r.message;
+      return false;
+    }
+    Q = r.Q;
+    gap = r.certificate.duality_gap;
+  }
+  // Normalise: beta^T P^-1 beta = 1 (the ERG gain k then means the same for every constraint).
+  const double level = beta.dot(Q * beta);
+  Q /= level;
+  out.P = Q.inverse();
+  out.P = 0.5 * (out.P + out.P.transpose());
+  const Matrix8 L = closed_loop_ * Q + Q * closed_loop_.transpose() + 2.0 * alpha_ * Q;
+  out.certificate.lyapunov_max_eigenvalue =
+      Eigen::SelfAdjointEigenSolver<Matrix8>(0.5 * (L + L.transpose()), Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+  out.certificate.q_min_eigenvalue = Eigen::SelfAdjointEigenSolver<Matrix8>(Q, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
+  out.certificate.duality_gap = gap;
+  out.certificate.normalisation = beta.dot(out.P.ldlt().solve(beta));
+  return true;
+}
+
+}  // namespace boomgov

@@ -1,0 +1,91 @@
+#pragma once
+// A compiled site (docs/formats.md, "Artifact"): everything the runtime needs to govern the
+// crane, as plain data. Written by the compiler, loaded once by the runtime; no CGAL inside.
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "boomgov/runtime/controller.hpp"
+#include "boomgov/runtime/erg_parameters.hpp"
+#include "boomgov/runtime/safety.hpp"
+#include "boomgov/runtime/scenario.hpp"
+#include "boomgov/runtime/simulator.hpp"
+
+namespace boomgov {
+
+inline constexpr int kArtifactSchemaVersion = 1;
+
+// beta^T x <= d, x the crane state (paper eqs 8-13 and the polygon edges' half-planes).
+struct LinearConstraint {
+  std::string kind;  // pitch_min, pitch_max, ground, yaw_min, yaw_max, swing_radial_max, ..., edge
+  std::string name;
+  Vector8 beta = Vector8::Zero();
+  double d = 0.0;
+  Matrix8 P = Matrix8::Identity();  // Lyapunov matrix, beta^T P^-1 beta = 1
+  std::array<double, 2> certified_pitch = {0.0, 0.0};  // applied theta3v over which P certifies decrease
+};
+
+// One convex polygon of a tangent embedding: the load is safe while the reference lies in the
+// union of its edges' outer half-planes.
+struct PolygonConstraint {
+  std::vector<std::string> obstacles;
+  int yaw_copy = 0;
+  std::vector<Vector2> vertices;  // (theta3, theta4), counter-clockwise
+  std::vector<int> edges;         // indices into Artifact::edges
+};
+
+struct ImageOutlineData {
+  std::vector<Vector2> outer;
+  std::vector<std::vector<Vector2>> holes;
+};
+
+struct ObstacleRecord {
+  Box box, inflated;
+  std::vector<ImageOutlineData> outline;  // the true joint-space image
+  double image_area = 0.0, polygon_area = 0.0, max_excess = 0.0;
+  bool dropped = false;
+};
+
+struct Artifact {
+  int schema_version = kArtifactSchemaVersion;
+  std::string compiler_version;
+  std::string site_name, site_path, site_hash;
+  CraneParameters crane;
+  PlantModel design_kinematics = PlantModel::exact;
+  double design_pitch = 0.0;
+  Matrix28 gain = Matrix28::Zero();
+  GainSchedule gain_schedule;
+  ErgParameters erg;
+  SimulationSettings simulation;
+  SafetyLimits limits;  // what a run is checked against (original boxes)
+  double swing_margin_horizontal = 0.0, swing_margin_vertical = 0.0;
+  double decay_rate = 0.0, q_max = 0.0;
+  std::vector<LinearConstraint> constraints;  // stand-alone linear constraints
+  std::vector<LinearConstraint> edges;        // polygon edges' half-planes
+  std::vector<PolygonConstraint> polygons;
+  std::vector<ObstacleRecord> obstacles;
+  std::vector<Scenario> scenarios;
+
+  Controller controller() const {
+    Controller c;
+    c.model = {crane, design_kinematics};
+    c.gain = gain;
+    c.schedule = gain_schedule;
+    return c;
+  }
+  const Scenario* find_scenario(const std::string& name) const {
+    for (const Scenario& s : scenarios)
+      if (s.name == name) return &s;
+    return nullptr;
+  }
+};
+
+// JSON text <-> Artifact. parse_artifact returns false with a one-line message naming the
+// field on a wrong format, a newer schema, a corrupt or truncated file; it never throws.
+std::string serialize_artifact(const Artifact& artifact);
+bool parse_artifact(const std::string& text, const std::string& path, Artifact& out, std::string& error);
+bool load_artifact(const std::string& path, Artifact& out, std::string& error);
+
+}  // namespace boomgov

@@ -1,0 +1,391 @@
+#include "boomgov/runtime/artifact.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "boomgov/runtime/content_hash.hpp"
+
+namespace boomgov {
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kFormat = "boomgov-artifact";
+
+// ---- writing ----
+
+template <int R, int C>
+json matrix_json(const Eigen::Matrix<double, R, C>& M) {
+  json rows = json::array();
+  for (int r = 0; r < M.rows(); ++r) {
+    json row = json::array();
+    for (int c = 0; c < M.cols(); ++c) row.push_back(M(r, c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+template <int N>
+json vector_json(const Eigen::Matrix<double, N, 1>& v) {
+  json out = json::array();
+  for (int i = 0; i < v.size(); ++i) out.push_back(v(i));
+  return out;
+}
+json points_json(const std::vector<Vector2>& points) {
+  json out = json::array();
+  for (const Vector2& p : points) out.push_back({p(0), p(1)});
+  return out;
+}
+json box_json(const Box& b) {
+  return {{"name", b.name}, {"min", vector_json<3>(b.min)}, {"max", vector_json<3>(b.max)}, {"yaw", b.yaw}};
+}
+json constraint_json(const LinearConstraint& c) {
+  return {{"kind", c.kind},     {"name", c.name}, {"beta", vector_json<8>(c.beta)},
+          {"d", c.d},           {"P", matrix_json<8, 8>(c.P)},
+          {"certified_pitch", {c.certified_pitch[0], c.certified_pitch[1]}}};
+}
+json scenario_json(const Scenario& s) {
+  json refs = json::array();
+  for (const ReferenceCommand& r : s.references) {
+    json j = {{"target", vector_json<2>(r.target)}};
+    if (r.trigger == ReferenceTrigger::at_time) j["at"] = r.time;
+    else j["after_settled"] = true;
+    refs.push_back(j);
+  }
+  return {{"name", s.name}, {"initial_state", vector_json<8>(s.initial_state)}, {"references", refs}, {"duration", s.duration}};
+}
+
+// ---- reading: a local exception carries the field path up to parse_artifact ----
+
+struct ReadError {
+  std::string field, problem;
+};
+
+const json& at(const json& j, const std::string& key, const std::string& path) {
+  if (!j.is_object()) throw ReadError{path, "must be an object"};
+  const auto it = j.find(key);
+  if (it == j.end()) throw ReadError{path.empty() ? key : path + "." + key, "missing"};
+  return *it;
+}
+std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+double number(const json& j, const std::string& path) {
+  if (!j.is_number()) throw ReadError{path, "must be a number"};
+  const double v = j.get<double>();
+  if (!std::isfinite(v)) throw ReadError{path, "must be finite"};
+  return v;
+}
+double number(const json& j, const std::string& key, const std::string& path) { return number(at(j, key, path), join(path, key)); }
+std::string text(const json& j, const std::string& key, const std::string& path) {
+  const json& v = at(j, key, path);
+  if (!v.is_string()) throw ReadError{join(path, key), "must be a string"};
+  return v.get<std::string>();
+}
+template <int R, int C>
+Eigen::Matrix<double, R, C> matrix(const json& j, const std::string& path) {
+  if (!j.is_array() || j.size() != static_cast<std::size_t>(R)) throw ReadError{path, "must have " + std::to_string(R) + " rows"};
+  Eigen::Matrix<double, R, C> M;
+  for (int r = 0; r < R; ++r) {
+    const json& row = j[static_cast<std::size_t>(r)];
+    if (!row.is_array() || row.size() != static_cast<std::size_t>(C))
+      throw ReadError{path, "row " + std::to_string(r) + " must have " + std::to_string(C) + " entries"};
+    for (int c = 0; c < C; ++c) M(r, c) = number(row[static_cast<std::size_t>(c)], path);
+  }
+  return M;
+}
+template <int N>
+Eigen::Matrix<double, N, 1> vector(const json& j, const std::string& path) {
+  if (!j.is_array() || j.size() != static_cast<std::size_t>(N)) throw ReadError{path, "must have " + std::to_string(N) + " entries"};
+  Eigen::Matrix<double, N, 1> v;
+  for (int i = 0; i < N; ++i) v(i) = number(j[static_cast<std::size_t>(i)], path);
+  return v;
+}
+const json& array(const json& j, const std::string& key, const std::string& path) {
+  const json& v = at(j, key, path);
+  if (!v.is_array()) throw ReadError{join(path, key), "must be a list"};
+  return v;
+}
+std::vector<Vector2> points(const json& j, const std::string& path) {
+  if (!j.is_array()) throw ReadError{path, "must be a list of points"};
+  std::vector<Vector2> out;
+  for (const json& p : j) out.push_back(vector<2>(p, path));
+  return out;
+}
+Box box(const json& j, const std::string& path) {
+  Box b;
+  b.name = text(j, "name", path);
+  b.min = vector<3>(at(j, "min", path), join(path, "min"));
+  b.max = vector<3>(at(j, "max", path), join(path, "max"));
+  b.yaw = number(j, "yaw", path);
+  return b;
+}
+LinearConstraint constraint(const json& j, const std::string& path) {
+  LinearConstraint c;
+  c.kind = text(j, "kind", path);
+  c.name = text(j, "name", path);
+  c.beta = vector<8>(at(j, "beta", path), join(path, "beta"));
+  c.d = number(j, "d", path);
+  c.P = matrix<8, 8>(at(j, "P", path), join(path, "P"));
+  const Vector2 range = vector<2>(at(j, "certified_pitch", path), join(path, "certified_pitch"));
+  c.certified_pitch = {range(0), range(1)};
+  if (c.beta.squaredNorm() == 0.0) throw ReadError{join(path, "beta"), "must not be zero"};
+  if ((c.P - c.P.transpose()).cwiseAbs().maxCoeff() > 1e-9 * c.P.cwiseAbs().maxCoeff())
+    throw ReadError{join(path, "P"), "must be symmetric"};
+  return c;
+}
+Scenario scenario(const json& j, const std::string& path) {
+  Scenario s;
+  s.name = text(j, "name", path);
+  s.initial_state = vector<8>(at(j, "initial_state", path), join(path, "initial_state"));
+  s.duration = number(j, "duration", path);
+  const json& refs = array(j, "references", path);
+  for (std::size_t i = 0; i < refs.size(); ++i) {
+    const std::string rp = join(path, "references[" + std::to_string(i) + "]");
+    ReferenceCommand r;
+    r.target = vector<2>(at(refs[i], "target", rp), join(rp, "target"));
+    if (refs[i].contains("at")) {
+      r.trigger = ReferenceTrigger::at_time;
+      r.time = number(refs[i], "at", rp);
+    } else {
+      r.trigger = ReferenceTrigger::after_settled;
+    }
+    s.references.push_back(r);
+  }
+  return s;
+}
+
+json to_json(const Artifact& a) {
+  json j;
+  j["format"] = kFormat;
+  j["schema_version"] = a.schema_version;
+  j["compiler_version"] = a.compiler_version;
+  j["site"] = {{"name", a.site_name}, {"path", a.site_path}, {"content_hash", a.site_hash}};
+  const CraneParameters& c = a.crane;
+  j["crane"] = {{"boom_mass", c.boom_mass},       {"payload_mass", c.payload_mass}, {"ballast_mass", c.ballast_mass},
+                {"boom_length", c.boom_length},   {"rope_length", c.rope_length},   {"ballast_length", c.ballast_length},
+                {"gravity", c.gravity},           {"inertia_x", c.inertia_x},       {"inertia_y", c.inertia_y},
+                {"inertia_z", c.inertia_z},       {"ballast_inertia", c.ballast_inertia}};
+  j["design_kinematics"] = a.design_kinematics == PlantModel::paper ? "paper" : "exact";
+  json schedule = json::array();
+  for (std::size_t i = 0; i < a.gain_schedule.theta3.size(); ++i)
+    schedule.push_back({{"theta3", a.gain_schedule.theta3[i]}, {"K", matrix_json<2, 8>(a.gain_schedule.gains[i])}});
+  j["controller"] = {{"design_pitch", a.design_pitch}, {"K", matrix_json<2, 8>(a.gain)}, {"gain_schedule", schedule}};
+  const ErgParameters& e = a.erg;
+  j["erg"] = {{"k", e.k}, {"eta", e.eta}, {"zeta", e.zeta}, {"delta", e.delta}, {"governor_period", e.governor_period},
+              {"stall_time", e.stall_time}, {"stall_tolerance", e.stall_tolerance}};
+  const SimulationSettings& s = a.simulation;
+  j["simulation"] = {{"plant_step", s.plant_step},           {"control_every", s.control_every},
+                     {"governor_every", s.governor_every},   {"record_every", s.record_every},
+                     {"reach_tolerance", s.reach_tolerance}, {"settle_swing", s.settle_swing},
+                     {"settle_hold", s.settle_hold}};
+  json boxes = json::array();
+  for (const Box& b : a.limits.boxes) boxes.push_back(box_json(b));
+  j["limits"] = {{"theta3_min", a.limits.theta3_min}, {"theta3_max", a.limits.theta3_max},
+                 {"swing", a.limits.swing_limit},     {"load_radius", a.limits.load_radius},
+                 {"ground_z", a.limits.ground_z},     {"boxes", boxes}};
+  j["swing_margin"] = {{"horizontal", a.swing_margin_horizontal}, {"vertical", a.swing_margin_vertical}};
+  j["lyapunov"] = {{"decay_rate", a.decay_rate}, {"q_max", a.q_max}};
+  j["constraints"] = json::array();
+  for (const LinearConstraint& k : a.constraints) j["constraints"].push_back(constraint_json(k));
+  j["edges"] = json::array();
+  for (const LinearConstraint& k : a.edges) j["edges"].push_back(constraint_json(k));
+  j["polygons"] = json::array();
+  for (const PolygonConstraint& p : a.polygons)
+    j["polygons"].push_back({{"obstacles", p.obstacles}, {"yaw_copy", p.yaw_copy}, {"vertices", points_json(p.vertices)}, {"edges", p.edges}});
+  j["obstacles"] = json::array();
+  for (const ObstacleRecord& o : a.obstacles) {
+    json outline = json::array();
+    for (const ImageOutlineData& ring : o.outline) {
+      json holes = json::array();
+      for (const auto& h : ring.holes) holes.push_back(points_json(h));
+      outline.push_back({{"outer", points_json(ring.outer)}, {"holes", holes}});
+    }
+    j["obstacles"].push_back({{"box", box_json(o.box)}, {"inflated", box_json(o.inflated)}, {"outline", outline},
+                              {"image_area", o.image_area}, {"polygon_area", o.polygon_area},
+                              {"max_excess", o.max_excess}, {"dropped", o.dropped}});
+  }
+  j["scenarios"] = json::array();
+  for (const Scenario& sc : a.scenarios) j["scenarios"].push_back(scenario_json(sc));
+  return j;
+}
+
+Artifact from_json(const json& j) {
+  Artifact a;
+  a.compiler_version = text(j, "compiler_version", "");
+  const json& site = at(j, "site", "");
+  a.site_name = text(site, "name", "site");
+  a.site_path = text(site, "path", "site");
+  a.site_hash = text(site, "content_hash", "site");
+  const json& c = at(j, "crane", "");
+  CraneParameters& p = a.crane;
+  p.boom_mass = number(c, "boom_mass", "crane");
+  p.payload_mass = number(c, "payload_mass", "crane");
+  p.ballast_mass = number(c, "ballast_mass", "crane");
+  p.boom_length = number(c, "boom_length", "crane");
+  p.rope_length = number(c, "rope_length", "crane");
+  p.ballast_length = number(c, "ballast_length", "crane");
+  p.gravity = number(c, "gravity", "crane");
+  p.inertia_x = number(c, "inertia_x", "crane");
+  p.inertia_y = number(c, "inertia_y", "crane");
+  p.inertia_z = number(c, "inertia_z", "crane");
+  p.ballast_inertia = number(c, "ballast_inertia", "crane");
+  const std::string kinematics = text(j, "design_kinematics", "");
+  if (kinematics != "exact" && kinematics != "paper") throw ReadError{"design_kinematics", "must be 'exact' or 'paper'"};
+  a.design_kinematics = kinematics == "paper" ? PlantModel::paper : PlantModel::exact;
+  const json& ctl = at(j, "controller", "");
+  a.design_pitch = number(ctl, "design_pitch", "controller");
+  a.gain = matrix<2, 8>(at(ctl, "K", "controller"), "controller.K");
+  const json& schedule = array(ctl, "gain_schedule", "controller");
+  for (std::size_t i = 0; i < schedule.size(); ++i) {
+    const std::string sp = "controller.gain_schedule[" + std::to_string(i) + "]";
+    a.gain_schedule.theta3.push_back(number(schedule[i], "theta3", sp));
+    a.gain_schedule.gains.push_back(matrix<2, 8>(at(schedule[i], "K", sp), sp + ".K"));
+    if (i > 0 && !(a.gain_schedule.theta3[i] > a.gain_schedule.theta3[i - 1])) throw ReadError{sp, "theta3 must increase"};
+  }
+  const json& e = at(j, "erg", "");
+  a.erg.k = number(e, "k", "erg");
+  a.erg.eta = number(e, "eta", "erg");
+  a.erg.zeta = number(e, "zeta", "erg");
+  a.erg.delta = number(e, "delta", "erg");
+  a.erg.governor_period = number(e, "governor_period", "erg");
+  a.erg.stall_time = number(e, "stall_time", "erg");
+  a.erg.stall_tolerance = number(e, "stall_tolerance", "erg");
+  const json& s = at(j, "simulation", "");
+  a.simulation.plant_step = number(s, "plant_step", "simulation");
+  a.simulation.control_every = static_cast<int>(number(s, "control_every", "simulation"));
+  a.simulation.governor_every = static_cast<int>(number(s, "governor_every", "simulation"));
+  a.simulation.record_every = static_cast<int>(number(s, "record_every", "simulation"));
+  a.simulation.reach_tolerance = number(s, "reach_tolerance", "simulation");
+  a.simulation.settle_swing = number(s, "settle_swing", "simulation");
+  a.simulation.settle_hold = number(s, "settle_hold", "simulation");
+  if (a.simulation.control_every < 1 || a.simulation.governor_every < 1 || a.simulation.record_every < 1 ||
+      !(a.simulation.plant_step > 0))
+    throw ReadError{"simulation", "periods must be positive"};
+  const json& l = at(j, "limits", "");
+  a.limits.theta3_min = number(l, "theta3_min", "limits");
+  a.limits.theta3_max = number(l, "theta3_max", "limits");
+  a.limits.swing_limit = number(l, "swing", "limits");
+  a.limits.load_radius = number(l, "load_radius", "limits");
+  a.limits.ground_z = number(l, "ground_z", "limits");
+  const json& boxes = array(l, "boxes", "limits");
+  for (std::size_t i = 0; i < boxes.size(); ++i) a.limits.boxes.push_back(box(boxes[i], "limits.boxes[" + std::to_string(i) + "]"));
+  const json& margin = at(j, "swing_margin", "");
+  a.swing_margin_horizontal = number(margin, "horizontal", "swing_margin");
+  a.swing_margin_vertical = number(margin, "vertical", "swing_margin");
+  const json& lyapunov = at(j, "lyapunov", "");
+  a.decay_rate = number(lyapunov, "decay_rate", "lyapunov");
+  a.q_max = number(lyapunov, "q_max", "lyapunov");
+  const json& constraints = array(j, "constraints", "");
+  for (std::size_t i = 0; i < constraints.size(); ++i)
+    a.constraints.push_back(constraint(constraints[i], "constraints[" + std::to_string(i) + "]"));
+  const json& edges = array(j, "edges", "");
+  for (std::size_t i = 0; i < edges.size(); ++i) a.edges.push_back(constraint(edges[i], "edges[" + std::to_string(i) + "]"));
+  const json& polygons = array(j, "polygons", "");
+  for (std::size_t i = 0; i < polygons.size(); ++i) {
+    const std::string pp = "polygons[" + std::to_string(i) + "]";
+    PolygonConstraint poly;
+    const json& names = array(polygons[i], "obstacles", pp);
+    for (const json& n : names) {
+      if (!n.is_string()) throw ReadError{pp + ".obstacles", "must be strings"};
+      poly.obstacles.push_back(n.get<std::string>());
+    }
+    poly.yaw_copy = static_cast<int>(number(polygons[i], "yaw_copy", pp));
+    poly.vertices = points(at(polygons[i], "vertices", pp), pp + ".vertices");
+    for (const json& k : array(polygons[i], "edges", pp)) {
+      if (!k.is_number_integer() || k.get<long>() < 0 || k.get<std::size_t>() >= a.edges.size())
+        throw ReadError{pp + ".edges", "must index the edges list"};
+      poly.edges.push_back(k.get<int>());
+    }
+    if (poly.edges.size() < 3) throw ReadError{pp + ".edges", "a polygon needs at least 3 edges"};
+    a.polygons.push_back(std::move(poly));
+  }
+  const json& obstacles = array(j, "obstacles", "");
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    const std::string op = "obstacles[" + std::to_string(i) + "]";
+    ObstacleRecord o;
+    o.box = box(at(obstacles[i], "box", op), op + ".box");
+    o.inflated = box(at(obstacles[i], "inflated", op), op + ".inflated");
+    for (const json& ring : array(obstacles[i], "outline", op)) {
+      ImageOutlineData d;
+      d.outer = points(at(ring, "outer", op + ".outline"), op + ".outline.outer");
+      for (const json& h : array(ring, "holes", op + ".outline")) d.holes.push_back(points(h, op + ".outline.holes"));
+      o.outline.push_back(std::move(d));
+    }
+    o.image_area = number(obstacles[i], "image_area", op);
+    o.polygon_area = number(obstacles[i], "polygon_area", op);
+    o.max_excess = number(obstacles[i], "max_excess", op);
+    const json& dropped = at(obstacles[i], "dropped", op);
+    if (!dropped.is_boolean()) throw ReadError{op + ".dropped", "must be true or false"};
+    o.dropped = dropped.get<bool>();
+    a.obstacles.push_back(std::move(o));
+  }
+  const json& scenarios = array(j, "scenarios", "");
+  for (std::size_t i = 0; i < scenarios.size(); ++i) a.scenarios.push_back(scenario(scenarios[i], "scenarios[" + std::to_string(i) + "]"));
+  return a;
+}
+
+}  // namespace
+
+std::string serialize_artifact(const Artifact& artifact) {
+  json j = to_json(artifact);
+  // The integrity hash covers everything else, so a corrupted number is caught, not just bad JSON.
+  j["payload_hash"] = content_hash(j.dump());
+  return j.dump(1) + "\n";
+}
+
+bool parse_artifact(const std::string& text_in, const std::string& path, Artifact& out, std::string& error) {
+  json j = json::parse(text_in, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) {
+    error = path + ": not a valid artifact: the JSON is malformed or truncated";
+    return false;
+  }
+  try {
+    if (!j.is_object() || !j.contains("format") || j["format"] != kFormat) {
+      error = path + ": format: not a boomgov artifact (expected \"format\": \"" + kFormat + "\")";
+      return false;
+    }
+    if (!j.contains("schema_version") || !j["schema_version"].is_number_integer()) {
+      error = path + ": schema_version: missing or not an integer";
+      return false;
+    }
+    const int version = j["schema_version"].get<int>();
+    if (version != kArtifactSchemaVersion) {
+      error = path + ": schema_version: " + std::to_string(version) +
+              (version > kArtifactSchemaVersion ? " is newer than this runtime supports (" : " is older than this runtime supports (") +
+              std::to_string(kArtifactSchemaVersion) + "): recompile the site with this boomgov";
+      return false;
+    }
+    if (!j.contains("payload_hash") || !j["payload_hash"].is_string()) {
+      error = path + ": payload_hash: missing";
+      return false;
+    }
+    const std::string stored = j["payload_hash"].get<std::string>();
+    j.erase("payload_hash");
+    if (content_hash(j.dump()) != stored) {
+      error = path + ": payload_hash: does not match the content: the artifact is corrupt or was edited";
+      return false;
+    }
+    out = from_json(j);
+    out.schema_version = version;
+  } catch (const ReadError& e) {
+    error = path + ": " + e.field + ": " + e.problem;
+    return false;
+  } catch (const std::exception& e) {
+    error = path + ": not a valid artifact: " + e.what();
+    return false;
+  }
+  return true;
+}
+
+bool load_artifact(const std::string& path, Artifact& out, std::string& error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    error = path + ": cannot open the artifact (missing or unreadable)";
+    return false;
+  }
+  std::ostringstream text_stream;
+  text_stream << in.rdbuf();
+  return parse_artifact(text_stream.str(), path, out, error);
+}
+
+}  // namespace boomgov

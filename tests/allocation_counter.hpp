@@ -1,0 +1,34 @@
+#pragma once
+// Counts heap allocations made by the current thread while a guard is alive: include in ONE
+// test translation unit (it replaces the global operator new).
+
+#include <cstddef>
+#include <cstdlib>
+#include <new>
+
+namespace boomgov::testing {
+
+inline thread_local bool counting = false;
+inline thread_local std::size_t allocations = 0;
+
+struct CountAllocations {
+  CountAllocations() {
+    allocations = 0;
+    counting = true;
+  }
+  ~CountAllocations() { counting = false; }
+  std::size_t count() const { return allocations; }
+};
+
+}  // namespace boomgov::testing
+
+void* operator new(std::size_t size) {
+  if (boomgov::testing::counting) ++boomgov::testing::allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }

@@ -1,0 +1,107 @@
+// The artifact: compile -> serialise -> load gives identical constraints; corrupt, truncated,
+// foreign, newer-schema and stale artifacts are refused with a clear message.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <fstream>
+
+#include "boomgov/compiler/compile_site.hpp"
+#include "boomgov/compiler/site_loader.hpp"
+#include "boomgov/runtime/artifact.hpp"
+
+namespace boomgov {
+namespace {
+
+const Artifact& paper_artifact() {
+  static const Artifact artifact = [] {
+    CompileReport report;
+    return compile_site(load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml"), report);
+  }();
+  return artifact;
+}
+
+void expect_same(const LinearConstraint& a, const LinearConstraint& b) {
+  EXPECT_EQ(a.kind, b.kind);
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.beta, b.beta);
+  EXPECT_EQ(a.d, b.d);
+  EXPECT_EQ(a.P, b.P);
+  EXPECT_EQ(a.certified_pitch, b.certified_pitch);
+}
+
+TEST(Artifact, RoundTripKeepsEveryConstraintExactly) {
+  const Artifact& a = paper_artifact();
+  Artifact b;
+  std::string error;
+  ASSERT_TRUE(parse_artifact(serialize_artifact(a), "a.json", b, error)) << error;
+  ASSERT_EQ(a.constraints.size(), b.constraints.size());
+  for (std::size_t i = 0; i < a.constraints.size(); ++i) expect_same(a.constraints[i], b.constraints[i]);
+  ASSERT_EQ(a.edges.size(), b.edges.size());
+  for (std::size_t i = 0; i < a.edges.size(); ++i) expect_same(a.edges[i], b.edges[i]);
+  ASSERT_EQ(a.polygons.size(), b.polygons.size());
+  for (std::size_t i = 0; i < a.polygons.size(); ++i) {
+    EXPECT_EQ(a.polygons[i].edges, b.polygons[i].edges);
+    EXPECT_EQ(a.polygons[i].vertices, b.polygons[i].vertices);
+    EXPECT_EQ(a.polygons[i].obstacles, b.polygons[i].obstacles);
+  }
+  EXPECT_EQ(a.gain, b.gain);
+  EXPECT_EQ(a.site_hash, b.site_hash);
+  EXPECT_EQ(a.scenarios.size(), b.scenarios.size());
+  EXPECT_EQ(a.limits.boxes.size(), b.limits.boxes.size());
+  EXPECT_EQ(serialize_artifact(a), serialize_artifact(b));
+}
+
+TEST(Artifact, TruncatedIsRefused) {
+  const std::string text = serialize_artifact(paper_artifact());
+  Artifact out;
+  std::string error;
+  EXPECT_FALSE(parse_artifact(text.substr(0, text.size() / 2), "a.json", out, error));
+  EXPECT_NE(error.find("a.json: not a valid artifact"), std::string::npos) << error;
+}
+
+TEST(Artifact, CorruptNumberIsRefused) {
+  std::string text = serialize_artifact(paper_artifact());
+  const auto at = text.find("\"d\": ");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + 5, "1");  // still valid JSON, different number
+  Artifact out;
+  std::string error;
+  EXPECT_FALSE(parse_artifact(text, "a.json", out, error));
+  EXPECT_NE(error.find("payload_hash"), std::string::npos) << error;
+}
+
+TEST(Artifact, NewerSchemaIsRefused) {
+  std::string text = serialize_artifact(paper_artifact());
+  const auto at = text.find("\"schema_version\": 1");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 19, "\"schema_version\": 2");
+  Artifact out;
+  std::string error;
+  EXPECT_FALSE(parse_artifact(text, "a.json", out, error));
+  EXPECT_NE(error.find("schema_version: 2 is newer"), std::string::npos) << error;
+}
+
+TEST(Artifact, ForeignJsonIsRefused) {
+  Artifact out;
+  std::string error;
+  EXPECT_FALSE(parse_artifact("{\"hello\": 1}", "a.json", out, error));
+  EXPECT_NE(error.find("format"), std::string::npos) << error;
+  EXPECT_FALSE(load_artifact("/nonexistent.json", out, error));
+  EXPECT_NE(error.find("cannot open"), std::string::npos) << error;
+}
+
+TEST(Artifact, ConstraintsAreNormalisedAndCertified) {
+  const Artifact& a = paper_artifact();
+  for (const auto* list : {&a.constraints, &a.edges})
+    for (const LinearConstraint& c : *list) {
+      EXPECT_NEAR(c.beta.dot(c.P.ldlt().solve(c.beta)), 1.0, 1e-9) << c.name;
+      EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix8>(c.P).eigenvalues().minCoeff(), 0.0) << c.name;
+      // With the paper's K every P certifies the design point and nothing beyond 90 deg.
+      EXPECT_LE(c.certified_pitch[0], a.design_pitch) << c.name;
+      EXPECT_GE(c.certified_pitch[1], a.design_pitch) << c.name;
+      EXPECT_LT(c.certified_pitch[1], 1.5707963267948966) << c.name;
+    }
+}
+
+}  // namespace
+}  // namespace boomgov

@@ -1,0 +1,51 @@
+// The real-time path does not allocate: the plant step, the controller, and the governor step.
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "allocation_counter.hpp"
+#include "boomgov/compiler/compile_site.hpp"
+#include "boomgov/compiler/site_loader.hpp"
+#include "boomgov/runtime/explicit_reference_governor.hpp"
+
+namespace boomgov {
+namespace {
+
+TEST(NoAllocation, PlantStepAndController) {
+  const CraneModel model{CraneParameters{}, PlantModel::exact};
+  const Controller controller{model, design_lqr(model, std::numbers::pi / 3, LqrWeights{}).K, {}};
+  Vector8 x = equilibrium_state(Vector2(1.8, 1.5));
+  const Vector2 v(1.0, -0.8);
+  testing::CountAllocations guard;
+  for (int i = 0; i < 1000; ++i) {
+    const Vector2 u = controller.torque(x, v);
+    ASSERT_TRUE(rk4_step(model, x, u, 1e-3));
+  }
+  EXPECT_EQ(guard.count(), 0u);
+}
+
+TEST(NoAllocation, GovernorStep) {
+  CompileReport report;
+  const Artifact artifact = compile_site(load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml"), report);
+  const Controller controller = artifact.controller();
+  ExplicitReferenceGovernor erg(artifact, controller, CraneModel{artifact.crane, artifact.design_kinematics});
+  const Scenario& scenario = *artifact.find_scenario("paper");
+  Vector8 x = scenario.initial_state;
+  erg.reset(x, Vector2(x(2), x(3)));
+  const CraneModel plant{artifact.crane, PlantModel::exact};
+  std::size_t allocations = 0;
+  for (int k = 0; k < 500; ++k) {
+    GovernorOutput out;
+    {
+      testing::CountAllocations guard;
+      out = erg.step(x, scenario.references[0].target);
+      allocations += guard.count();
+    }
+    ASSERT_NE(out.status, GovernorStatus::invalid_input);
+    for (int i = 0; i < 10; ++i) ASSERT_TRUE(rk4_step(plant, x, controller.torque(x, out.applied), 1e-3));
+  }
+  EXPECT_EQ(allocations, 0u);
+}
+
+}  // namespace
+}  // namespace boomgov

@@ -1,0 +1,124 @@
+// Site files: the paper's site loads as documented; bad input is refused with one line naming
+// the file, the field and the problem.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <numbers>
+#include <regex>
+
+#include "boomgov/compiler/site_loader.hpp"
+
+namespace boomgov {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+std::string paper_site_text() {
+  std::ifstream in(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "test setup: '" << from << "' not in the site";
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// Expects an InputError whose single line names the file and the field.
+void expect_refused(const std::string& text, const std::string& field, const std::string& problem) {
+  try {
+    parse_site(text, "site.yaml");
+    ADD_FAILURE() << "accepted; expected an error on " << field;
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    EXPECT_EQ(message.rfind("site.yaml", 0), 0u) << message;
+    EXPECT_NE(message.find(field), std::string::npos) << message;
+    EXPECT_NE(message.find(problem), std::string::npos) << message;
+  }
+}
+
+TEST(SiteLoader, LoadsThePapersSite) {
+  const Site site = load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
+  EXPECT_EQ(site.name, "mason_wall");
+  EXPECT_DOUBLE_EQ(site.crane.boom_mass, 2.5);
+  EXPECT_DOUBLE_EQ(site.crane.payload_mass, 3.5);
+  EXPECT_DOUBLE_EQ(site.crane.ballast_mass, 6.0);
+  EXPECT_DOUBLE_EQ(site.crane.ballast_inertia, 0.125);
+  EXPECT_NEAR(site.limits.pitch_min, std::numbers::pi / 18, 1e-15);
+  EXPECT_NEAR(site.limits.pitch_max, 8 * std::numbers::pi / 9, 1e-15);
+  EXPECT_NEAR(site.limits.swing, std::numbers::pi / 36, 1e-15);
+  ASSERT_EQ(site.obstacles.size(), 3u);
+  EXPECT_EQ(site.obstacles[2].name, "mason");
+  EXPECT_DOUBLE_EQ(site.obstacles[0].max(2), -1.2);
+  ASSERT_TRUE(site.ground_z);
+  EXPECT_DOUBLE_EQ(*site.ground_z, -2.2);
+  EXPECT_NEAR(site.erg.zeta, 10 * kDeg, 1e-15);
+  EXPECT_EQ(site.simulation.governor_every, 10);
+  const Scenario* paper = site.find_scenario("paper");
+  ASSERT_NE(paper, nullptr);
+  EXPECT_NEAR(paper->initial_state(2), 105 * kDeg, 1e-15);
+  EXPECT_NEAR(paper->initial_state(3), 90 * kDeg, 1e-15);
+  ASSERT_EQ(paper->references.size(), 2u);
+  EXPECT_NEAR(paper->references[0].target(1), -48 * kDeg, 1e-15);
+  EXPECT_DOUBLE_EQ(paper->references[1].time, 60.0);
+  EXPECT_DOUBLE_EQ(paper->duration, 120.0);
+  EXPECT_EQ(site.content_hash.size(), 16u);
+}
+
+TEST(SiteLoader, EverySiteInSitesLoads) {
+  for (const char* name : {"mason_wall.yaml", "building_corner.yaml", "yard_behind.yaml"}) {
+    const std::string path = std::string(BOOMGOV_SOURCE_DIR) + "/sites/" + name;
+    if (!std::ifstream(path)) continue;  // sites added later are covered by the compiler tests
+    EXPECT_NO_THROW(load_site(path)) << path;
+  }
+}
+
+TEST(SiteLoader, MissingFileIsRefused) {
+  try {
+    load_site("/nonexistent/site.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/site.yaml: cannot open"), std::string::npos);
+  }
+}
+
+TEST(SiteLoader, MalformedYamlIsRefusedWithItsLine) {
+  expect_refused("format: boomgov-site/1\nname: [unclosed\n", "malformed YAML", "");
+}
+
+TEST(SiteLoader, BadFieldsAreRefused) {
+  const std::string site = paper_site_text();
+  expect_refused(replace(site, "boom_mass: 2.5", "boom_mass: -2.5"), "crane.boom_mass", "must be positive");
+  expect_refused(replace(site, "boom_mass: 2.5", "boom_mass: .nan"), "crane.boom_mass", "finite");
+  expect_refused(replace(site, "boom_mass: 2.5", "boom_mass: heavy"), "crane.boom_mass", "must be a number");
+  expect_refused(replace(site, "  boom_mass: 2.5\n", ""), "crane.boom_mass", "missing");
+  expect_refused(replace(site, "boom_mass: 2.5", "boom_mas: 2.5"), "crane.boom_mas", "unknown field");
+  expect_refused(replace(site, "pitch: [10 deg, 160 deg]", "pitch: [160 deg, 10 deg]"), "limits.pitch", "min < max");
+  expect_refused(replace(site, "swing: 5 deg", "swing: 5 furlongs"), "limits.swing", "angle");
+  expect_refused(replace(site, "max: [1.20,  2.40, -1.20]", "max: [0.50,  2.40, -1.20]"), "obstacles[0].max", "zero-size");
+  expect_refused(replace(site, "min: [0.50, -2.40, -2.20]", "min: [0.50, -2.40]"), "obstacles[0].min", "3 numbers");
+  expect_refused(replace(site, "name: brick", "name: wall"), "obstacles[1].name", "duplicate");
+  expect_refused(replace(site, "zeta: 10 deg", "zeta: 1 deg"), "erg.zeta", "must exceed delta");
+  expect_refused(replace(site, "at: 60}", "at: 600}"), "scenarios[0].references[1].at", "after the scenario");
+  expect_refused(replace(site, "duration: 120", "duration: 0"), "scenarios[0].duration", "must be positive");
+  expect_refused(replace(site, "format: boomgov-site/1", "format: boomgov-site/9"), "format", "boomgov-site/1");
+  expect_refused(replace(site, "initial_state: [0, 0, 105 deg, 90 deg, 0, 0, 0, 0]", "initial_state: [0, 0, 105 deg]"),
+                 "scenarios[0].initial_state", "8 numbers");
+  expect_refused(replace(site, "scenarios:", "surprise: 1\nscenarios:"), "surprise", "unknown field");
+}
+
+TEST(SiteLoader, ErrorsNameTheLine) {
+  try {
+    parse_site(replace(paper_site_text(), "boom_mass: 2.5", "boom_mass: -1"), "site.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_TRUE(std::regex_search(std::string(e.what()), std::regex("^site\\.yaml:[0-9]+: crane\\.boom_mass"))) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace boomgov

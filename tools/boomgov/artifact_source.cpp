@@ -1,0 +1,41 @@
+#include "artifact_source.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "boomgov/compiler/site_loader.hpp"
+#include "boomgov/runtime/content_hash.hpp"
+
+namespace boomgov::cli {
+
+bool is_site_file(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  return ext == ".yaml" || ext == ".yml";
+}
+
+LoadedInput load_input(const std::string& input, const std::string& site_override) {
+  LoadedInput loaded;
+  if (is_site_file(input)) {
+    loaded.artifact = compile_site(load_site(input), loaded.report);
+    loaded.compiled = true;
+    return loaded;
+  }
+  std::string error;
+  if (!load_artifact(input, loaded.artifact, error)) throw InputError(error);
+  // Stale: the site the artifact names (or the one given) no longer has the compiled content.
+  const std::string site_path = site_override.empty() ? loaded.artifact.site_path : site_override;
+  std::ifstream in(site_path, std::ios::binary);
+  if (!in) {
+    if (!site_override.empty()) throw InputError(site_override + ": cannot open the site file");
+    return loaded;  // the artifact travels without its site: nothing to compare
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (content_hash(text.str()) != loaded.artifact.site_hash)
+    throw InputError(input + ": site.content_hash: stale artifact: " + site_path +
+                     " has changed since it was compiled; run 'boomgov compile' again");
+  return loaded;
+}
+
+}  // namespace boomgov::cli
