@@ -7,6 +7,14 @@ add_library(boomgov_compiler STATIC
   src/maxdet_lmi.cpp
   src/site_loader.cpp
   src/site_setup.cpp
+  src/swing_margin.cpp
+  src/obstacle_image.cpp
+  src/image_columns.cpp
+  src/image_outline.cpp
+  src/convex_runs.cpp
+  src/embedding_booleans.cpp
+  src/embedding_excess.cpp
+  src/tangent_embedding.cpp
 )
 add_library(boomgov::compiler ALIAS boomgov_compiler)
 target_include_directories(boomgov_compiler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -2,6 +2,7 @@
 # Depends on Eigen and nlohmann_json only (no CGAL, OMPL, OctoMap, yaml-cpp).
 add_library(boomgov_runtime STATIC
   src/artifact.cpp
+  src/constraint_set.cpp
   src/crane_model.cpp
   src/explicit_reference_governor.cpp
   src/riccati.cpp

@@ -3,10 +3,13 @@
 #include <Eigen/Eigenvalues>
 #include <chrono>
 #include <cmath>
+#include <array>
 #include <limits>
+#include <map>
 #include <numbers>
 
 #include "boomgov/compiler/lyapunov_design.hpp"
+#include "boomgov/compiler/obstacle_image.hpp"
 #include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/compiler/site_setup.hpp"
 #include "boomgov/compiler/swing_margin.hpp"
@@ -213,17 +216,40 @@ Artifact compile_site(const Site& site, CompileReport& report, const CompileProg
   for (double th = site.limits.pitch_min; th <= site.limits.pitch_max + 1e-12; th += kDeg) grid.push_back(th);
   std::vector<Matrix8> loops;
   for (const double th : grid) loops.push_back(closed_loop_at(controller, th));
+  std::size_t centre = 0;
+  while (centre + 1 < grid.size() && grid[centre + 1] <= a.design_pitch) ++centre;
+  // Whether A^T P + P A < 0 does not change when the decoupled blocks of P are scaled (A_cl is
+  // block diagonal at every theta3v), so the range is computed once per normalised P.
+  std::map<std::vector<double>, std::array<double, 2>> ranges;
   auto certify = [&](LinearConstraint& c) {
-    std::size_t centre = 0;
-    while (centre + 1 < grid.size() && grid[centre + 1] <= a.design_pitch) ++centre;
-    if (!certifies(c.P, loops[centre])) {
-      c.certified_pitch = {a.design_pitch, a.design_pitch};
+    Matrix8 shape = c.P;
+    if (report.decoupled) {
+      for (const auto& block : kBlockIndices) {
+        double norm = 0.0;
+        for (const int i : block)
+          for (const int j : block) norm += c.P(i, j) * c.P(i, j);
+        for (const int i : block)
+          for (const int j : block) shape(i, j) /= std::sqrt(norm);
+      }
+    } else {
+      shape /= c.P.norm();
+    }
+    std::vector<double> key(shape.data(), shape.data() + 64);
+    for (double& k : key) k = std::round(k * 1e9);
+    const auto known = ranges.find(key);
+    if (known != ranges.end()) {
+      c.certified_pitch = known->second;
       return;
     }
-    std::size_t lo = centre, hi = centre;
-    while (lo > 0 && certifies(c.P, loops[lo - 1])) --lo;
-    while (hi + 1 < grid.size() && certifies(c.P, loops[hi + 1])) ++hi;
-    c.certified_pitch = {grid[lo], grid[hi]};
+    if (!certifies(c.P, loops[centre])) {
+      c.certified_pitch = {a.design_pitch, a.design_pitch};
+    } else {
+      std::size_t lo = centre, hi = centre;
+      while (lo > 0 && certifies(c.P, loops[lo - 1])) --lo;
+      while (hi + 1 < grid.size() && certifies(c.P, loops[hi + 1])) ++hi;
+      c.certified_pitch = {grid[lo], grid[hi]};
+    }
+    ranges.emplace(std::move(key), c.certified_pitch);
   };
   for (LinearConstraint& c : a.constraints) certify(c);
   for (LinearConstraint& c : a.edges) certify(c);

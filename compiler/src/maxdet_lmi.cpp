@@ -27,6 +27,8 @@ constexpr double kRelativeGapTolerance = 1e-8;
 constexpr double kCenteredDecrement = 1e-5;
 constexpr double kAcceptableDecrement = 0.1;
 constexpr double kAcceptedGap = 1e-6;  // relative to 1 + |log det Q|, when rounding stops short of the target
+constexpr double kLyapunovMargin = 1e-12;  // wanted Lyapunov slack relative to |A + alpha I| |Q| (~5000 eps)
+constexpr double kMaxBlend = 1e-3;
 constexpr double kQuadraticDecrement = 0.25;      // full Newton steps are feasible and converge quadratically
 constexpr double kArmijoFraction = 0.01;
 constexpr int kMaxNewtonPerCentering = 60;
@@ -272,37 +274,36 @@ CentringOutcome centre_point(const std::vector<AffineLmi>& lmis, const std::vect
   return outcome;
 }
 
-// Suboptimality bound from a dual feasible point. Weak duality for
-// max log det Q s.t. F_k(Q) >= 0: for Z_k >= 0 with
-// S = (A'^T Z1 + Z1 A') + Z2 + z3 e e^T > 0 (A' = A + alpha I), every feasible
-// Q has log det Q <= -log det S - n + q_max tr Z2 + t z3. Take Z_k = tau F_k(Q)^-1
-// (exact on the central path) and the tau that minimises the bound, tau = n / c.
-double certified_gap(const MaxDetProblem& problem, const MatrixXd& Q) {
-  const Eigen::Index n = Q.rows();
+// Upper bound on max log det from a dual feasible point (weak duality): for
+// Z_k >= 0 with S = (A'^T Z1 + Z1 A') + Z2 + z3 e e^T > 0 (A' = A + alpha I),
+// every feasible Q has log det Q <= -log det S - n + q_max tr Z2 + t z3.
+// Z_k = tau F_k(Qc)^-1 is the dual point of a central Qc; tau = n / c minimises
+// the bound. +inf when Qc gives no valid dual point.
+double dual_upper_bound(const MaxDetProblem& problem, const MatrixXd& Qc) {
+  const Eigen::Index n = Qc.rows();
   const MatrixXd identity = MatrixXd::Identity(n, n);
   const MatrixXd shifted = problem.A + problem.alpha * identity;
   const double infinity = std::numeric_limits<double>::infinity();
-  Eigen::LLT<MatrixXd> decrease(symmetrized(-(shifted * Q + Q * shifted.transpose())));
-  Eigen::LLT<MatrixXd> ceiling(symmetrized(problem.q_max * identity - Q));
-  const std::optional<double> log_det = log_det_if_positive(Q);
-  if (decrease.info() != Eigen::Success || ceiling.info() != Eigen::Success || !log_det) return infinity;
+  Eigen::LLT<MatrixXd> decrease(symmetrized(-(shifted * Qc + Qc * shifted.transpose())));
+  Eigen::LLT<MatrixXd> ceiling(symmetrized(problem.q_max * identity - Qc));
+  if (decrease.info() != Eigen::Success || ceiling.info() != Eigen::Success) return infinity;
   const MatrixXd Z1 = decrease.solve(identity);
   const MatrixXd Z2 = ceiling.solve(identity);
   MatrixXd S = shifted.transpose() * Z1 + Z1 * shifted + Z2;
   double constant_term = problem.q_max * Z2.trace();
   if (problem.direction) {
     const VectorXd& e = *problem.direction;
-    const double slack = problem.bound - e.dot(Q * e);
+    const double slack = problem.bound - e.dot(Qc * e);
     if (!(slack > 0.0)) return infinity;
     S += (e * e.transpose()) / slack;
     constant_term += problem.bound / slack;
   }
   const std::optional<double> log_det_s = log_det_if_positive(symmetrized(S));
-  if (!log_det_s || !(constant_term > 0.0)) return infinity;
+  if (!log_det_s || !(constant_term > 0.0) || !std::isfinite(constant_term)) return infinity;
   const double dimension = static_cast<double>(n);
   const double tau = dimension / constant_term;
-  // -log det(tau S) - n + tau c - log det Q with tau c = n.
-  return std::max(0.0, -(*log_det_s + dimension * std::log(tau)) - *log_det);
+  // -log det(tau S) - n + tau c, with tau c = n.
+  return -(*log_det_s + dimension * std::log(tau));
 }
 
 }  // namespace
@@ -386,11 +387,18 @@ MaxDetResult solve_max_det(const MaxDetProblem& problem) {
     return log_det_if_positive(lmis[0].at(point)).value_or(-std::numeric_limits<double>::infinity()) + log_det_w2;
   };
 
-  // The last point that was centred (within rounding); it is what is returned
-  // if rounding stops progress at a smaller mu.
-  std::optional<VectorXd> centre;
-  double centre_mu = mu;
-  double centre_decrement = 0.0;
+  auto to_q = [&](const VectorXd& point) { return MatrixXd(symmetrized(W * lmis[0].at(point) * W.transpose())); };
+
+  // Rounding in the nearly singular active LMI eventually makes the dual bound
+  // worse as mu falls, so keep the central point with the best bound.
+  struct Centre {
+    VectorXd x;
+    double mu = 0.0;
+    double decrement = 0.0;
+    double upper_bound = std::numeric_limits<double>::infinity();  // on max log det
+    double gap = std::numeric_limits<double>::infinity();
+  };
+  std::optional<Centre> best;
   bool reached_target = false;
   std::string stop_reason;
   while (true) {
@@ -402,10 +410,16 @@ MaxDetResult solve_max_det(const MaxDetProblem& problem) {
       stop_reason = outcome.failure;
       break;
     }
-    centre = x;
-    centre_mu = mu;
-    centre_decrement = outcome.decrement;
-    if (mu * (constraint_size + 1.0) < kRelativeGapTolerance * (std::abs(log_det_q(x)) + 1.0)) {
+    Centre current{x, mu, outcome.decrement, dual_upper_bound(problem, to_q(x)), 0.0};
+    current.gap = current.upper_bound - log_det_q(x);
+    if (!best || current.gap < best->gap) {
+      best = current;
+    } else if (current.gap > 4.0 * best->gap) {
+      stop_reason = "rounding limits the duality gap";
+      break;
+    }
+    const double tolerance = kRelativeGapTolerance * (std::abs(log_det_q(x)) + 1.0);
+    if (mu * (constraint_size + 1.0) < tolerance || current.gap < tolerance) {
       reached_target = true;
       break;
     }
@@ -428,17 +442,29 @@ MaxDetResult solve_max_det(const MaxDetProblem& problem) {
     mu = next_mu;
   }
   result.newton_iterations = iterations;
-  if (!centre) {
-    result.message = "no central point found: " + stop_reason;
+  if (!best || !std::isfinite(best->upper_bound)) {
+    result.message = "no central point with a dual bound found: " + stop_reason;
     return result;
   }
 
-  const MatrixXd P = lmis[0].at(*centre);
-  result.Q = symmetrized(W * P * W.transpose());
-  result.log_det = log_det_q(*centre);
+  // The optimum makes the Lyapunov LMI singular, so the central point's slack
+  // can sit at rounding level, which certifies nothing. Blend towards the start
+  // Q0, whose slack is -(A' Q0 + Q0 A'^T) = scale * I, until the slack is
+  // kLyapunovMargin relative to |A'| |Q|; the log det this costs is included
+  // in the reported gap.
+  const MatrixXd central = to_q(best->x);
+  const double wanted_slack = kLyapunovMargin * shifted.norm() * central.norm();
+  const double central_slack =
+      -max_symmetric_eigenvalue(shifted * central + central * shifted.transpose());
+  double theta = 0.0;
+  if (central_slack < wanted_slack && scale > wanted_slack)
+    theta = std::min(kMaxBlend, 2.0 * (wanted_slack - central_slack) / (scale - central_slack));
+  result.Q = symmetrized((1.0 - theta) * central + theta * Q0);
+  result.log_det = log_det_if_positive(result.Q).value_or(-std::numeric_limits<double>::infinity());
   result.certificate = evaluate_certificate(problem, result.Q);
-  result.certificate.duality_gap = certified_gap(problem, result.Q);
-  result.certificate.newton_decrement = centre_decrement;
+  result.certificate.duality_gap = std::max(0.0, best->upper_bound - result.log_det);
+  result.certificate.newton_decrement = best->decrement;
+  const double centre_mu = best->mu;
 
   const MaxDetCertificate& c = result.certificate;
   const double accepted_gap = kAcceptedGap * (1.0 + std::abs(result.log_det));

@@ -51,13 +51,15 @@ void run(const RunOptions& options) {
   report::RunDescription description{artifact.site_name, scenario->name, options.governor, options.plant, artifact.limits,
                                      scenario->duration};
   if (options.gain_schedule) description.governor += " (gain scheduled)";
+  const std::vector<std::string> figures{"time_series.svg", "operational_space.svg"};
   write_files(options.output, {{"trajectory.csv", report::trajectory_csv(result)},
                                {"summary.json", report::summary_json(description, result)},
                                {"time_series.svg", report::time_series_svg(description, result)},
-                               {"operational_space.svg", report::operational_space_svg(description, result)}});
+                               {"operational_space.svg", report::operational_space_svg(description, result)},
+                               {"report.html", report::report_html(description, result, figures)}});
   std::cout << report::terminal_table(description, result);
   if (erg && result.infeasible_start) std::cout << "  the start state violates a constraint: nothing was run\n";
-  std::cout << "  wrote " << options.output << "/{trajectory.csv, summary.json, time_series.svg, operational_space.svg}\n";
+  std::cout << "  wrote " << options.output << "/{trajectory.csv, summary.json, *.svg, report.html}\n";
 }
 
 }  // namespace

@@ -269,4 +269,34 @@ std::string terminal_table(const RunDescription& run, const SimulationResult& re
   return out.str();
 }
 
+std::string report_html(const RunDescription& run, const SimulationResult& result, const std::vector<std::string>& figures) {
+  std::vector<std::vector<std::string>> rows;
+  for (std::size_t i = 0; i < result.references.size(); ++i) {
+    const ReferenceOutcome& o = result.references[i];
+    rows.push_back({std::to_string(i + 1), fixed(o.target(0) * kDeg, 1) + ", " + fixed(o.target(1) * kDeg, 1),
+                    o.requested_at < 0 ? "-" : fixed(o.requested_at, 2), o.reached ? "yes" : "no",
+                    o.time_to_within < 0 ? "-" : fixed(o.time_to_within, 2), o.time_to_settled < 0 ? "-" : fixed(o.time_to_settled, 2)});
+  }
+  std::vector<std::vector<std::string>> peaks{
+      {"peak |theta1| [deg]", fixed(result.peak_theta1 * kDeg, 2), fixed(run.limits.swing_limit * kDeg, 2)},
+      {"peak |theta2| [deg]", fixed(result.peak_theta2 * kDeg, 2), fixed(run.limits.swing_limit * kDeg, 2)},
+      {"theta3 range [deg]", fixed(result.theta3_min * kDeg, 1) + " .. " + fixed(result.theta3_max * kDeg, 1),
+       fixed(run.limits.theta3_min * kDeg, 1) + " .. " + fixed(run.limits.theta3_max * kDeg, 1)},
+      {"peak |u3| [N m]", fixed(result.peak_u3, 1), "-"},
+      {"peak |u4| [N m]", fixed(result.peak_u4, 1), "-"},
+      {"violations", std::to_string(result.violations.size()), "0"}};
+  for (std::size_t b = 0; b < run.limits.boxes.size(); ++b)
+    peaks.push_back({"min clearance to " + run.limits.boxes[b].name + " [m]", fixed(result.min_clearance[b], 3), "> 0"});
+  std::vector<std::vector<std::string>> violations;
+  for (const ViolationEvent& v : result.violations)
+    violations.push_back({v.kind, v.name, fixed(v.start, 3), fixed(v.end, 3), fixed(v.worst, 4)});
+  std::vector<std::pair<std::string, std::string>> sections{
+      {"References", html_table({"#", "target (theta3, theta4) [deg]", "requested at [s]", "reached", "within 0.5 deg after [s]", "settled after [s]"}, rows)},
+      {"Limits", html_table({"quantity", "value", "limit"}, peaks)}};
+  if (!violations.empty())
+    sections.push_back({"Violations", html_table({"kind", "name", "from [s]", "to [s]", "worst [rad or m]"}, violations)});
+  for (const std::string& f : figures) sections.push_back({f, "<img src=\"" + f + "\" style=\"max-width:100%\">"});
+  return html_page(run.site + " / " + run.scenario + " - governor " + run.governor + ", plant " + run.plant, sections);
+}
+
 }  // namespace boomgov::report

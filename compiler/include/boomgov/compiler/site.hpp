@@ -35,7 +35,7 @@ struct SiteLimits {
 struct CompilerSettings {
   double tolerance = 0.008726646259971648;  // 0.5 deg: how far a polygon edge may stand outside its image [rad]
   double decay_rate = 0.0;                  // alpha of the Lyapunov LMI; 0 = a fraction of the slowest mode
-  double q_max = 10.0;                      // Q = P^-1 <= q_max I (normalised directions)
+  double q_max = 100.0;                     // Q = P^-1 <= q_max I (normalised directions), docs/compiler.md
   double yaw_span_min = -6.283185307179586; // yaw range the obstacle images must cover [rad]
   double yaw_span_max = 6.283185307179586;
 };

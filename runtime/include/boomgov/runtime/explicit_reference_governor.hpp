@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "boomgov/runtime/artifact.hpp"
+#include "boomgov/runtime/constraint_set.hpp"
 #include "boomgov/runtime/reference_governor.hpp"
 
 namespace boomgov {
@@ -23,32 +24,20 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   // and the constraint that sets it: 0..n-1 a stand-alone constraint, n + j polygon j.
   double safety_margin(const Vector8& x, const Vector2& v, int& limiting) noexcept;
   // Navigation field rho(r, v) = attraction + repulsion (eqs 25-28), using the maximising
-  // half-plane of each polygon from the last safety_margin() call.
+  // half-plane of each polygon near v from the last safety_margin() call at this v.
   Vector2 navigation_field(const Vector2& requested, const Vector2& v) const noexcept;
   // Name of a constraint index as returned by safety_margin().
   std::string describe(int limiting) const;
-  // True if the state lies inside no polygon and satisfies every stand-alone constraint.
-  bool state_admissible(const Vector8& x) const noexcept;
   const Vector2& applied() const { return applied_; }
 
  private:
-  struct HalfPlane {
-    Vector8 beta;
-    double d;
-    Matrix8 P;
-    Vector2 beta_v;       // the part of beta acting on v = (theta3, theta4)
-    double beta_v_norm;   // 0 for constraints that do not involve v (swing)
-  };
-  struct Polygon {
-    int first_edge, edge_count;
-  };
-
-  double half_plane_margin(const HalfPlane& h, const Vector8& x, const Vector2& v) const noexcept;
   bool predict(Vector8& x, const Vector2& v) const noexcept;
+  // The one-step check: Delta(x, v) >= 0 now and at the state predicted one period ahead.
+  bool one_step_safe(const Vector8& x, const Vector2& v) noexcept;
 
-  std::vector<HalfPlane> constraints_, edges_;
-  std::vector<Polygon> polygons_;
+  ConstraintSet constraints_;
   std::vector<int> maximising_edge_;  // per polygon, from the last safety_margin()
+  ConstraintSet::Evaluated evaluated_;
   std::vector<std::string> names_;
   Controller controller_;
   CraneModel prediction_model_;

@@ -22,5 +22,7 @@ std::string time_series_svg(const RunDescription& run, const SimulationResult& r
 // The load's path seen from above and from the side, with the obstacle boxes.
 std::string operational_space_svg(const RunDescription& run, const SimulationResult& result);
 std::string terminal_table(const RunDescription& run, const SimulationResult& result);
+// report.html: the summary table and the figures (given by file name, shown as images).
+std::string report_html(const RunDescription& run, const SimulationResult& result, const std::vector<std::string>& figures);
 
 }  // namespace boomgov::report

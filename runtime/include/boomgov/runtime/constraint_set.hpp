@@ -1,0 +1,89 @@
+#pragma once
+// The compiled constraints arranged for fast evaluation of the dynamic safety margin (paper
+// eqs 22-24). Built once from an artifact (allocates); evaluation allocates nothing.
+//
+// Two structures make it fast without changing the result:
+//  - Lyapunov forms: the compiler's P are block scalings of a few block "shapes" (docs/erg.md),
+//    detected here, so V_i = a_i q_s1 + b_i q_s2 with q_s = e_b^T S e_b computed once per state;
+//    a P without that structure is evaluated in full.
+//  - A grid over v = (theta3, theta4) lists, per cell, the polygons that may come closer than
+//    `near_distance` to a reference in the cell. Every other polygon has a half-plane at least
+//    near_distance from v, so its margin is at least near_distance^2 - V_bound: when that exceeds
+//    the minimum found among the listed ones they are skipped, otherwise all are evaluated.
+
+#include <string>
+#include <vector>
+
+#include "boomgov/runtime/artifact.hpp"
+
+namespace boomgov {
+
+class ConstraintSet {
+ public:
+  explicit ConstraintSet(const Artifact& artifact);
+
+  struct HalfPlane {
+    Vector8 beta = Vector8::Zero();
+    double d = 0.0;
+    Vector2 beta_v = Vector2::Zero();  // the part acting on v = (theta3, theta4)
+    double beta_v_norm = 0.0;          // 0 for constraints that do not involve v (swing)
+    int shape[2] = {-1, -1};           // block shapes, -1: use the full P
+    double scale[2] = {0.0, 0.0};
+    Matrix8 P = Matrix8::Identity();
+  };
+  struct Polygon {
+    int first_edge = 0, edge_count = 0;
+  };
+
+  // Which polygons an evaluation looked at: a cell's list, or all of them.
+  struct Evaluated {
+    const int* begin = nullptr;
+    const int* end = nullptr;
+    bool all = true;
+  };
+  // min(min_i Delta_i, min_j max_l Delta_jl) without the gain k, the limiting constraint
+  // (0..n-1 stand-alone, n + j polygon j), and for each polygon evaluated its maximising edge
+  // (maximising_edge has polygon_count() entries).
+  double margin(const Vector8& x, const Vector2& v, int& limiting, int* maximising_edge,
+                Evaluated& evaluated) const noexcept;
+
+  // Signed distance of v to a half-plane's boundary (positive on the admissible side).
+  static double distance(const HalfPlane& h, const Vector2& v) noexcept {
+    return (h.d - h.beta_v.dot(v)) / h.beta_v_norm;
+  }
+  // Whether the state satisfies every stand-alone constraint and lies inside no polygon.
+  bool admissible(const Vector8& x) const noexcept;
+
+  const std::vector<HalfPlane>& constraints() const { return constraints_; }
+  const std::vector<HalfPlane>& edges() const { return edges_; }
+  const std::vector<Polygon>& polygons() const { return polygons_; }
+  std::size_t polygon_count() const { return polygons_.size(); }
+  int shape_count() const { return static_cast<int>(shapes_.size()); }
+  double near_distance() const { return near_distance_; }
+
+ private:
+  struct Shape {
+    int block;
+    Eigen::Matrix4d S;
+  };
+  static constexpr int kMaxShapes = 16;
+
+  HalfPlane make(const LinearConstraint& c);
+  void shape_values(const Vector8& e, double* q) const noexcept;
+  double lyapunov(const HalfPlane& h, const Vector8& e, const double* q) const noexcept;
+  double polygon_margin(std::size_t j, const Vector2& v, const Vector8& e, const double* q, int& edge) const noexcept;
+  int cell_of(const Vector2& v) const noexcept;
+
+  std::vector<Shape> shapes_;
+  std::vector<HalfPlane> constraints_, edges_;
+  std::vector<Polygon> polygons_;
+  // Bound of V over every edge: sum_s max_scale[s] q_s + full_lambda |e|^2.
+  std::vector<double> max_scale_;
+  double full_lambda_ = 0.0;
+  // The grid (CSR lists of polygon indices per cell).
+  double near_distance_ = 0.0, cell_ = 0.0, origin3_ = 0.0, origin4_ = 0.0;
+  int cells3_ = 0, cells4_ = 0;
+  std::vector<int> cell_start_, cell_items_;
+};
+
+}  // namespace boomgov

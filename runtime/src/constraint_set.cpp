@@ -1,0 +1,215 @@
+#include "boomgov/runtime/constraint_set.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace boomgov {
+namespace {
+
+constexpr int kBlock[2][4] = {{0, 2, 4, 6}, {1, 3, 5, 7}};  // (theta1, theta3, ...), (theta2, theta4, ...)
+
+Eigen::Matrix4d block_of(const Matrix8& P, int a, int b) {
+  Eigen::Matrix4d out;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) out(i, j) = P(kBlock[a][i], kBlock[b][j]);
+  return out;
+}
+
+}  // namespace
+
+ConstraintSet::HalfPlane ConstraintSet::make(const LinearConstraint& c) {
+  HalfPlane h;
+  h.beta = c.beta;
+  h.d = c.d;
+  h.P = c.P;
+  h.beta_v = Vector2(c.beta(2), c.beta(3));
+  h.beta_v_norm = h.beta_v.norm();
+  // Block structure P = blockdiag(a S1, b S2) with S from the shape list.
+  const double scale = c.P.cwiseAbs().maxCoeff();
+  if (block_of(c.P, 0, 1).cwiseAbs().maxCoeff() > 1e-12 * scale) return h;
+  int shape[2];
+  double norm[2];
+  for (int b = 0; b < 2; ++b) {
+    const Eigen::Matrix4d B = block_of(c.P, b, b);
+    norm[b] = B.norm();
+    const Eigen::Matrix4d S = B / norm[b];
+    shape[b] = -1;
+    for (std::size_t s = 0; s < shapes_.size(); ++s)
+      if (shapes_[s].block == b && (shapes_[s].S - S).norm() <= 1e-9) shape[b] = static_cast<int>(s);
+    if (shape[b] < 0) {
+      if (static_cast<int>(shapes_.size()) >= kMaxShapes) return h;
+      shapes_.push_back({b, S});
+      shape[b] = static_cast<int>(shapes_.size()) - 1;
+    }
+  }
+  for (int b = 0; b < 2; ++b) {
+    h.shape[b] = shape[b];
+    h.scale[b] = norm[b];
+  }
+  return h;
+}
+
+ConstraintSet::ConstraintSet(const Artifact& artifact) {
+  for (const LinearConstraint& c : artifact.constraints) constraints_.push_back(make(c));
+  for (const PolygonConstraint& p : artifact.polygons) {
+    polygons_.push_back({static_cast<int>(edges_.size()), static_cast<int>(p.edges.size())});
+    for (const int e : p.edges) edges_.push_back(make(artifact.edges[static_cast<std::size_t>(e)]));
+  }
+  max_scale_.assign(shapes_.size(), 0.0);
+  for (const HalfPlane& h : edges_) {
+    if (h.shape[0] < 0) {
+      full_lambda_ = std::max(full_lambda_, Eigen::SelfAdjointEigenSolver<Matrix8>(h.P).eigenvalues().maxCoeff());
+      continue;
+    }
+    for (int b = 0; b < 2; ++b) {
+      double& m = max_scale_[static_cast<std::size_t>(h.shape[b])];
+      m = std::max(m, h.scale[b]);
+    }
+  }
+  if (polygons_.empty()) return;
+
+  // The grid: cells of near_distance/2 over the pitch limits and the polygons' yaw extent.
+  near_distance_ = std::max({artifact.erg.zeta, 3.0 * artifact.limits.swing_limit, 0.1});
+  cell_ = 0.5 * near_distance_;
+  double lo4 = std::numeric_limits<double>::infinity(), hi4 = -lo4;
+  for (const PolygonConstraint& p : artifact.polygons)
+    for (const Vector2& vertex : p.vertices) {
+      lo4 = std::min(lo4, vertex(1));
+      hi4 = std::max(hi4, vertex(1));
+    }
+  origin3_ = artifact.limits.theta3_min - near_distance_;
+  origin4_ = lo4 - near_distance_;
+  cells3_ = static_cast<int>(std::ceil((artifact.limits.theta3_max + near_distance_ - origin3_) / cell_));
+  cells4_ = static_cast<int>(std::ceil((hi4 + near_distance_ - origin4_) / cell_));
+  std::vector<std::vector<int>> lists(static_cast<std::size_t>(cells3_) * static_cast<std::size_t>(cells4_));
+  for (std::size_t j = 0; j < polygons_.size(); ++j) {
+    const PolygonConstraint& p = artifact.polygons[j];
+    double b3 = 1e300, e3 = -1e300, b4 = 1e300, e4 = -1e300;
+    for (const Vector2& vertex : p.vertices) {
+      b3 = std::min(b3, vertex(0));
+      e3 = std::max(e3, vertex(0));
+      b4 = std::min(b4, vertex(1));
+      e4 = std::max(e4, vertex(1));
+    }
+    const int i3a = std::max(0, static_cast<int>(std::floor((b3 - near_distance_ - origin3_) / cell_)));
+    const int i3b = std::min(cells3_ - 1, static_cast<int>(std::floor((e3 + near_distance_ - origin3_) / cell_)));
+    const int i4a = std::max(0, static_cast<int>(std::floor((b4 - near_distance_ - origin4_) / cell_)));
+    const int i4b = std::min(cells4_ - 1, static_cast<int>(std::floor((e4 + near_distance_ - origin4_) / cell_)));
+    for (int i3 = i3a; i3 <= i3b; ++i3)
+      for (int i4 = i4a; i4 <= i4b; ++i4) {
+        // Lower bound over the cell of max_l (d_l - beta_l^T x_v): it is linear, so a cell's
+        // minimum is at a corner.
+        double bound = -std::numeric_limits<double>::infinity();
+        for (int l = 0; l < polygons_[j].edge_count; ++l) {
+          const HalfPlane& h = edges_[static_cast<std::size_t>(polygons_[j].first_edge + l)];
+          double corner_min = std::numeric_limits<double>::infinity();
+          for (int c = 0; c < 4; ++c) {
+            const Vector2 corner(origin3_ + (i3 + (c & 1)) * cell_, origin4_ + (i4 + (c >> 1)) * cell_);
+            corner_min = std::min(corner_min, h.d - h.beta_v.dot(corner));  // sqrt(Gamma) in the cell
+          }
+          bound = std::max(bound, corner_min);
+        }
+        if (bound < near_distance_) lists[static_cast<std::size_t>(i3) * static_cast<std::size_t>(cells4_) + static_cast<std::size_t>(i4)].push_back(static_cast<int>(j));
+      }
+  }
+  cell_start_.push_back(0);
+  for (const std::vector<int>& list : lists) {
+    cell_items_.insert(cell_items_.end(), list.begin(), list.end());
+    cell_start_.push_back(static_cast<int>(cell_items_.size()));
+  }
+}
+
+int ConstraintSet::cell_of(const Vector2& v) const noexcept {
+  if (cells3_ == 0) return -1;
+  const double f3 = (v(0) - origin3_) / cell_, f4 = (v(1) - origin4_) / cell_;
+  if (!(f3 >= 0.0 && f4 >= 0.0 && f3 < cells3_ && f4 < cells4_)) return -1;
+  return static_cast<int>(f3) * cells4_ + static_cast<int>(f4);
+}
+
+void ConstraintSet::shape_values(const Vector8& e, double* q) const noexcept {
+  for (std::size_t s = 0; s < shapes_.size(); ++s) {
+    const int* index = kBlock[shapes_[s].block];
+    const Eigen::Vector4d eb(e(index[0]), e(index[1]), e(index[2]), e(index[3]));
+    q[s] = eb.dot(shapes_[s].S * eb);
+  }
+}
+
+double ConstraintSet::lyapunov(const HalfPlane& h, const Vector8& e, const double* q) const noexcept {
+  if (h.shape[0] < 0) return e.dot(h.P * e);
+  return h.scale[0] * q[h.shape[0]] + h.scale[1] * q[h.shape[1]];
+}
+
+// Delta_l = max(d - beta^T x_v, 0)^2 - V_l (eq 22, the sign kept; beta^T P^-1 beta = 1).
+double ConstraintSet::polygon_margin(std::size_t j, const Vector2& v, const Vector8& e, const double* q, int& edge) const noexcept {
+  const Polygon& p = polygons_[j];
+  double best = -std::numeric_limits<double>::infinity();
+  for (int l = 0; l < p.edge_count; ++l) {
+    const HalfPlane& h = edges_[static_cast<std::size_t>(p.first_edge + l)];
+    const double threshold = std::max(h.d - h.beta_v.dot(v), 0.0);
+    const double m = threshold * threshold - lyapunov(h, e, q);
+    if (m > best) {
+      best = m;
+      edge = p.first_edge + l;
+    }
+  }
+  return best;
+}
+
+double ConstraintSet::margin(const Vector8& x, const Vector2& v, int& limiting, int* maximising_edge,
+                             Evaluated& evaluated) const noexcept {
+  Vector8 e = x;
+  e(2) -= v(0);
+  e(3) -= v(1);
+  double q[kMaxShapes];
+  shape_values(e, q);
+  double best = std::numeric_limits<double>::infinity();
+  limiting = -1;
+  for (std::size_t i = 0; i < constraints_.size(); ++i) {
+    const HalfPlane& h = constraints_[i];
+    const double threshold = std::max(h.d - h.beta_v.dot(v), 0.0);
+    const double m = threshold * threshold - lyapunov(h, e, q);
+    if (m < best) {
+      best = m;
+      limiting = static_cast<int>(i);
+    }
+  }
+  const int n = static_cast<int>(constraints_.size());
+  auto visit = [&](std::size_t j) {
+    const double m = polygon_margin(j, v, e, q, maximising_edge[j]);
+    if (m < best) {
+      best = m;
+      limiting = n + static_cast<int>(j);
+    }
+  };
+  const int cell = cell_of(v);
+  if (cell >= 0) {
+    evaluated = {cell_items_.data() + cell_start_[static_cast<std::size_t>(cell)],
+                 cell_items_.data() + cell_start_[static_cast<std::size_t>(cell) + 1], false};
+    for (const int* j = evaluated.begin; j != evaluated.end; ++j) visit(static_cast<std::size_t>(*j));
+    // Unlisted polygons have a half-plane at least near_distance from v.
+    double v_bound = full_lambda_ * e.squaredNorm();
+    for (std::size_t s = 0; s < shapes_.size(); ++s) v_bound += max_scale_[s] * q[s];
+    if (near_distance_ * near_distance_ - v_bound > best) return best;
+  }
+  evaluated = {nullptr, nullptr, true};
+  for (std::size_t j = 0; j < polygons_.size(); ++j) visit(j);
+  return best;
+}
+
+bool ConstraintSet::admissible(const Vector8& x) const noexcept {
+  for (const HalfPlane& h : constraints_)
+    if (h.beta.dot(x) > h.d) return false;
+  for (const Polygon& p : polygons_) {
+    bool inside = true;
+    for (int l = 0; l < p.edge_count && inside; ++l) {
+      const HalfPlane& h = edges_[static_cast<std::size_t>(p.first_edge + l)];
+      inside = h.beta.dot(x) > h.d;
+    }
+    if (inside) return false;
+  }
+  return true;
+}
+
+}  // namespace boomgov

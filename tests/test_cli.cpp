@@ -1,0 +1,129 @@
+// The boomgov command as a user meets it: exit codes, one-line errors, no partial files,
+// refused corrupt and stale artifacts.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code;
+  std::string output;
+};
+
+Result boomgov(const std::string& arguments) {
+  const std::string command = std::string(BOOMGOV_CLI) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (pipe && fgets(buffer, sizeof buffer, pipe)) output += buffer;
+  const int status = pipe ? pclose(pipe) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("boomgov_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    site_ = dir_ / "site.yaml";
+    fs::copy_file(fs::path(BOOMGOV_SOURCE_DIR) / "sites/mason_wall.yaml", site_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_, site_;
+};
+
+TEST_F(Cli, HelpListsTheSubcommands) {
+  const Result r = boomgov("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* sub : {"compile", "run", "design"}) EXPECT_NE(r.output.find(sub), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, BadSiteGivesOneLineAndWritesNothing) {
+  std::string text = read(site_);
+  text.replace(text.find("boom_mass: 2.5"), 14, "boom_mass: -3");
+  std::ofstream(site_) << text;
+  const Result r = boomgov("run " + site_.string() + " -o " + (dir_ / "out").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  EXPECT_NE(r.output.find(site_.string()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("crane.boom_mass"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+  const Result c = boomgov("compile " + site_.string() + " -o " + (dir_ / "a.json").string());
+  EXPECT_EQ(c.exit_code, 2);
+  EXPECT_FALSE(fs::exists(dir_ / "a.json"));
+}
+
+TEST_F(Cli, MissingSiteIsRefused) {
+  const Result r = boomgov("compile " + (dir_ / "nope.yaml").string() + " -o " + (dir_ / "a.json").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("cannot open"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, ReferenceInsideAnObstacleIsRefused) {
+  std::string text = read(site_);
+  // (100 deg, 10 deg) puts the load over the wall, below its top.
+  text.replace(text.find("[88 deg, -58 deg]"), 17, "[100 deg, 10 deg]");
+  std::ofstream(site_) << text;
+  const Result r = boomgov("compile " + site_.string() + " -o " + (dir_ / "a.json").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("references[1].target"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("wall"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "a.json"));
+}
+
+TEST_F(Cli, CompileThenRunTheArtifact) {
+  const fs::path artifact = dir_ / "a.json", svg = dir_ / "a.svg";
+  const Result c = boomgov("compile " + site_.string() + " -o " + artifact.string() + " --svg " + svg.string());
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  EXPECT_TRUE(fs::exists(artifact));
+  EXPECT_TRUE(fs::exists(svg));
+  const Result r = boomgov("run " + artifact.string() + " --governor erg -o " + (dir_ / "run").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"trajectory.csv", "summary.json", "time_series.svg", "operational_space.svg", "joint_space.svg", "report.html"})
+    EXPECT_TRUE(fs::exists(dir_ / "run" / f)) << f;
+  EXPECT_NE(read(dir_ / "run/summary.json").find("\"violation_count\": 0"), std::string::npos);
+}
+
+TEST_F(Cli, StaleAndCorruptArtifactsAreRefused) {
+  const fs::path artifact = dir_ / "a.json";
+  ASSERT_EQ(boomgov("compile " + site_.string() + " -o " + artifact.string()).exit_code, 0);
+  std::string text = read(artifact);
+  const fs::path corrupt = dir_ / "corrupt.json";
+  std::ofstream(corrupt) << text.substr(0, text.size() - 100);
+  Result r = boomgov("run " + corrupt.string() + " -o " + (dir_ / "x").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("not a valid artifact"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "x"));
+  std::ofstream(site_, std::ios::app) << "# edited after compiling\n";
+  r = boomgov("run " + artifact.string() + " -o " + (dir_ / "x").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("stale"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "x"));
+}
+
+TEST_F(Cli, UnknownScenarioIsRefused) {
+  const Result r = boomgov("run " + site_.string() + " --scenario nope -o " + (dir_ / "x").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("no scenario named 'nope'"), std::string::npos) << r.output;
+}
+
+}  // namespace

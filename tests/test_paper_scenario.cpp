@@ -1,0 +1,89 @@
+// Acceptance on the paper's scenario: governed, the crane reaches both references with no
+// violation on the exact plant (also on the paper's small-swing plant and with gain
+// scheduling); ungoverned, it breaks the swing limit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "boomgov/compiler/compile_site.hpp"
+#include "boomgov/compiler/site_loader.hpp"
+#include "boomgov/runtime/explicit_reference_governor.hpp"
+
+namespace boomgov {
+namespace {
+
+const Artifact& paper_artifact() {
+  static const Artifact artifact = [] {
+    CompileReport report;
+    return compile_site(load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml"), report);
+  }();
+  return artifact;
+}
+
+bool inside_polygon(const Artifact& a, const PolygonConstraint& p, const Vector2& v) {
+  for (const int e : p.edges) {
+    const LinearConstraint& c = a.edges[static_cast<std::size_t>(e)];
+    if (c.beta(2) * v(0) + c.beta(3) * v(1) <= c.d) return false;
+  }
+  return true;
+}
+
+SimulationResult run(PlantModel plant, bool governed, bool gain_schedule) {
+  const Artifact& a = paper_artifact();
+  Controller controller = a.controller();
+  if (gain_schedule) {
+    std::string error;
+    EXPECT_TRUE(design_gain_schedule(controller.model, LqrWeights{}, a.limits.theta3_min, a.limits.theta3_max, 57,
+                                     2.0 * 3.14159265358979 / 180, controller.schedule, error))
+        << error;
+  }
+  ExplicitReferenceGovernor erg(a, controller, CraneModel{a.crane, a.design_kinematics});
+  return simulate(CraneModel{a.crane, plant}, controller, *a.find_scenario("paper"), a.limits, a.simulation,
+                  governed ? &erg : nullptr);
+}
+
+void expect_safe_and_reached(const SimulationResult& r) {
+  const Artifact& a = paper_artifact();
+  EXPECT_FALSE(r.plant_failed) << r.failure;
+  EXPECT_FALSE(r.infeasible_start);
+  for (const ViolationEvent& v : r.violations)
+    ADD_FAILURE() << v.kind << " " << v.name << " violated from " << v.start << " to " << v.end << " s, worst " << v.worst;
+  EXPECT_LE(r.peak_theta1, a.limits.swing_limit);
+  EXPECT_LE(r.peak_theta2, a.limits.swing_limit);
+  EXPECT_GE(r.theta3_min, a.limits.theta3_min);
+  EXPECT_LE(r.theta3_max, a.limits.theta3_max);
+  for (double clearance : r.min_clearance) EXPECT_GT(clearance, 0.0);
+  ASSERT_EQ(r.references.size(), 2u);
+  for (const ReferenceOutcome& o : r.references) {
+    EXPECT_TRUE(o.reached) << "reference (" << o.target.transpose() << ") not reached and settled";
+    EXPECT_GE(o.time_to_within, 0.0);
+  }
+  ASSERT_EQ(a.simulation.record_every, a.simulation.governor_every);  // every applied v is sampled
+  for (const TrajectorySample& s : r.samples)
+    for (const PolygonConstraint& p : a.polygons)
+      ASSERT_FALSE(inside_polygon(a, p, s.applied)) << "v inside a polygon at t = " << s.time;
+}
+
+TEST(PaperScenario, GovernedOnTheExactPlantIsSafeAndReachesBothReferences) {
+  const SimulationResult r = run(PlantModel::exact, true, false);
+  expect_safe_and_reached(r);
+  std::printf("exact plant: reference 1 within 0.5 deg after %.2f s, settled %.2f s; reference 2 %.2f s / %.2f s; "
+              "peak swing %.2f / %.2f deg\n",
+              r.references[0].time_to_within, r.references[0].time_to_settled, r.references[1].time_to_within,
+              r.references[1].time_to_settled, r.peak_theta1 * 180 / 3.14159265, r.peak_theta2 * 180 / 3.14159265);
+}
+
+TEST(PaperScenario, GovernedOnThePapersSmallSwingPlant) { expect_safe_and_reached(run(PlantModel::paper, true, false)); }
+
+TEST(PaperScenario, GovernedWithGainScheduling) { expect_safe_and_reached(run(PlantModel::exact, true, true)); }
+
+TEST(PaperScenario, UngovernedBreaksTheSwingLimit) {
+  const SimulationResult r = run(PlantModel::exact, false, false);
+  bool swing_broken = false;
+  for (const ViolationEvent& v : r.violations) swing_broken |= v.kind == "swing_radial" || v.kind == "swing_tangential";
+  EXPECT_TRUE(swing_broken);
+  EXPECT_GT(std::max(r.peak_theta1, r.peak_theta2), 2.0 * paper_artifact().limits.swing_limit);
+}
+
+}  // namespace
+}  // namespace boomgov

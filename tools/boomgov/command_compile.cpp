@@ -1,0 +1,85 @@
+// boomgov compile: a site description in, the certified constraint artifact and its SVG out.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <numbers>
+
+#include "boomgov/compiler/compile_site.hpp"
+#include "boomgov/compiler/site_loader.hpp"
+#include "boomgov/report/embedding_view.hpp"
+#include "boomgov/runtime/artifact.hpp"
+#include "commands.hpp"
+#include "output_directory.hpp"
+
+namespace boomgov::cli {
+namespace {
+
+struct CompileOptions {
+  std::string site;
+  std::string output;
+  std::string svg;
+  bool quiet = false;
+};
+
+void print_report(const Artifact& a, const CompileReport& report) {
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  std::printf("%s: %zu obstacles -> %zu convex polygons, %zu half-planes + %zu linear constraints\n", a.site_name.c_str(),
+              a.obstacles.size(), a.polygons.size(), a.edges.size(), a.constraints.size());
+  std::printf("  swing margin %.4f m horizontal, %.4f m rise; image columns %.3f deg\n", a.swing_margin_horizontal,
+              a.swing_margin_vertical, report.column_width * kDeg);
+  std::printf("  obstacle        pieces  polygon/image area  max excess [deg]\n");
+  for (const ObstacleRecord& o : a.obstacles) {
+    std::size_t pieces = 0;
+    for (const PolygonConstraint& p : a.polygons)
+      for (const std::string& n : p.obstacles) pieces += n == o.box.name;
+    if (o.dropped) {
+      std::printf("  %-14s  dropped (out of reach)\n", o.box.name.c_str());
+      continue;
+    }
+    std::printf("  %-14s  %6zu  %18.3f  %16.3f\n", o.box.name.c_str(), pieces,
+                o.image_area > 0 ? o.polygon_area / o.image_area : 0.0, o.max_excess * kDeg);
+  }
+  double lo = 1e9, hi = -1e9;
+  for (const auto* list : {&a.constraints, &a.edges})
+    for (const LinearConstraint& c : *list) {
+      lo = std::min(lo, c.certified_pitch[1]);
+      hi = std::max(hi, c.certified_pitch[0]);
+    }
+  std::printf("  Lyapunov: %d max-det solves (%s), decay rate %.3f 1/s, worst LMI eigenvalue %.2e, worst gap %.1e\n",
+              report.max_det_solves, report.decoupled ? "decoupled blocks, block scaling" : "full 8x8", a.decay_rate,
+              report.worst_lyapunov_eigenvalue, report.worst_duality_gap);
+  std::printf("  every P certifies applied pitch within [%.0f, %.0f] deg (design point %.0f deg)\n", hi * kDeg, lo * kDeg,
+              a.design_pitch * kDeg);
+  std::printf("  time %.0f ms (embedding %.0f, Lyapunov %.0f, certify %.0f)\n", report.seconds_total * 1e3,
+              report.seconds_embedding * 1e3, report.seconds_lyapunov * 1e3, report.seconds_certify * 1e3);
+}
+
+void compile(const CompileOptions& options) {
+  const Site site = load_site(options.site);
+  CompileReport report;
+  const bool show_progress = !options.quiet && site.obstacles.size() >= 20;
+  const Artifact artifact = compile_site(site, report, [&](const std::string& stage, std::size_t done, std::size_t total) {
+    if (show_progress) std::fprintf(stderr, "\r  %s %zu/%zu", stage.c_str(), done, total);
+  });
+  if (show_progress) std::fprintf(stderr, "\n");
+  for (const std::string& w : report.warnings) std::cerr << "boomgov: warning: " << w << "\n";
+  std::vector<std::pair<std::string, std::string>> files{{options.output, serialize_artifact(artifact)}};
+  if (!options.svg.empty()) files.push_back({options.svg, report::embedding_svg(report::embedding_view(artifact))});
+  write_files("", files);
+  if (!options.quiet) print_report(artifact, report);
+  std::cout << "  wrote " << options.output << (options.svg.empty() ? "" : " and " + options.svg) << "\n";
+}
+
+}  // namespace
+
+void add_compile_command(CLI::App& app) {
+  auto options = std::make_shared<CompileOptions>();
+  CLI::App* cmd = app.add_subcommand("compile", "Compile a site description into a certified constraint artifact");
+  cmd->add_option("site", options->site, "Site description (YAML)")->required();
+  cmd->add_option("-o,--output", options->output, "Artifact file to write (JSON)")->required();
+  cmd->add_option("--svg", options->svg, "Also write the tangent embedding picture (SVG)");
+  cmd->add_flag("-q,--quiet", options->quiet, "Print only warnings and errors");
+  cmd->callback([options] { compile(*options); });
+}
+
+}  // namespace boomgov::cli
