@@ -130,10 +130,11 @@ void expect_well_formed(const EmbeddingSite& site, const TangentEmbedding& e) {
 }
 
 // Bound on max_excess (derived in tangent_embedding.hpp): a hull point is within `tolerance`
-// (theta3) of its cells, a cell point within w (theta4) of the image; the measurement's probe
+// (theta3) of the cells of its own and the neighbouring columns, a cell point within w (theta4)
+// of the image, so within 2 w of a hull point in theta4; the measurement's probe
 // keeps kCellPadding + 1e-7 off the cell ends.
 double excess_bound(const TangentEmbedding& e, const EmbeddingSettings& s) {
-  return std::hypot(s.tolerance, e.column_width) + kCellPadding + 1e-7;
+  return std::hypot(s.tolerance, 2.0 * e.column_width) + kCellPadding + 1e-7;
 }
 
 void print_report(const char* title, const TangentEmbedding& e, const EmbeddingSettings& s) {

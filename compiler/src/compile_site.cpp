@@ -174,6 +174,17 @@ Artifact compile_site(const Site& site, CompileReport& report, const CompileProg
     }
   }
 
+  // A reference where the inner loop is unstable cannot be held: the swing grows however slowly
+  // v moves (with a gain designed below 90 deg, every theta3v beyond 90 deg; docs/model.md).
+  for (std::size_t s = 0; s < site.scenarios.size(); ++s)
+    for (std::size_t r = 0; r < site.scenarios[s].references.size(); ++r) {
+      const double pitch = site.scenarios[s].references[r].target(0);
+      if (Eigen::EigenSolver<Matrix8>(closed_loop_at(controller, pitch)).eigenvalues().real().maxCoeff() >= 0.0)
+        report.warnings.push_back(site.path + ": scenarios[" + std::to_string(s) + "].references[" + std::to_string(r) +
+                                  "].target: the closed loop is unstable at pitch " + std::to_string(pitch / kDeg) +
+                                  " deg with this gain: holding it lets the swing grow (enable controller.gain_schedule)");
+    }
+
   // 4. Half-planes.
   a.constraints = linear_constraints(site);
   for (std::size_t p = 0; p < embedding.pieces.size(); ++p) add_polygon(embedding.pieces[p], p, a);
@@ -183,6 +194,33 @@ Artifact compile_site(const Site& site, CompileReport& report, const CompileProg
         for (const auto& r : sc.references)
           if (r.target(0) > c.d)
             throw InputError(site.path + ": scenarios (" + sc.name + "): a reference puts the load below ground_z");
+
+  // A reference closer than delta to a constraint cannot be reached: the navigation field's
+  // repulsion balances the attraction at distance delta (docs/erg.md).
+  for (std::size_t s = 0; s < site.scenarios.size(); ++s)
+    for (std::size_t r = 0; r < site.scenarios[s].references.size(); ++r) {
+      const Vector2 target = site.scenarios[s].references[r].target;
+      double nearest = std::numeric_limits<double>::infinity();
+      std::string what;
+      for (const LinearConstraint& c : a.constraints) {
+        const Vector2 beta_v(c.beta(2), c.beta(3));
+        if (beta_v.norm() == 0.0) continue;
+        const double distance = (c.d - beta_v.dot(target)) / beta_v.norm();
+        if (distance < nearest) nearest = distance, what = c.kind;
+      }
+      for (const PolygonConstraint& p : a.polygons) {
+        double distance = -std::numeric_limits<double>::infinity();
+        for (const int e : p.edges) {
+          const LinearConstraint& c = a.edges[static_cast<std::size_t>(e)];
+          distance = std::max(distance, c.d - c.beta(2) * target(0) - c.beta(3) * target(1));
+        }
+        if (distance < nearest) nearest = distance, what = "the embedding of " + p.obstacles.front();
+      }
+      if (nearest < site.erg.delta)
+        report.warnings.push_back(site.path + ": scenarios[" + std::to_string(s) + "].references[" + std::to_string(r) +
+                                  "].target: lies " + std::to_string(nearest / kDeg) + " deg from " + what +
+                                  ", closer than erg.delta: the governor will stop short of it");
+    }
 
   // 5. Lyapunov matrices at the design point.
   t = Clock::now();

@@ -38,17 +38,15 @@ void append_corners(const Cell& cell, double column_width, std::vector<Vector2>&
   points.emplace_back(cell.lo, b);
 }
 
-double hull_excess(const std::vector<Vector2>& hull, std::vector<Cell> cells, double column_width) {
+double hull_excess(const std::vector<Vector2>& hull, const std::vector<Cell>& cells, double column_width) {
   if (hull.empty() || cells.empty()) return kInfinity;
-  std::sort(cells.begin(), cells.end(), [](const Cell& p, const Cell& q) {
-    return p.column != q.column ? p.column < q.column : p.lo < q.lo;
-  });
   const long c0 = cells.front().column, c1 = cells.back().column;
-  const std::size_t edges = static_cast<std::size_t>(c1 - c0 + 2);
-  std::vector<double> slice_lo(edges, kInfinity), slice_hi(edges, -kInfinity);
+  const std::size_t columns = static_cast<std::size_t>(c1 - c0 + 1);
+  // The hull's theta3 slice at each column edge j (theta4 = (c0 + j) w).
+  std::vector<double> slice_lo(columns + 1, kInfinity), slice_hi(columns + 1, -kInfinity);
   auto edge_of = [&](double y) {
     const long j = std::lround(y / column_width) - c0;
-    return static_cast<std::size_t>(std::clamp<long>(j, 0, static_cast<long>(edges) - 1));
+    return static_cast<std::size_t>(std::clamp<long>(j, 0, static_cast<long>(columns)));
   };
   auto update = [&](std::size_t j, double x) {
     slice_lo[j] = std::min(slice_lo[j], x);
@@ -64,30 +62,39 @@ double hull_excess(const std::vector<Vector2>& hull, std::vector<Cell> cells, do
       update(j, p.x() + (y - p.y()) * (q.x() - p.x()) / (q.y() - p.y()));
     }
   }
+  // Extent of each column's cells, and the gaps between them.
+  std::vector<double> bottom(columns, kInfinity), top(columns, -kInfinity);
   double excess = 0.0;
-  std::size_t i = 0;
-  for (long k = c0; k <= c1; ++k) {
-    const std::size_t j = static_cast<std::size_t>(k - c0);
-    const double lo = std::min(slice_lo[j], slice_lo[j + 1]);
-    const double hi = std::max(slice_hi[j], slice_hi[j + 1]);
-    if (lo > hi) continue;  // the hull does not reach this column
-    if (i >= cells.size() || cells[i].column != k) return kInfinity;
-    // Union of the column's cells, bottom to top; the hull's slice over the whole column lies
-    // in [lo, hi].
-    double bottom = cells[i].lo, top = cells[i].hi;
-    excess = std::max(excess, bottom - lo);
+  for (std::size_t i = 0; i < cells.size();) {
+    const long k = cells[i].column;
+    const std::size_t t = static_cast<std::size_t>(k - c0);
+    const double lo = std::min(slice_lo[t], slice_lo[t + 1]), hi = std::max(slice_hi[t], slice_hi[t + 1]);
+    bottom[t] = cells[i].lo;
+    top[t] = cells[i].hi;
     for (++i; i < cells.size() && cells[i].column == k; ++i) {
-      if (cells[i].lo > top) {
-        const double u = std::max(top, lo), v = std::min(cells[i].lo, hi);
+      if (cells[i].lo > top[t]) {
+        const double u = std::max(top[t], lo), v = std::min(cells[i].lo, hi);
         if (u < v) {
-          const double mid = std::clamp(0.5 * (top + cells[i].lo), u, v);
-          excess = std::max(excess, std::min(mid - top, cells[i].lo - mid));
+          const double mid = std::clamp(0.5 * (top[t] + cells[i].lo), u, v);
+          excess = std::max(excess, std::min(mid - top[t], cells[i].lo - mid));
         }
       }
-      top = std::max(top, cells[i].hi);
+      top[t] = std::max(top[t], cells[i].hi);
     }
-    excess = std::max(excess, hi - top);
   }
+  for (std::size_t j = 0; j <= columns; ++j) {
+    if (slice_lo[j] > slice_hi[j]) continue;
+    double edge_bottom = kInfinity, edge_top = -kInfinity;
+    for (std::size_t t : {j - 1, j}) {  // j - 1 wraps to a huge value for j = 0
+      if (t >= columns) continue;
+      edge_bottom = std::min(edge_bottom, bottom[t]);
+      edge_top = std::max(edge_top, top[t]);
+    }
+    if (edge_bottom > edge_top) return kInfinity;
+    excess = std::max({excess, slice_hi[j] - edge_top, edge_bottom - slice_lo[j]});
+  }
+  for (std::size_t t = 0; t < columns; ++t)
+    if (bottom[t] > top[t] && (slice_lo[t] <= slice_hi[t] || slice_lo[t + 1] <= slice_hi[t + 1])) return kInfinity;
   return excess;
 }
 

@@ -14,10 +14,16 @@ namespace boomgov {
 // no repeated or collinear vertices.
 std::vector<Vector2> convex_hull(const std::vector<Vector2>& points);
 
-// Largest theta3 distance of a point of the hull from the cells in its column (+inf where a
-// column the hull spans has none). The hull's vertices lie on column edges, so its slice ends are
-// linear inside a column and the column edges bound them.
-double hull_excess(const std::vector<Vector2>& hull, std::vector<Cell> cells, double column_width);
+// How far (theta3) the hull stands outside the cells, measured where it cannot mislead on a
+// steep image boundary: at each column edge, the hull's slice against the union of the two cells
+// that share that edge (a staircase of cells has its hull's chord through the outer corners);
+// inside a column, gaps between its cells (merged obstacles) against the hull's whole slice
+// over the column. +inf where the hull spans a column without cells. Cells sorted by column.
+//
+// A hull point in column k is then within `excess` (theta3) of the cells of columns k-1..k+1,
+// whose union is an interval on a chain, and a cell point is within one column (theta4) of the
+// image: the piece stands at most sqrt(excess^2 + (2 w)^2) outside the image.
+double hull_excess(const std::vector<Vector2>& hull, const std::vector<Cell>& cells, double column_width);
 
 // Consecutive cells chain[first, first + count) whose hull stands at most `tolerance` outside
 // them.

@@ -106,8 +106,9 @@ double piece_excess(const std::vector<Vector2>& vertices, const std::vector<Cell
       const double u = here[k].hi, v = here[k + 1].lo;
       if (u < hi && v > lo) queries.push_back(std::clamp(0.5 * (u + v), lo, hi));
     }
-    // The columns this line belongs to (two on a column edge).
-    const long column_hi = floor_div(i, 2), column_lo = (i % 2 == 0) ? column_hi - 1 : column_hi;
+    // The columns this line belongs to (two on a column edge) and their neighbours: the hull
+    // tolerance holds against the cells of neighbouring columns.
+    const long column_hi = floor_div(i, 2) + 1, column_lo = ((i % 2 == 0) ? column_hi - 2 : column_hi - 1) - 1;
     const auto first = std::lower_bound(sorted.begin(), sorted.end(), column_lo,
                                         [](const Cell& c, long k) { return c.column < k; });
     for (double x : queries) {

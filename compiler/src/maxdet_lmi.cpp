@@ -26,8 +26,11 @@ constexpr double kRelativeGapTolerance = 1e-8;
 // kAcceptableDecrement a step that no longer halves it ends the centering.
 constexpr double kCenteredDecrement = 1e-5;
 constexpr double kAcceptableDecrement = 0.1;
-constexpr double kAcceptedGap = 1e-6;  // relative to 1 + |log det Q|, when rounding stops short of the target
-constexpr double kLyapunovMargin = 1e-12;  // wanted Lyapunov slack relative to |A + alpha I| |Q| (~5000 eps)
+// Accepted certified gap, relative to 1 + |log det Q|, when rounding stops the
+// path short of kRelativeGapTolerance (ill-conditioned problems).
+constexpr double kAcceptedGap = 1e-4;
+constexpr double kLyapunovMargin = 1e-13;  // wanted Lyapunov slack relative to |A + alpha I| |Q| (~500 eps)
+constexpr double kMarginShareOfGap = 0.1;
 constexpr double kMaxBlend = 1e-3;
 constexpr double kQuadraticDecrement = 0.25;      // full Newton steps are feasible and converge quadratically
 constexpr double kArmijoFraction = 0.01;
@@ -448,17 +451,22 @@ MaxDetResult solve_max_det(const MaxDetProblem& problem) {
   }
 
   // The optimum makes the Lyapunov LMI singular, so the central point's slack
-  // can sit at rounding level, which certifies nothing. Blend towards the start
-  // Q0, whose slack is -(A' Q0 + Q0 A'^T) = scale * I, until the slack is
-  // kLyapunovMargin relative to |A'| |Q|; the log det this costs is included
-  // in the reported gap.
+  // can sit near rounding level. Blend towards the start Q0, whose slack is
+  // -(A' Q0 + Q0 A'^T) = scale * I, until the slack is kLyapunovMargin relative
+  // to |A'| |Q|, but spend at most kMarginShareOfGap of the gap on it: by
+  // concavity the blend loses at most theta (log det Qc - log det Q0). In
+  // ill-conditioned problems (huge Lyapunov multiplier) the margin stays
+  // smaller; the certificate reports the slack actually achieved.
   const MatrixXd central = to_q(best->x);
   const double wanted_slack = kLyapunovMargin * shifted.norm() * central.norm();
   const double central_slack =
       -max_symmetric_eigenvalue(shifted * central + central * shifted.transpose());
   double theta = 0.0;
-  if (central_slack < wanted_slack && scale > wanted_slack)
-    theta = std::min(kMaxBlend, 2.0 * (wanted_slack - central_slack) / (scale - central_slack));
+  if (central_slack < wanted_slack && scale > wanted_slack) {
+    const double affordable =
+        kMarginShareOfGap * best->gap / std::max(1e-300, log_det_q(best->x) - log_det_w2);
+    theta = std::min({kMaxBlend, affordable, 2.0 * (wanted_slack - central_slack) / (scale - central_slack)});
+  }
   result.Q = symmetrized((1.0 - theta) * central + theta * Q0);
   result.log_det = log_det_if_positive(result.Q).value_or(-std::numeric_limits<double>::infinity());
   result.certificate = evaluate_certificate(problem, result.Q);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -17,6 +18,7 @@ namespace boomgov {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr double kColumnsPerTolerance = 8.0;
 
 struct WorkPiece {
   std::vector<std::size_t> obstacles;  // sorted
@@ -55,43 +57,69 @@ void validate(const EmbeddingSettings& s) {
     throw std::invalid_argument("embed_obstacles: need a finite yaw span with min < max");
 }
 
+// Separating-axis test in doubles: false only if an edge of one counter-clockwise convex
+// polygon separates it from the other. A cheap filter before the exact test.
+bool may_intersect(const std::vector<Vector2>& a, const std::vector<Vector2>& b) {
+  for (const auto* p : {&a, &b}) {
+    const auto& poly = *p;
+    const auto& other = p == &a ? b : a;
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      const Vector2 edge = poly[(i + 1) % poly.size()] - poly[i];
+      const Vector2 normal(edge.y(), -edge.x());  // outward
+      const double limit = normal.dot(poly[i]) + 1e-12 * normal.norm();
+      if (std::all_of(other.begin(), other.end(), [&](const Vector2& v) { return normal.dot(v) > limit; }))
+        return false;
+    }
+  }
+  return true;
+}
+
+bool by_column(const Cell& a, const Cell& b) { return a.column != b.column ? a.column < b.column : a.lo < b.lo; }
+
 // Greedy merge of overlapping pieces of different obstacles whose common hull still stands at
 // most `tolerance` outside their cells: fewer pieces, each listing every obstacle it covers.
+// After the first pass only pairs with a piece that changed are tried again.
 void merge_overlapping(std::vector<WorkPiece>& pieces, double column_width, double tolerance) {
-  bool changed = true;
+  std::vector<char> dirty(pieces.size(), 1), next_dirty(pieces.size(), 0);
   std::vector<Vector2> points;
-  while (changed) {
+  for (bool changed = true; changed;) {
     changed = false;
     std::vector<std::size_t> order;
     for (std::size_t i = 0; i < pieces.size(); ++i)
       if (pieces[i].alive) order.push_back(i);
     std::sort(order.begin(), order.end(),
               [&](std::size_t a, std::size_t b) { return pieces[a].y_lo < pieces[b].y_lo; });
+    std::fill(next_dirty.begin(), next_dirty.end(), 0);
     for (std::size_t oi = 0; oi < order.size(); ++oi) {
-      WorkPiece& p = pieces[order[oi]];
+      const std::size_t pi = order[oi];
+      WorkPiece& p = pieces[pi];
       if (!p.alive) continue;
       for (std::size_t oj = oi + 1; oj < order.size() && pieces[order[oj]].y_lo <= p.y_hi; ++oj) {
-        WorkPiece& q = pieces[order[oj]];
-        if (!q.alive || q.obstacles == p.obstacles || q.x_lo > p.x_hi || p.x_lo > q.x_hi) continue;
-        if (!polygons_intersect(p.hull, q.hull)) continue;
+        const std::size_t qi = order[oj];
+        WorkPiece& q = pieces[qi];
+        if (!q.alive || !(dirty[pi] || dirty[qi] || next_dirty[pi] || next_dirty[qi])) continue;
+        if (q.obstacles == p.obstacles || q.x_lo > p.x_hi || p.x_lo > q.x_hi) continue;
+        if (!may_intersect(p.hull, q.hull) || !polygons_intersect(p.hull, q.hull)) continue;
         points = p.hull;
         points.insert(points.end(), q.hull.begin(), q.hull.end());
         std::vector<Vector2> hull = convex_hull(points);
-        std::vector<Cell> cells = p.cells;
-        cells.insert(cells.end(), q.cells.begin(), q.cells.end());
+        std::vector<Cell> cells;
+        cells.reserve(p.cells.size() + q.cells.size());
+        std::merge(p.cells.begin(), p.cells.end(), q.cells.begin(), q.cells.end(), std::back_inserter(cells), by_column);
         if (hull_excess(hull, cells, column_width) > tolerance) continue;
         p.hull = std::move(hull);
         p.cells = std::move(cells);
-        std::vector<std::size_t> obstacles = p.obstacles;
-        obstacles.insert(obstacles.end(), q.obstacles.begin(), q.obstacles.end());
-        std::sort(obstacles.begin(), obstacles.end());
-        obstacles.erase(std::unique(obstacles.begin(), obstacles.end()), obstacles.end());
+        std::vector<std::size_t> obstacles;
+        std::set_union(p.obstacles.begin(), p.obstacles.end(), q.obstacles.begin(), q.obstacles.end(),
+                       std::back_inserter(obstacles));
         p.obstacles = std::move(obstacles);
         set_bounds(p);
         q.alive = false;
+        next_dirty[pi] = 1;
         changed = true;
       }
     }
+    dirty.swap(next_dirty);
   }
 }
 
@@ -104,10 +132,10 @@ std::vector<Vector2> shifted(const std::vector<Vector2>& polygon, double dy) {
 }  // namespace
 
 double embedding_column_width(double tolerance) {
-  // A cell point lies within w (theta4) of the image, so the pieces stand at most
-  // sqrt(tolerance^2 + w^2) outside it: w = tolerance / 4 costs 3 %. N columns per turn make
-  // the 2 pi copies shift by whole columns.
-  const double columns = std::ceil(kTwoPi / (0.25 * tolerance));
+  // A piece stands at most sqrt(tolerance^2 + (2 w)^2) outside the image (convex_runs.hpp):
+  // w = tolerance / 8 keeps that within 3 % of the tolerance. A whole number of columns per turn
+  // makes the 2 pi copies shift by whole columns.
+  const double columns = std::ceil(kTwoPi / (tolerance / kColumnsPerTolerance));
   return kTwoPi / columns;
 }
 

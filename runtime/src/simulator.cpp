@@ -161,6 +161,11 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
         governed = governor->step(x, requested);
         result.governor_step_seconds.push_back(
             std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
+        if (governed.status == GovernorStatus::holding) ++result.governor_holding_steps;
+        if (governed.status == GovernorStatus::stalled && result.stalled_at < 0.0) {
+          result.stalled_at = t;
+          result.stalled_constraint = governed.limiting_constraint;
+        }
       } else {
         governed.applied = requested;
       }

@@ -105,6 +105,35 @@ double stability_boundary(const CraneModel& model, const Matrix28& K, double a, 
   return 0.5 * (a + b);
 }
 
+// The interpolated table between its nodes: a 1 deg sweep can miss where it goes wrong (the
+// interpolated theta1 gain changes sign where the table says, not where m l L cos theta3 does).
+constexpr double kFineStep = 0.01 * kDeg;
+struct FineCheck {
+  std::vector<std::pair<double, double>> unstable;  // ranges of fine grid points with max Re > kMarginal
+  double worst_theta3 = 0.0, worst_max_real = -1e300;
+};
+FineCheck fine_check(const CraneModel& model, const GainSchedule& table, double lo, double hi) {
+  FineCheck f;
+  bool open = false;
+  const long steps = std::lround(std::floor((hi - lo) / kFineStep + 1e-9));
+  for (long i = 0; i <= steps; ++i) {
+    const double theta3 = lo + static_cast<double>(i) * kFineStep;
+    const ClosedLoop c = closed_loop(model, theta3, interpolate_gain(table, theta3));
+    if (c.max_real() > f.worst_max_real && c.status != LoopStatus::marginal) {
+      f.worst_max_real = c.max_real();
+      f.worst_theta3 = theta3;
+    }
+    if (c.status == LoopStatus::unstable) {
+      if (!open) f.unstable.emplace_back(theta3, theta3);
+      f.unstable.back().second = theta3;
+      open = true;
+    } else {
+      open = false;
+    }
+  }
+  return f;
+}
+
 // printf of one number, never "-0.0000": a value that rounds to zero prints without its sign.
 std::string fmt(const char* format, double v) {
   char buf[64];
@@ -114,6 +143,12 @@ std::string fmt(const char* format, double v) {
     if (digits.find_first_of("123456789") == std::string::npos) std::snprintf(buf, sizeof buf, format, 0.0);
   }
   return buf;
+}
+
+// An angle [rad] in degrees: whole degrees without decimals (the sweep's grid), others with two.
+std::string degrees(double theta) {
+  const double deg = theta / kDeg;
+  return std::abs(deg - std::round(deg)) < 1e-9 ? fmt("%.0f", deg) : fmt("%.2f", deg);
 }
 
 std::string eigenvalue_text(std::complex<double> z) {
@@ -159,7 +194,7 @@ std::vector<std::pair<double, double>> stable_ranges(const std::vector<SweepPoin
 std::string ranges_text(const std::vector<std::pair<double, double>>& ranges) {
   if (ranges.empty()) return "nowhere";
   std::string s;
-  for (const auto& [lo, hi] : ranges) s += (s.empty() ? "" : ", ") + fmt("%.0f", lo / kDeg) + " .. " + fmt("%.0f", hi / kDeg) + " deg";
+  for (const auto& [lo, hi] : ranges) s += (s.empty() ? "" : ", ") + degrees(lo) + " .. " + degrees(hi) + " deg";
   return s;
 }
 
@@ -254,6 +289,9 @@ void design(const DesignOptions& options) {
     sweep.push_back(p);
   }
 
+  std::optional<FineCheck> table_fine;
+  if (!table.empty()) table_fine = fine_check(model, table, site.limits.pitch_min, site.limits.pitch_max);
+
   // Where the fixed K's stability changes between neighbouring grid points, refined by bisection.
   std::vector<double> boundaries;
   for (std::size_t i = 1; i < sweep.size(); ++i)
@@ -318,7 +356,11 @@ void design(const DesignOptions& options) {
   } else {
     j["schedule_table"] = {{"theta3v", table.theta3},
                            {"points", site.controller.schedule_points},
-                           {"exclusion", site.controller.schedule_exclusion}};
+                           {"exclusion", site.controller.schedule_exclusion},
+                           {"fine_step", kFineStep},
+                           {"fine_unstable_ranges", ranges_json(table_fine->unstable)},
+                           {"fine_worst_theta3v", table_fine->worst_theta3},
+                           {"fine_worst_max_real_part", table_fine->worst_max_real}};
   }
 
   const std::string svg = plot_svg(site, sweep, design_pitch);
@@ -378,15 +420,15 @@ void design(const DesignOptions& options) {
   for (const double b : boundaries)
     out << "    stability changes at theta3v = " << fmt("%.4f", b / kDeg) << " deg (bisection)\n";
   if (weakest_fixed)
-    out << "    weakest damped stable point: " << fmt("%.0f", weakest_fixed->theta3 / kDeg) << " deg, zeta "
+    out << "    weakest damped stable point: " << degrees(weakest_fixed->theta3) << " deg, zeta "
         << fmt("%.4f", weakest_fixed->fixed.damping()) << ", lambda " << eigenvalue_text(weakest_fixed->fixed.slowest)
         << "\n";
   out << "  K by LQR at theta3v stable for theta3v in " << ranges_text(scheduled_ranges) << "\n";
   for (const SweepPoint& p : sweep)
     if (p.scheduled.status == LoopStatus::no_lqr)
-      out << "    " << fmt("%.1f", p.theta3 / kDeg) << " deg: no stabilising LQR (" << p.scheduled.message << ")\n";
+      out << "    " << degrees(p.theta3) << " deg: no stabilising LQR (" << p.scheduled.message << ")\n";
   if (weakest_scheduled)
-    out << "    weakest damped stable point: " << fmt("%.0f", weakest_scheduled->theta3 / kDeg) << " deg, zeta "
+    out << "    weakest damped stable point: " << degrees(weakest_scheduled->theta3) << " deg, zeta "
         << fmt("%.4f", weakest_scheduled->scheduled.damping()) << ", lambda "
         << eigenvalue_text(weakest_scheduled->scheduled.slowest) << "\n";
   if (!table.empty()) {
@@ -394,7 +436,17 @@ void design(const DesignOptions& options) {
         stable_ranges(sweep, [](const SweepPoint& p) -> const ClosedLoop& { return *p.table; });
     out << "  schedule table (" << table.theta3.size() << " points, none within "
         << fmt("%.1f", site.controller.schedule_exclusion / kDeg) << " deg of 90 deg, interpolated) stable for "
-        << ranges_text(table_ranges) << "\n";
+        << ranges_text(table_ranges) << " (1 deg grid)\n";
+    out << "    at " << fmt("%.2f", kFineStep / kDeg) << " deg steps: ";
+    if (table_fine->unstable.empty()) {
+      out << "never unstable";
+    } else {
+      out << "unstable on";
+      for (const auto& [lo, hi] : table_fine->unstable)
+        out << " " << fmt("%.2f", lo / kDeg) << " .. " << fmt("%.2f", hi / kDeg) << " deg";
+    }
+    out << "; largest max Re " << fmt("%.5f", table_fine->worst_max_real) << " 1/s at "
+        << fmt("%.2f", table_fine->worst_theta3 / kDeg) << " deg (marginal points left out)\n";
   } else {
     out << "  schedule table: " << table_error << "\n";
   }

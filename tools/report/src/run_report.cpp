@@ -103,6 +103,9 @@ std::string summary_json(const RunDescription& run, const SimulationResult& resu
     j["violations"].push_back({{"kind", v.kind}, {"name", v.name}, {"start", v.start}, {"end", v.end}, {"worst", v.worst}});
   j["violation_count"] = result.violations.size();
   const auto& steps = result.governor_step_seconds;
+  j["governor_holding_steps"] = result.governor_holding_steps;
+  j["stalled_at"] = time_or_null(result.stalled_at);
+  j["stalled_constraint"] = result.stalled_constraint;
   j["governor_step"] = {{"count", steps.size()},
                         {"median", median(steps)},
                         {"max", steps.empty() ? 0.0 : *std::max_element(steps.begin(), steps.end())}};
@@ -263,6 +266,8 @@ std::string terminal_table(const RunDescription& run, const SimulationResult& re
   }
   if (!result.violations.empty()) out << (result.violations.size() > 5 ? ", ...)" : ")");
   out << "\n";
+  if (result.stalled_at >= 0.0)
+    out << "  STALLED at t = " << fixed(result.stalled_at, 2) << " s, limited by constraint " << result.stalled_constraint << "\n";
   if (!result.governor_step_seconds.empty())
     out << "  governor step: median " << fixed(median(result.governor_step_seconds) * 1e6, 2) << " us, max "
         << fixed(*std::max_element(result.governor_step_seconds.begin(), result.governor_step_seconds.end()) * 1e6, 2) << " us\n";

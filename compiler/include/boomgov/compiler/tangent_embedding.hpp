@@ -7,9 +7,11 @@
 //
 // Construction: yaw columns of width w carry exact outer bounds of the image ("cells"); chains of
 // cells are split into runs whose convex hull stands at most `tolerance` (theta3) outside the
-// run's cells; pieces of different obstacles merge where their hull still meets the tolerance.
-// A cell point is within w (theta4) of the image, so a piece point is within
-// sqrt(tolerance^2 + w^2) of the image: the bound max_excess is checked against.
+// cells at every column edge; pieces of different obstacles merge where their hull still meets
+// the tolerance. A cell point is within w (theta4) of the image, and the tolerance is held
+// against the cells of the neighbouring columns too (so that a steep image boundary, a staircase
+// of cells, does not cost one piece per column), so a piece point is within
+// sqrt(tolerance^2 + (2 w)^2) of the image: the bound max_excess is checked against.
 //
 // Plain data in and out; CGAL stays inside the compiler's .cpp files.
 
@@ -56,7 +58,7 @@ struct ObstacleImage {
   // Measured: largest distance in the (theta3, theta4) plane from a point of the boundary of a
   // piece that lists it (or from the middle of an image hole such a piece spans) to the image
   // of the piece's obstacles [rad]. Sampled at every half column, an upper estimate at each
-  // sample; bounded by sqrt(tolerance^2 + column_width^2).
+  // sample; bounded by sqrt(tolerance^2 + (2 column_width)^2).
   double max_excess = 0.0;
   std::size_t piece_count = 0;  // pieces that list it
   bool dropped = false;         // its image is empty within the pitch limits: no pieces
@@ -65,7 +67,7 @@ struct ObstacleImage {
 struct TangentEmbedding {
   std::vector<ObstacleImage> images;  // in the order of the boxes
   std::vector<ConvexPiece> pieces;
-  double column_width = 0.0;  // w = 2 pi / N, N = ceil(2 pi / (tolerance / 4)) [rad]
+  double column_width = 0.0;  // w = 2 pi / N, N = ceil(2 pi / (tolerance / 8)) [rad]
 };
 
 // The inflated boxes must not contain the pivot (the caller reports that as an error).

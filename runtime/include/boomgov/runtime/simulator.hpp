@@ -60,6 +60,9 @@ struct SimulationResult {
   double peak_u3 = 0.0, peak_u4 = 0.0;          // [N m]
   double theta3_min = 0.0, theta3_max = 0.0;    // seen [rad]
   std::vector<double> governor_step_seconds;    // wall time of each governor step
+  int governor_holding_steps = 0;               // steps whose candidate failed the check
+  double stalled_at = -1.0;                     // first time the governor reported stalled [s]
+  int stalled_constraint = -1;                  // the constraint limiting it then
   bool infeasible_start = false;
   bool plant_failed = false;
   std::string failure;
