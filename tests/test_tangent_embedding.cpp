@@ -56,6 +56,7 @@ struct PieceIndex {
 
 struct CoverageCount {
   long random_inside = 0, boundary_inside = 0, misses = 0;
+  long in_any_image = 0, in_any_piece = 0;  // random samples: their ratio estimates the site's area ratio
 };
 
 // Every sample inside a true image must lie in (or on) a piece listing that obstacle.
@@ -83,7 +84,11 @@ CoverageCount check_conservative(const EmbeddingSite& site, const TangentEmbeddi
   std::uniform_real_distribution<double> pitch(s.pitch_min, s.pitch_max), yaw(s.yaw_span_min, s.yaw_span_max);
   for (long i = 0; i < random_samples; ++i) {
     const Vector2 point(pitch(engine), yaw(engine));
+    const long before = count.random_inside;
     for (const Box& box : site.inflated) expect_covered(site, e, index, box, point, count.random_inside, count.misses);
+    count.in_any_image += count.random_inside > before ? 1 : 0;
+    count.in_any_piece += std::any_of(e.pieces.begin(), e.pieces.end(),
+                                      [&](const ConvexPiece& p) { return convex_piece_contains(p.vertices, point); });
   }
   // On each true boundary and just inside it: theta3 ends of the slices at many yaws (an offset
   // keeps them off the column edges), theta4 ends of the slices at many pitches, all copies.
@@ -208,6 +213,8 @@ TEST(TangentEmbedding, MasonSiteIsConservativeAndTight) {
   const CoverageCount c = check_conservative(site, e, 1, 100000, e.column_width / 3.0);
   std::printf("  samples inside an image: %ld random (of 1e5), %ld on/just inside the boundaries; misses %ld\n",
               c.random_inside, c.boundary_inside, c.misses);
+  std::printf("  site area ratio (pieces / images, from the random samples): %.4f\n",
+              static_cast<double>(c.in_any_piece) / static_cast<double>(c.in_any_image));
   EXPECT_EQ(c.misses, 0);
   EXPECT_GT(c.random_inside, 1000);
   EXPECT_GT(c.boundary_inside, 10000);
@@ -247,7 +254,8 @@ TEST(TangentEmbedding, RandomSitesAreConservativeAndTight) {
     expect_tight(e, site.settings);
     if (trial < 3) {
       print_report(("random site " + std::to_string(trial)).c_str(), e, site.settings);
-      std::printf("  samples inside an image: %ld random, %ld boundary\n", c.random_inside, c.boundary_inside);
+      std::printf("  samples inside an image: %ld random, %ld boundary; site area ratio %.4f\n", c.random_inside,
+                  c.boundary_inside, static_cast<double>(c.in_any_piece) / static_cast<double>(c.in_any_image));
       expect_vertices_near_image(site, e);
     }
   }
@@ -261,8 +269,9 @@ TEST(TangentEmbedding, HundredBoxSite) {
   std::printf("100-box site embedded in %.3f s: %zu pieces\n", seconds_since(t0), e.pieces.size());
   expect_well_formed(site, e);
   const CoverageCount c = check_conservative(site, e, 5, 100000, e.column_width);
-  std::printf("  samples inside an image: %ld random, %ld boundary; misses %ld\n", c.random_inside,
-              c.boundary_inside, c.misses);
+  std::printf("  samples inside an image: %ld random, %ld boundary; misses %ld; site area ratio %.4f\n",
+              c.random_inside, c.boundary_inside, c.misses,
+              static_cast<double>(c.in_any_piece) / static_cast<double>(c.in_any_image));
   EXPECT_EQ(c.misses, 0);
   expect_tight(e, site.settings);
   double worst = 0.0, ratio = 0.0;

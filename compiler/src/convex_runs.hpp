@@ -14,16 +14,24 @@ namespace boomgov {
 // no repeated or collinear vertices.
 std::vector<Vector2> convex_hull(const std::vector<Vector2>& points);
 
-// How far (theta3) the hull stands outside the cells, measured where it cannot mislead on a
-// steep image boundary: at each column edge, the hull's slice against the union of the two cells
-// that share that edge (a staircase of cells has its hull's chord through the outer corners);
-// inside a column, gaps between its cells (merged obstacles) against the hull's whole slice
-// over the column. +inf where the hull spans a column without cells. Cells sorted by column.
+// How far (theta3) a convex polygon over cells stands outside them, measured where it cannot
+// mislead on a steep image boundary: at each column edge, the polygon's slice against the union
+// of the two cells that share that edge (a staircase of cells has its hull's chord through the
+// outer corners); at a vertex inside column k, against the cells of columns k-1..k+1; inside a
+// column, gaps between its cells (merged obstacles) against the polygon's whole slice over the
+// column. +inf where the polygon spans a column without cells. Cells sorted by column and lo.
 //
-// A hull point in column k is then within `excess` (theta3) of the cells of columns k-1..k+1,
-// whose union is an interval on a chain, and a cell point is within one column (theta4) of the
-// image: the piece stands at most sqrt(excess^2 + (2 w)^2) outside the image.
+// Between those points the polygon's slice ends are linear, so a polygon point in column k is
+// within `excess` (theta3) of the cells of columns k-1..k+1, whose union is an interval on a
+// chain, and a cell point is within one column (theta4) of the image: the piece stands at most
+// sqrt(excess^2 + (2 w)^2) outside the image.
 double hull_excess(const std::vector<Vector2>& hull, const std::vector<Cell>& cells, double column_width);
+
+// Fewer vertices, growing only outward: an edge goes when its two neighbours, extended, meet
+// with the result still within `tolerance` of the cells (as hull_excess measures it); the least
+// outward step first. Returns a counter-clockwise convex polygon containing the input.
+std::vector<Vector2> simplify_outward(const std::vector<Vector2>& polygon, const std::vector<Cell>& cells,
+                                      double column_width, double tolerance);
 
 // Consecutive cells chain[first, first + count) whose hull stands at most `tolerance` outside
 // them.

@@ -3,7 +3,6 @@
 
 #include <iterator>
 
-#include <CGAL/Boolean_set_operations_2.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Polygon_2.h>
 #include <CGAL/Polygon_set_2.h>
@@ -80,12 +79,6 @@ double union_area(const std::vector<std::vector<Vector2>>& polygons) {
     for (auto h = part.holes_begin(); h != part.holes_end(); ++h) area += h->area();  // clockwise: negative
   }
   return CGAL::to_double(area);
-}
-
-bool polygons_intersect(const std::vector<Vector2>& a, const std::vector<Vector2>& b) {
-  Polygon pa, pb;
-  if (!to_cgal(a, pa) || !to_cgal(b, pb)) return false;
-  return CGAL::do_intersect(pa, pb);
 }
 
 double signed_area(const std::vector<Vector2>& polygon) {

@@ -16,9 +16,6 @@ std::vector<ImageOutline> polygon_union(const std::vector<std::vector<Vector2>>&
 // Area of the union of simple polygons.
 double union_area(const std::vector<std::vector<Vector2>>& polygons);
 
-// The two counter-clockwise convex polygons share a point (closed sets).
-bool polygons_intersect(const std::vector<Vector2>& a, const std::vector<Vector2>& b);
-
 // Signed area (positive counter-clockwise).
 double signed_area(const std::vector<Vector2>& polygon);
 

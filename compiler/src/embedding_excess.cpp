@@ -111,15 +111,15 @@ double piece_excess(const std::vector<Vector2>& vertices, const std::vector<Cell
     const long column_hi = floor_div(i, 2) + 1, column_lo = ((i % 2 == 0) ? column_hi - 2 : column_hi - 1) - 1;
     const auto first = std::lower_bound(sorted.begin(), sorted.end(), column_lo,
                                         [](const Cell& c, long k) { return c.column < k; });
+    // Only the largest estimate matters: a sample stops as soon as it is known not to raise it.
     for (double x : queries) {
       double d = distance_to(here, x);
-      if (d == 0.0) continue;
-      for (long m = -kNeighbourLines; m <= kNeighbourLines; ++m) {
+      for (long m = -kNeighbourLines; m <= kNeighbourLines && d > worst; ++m) {
         if (m == 0) continue;
         d = std::min(d, std::hypot(static_cast<double>(m) * step, distance_to(slice_at(i + m), x)));
       }
       auto probe = [&](std::size_t obstacle, double x_probe) {
-        if (std::abs(x_probe - x) >= d) return;
+        if (d <= worst || std::abs(x_probe - x) >= d) return;
         const double dy = yaw_distance(yaw_slice(images[obstacle], x_probe), y);
         d = std::min(d, std::hypot(x_probe - x, dy));
       };

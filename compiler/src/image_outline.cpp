@@ -1,6 +1,7 @@
 #include "image_outline.hpp"
 
 #include <array>
+#include <cmath>
 
 #include "image_columns.hpp"
 
@@ -11,18 +12,55 @@ struct Strip {
   std::vector<double> y, lo, hi;
 };
 
+// Douglas-Peucker on one side x(y) of a strip over lines [first, last]: marks the lines to keep
+// so that the chord between kept lines is within kOutlineDeviation of every line between.
+void thin(const std::vector<double>& y, const std::vector<double>& x, std::size_t first, std::size_t last,
+          std::vector<char>& keep) {
+  if (last <= first + 1) return;
+  double worst = 0.0;
+  std::size_t at = first;
+  for (std::size_t i = first + 1; i < last; ++i) {
+    const double chord = x[first] + (x[last] - x[first]) * (y[i] - y[first]) / (y[last] - y[first]);
+    const double d = std::abs(x[i] - chord);
+    if (d > worst) {
+      worst = d;
+      at = i;
+    }
+  }
+  if (worst <= kOutlineDeviation) return;
+  keep[at] = 1;
+  thin(y, x, first, at, keep);
+  thin(y, x, at, last, keep);
+}
+
 // Counter-clockwise (x = theta3, y = theta4): along the bottom, up the right (hi) side, back
 // along the top and down the left (lo) side. A zero-width line inside splits the strip so that
 // every polygon stays simple.
 void emit(const Strip& strip, std::vector<std::vector<Vector2>>& out) {
   std::size_t begin = 0;
   const std::size_t n = strip.y.size();
+  std::vector<char> keep_lo(n, 0), keep_hi(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (strip.hi[i] - strip.lo[i] < 4.0 * kOutlineDeviation) keep_lo[i] = keep_hi[i] = 1;
   while (begin + 1 < n) {
     std::size_t end = begin + 1;
     while (end + 1 < n && strip.lo[end] < strip.hi[end]) ++end;
+    keep_lo[begin] = keep_hi[begin] = keep_lo[end] = keep_hi[end] = 1;
+    // Thin between lines that must stay.
+    for (auto* side : {&keep_lo, &keep_hi}) {
+      const std::vector<double>& x = side == &keep_lo ? strip.lo : strip.hi;
+      std::size_t anchor = begin;
+      for (std::size_t i = begin + 1; i <= end; ++i) {
+        if (!(*side)[i]) continue;
+        thin(strip.y, x, anchor, i, *side);
+        anchor = i;
+      }
+    }
     std::vector<Vector2> polygon;
-    for (std::size_t i = begin; i <= end; ++i) polygon.emplace_back(strip.hi[i], strip.y[i]);
-    for (std::size_t i = end + 1; i-- > begin;) polygon.emplace_back(strip.lo[i], strip.y[i]);
+    for (std::size_t i = begin; i <= end; ++i)
+      if (keep_hi[i]) polygon.emplace_back(strip.hi[i], strip.y[i]);
+    for (std::size_t i = end + 1; i-- > begin;)
+      if (keep_lo[i]) polygon.emplace_back(strip.lo[i], strip.y[i]);
     out.push_back(std::move(polygon));
     begin = end;
   }

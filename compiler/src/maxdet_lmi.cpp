@@ -401,7 +401,8 @@ MaxDetResult solve_max_det(const MaxDetProblem& problem) {
     double upper_bound = std::numeric_limits<double>::infinity();  // on max log det
     double gap = std::numeric_limits<double>::infinity();
   };
-  std::optional<Centre> best;
+  std::vector<Centre> centres;
+  double best_gap = std::numeric_limits<double>::infinity();
   bool reached_target = false;
   std::string stop_reason;
   while (true) {
@@ -415,9 +416,10 @@ MaxDetResult solve_max_det(const MaxDetProblem& problem) {
     }
     Centre current{x, mu, outcome.decrement, dual_upper_bound(problem, to_q(x)), 0.0};
     current.gap = current.upper_bound - log_det_q(x);
-    if (!best || current.gap < best->gap) {
-      best = current;
-    } else if (current.gap > 4.0 * best->gap) {
+    centres.push_back(current);
+    if (current.gap < best_gap) {
+      best_gap = current.gap;
+    } else if (current.gap > 4.0 * best_gap) {
       stop_reason = "rounding limits the duality gap";
       break;
     }
@@ -445,54 +447,66 @@ MaxDetResult solve_max_det(const MaxDetProblem& problem) {
     mu = next_mu;
   }
   result.newton_iterations = iterations;
-  if (!best || !std::isfinite(best->upper_bound)) {
-    result.message = "no central point with a dual bound found: " + stop_reason;
-    return result;
-  }
 
-  // The optimum makes the Lyapunov LMI singular, so the central point's slack
-  // can sit near rounding level. Blend towards the start Q0, whose slack is
-  // -(A' Q0 + Q0 A'^T) = scale * I, until the slack is kLyapunovMargin relative
-  // to |A'| |Q|, but spend at most kMarginShareOfGap of the gap on it: by
-  // concavity the blend loses at most theta (log det Qc - log det Q0). In
-  // ill-conditioned problems (huge Lyapunov multiplier) the margin stays
-  // smaller; the certificate reports the slack actually achieved.
-  const MatrixXd central = to_q(best->x);
-  const double wanted_slack = kLyapunovMargin * shifted.norm() * central.norm();
-  const double central_slack =
-      -max_symmetric_eigenvalue(shifted * central + central * shifted.transpose());
-  double theta = 0.0;
-  if (central_slack < wanted_slack && scale > wanted_slack) {
-    const double affordable =
-        kMarginShareOfGap * best->gap / std::max(1e-300, log_det_q(best->x) - log_det_w2);
-    theta = std::min({kMaxBlend, affordable, 2.0 * (wanted_slack - central_slack) / (scale - central_slack)});
-  }
-  result.Q = symmetrized((1.0 - theta) * central + theta * Q0);
-  result.log_det = log_det_if_positive(result.Q).value_or(-std::numeric_limits<double>::infinity());
-  result.certificate = evaluate_certificate(problem, result.Q);
-  result.certificate.duality_gap = std::max(0.0, best->upper_bound - result.log_det);
-  result.certificate.newton_decrement = best->decrement;
-  const double centre_mu = best->mu;
+  // The optimum makes the Lyapunov LMI singular, so a central point's slack can
+  // sit near rounding level. Blend towards the start Q0, whose slack is
+  // -(A' Q0 + Q0 A'^T) = scale * I, aiming at kLyapunovMargin relative to
+  // |A'| |Q| but spending at most kMarginShareOfGap of the gap: by concavity the
+  // blend loses at most theta (log det Qc - log det Q0). In ill-conditioned
+  // problems (huge Lyapunov multiplier) the margin stays smaller; the
+  // certificate reports the slack actually achieved.
+  auto finish = [&](const Centre& centre) {
+    const MatrixXd central = to_q(centre.x);
+    const double wanted_slack = kLyapunovMargin * shifted.norm() * central.norm();
+    const double central_slack = -max_symmetric_eigenvalue(shifted * central + central * shifted.transpose());
+    double theta = 0.0;
+    if (central_slack < wanted_slack && scale > wanted_slack) {
+      const double affordable =
+          kMarginShareOfGap * centre.gap / std::max(1e-300, log_det_q(centre.x) - log_det_w2);
+      const double needed = 2.0 * (wanted_slack - central_slack) / (scale - central_slack);
+      theta = std::min({kMaxBlend, affordable, needed});
+    }
+    MaxDetResult candidate;
+    candidate.Q = symmetrized((1.0 - theta) * central + theta * Q0);
+    candidate.log_det = log_det_if_positive(candidate.Q).value_or(-std::numeric_limits<double>::infinity());
+    candidate.certificate = evaluate_certificate(problem, candidate.Q);
+    candidate.certificate.duality_gap = std::max(0.0, centre.upper_bound - candidate.log_det);
+    candidate.certificate.newton_decrement = centre.decrement;
+    candidate.newton_iterations = iterations;
+    return candidate;
+  };
+  auto violation = [](const MaxDetCertificate& c) -> std::string {
+    if (!(c.lyapunov_max_eigenvalue <= 0.0)) return "Lyapunov LMI has a positive eigenvalue after rounding";
+    if (!(c.bound_margin >= 0.0)) return "direction bound exceeded after rounding";
+    if (!(c.q_max_margin >= 0.0)) return "Q exceeds q_max I after rounding";
+    if (!(c.q_min_eigenvalue > 0.0)) return "Q is not positive definite";
+    if (!std::isfinite(c.duality_gap)) return "no dual bound";
+    return {};
+  };
 
-  const MaxDetCertificate& c = result.certificate;
-  const double accepted_gap = kAcceptedGap * (1.0 + std::abs(result.log_det));
-  if (!(c.lyapunov_max_eigenvalue <= 0.0)) {
-    result.message = "certificate violated: Lyapunov LMI has a positive eigenvalue after rounding";
-  } else if (!(c.bound_margin >= 0.0)) {
-    result.message = "certificate violated: direction bound exceeded after rounding";
-  } else if (!(c.q_max_margin >= 0.0)) {
-    result.message = "certificate violated: Q exceeds q_max I after rounding";
-  } else if (!(c.q_min_eigenvalue > 0.0)) {
-    result.message = "certificate violated: Q is not positive definite";
-  } else if (!(c.duality_gap <= accepted_gap)) {
-    result.message = "duality gap " + format_number(c.duality_gap) + " too large at mu = " + format_number(centre_mu) +
-                     (reached_target ? "" : " (" + stop_reason + ")");
-  } else {
-    result.ok = true;
-    result.message = "optimal within duality gap " + format_number(c.duality_gap) + " after " +
-                     std::to_string(iterations) + " Newton iterations" +
-                     (reached_target ? "" : "; stopped at mu = " + format_number(centre_mu) + ": " + stop_reason);
+  // The centre with the smallest gap whose certificate survives rounding.
+  std::vector<std::size_t> order(centres.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return centres[a].gap < centres[b].gap; });
+  std::string first_violation;
+  for (std::size_t index : order) {
+    MaxDetResult candidate = finish(centres[index]);
+    const std::string problem_found = violation(candidate.certificate);
+    if (!problem_found.empty()) {
+      if (first_violation.empty()) first_violation = problem_found;
+      continue;
+    }
+    const double centre_mu = centres[index].mu;
+    const double gap = candidate.certificate.duality_gap;
+    const std::string how = " after " + std::to_string(iterations) + " Newton iterations" +
+                            (reached_target ? "" : "; stopped at mu = " + format_number(mu) + ": " + stop_reason) +
+                            (index + 1 == centres.size() ? "" : "; returned the centre at mu = " + format_number(centre_mu));
+    candidate.ok = gap <= kAcceptedGap * (1.0 + std::abs(candidate.log_det));
+    candidate.message = (candidate.ok ? "optimal within duality gap " : "duality gap too large: ") + format_number(gap) + how;
+    return candidate;
   }
+  result.message = centres.empty() ? "no central point found: " + stop_reason
+                                   : "certificate violated at every central point: " + first_violation;
   return result;
 }
 

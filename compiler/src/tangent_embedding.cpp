@@ -58,8 +58,10 @@ void validate(const EmbeddingSettings& s) {
 }
 
 // Separating-axis test in doubles: false only if an edge of one counter-clockwise convex
-// polygon separates it from the other. A cheap filter before the exact test.
-bool may_intersect(const std::vector<Vector2>& a, const std::vector<Vector2>& b) {
+// polygon separates it from the other (with a rounding margin, so touching counts as meeting).
+// It only proposes a merge, which the tolerance check then decides, so it needs no exact
+// arithmetic: CGAL's exact do_intersect cost 0.2 ms a pair, half the 100-box compile.
+bool polygons_meet(const std::vector<Vector2>& a, const std::vector<Vector2>& b) {
   for (const auto* p : {&a, &b}) {
     const auto& poly = *p;
     const auto& other = p == &a ? b : a;
@@ -99,7 +101,7 @@ void merge_overlapping(std::vector<WorkPiece>& pieces, double column_width, doub
         WorkPiece& q = pieces[qi];
         if (!q.alive || !(dirty[pi] || dirty[qi] || next_dirty[pi] || next_dirty[qi])) continue;
         if (q.obstacles == p.obstacles || q.x_lo > p.x_hi || p.x_lo > q.x_hi) continue;
-        if (!may_intersect(p.hull, q.hull) || !polygons_intersect(p.hull, q.hull)) continue;
+        if (!polygons_meet(p.hull, q.hull)) continue;
         points = p.hull;
         points.insert(points.end(), q.hull.begin(), q.hull.end());
         std::vector<Vector2> hull = convex_hull(points);
@@ -107,7 +109,7 @@ void merge_overlapping(std::vector<WorkPiece>& pieces, double column_width, doub
         cells.reserve(p.cells.size() + q.cells.size());
         std::merge(p.cells.begin(), p.cells.end(), q.cells.begin(), q.cells.end(), std::back_inserter(cells), by_column);
         if (hull_excess(hull, cells, column_width) > tolerance) continue;
-        p.hull = std::move(hull);
+        p.hull = simplify_outward(hull, cells, column_width, tolerance);
         p.cells = std::move(cells);
         std::vector<std::size_t> obstacles;
         std::set_union(p.obstacles.begin(), p.obstacles.end(), q.obstacles.begin(), q.obstacles.end(),
@@ -197,9 +199,9 @@ TangentEmbedding embed_obstacles(const EmbeddingSettings& settings, const std::v
         for (Run& run : split_into_runs(chain, w, settings.tolerance)) {
           WorkPiece piece;
           piece.obstacles = {i};
-          piece.hull = std::move(run.hull);
           piece.cells.assign(chain.begin() + static_cast<long>(run.first),
                              chain.begin() + static_cast<long>(run.first + run.count));
+          piece.hull = simplify_outward(run.hull, piece.cells, w, settings.tolerance);
           base.push_back(std::move(piece));
         }
       }

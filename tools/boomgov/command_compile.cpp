@@ -64,7 +64,7 @@ void compile(const CompileOptions& options) {
   if (show_progress) std::fprintf(stderr, "\n");
   for (const std::string& w : report.warnings) std::cerr << "boomgov: warning: " << w << "\n";
   std::vector<std::pair<std::string, std::string>> files{{options.output, serialize_artifact(artifact)}};
-  if (!options.svg.empty()) files.push_back({options.svg, report::embedding_svg(report::embedding_view(artifact))});
+  if (!options.svg.empty()) files.push_back({options.svg, report::render_embedding_svg(report::embedding_view(artifact))});
   write_files("", files);
   if (!options.quiet) print_report(artifact, report);
   std::cout << "  wrote " << options.output << (options.svg.empty() ? "" : " and " + options.svg) << "\n";

@@ -95,7 +95,7 @@ std::vector<double> pitch_grid(double lo, double hi) {
   return grid;
 }
 
-// The pitch between a and b where the fixed K stops being stable (bisection to 1e-9 rad).
+// The pitch between a and b where the stability of the loop with K changes (bisection to 1e-9 rad).
 double stability_boundary(const CraneModel& model, const Matrix28& K, double a, double b) {
   const bool stable_at_a = closed_loop(model, a, K).stable();
   for (int i = 0; i < 60 && std::abs(b - a) > 1e-9; ++i) {
@@ -445,7 +445,7 @@ void design(const DesignOptions& options) {
       for (const auto& [lo, hi] : table_fine->unstable)
         out << " " << fmt("%.2f", lo / kDeg) << " .. " << fmt("%.2f", hi / kDeg) << " deg";
     }
-    out << "; largest max Re " << fmt("%.5f", table_fine->worst_max_real) << " 1/s at "
+    out << "; largest max Re " << fmt("%.2e", table_fine->worst_max_real) << " 1/s at "
         << fmt("%.2f", table_fine->worst_theta3 / kDeg) << " deg (marginal points left out)\n";
   } else {
     out << "  schedule table: " << table_error << "\n";

@@ -5,6 +5,7 @@
 
 #include "artifact_source.hpp"
 #include "boomgov/compiler/site_loader.hpp"
+#include "boomgov/report/embedding_view.hpp"
 #include "boomgov/report/run_report.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
 #include "commands.hpp"
@@ -51,9 +52,11 @@ void run(const RunOptions& options) {
   report::RunDescription description{artifact.site_name, scenario->name, options.governor, options.plant, artifact.limits,
                                      scenario->duration};
   if (options.gain_schedule) description.governor += " (gain scheduled)";
-  const std::vector<std::string> figures{"time_series.svg", "operational_space.svg"};
+  const std::vector<std::string> figures{"joint_space.svg", "time_series.svg", "operational_space.svg"};
   write_files(options.output, {{"trajectory.csv", report::trajectory_csv(result)},
                                {"summary.json", report::summary_json(description, result)},
+                               {"joint_space.svg", report::joint_space_svg(artifact, *scenario, result,
+                                                   description.site + " / " + description.scenario + " - joint space, governor " + description.governor)},
                                {"time_series.svg", report::time_series_svg(description, result)},
                                {"operational_space.svg", report::operational_space_svg(description, result)},
                                {"report.html", report::report_html(description, result, figures)}});

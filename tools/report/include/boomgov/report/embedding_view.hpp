@@ -1,0 +1,21 @@
+#pragma once
+// The embedding pictures of a compiled artifact: what `boomgov compile --svg` writes, and the
+// joint-space figure of a run (its trajectory and applied reference over the embedding).
+
+#include <string>
+
+#include "boomgov/report/embedding_figure.hpp"
+#include "boomgov/runtime/artifact.hpp"
+#include "boomgov/runtime/simulator.hpp"
+
+namespace boomgov::report {
+
+// The artifact's obstacles, pieces and limits, with the points of `scenario` (or, if null, of
+// every scenario).
+EmbeddingFigureData embedding_view(const Artifact& artifact, const Scenario* scenario = nullptr);
+
+// theta4 [deg] across, theta3 [deg] up: the embedding with the run's (theta3, theta4) and v.
+std::string joint_space_svg(const Artifact& artifact, const Scenario& scenario, const SimulationResult& result,
+                            const std::string& title);
+
+}  // namespace boomgov::report

@@ -1,0 +1,80 @@
+#include "boomgov/report/embedding_view.hpp"
+
+#include <algorithm>
+#include <numbers>
+
+namespace boomgov::report {
+
+EmbeddingFigureData embedding_view(const Artifact& artifact, const Scenario* scenario) {
+  EmbeddingFigureData data;
+  data.title = artifact.site_name + " - tangent embedding (" + std::to_string(artifact.polygons.size()) + " convex polygons)";
+  data.boom_length = artifact.crane.boom_length;
+  data.rope_length = artifact.crane.rope_length;
+  data.pitch_min = artifact.limits.theta3_min;
+  data.pitch_max = artifact.limits.theta3_max;
+  for (const LinearConstraint& c : artifact.constraints) {
+    if (c.kind == "yaw_min") data.yaw_min = -c.d;
+    if (c.kind == "yaw_max") data.yaw_max = c.d;
+    if (c.kind == "ground" || c.kind == "pitch_max") data.pitch_max = std::min(data.pitch_max, c.d);
+  }
+  if (artifact.limits.ground_z > -1e8) data.ground_z = artifact.limits.ground_z;
+  for (const ObstacleRecord& o : artifact.obstacles) {
+    EmbeddingFigureObstacle f;
+    f.name = o.box.name;
+    f.original = o.box;
+    f.inflated = o.inflated;
+    f.dropped = o.dropped;
+    for (const ImageOutlineData& ring : o.outline) {
+      f.boundary.push_back(ring.outer);
+      for (const auto& hole : ring.holes) f.boundary.push_back(hole);
+    }
+    data.obstacles.push_back(std::move(f));
+  }
+  for (const PolygonConstraint& p : artifact.polygons) data.pieces.push_back({p.obstacles, p.vertices});
+  auto add_points = [&](const Scenario& s) {
+    const std::string prefix = scenario == nullptr && artifact.scenarios.size() > 1 ? s.name + ": " : "";
+    data.points.push_back({prefix + "start", Vector2(s.initial_state(2), s.initial_state(3))});
+    for (std::size_t r = 0; r < s.references.size(); ++r)
+      data.points.push_back({prefix + "reference " + std::to_string(r + 1), s.references[r].target});
+  };
+  if (scenario != nullptr) add_points(*scenario);
+  else
+    for (const Scenario& s : artifact.scenarios) add_points(s);
+  return data;
+}
+
+std::string joint_space_svg(const Artifact& artifact, const Scenario& scenario, const SimulationResult& result,
+                            const std::string& title) {
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  EmbeddingFigureData data = embedding_view(artifact, &scenario);
+  data.title = title;
+  double lo = 1e300, hi = -1e300;
+  for (const TrajectorySample& s : result.samples) {
+    lo = std::min({lo, s.x(3), s.applied(1)});
+    hi = std::max({hi, s.x(3), s.applied(1)});
+  }
+  if (!result.samples.empty()) data.yaw_view = std::make_pair(lo - 0.35, hi + 0.35);
+  Panel panel = joint_space_panel(data);
+  Series state, applied;
+  state.label = "(theta4, theta3) of the crane";
+  state.style = {"#1f77b4", 2.0, "", 1.0};
+  applied.label = "applied reference v";
+  applied.style = {"#2ca02c", 1.5, "5 3", 1.0};
+  for (const TrajectorySample& s : result.samples) {
+    state.x.push_back(s.x(3) * kDeg);
+    state.y.push_back(s.x(2) * kDeg);
+    applied.x.push_back(s.applied(1) * kDeg);
+    applied.y.push_back(s.applied(0) * kDeg);
+  }
+  panel.series.push_back(state);
+  panel.series.push_back(applied);
+  Figure figure;
+  figure.title = title;
+  figure.columns = 1;
+  figure.panel_width = 1100;
+  figure.panel_height = 620;
+  figure.panels.push_back(panel);
+  return render_svg(figure);
+}
+
+}  // namespace boomgov::report
