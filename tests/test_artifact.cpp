@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <cctype>
 #include <fstream>
 
 #include "boomgov/compiler/compile_site.hpp"
@@ -61,9 +62,10 @@ TEST(Artifact, TruncatedIsRefused) {
 
 TEST(Artifact, CorruptNumberIsRefused) {
   std::string text = serialize_artifact(paper_artifact());
-  const auto at = text.find("\"d\": ");
+  auto at = text.find("\"d\": ");
   ASSERT_NE(at, std::string::npos);
-  text.insert(at + 5, "1");  // still valid JSON, different number
+  while (!std::isdigit(static_cast<unsigned char>(text[at]))) ++at;
+  text[at] = text[at] == '7' ? '3' : '7';  // still valid JSON, a different number
   Artifact out;
   std::string error;
   EXPECT_FALSE(parse_artifact(text, "a.json", out, error));

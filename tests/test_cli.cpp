@@ -80,8 +80,8 @@ TEST_F(Cli, MissingSiteIsRefused) {
 
 TEST_F(Cli, ReferenceInsideAnObstacleIsRefused) {
   std::string text = read(site_);
-  // (100 deg, 10 deg) puts the load over the wall, below its top.
-  text.replace(text.find("[88 deg, -58 deg]"), 17, "[100 deg, 10 deg]");
+  // (110 deg, 60 deg) hangs the load beside the wall's top, inside it.
+  text.replace(text.find("[88 deg, -58 deg]"), 17, "[110 deg, 60 deg]");
   std::ofstream(site_) << text;
   const Result r = boomgov("compile " + site_.string() + " -o " + (dir_ / "a.json").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;

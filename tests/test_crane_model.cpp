@@ -50,6 +50,28 @@ TEST_P(BothKinematics, MdotMinusTwoCIsSkewSymmetric) {
   }
 }
 
+TEST_P(BothKinematics, CoriolisMatrixIsTheChristoffelFormOfM) {
+  // C_ij = sum_k 1/2 (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i) qd_k, with dM/dq by central differences:
+  // pins C itself, not only C qd (a workless term would pass the energy and skew tests).
+  std::mt19937 rng(7);
+  std::normal_distribution<double> rate(0.0, 1.0);
+  for (int n = 0; n < 100; ++n) {
+    const Vector4 q = random_configuration(rng);
+    const Vector4 qd(rate(rng), rate(rng), rate(rng), rate(rng));
+    Matrix4 dM[4];
+    for (int k = 0; k < 4; ++k) {
+      Vector4 e = Vector4::Zero();
+      e(k) = 1e-6;
+      dM[k] = (mass_matrix(model, q + e) - mass_matrix(model, q - e)) / 2e-6;
+    }
+    Matrix4 C = Matrix4::Zero();
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j)
+        for (int k = 0; k < 4; ++k) C(i, j) += 0.5 * (dM[k](i, j) + dM[j](i, k) - dM[i](j, k)) * qd(k);
+    EXPECT_LT((C - coriolis_matrix(model, q, qd)).norm(), 1e-6 * (1.0 + C.norm())) << "at sample " << n;
+  }
+}
+
 TEST_P(BothKinematics, CoriolisMatrixMatchesTheDynamics) {
   // C(q, qd) qd + g(q) from the matrices equals what state_derivative integrates.
   std::mt19937 rng(3);
@@ -221,12 +243,21 @@ TEST(Lqr, GainScheduleStabilisesEveryGridPointAndInterpolates) {
   const CraneModel model{CraneParameters{}, PlantModel::exact};
   GainSchedule schedule;
   std::string error;
-  ASSERT_TRUE(design_gain_schedule(model, LqrWeights{}, 10 * kDeg, 160 * kDeg, 31, 2 * kDeg, schedule, error)) << error;
+  ASSERT_TRUE(design_gain_schedule(model, LqrWeights{}, 10 * kDeg, 160 * kDeg, 57, 2 * kDeg, schedule, error)) << error;
   for (std::size_t i = 0; i < schedule.theta3.size(); ++i) {
     EXPECT_GT(std::abs(schedule.theta3[i] - std::numbers::pi / 2), 2 * kDeg - 1e-12);
     const Linearization lin = linearize_at_equilibrium(model, Vector2(schedule.theta3[i], 0.0));
     EXPECT_LT(Eigen::EigenSolver<Matrix8>(lin.A - lin.B * schedule.gains[i]).eigenvalues().real().maxCoeff(), 0.0);
     EXPECT_LT((interpolate_gain(schedule, schedule.theta3[i]) - schedule.gains[i]).norm(), 1e-12);
+  }
+  // Between the nodes too: the interpolated gain stabilises every pitch but 90 deg, where the
+  // radial swing is out of the pitch torque's reach for any K (marginal, not unstable).
+  for (double deg = 10.0; deg <= 160.0; deg += 0.01) {
+    if (std::abs(deg - 90.0) < 0.005) continue;
+    const Linearization lin = linearize_at_equilibrium(model, Vector2(deg * kDeg, 0.0));
+    const double max_real =
+        Eigen::EigenSolver<Matrix8>(lin.A - lin.B * interpolate_gain(schedule, deg * kDeg)).eigenvalues().real().maxCoeff();
+    ASSERT_LT(max_real, 0.0) << "interpolated gain unstable at " << deg << " deg";
   }
   const double mid = 0.5 * (schedule.theta3[0] + schedule.theta3[1]);
   EXPECT_LT((interpolate_gain(schedule, mid) - 0.5 * (schedule.gains[0] + schedule.gains[1])).norm(), 1e-9);

@@ -86,8 +86,8 @@ TEST(Inflate, ContainsTheHorizontalMinkowskiSum) {
 // The rest rope [tip - l e_z, tip] meets the inflated box, by sampling the rope.
 bool rope_meets_box(double L, double l, const Box& box, double theta3, double theta4) {
   const Vector3 tip(L * std::sin(theta3) * std::cos(theta4), L * std::sin(theta3) * std::sin(theta4), L * std::cos(theta3));
-  for (int k = 0; k <= 4000; ++k)
-    if (signed_distance(box, tip - Vector3(0.0, 0.0, l * k / 4000.0)) <= 0.0) return true;
+  for (int k = 0; k <= 500; ++k)  // 2 mm steps: every box here is thicker
+    if (signed_distance(box, tip - Vector3(0.0, 0.0, l * k / 500.0)) <= 0.0) return true;
   return false;
 }
 

@@ -274,17 +274,29 @@ TEST(TangentEmbedding, HundredBoxSite) {
               static_cast<double>(c.in_any_piece) / static_cast<double>(c.in_any_image));
   EXPECT_EQ(c.misses, 0);
   expect_tight(e, site.settings);
-  double worst = 0.0, ratio = 0.0;
-  std::size_t kept = 0, merged = 0;
+  // Per obstacle, the area ratio means something only where no merged piece adds another
+  // obstacle's image to its pieces.
+  std::map<std::string, bool> in_merge;
+  std::size_t merged = 0;
+  for (const ConvexPiece& p : e.pieces) {
+    merged += p.obstacles.size() > 1 ? 1 : 0;
+    if (p.obstacles.size() > 1)
+      for (const std::string& name : p.obstacles) in_merge[name] = true;
+  }
+  double worst = 0.0, ratio = 0.0, worst_ratio = 0.0;
+  std::size_t kept = 0, alone = 0;
   for (const ObstacleImage& im : e.images) {
     if (im.dropped) continue;
-    worst = std::max(worst, im.max_excess);
-    ratio += im.polygon_area / im.image_area;
     ++kept;
+    worst = std::max(worst, im.max_excess);
+    if (in_merge[im.name]) continue;
+    ratio += im.polygon_area / im.image_area;
+    worst_ratio = std::max(worst_ratio, im.polygon_area / im.image_area);
+    ++alone;
   }
-  for (const ConvexPiece& p : e.pieces) merged += p.obstacles.size() > 1 ? 1 : 0;
-  std::printf("  %zu obstacles kept, mean area ratio %.4f, worst max_excess %.4f deg, %zu merged pieces\n", kept,
-              ratio / static_cast<double>(kept), worst * 180 / kPi, merged);
+  std::printf("  %zu obstacles kept, %zu merged pieces; without a merge (%zu): mean area ratio %.4f, worst %.4f; "
+              "worst max_excess %.4f deg\n",
+              kept, merged, alone, ratio / static_cast<double>(alone), worst_ratio, worst * 180 / kPi);
 }
 
 TEST(TangentEmbedding, ObstacleBehindTheCraneIsNotCutAtPi) {

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
-#include <set>
+#include <algorithm>
+#include <initializer_list>
+#include <string_view>
 #include <sstream>
 
 #include "boomgov/runtime/content_hash.hpp"
@@ -28,18 +30,22 @@ struct Context {
   throw InputError(out.str());
 }
 
-// A YAML mapping whose keys must all be known: unknown keys are refused when finish() runs.
+// A YAML mapping whose keys must all be known: an unknown key (a misspelt one) is refused
+// before anything is read, so it is reported rather than the required field it hides.
 class Mapping {
  public:
-  Mapping(const Context& ctx, const YAML::Node& node, std::string path) : ctx_(ctx), node_(node), path_(std::move(path)) {
+  Mapping(const Context& ctx, const YAML::Node& node, std::string path, std::initializer_list<std::string_view> allowed)
+      : ctx_(ctx), node_(node), path_(std::move(path)) {
     if (!node.IsMap()) fail(ctx, node, path_.empty() ? "(top level)" : path_, "must be a mapping of fields");
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) fail(ctx_, kv.first, field(key), "unknown field");
+    }
   }
   bool has(const std::string& key) {
-    seen_.insert(key);
     return node_[key].IsDefined() && !node_[key].IsNull();
   }
   YAML::Node get(const std::string& key) {
-    seen_.insert(key);
     return node_[key];
   }
   YAML::Node required(const std::string& key) {
@@ -47,19 +53,12 @@ class Mapping {
     return node_[key];
   }
   std::string field(const std::string& key) const { return path_.empty() ? key : path_ + '.' + key; }
-  void finish() const {
-    for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
-      if (!seen_.count(key)) fail(ctx_, kv.first, field(key), "unknown field");
-    }
-  }
   const Context& context() const { return ctx_; }
 
  private:
   const Context& ctx_;
   YAML::Node node_;
   std::string path_;
-  std::set<std::string> seen_;
 };
 
 // A number, finite; angles may be written "59 deg" or "1.03 rad" (a bare number is radians).
@@ -75,6 +74,8 @@ double number(const Context& ctx, const YAML::Node& node, const std::string& fie
     }
     return false;
   };
+  for (const char* special : {".nan", ".NaN", ".NAN", ".inf", ".Inf", ".INF", "-.inf", "-.Inf", "-.INF", "+.inf"})
+    if (text == special) fail(ctx, node, field, "must be finite, got '" + node.Scalar() + "'");
   if (unit == Unit::angle) {
     if (strip_suffix("deg")) scale = std::numbers::pi / 180.0;
     else strip_suffix("rad");
@@ -139,7 +140,6 @@ CraneParameters read_crane(Mapping m) {
   c.inertia_y = positive(m, "inertia_y", Unit::plain, c.inertia_y);
   c.inertia_z = nonnegative(m, "inertia_z", Unit::plain, c.inertia_z);
   c.ballast_inertia = nonnegative(m, "ballast_inertia", Unit::plain, c.ballast_inertia);
-  m.finish();
   return c;
 }
 
@@ -154,7 +154,7 @@ ControllerDesign read_controller(Mapping m) {
   ControllerDesign d;
   d.design_pitch = field_number(m, "design_pitch", Unit::angle, d.design_pitch);
   if (m.has("weights")) {
-    Mapping w(m.context(), m.get("weights"), m.field("weights"));
+    Mapping w(m.context(), m.get("weights"), m.field("weights"), {"state", "input"});
     if (w.has("state")) {
       const auto v = numbers(m.context(), w.get("state"), w.field("state"), Unit::plain, 8);
       for (int i = 0; i < 8; ++i) {
@@ -169,7 +169,6 @@ ControllerDesign read_controller(Mapping m) {
         d.weights.input(i) = v[static_cast<std::size_t>(i)];
       }
     }
-    w.finish();
   }
   if (m.has("gain")) {
     const YAML::Node g = m.get("gain");
@@ -182,7 +181,7 @@ ControllerDesign read_controller(Mapping m) {
     d.gain = K;
   }
   if (m.has("gain_schedule")) {
-    Mapping s(m.context(), m.get("gain_schedule"), m.field("gain_schedule"));
+    Mapping s(m.context(), m.get("gain_schedule"), m.field("gain_schedule"), {"enabled", "points", "exclusion"});
     if (s.has("enabled")) d.gain_schedule = s.get("enabled").as<bool>(false);
     if (s.has("points")) {
       d.schedule_points = static_cast<int>(number(m.context(), s.get("points"), s.field("points"), Unit::plain));
@@ -190,11 +189,9 @@ ControllerDesign read_controller(Mapping m) {
         fail(m.context(), s.get("points"), s.field("points"), "must be between 2 and 1000");
     }
     d.schedule_exclusion = nonnegative(s, "exclusion", Unit::angle, d.schedule_exclusion);
-    s.finish();
     if (d.gain_schedule && d.gain)
       fail(m.context(), m.get("gain"), m.field("gain"), "a fixed gain and gain_schedule.enabled exclude each other");
   }
-  m.finish();
   return d;
 }
 
@@ -211,17 +208,15 @@ SiteLimits read_limits(Mapping m) {
     l.yaw_max = hi;
   }
   if (m.has("torque")) {
-    Mapping t(m.context(), m.get("torque"), m.field("torque"));
+    Mapping t(m.context(), m.get("torque"), m.field("torque"), {"u3", "u4"});
     if (t.has("u3")) l.torque_u3 = positive(t, "u3", Unit::plain, 0);
     if (t.has("u4")) l.torque_u4 = positive(t, "u4", Unit::plain, 0);
-    t.finish();
   }
-  m.finish();
   return l;
 }
 
 Box read_box(const Context& ctx, const YAML::Node& node, const std::string& field) {
-  Mapping m(ctx, node, field);
+  Mapping m(ctx, node, field, {"name", "min", "max", "yaw"});
   Box b;
   const YAML::Node name = m.required("name");
   b.name = name.IsScalar() ? name.Scalar() : "";
@@ -235,7 +230,6 @@ Box read_box(const Context& ctx, const YAML::Node& node, const std::string& fiel
       fail(ctx, m.get("max"), m.field("max"), std::string("must exceed min in ") + "xyz"[i] + " (zero-size or inverted box)");
   }
   b.yaw = field_number(m, "yaw", Unit::angle, 0.0);
-  m.finish();
   return b;
 }
 
@@ -249,7 +243,6 @@ ErgParameters read_erg(Mapping m) {
   e.governor_period = positive(m, "governor_period", Unit::plain, e.governor_period);
   e.stall_time = positive(m, "stall_time", Unit::plain, e.stall_time);
   e.stall_tolerance = positive(m, "stall_tolerance", Unit::angle, e.stall_tolerance);
-  m.finish();
   return e;
 }
 
@@ -259,7 +252,6 @@ CompilerSettings read_compiler(Mapping m) {
   c.decay_rate = nonnegative(m, "decay_rate", Unit::plain, c.decay_rate);
   c.q_max = positive(m, "q_max", Unit::plain, c.q_max);
   std::tie(c.yaw_span_min, c.yaw_span_max) = range(m, "yaw_span", Unit::angle, {c.yaw_span_min, c.yaw_span_max});
-  m.finish();
   return c;
 }
 
@@ -278,11 +270,10 @@ void read_simulation(Mapping m, SimulationSettings& s) {
   s.reach_tolerance = positive(m, "reach_tolerance", Unit::angle, s.reach_tolerance);
   s.settle_swing = positive(m, "settle_swing", Unit::angle, s.settle_swing);
   s.settle_hold = nonnegative(m, "settle_hold", Unit::plain, s.settle_hold);
-  m.finish();
 }
 
 Scenario read_scenario(const Context& ctx, const YAML::Node& node, const std::string& field) {
-  Mapping m(ctx, node, field);
+  Mapping m(ctx, node, field, {"name", "initial_state", "duration", "references"});
   Scenario s;
   const YAML::Node name = m.required("name");
   s.name = name.IsScalar() ? name.Scalar() : "";
@@ -295,7 +286,7 @@ Scenario read_scenario(const Context& ctx, const YAML::Node& node, const std::st
   double last_time = 0.0;
   for (std::size_t i = 0; i < refs.size(); ++i) {
     const std::string rf = m.field("references") + "[" + std::to_string(i) + "]";
-    Mapping r(ctx, refs[i], rf);
+    Mapping r(ctx, refs[i], rf, {"target", "at", "after_settled"});
     ReferenceCommand c;
     const auto target = numbers(ctx, r.required("target"), r.field("target"), Unit::angle, 2);
     c.target = Vector2(target[0], target[1]);
@@ -312,10 +303,8 @@ Scenario read_scenario(const Context& ctx, const YAML::Node& node, const std::st
       if (i == 0) fail(ctx, refs[i], rf, "the first reference needs 'at: TIME'");
       c.trigger = ReferenceTrigger::after_settled;
     }
-    r.finish();
     s.references.push_back(c);
   }
-  m.finish();
   return s;
 }
 
@@ -336,7 +325,7 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
   site.path = path;
   site.content_hash = content_hash(yaml_text);
   try {
-    Mapping m(ctx, root, "");
+    Mapping m(ctx, root, "", {"format", "name", "description", "crane", "design_kinematics", "controller", "limits", "load_radius", "ground_z", "obstacles", "erg", "compiler", "simulation", "scenarios"});
     const YAML::Node format = m.required("format");
     if (!format.IsScalar() || format.Scalar() != "boomgov-site/1")
       fail(ctx, format, "format", "must be 'boomgov-site/1', got '" + (format.IsScalar() ? format.Scalar() : "?") + "'");
@@ -344,10 +333,10 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
     site.name = name.IsScalar() ? name.Scalar() : "";
     if (site.name.empty()) fail(ctx, name, "name", "must be a non-empty string");
     if (m.has("description")) site.description = m.get("description").as<std::string>();
-    site.crane = read_crane(Mapping(ctx, m.required("crane"), "crane"));
+    site.crane = read_crane(Mapping(ctx, m.required("crane"), "crane", {"boom_mass", "payload_mass", "ballast_mass", "boom_length", "rope_length", "ballast_length", "gravity", "inertia_x", "inertia_y", "inertia_z", "ballast_inertia"}));
     if (m.has("design_kinematics")) site.design_kinematics = read_kinematics(ctx, m.get("design_kinematics"), "design_kinematics");
-    if (m.has("controller")) site.controller = read_controller(Mapping(ctx, m.get("controller"), "controller"));
-    if (m.has("limits")) site.limits = read_limits(Mapping(ctx, m.get("limits"), "limits"));
+    if (m.has("controller")) site.controller = read_controller(Mapping(ctx, m.get("controller"), "controller", {"design_pitch", "weights", "gain", "gain_schedule"}));
+    if (m.has("limits")) site.limits = read_limits(Mapping(ctx, m.get("limits"), "limits", {"pitch", "swing", "yaw", "torque"}));
     site.load_radius = nonnegative(m, "load_radius", Unit::length, 0.0);
     if (m.has("ground_z")) site.ground_z = number(ctx, m.get("ground_z"), "ground_z", Unit::length);
     if (m.has("obstacles")) {
@@ -360,9 +349,9 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
             fail(ctx, obstacles[i]["name"], "obstacles[" + std::to_string(i) + "].name", "duplicate name '" + site.obstacles[i].name + "'");
       }
     }
-    if (m.has("erg")) site.erg = read_erg(Mapping(ctx, m.get("erg"), "erg"));
-    if (m.has("compiler")) site.compiler = read_compiler(Mapping(ctx, m.get("compiler"), "compiler"));
-    if (m.has("simulation")) read_simulation(Mapping(ctx, m.get("simulation"), "simulation"), site.simulation);
+    if (m.has("erg")) site.erg = read_erg(Mapping(ctx, m.get("erg"), "erg", {"k", "eta", "zeta", "delta", "governor_period", "stall_time", "stall_tolerance"}));
+    if (m.has("compiler")) site.compiler = read_compiler(Mapping(ctx, m.get("compiler"), "compiler", {"tolerance", "decay_rate", "q_max", "yaw_span"}));
+    if (m.has("simulation")) read_simulation(Mapping(ctx, m.get("simulation"), "simulation", {"plant_step", "control_period", "record_period", "reach_tolerance", "settle_swing", "settle_hold"}), site.simulation);
     {
       const double ratio = site.erg.governor_period / site.simulation.plant_step;
       if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 1)
@@ -377,7 +366,6 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
         if (site.scenarios[j].name == site.scenarios[i].name)
           fail(ctx, scenarios[i]["name"], "scenarios[" + std::to_string(i) + "].name", "duplicate name '" + site.scenarios[i].name + "'");
     }
-    m.finish();
   } catch (const YAML::Exception& e) {
     std::ostringstream out;
     out << path << ':' << e.mark.line + 1 << ": " << e.msg;

@@ -40,9 +40,18 @@ bool design_gain_schedule(const CraneModel& model, const LqrWeights& weights, do
     error = "gain schedule needs at least 2 points over an increasing pitch range";
     return false;
   }
+  // Nodes placed symmetrically about pi/2 (at pi/2 -+ (exclusion + i h)), so that the
+  // interpolated swing gain, which changes sign across the horizontal boom, does so at pi/2
+  // itself: asymmetric nodes leave a sliver just past 90 deg where the loop is unstable.
   const double half_pi = std::numbers::pi / 2.0;
-  for (int i = 0; i < count; ++i) {
-    const double theta3 = theta3_min + (theta3_max - theta3_min) * i / (count - 1);
+  const double spacing = (theta3_max - theta3_min) / (count - 1);
+  std::vector<double> grid;
+  for (double t = half_pi - std::max(exclusion, 0.5 * spacing); t > theta3_min; t -= spacing) grid.push_back(t);
+  grid.push_back(theta3_min);
+  std::reverse(grid.begin(), grid.end());
+  for (double t = half_pi + std::max(exclusion, 0.5 * spacing); t < theta3_max; t += spacing) grid.push_back(t);
+  grid.push_back(theta3_max);
+  for (const double theta3 : grid) {
     if (std::abs(theta3 - half_pi) < exclusion) continue;
     const LqrDesign design = design_lqr(model, theta3, weights);
     if (!design.ok) {

@@ -32,8 +32,8 @@ struct GainSchedule {
 };
 Matrix28 interpolate_gain(const GainSchedule& schedule, double theta3);
 
-// Grid of `count` points over [theta3_min, theta3_max], without the points closer than
-// `exclusion` to pi/2: there the radial swing cannot be influenced by pitch (the coupling
+// Grid of about `count` points over [theta3_min, theta3_max], symmetric about pi/2 and without
+// points closer than `exclusion` to it: there the radial swing cannot be influenced by pitch (the coupling
 // m l L cos theta3 vanishes) and no stabilising LQR exists. Returns false with a message if a
 // design fails.
 bool design_gain_schedule(const CraneModel& model, const LqrWeights& weights, double theta3_min,
