@@ -14,6 +14,7 @@ endfunction()
 
 boomgov_add_test(artifact)
 boomgov_add_test(cli)
+boomgov_add_test(constraint_set)
 boomgov_add_test(crane_model)
 boomgov_add_test(no_allocation)
 boomgov_add_test(paper_scenario)

@@ -6,20 +6,14 @@
 #include <cctype>
 #include <fstream>
 
-#include "boomgov/compiler/compile_site.hpp"
-#include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/runtime/artifact.hpp"
+
+#include "paper_artifact.hpp"
 
 namespace boomgov {
 namespace {
 
-const Artifact& paper_artifact() {
-  static const Artifact artifact = [] {
-    CompileReport report;
-    return compile_site(load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml"), report);
-  }();
-  return artifact;
-}
+using testing::paper_artifact;
 
 void expect_same(const LinearConstraint& a, const LinearConstraint& b) {
   EXPECT_EQ(a.kind, b.kind);

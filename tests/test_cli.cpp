@@ -90,6 +90,25 @@ TEST_F(Cli, ReferenceInsideAnObstacleIsRefused) {
   EXPECT_FALSE(fs::exists(dir_ / "a.json"));
 }
 
+TEST_F(Cli, YawOutsideTheEmbeddedSpanIsRefused) {
+  // The obstacles are embedded over compiler.yaw_span (+-360 deg): a reference two turns away
+  // would otherwise meet no polygon while its load hits the wall.
+  std::string text = read(site_);
+  text.replace(text.find("[88 deg, -58 deg]"), 17, "[88 deg, 662 deg]");
+  std::ofstream(site_) << text;
+  const Result r = boomgov("compile " + site_.string() + " -o " + (dir_ / "a.json").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("compiler.yaw_span"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "a.json"));
+}
+
+TEST_F(Cli, NoArtifactIsLeftWhenTheSvgCannotBeWritten) {
+  const Result r = boomgov("compile " + site_.string() + " -o " + (dir_ / "a.json").string() + " --svg /proc/nope/x.svg");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "a.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "a.json.tmp"));
+}
+
 TEST_F(Cli, CompileThenRunTheArtifact) {
   const fs::path artifact = dir_ / "a.json", svg = dir_ / "a.svg";
   const Result c = boomgov("compile " + site_.string() + " -o " + artifact.string() + " --svg " + svg.string());

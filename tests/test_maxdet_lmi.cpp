@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <iostream>
+#include <limits>
 #include <numbers>
 #include <random>
+#include <tuple>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -168,9 +171,12 @@ TEST(SolveMaxDet, DiagonalWithFirstDirection) {
 }
 
 TEST(SolveMaxDet, NonNormalTwoByTwoAgainstBruteForce) {
-  // The Lyapunov LMI is active here; compare against a dense search over
-  // Q = [[a, b], [b, d]]: no sampled feasible point may beat the optimum by
-  // more than the gap, and the best one must come close.
+  // The Lyapunov LMI is active here and its feasible cone is thin (A is far
+  // from normal), so search it through a fat parametrisation instead: every
+  // feasible Q is Q = s Lyap(M), Lyap(M) solving A' X + X A'^T = -M for M >= 0
+  // with tr M = 1, i.e. M = [[1 + u, v], [v, 1 - u]] / 2 on the unit disk, and
+  // log det grows with s, so the best s is the largest one the q_max and bound
+  // constraints allow. Grid over the disk, then a shrinking pattern search.
   MaxDetProblem problem;
   problem.A.resize(2, 2);
   problem.A << -1.0, 8.0, 0.0, -2.0;
@@ -181,27 +187,64 @@ TEST(SolveMaxDet, NonNormalTwoByTwoAgainstBruteForce) {
   const MaxDetResult result = solve_max_det(problem);
   ASSERT_TRUE(result.ok) << result.message;
   expect_valid_certificate(problem, result);
-  double best = -std::numeric_limits<double>::infinity();
-  constexpr int kGrid = 160;
-  for (int i = 1; i <= kGrid; ++i) {
-    for (int k = 1; k <= kGrid; ++k) {
-      for (int j = -kGrid; j <= kGrid; ++j) {
-        const double a = problem.q_max * i / kGrid;
-        const double d = problem.q_max * k / kGrid;
-        const double b = problem.q_max * j / kGrid;
-        if (a * d <= b * b) continue;
-        MatrixXd Q(2, 2);
-        Q << a, b, b, d;
-        if (!feasible(problem, Q)) continue;
-        best = std::max(best, std::log(a * d - b * b));
+
+  // vec(A' X + X A'^T) = (I kron A' + A' kron I) vec(X), solved directly.
+  const MatrixXd shifted = problem.A + problem.alpha * MatrixXd::Identity(2, 2);
+  MatrixXd kronecker(4, 4);
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < 2; ++k)
+        for (int l = 0; l < 2; ++l)
+          kronecker(2 * i + k, 2 * j + l) = (i == j ? shifted(k, l) : 0.0) + (k == l ? shifted(i, j) : 0.0);
+  const Eigen::FullPivLU<MatrixXd> lyapunov(kronecker);
+  const double minus_infinity = -std::numeric_limits<double>::infinity();
+  auto value_at = [&](double u, double v) {
+    if (u * u + v * v > 1.0) return minus_infinity;
+    MatrixXd M(2, 2);
+    M << 0.5 * (1.0 + u), 0.5 * v, 0.5 * v, 0.5 * (1.0 - u);
+    const VectorXd solved = lyapunov.solve(-M.reshaped());
+    MatrixXd X = solved.reshaped(2, 2);
+    X = 0.5 * (X + X.transpose()).eval();
+    const double scale = std::min(problem.q_max / max_symmetric_eigenvalue(X),
+                                  problem.bound / problem.direction->dot(X * *problem.direction));
+    const double determinant = X.determinant();
+    return determinant > 0.0 ? std::log(scale * scale * determinant) : minus_infinity;
+  };
+  double best = minus_infinity;
+  double best_u = 0.0, best_v = 0.0;
+  constexpr int kGrid = 200;
+  for (int i = -kGrid; i <= kGrid; ++i)
+    for (int j = -kGrid; j <= kGrid; ++j) {
+      const double u = static_cast<double>(i) / kGrid, v = static_cast<double>(j) / kGrid;
+      const double value = value_at(u, v);
+      if (value > best) std::tie(best, best_u, best_v) = std::make_tuple(value, u, v);
+    }
+  ASSERT_TRUE(std::isfinite(best));
+  for (double step = 1.0 / kGrid; step > 1e-13; step *= 0.5) {
+    for (bool improved = true; improved;) {
+      improved = false;
+      for (int direction = 0; direction < 16; ++direction) {
+        const double angle = 2.0 * std::numbers::pi * direction / 16.0;
+        // Points beyond the disk are pulled back onto it (rank-one M).
+        double u = best_u + step * std::cos(angle), v = best_v + step * std::sin(angle);
+        const double radius = std::hypot(u, v);
+        if (radius > 1.0) u /= radius, v /= radius;
+        const double value = value_at(u, v);
+        if (value > best) {
+          std::tie(best, best_u, best_v) = std::make_tuple(value, u, v);
+          improved = true;
+        }
       }
     }
   }
-  std::cout << "[ info ] 2x2 brute force best log det " << best << ", solver " << result.log_det
-            << ", Newton iterations " << result.newton_iterations << "\n";
-  EXPECT_LE(best, result.log_det + result.certificate.duality_gap);
-  EXPECT_GT(best, result.log_det - 0.05);
-  EXPECT_GT(result.certificate.lyapunov_max_eigenvalue, -1e-4);  // the Lyapunov LMI is (nearly) active
+  std::cout << "[ info ] 2x2 brute force best log det " << std::setprecision(12) << best << " (M radius "
+            << std::hypot(best_u, best_v) << "), solver " << result.log_det << ", gap "
+            << result.certificate.duality_gap << ", Newton iterations " << result.newton_iterations
+            << std::setprecision(6) << "\n";
+  EXPECT_LE(best, result.log_det + result.certificate.duality_gap + 1e-10);
+  EXPECT_GT(best, result.log_det - 1e-7);
+  // The Lyapunov LMI is active at the optimum.
+  EXPECT_GT(result.certificate.lyapunov_max_eigenvalue, -1e-6);
 }
 
 TEST(SolveMaxDet, RandomHurwitzCertificatesAndLocalOptimality) {

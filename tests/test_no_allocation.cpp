@@ -4,9 +4,8 @@
 #include <numbers>
 
 #include "allocation_counter.hpp"
-#include "boomgov/compiler/compile_site.hpp"
-#include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "paper_artifact.hpp"
 
 namespace boomgov {
 namespace {
@@ -25,8 +24,7 @@ TEST(NoAllocation, PlantStepAndController) {
 }
 
 TEST(NoAllocation, GovernorStep) {
-  CompileReport report;
-  const Artifact artifact = compile_site(load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml"), report);
+  const Artifact& artifact = testing::paper_artifact();
   const Controller controller = artifact.controller();
   ExplicitReferenceGovernor erg(artifact, controller, CraneModel{artifact.crane, artifact.design_kinematics});
   const Scenario& scenario = *artifact.find_scenario("paper");

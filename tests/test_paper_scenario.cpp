@@ -5,20 +5,14 @@
 
 #include <cmath>
 
-#include "boomgov/compiler/compile_site.hpp"
-#include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
+
+#include "paper_artifact.hpp"
 
 namespace boomgov {
 namespace {
 
-const Artifact& paper_artifact() {
-  static const Artifact artifact = [] {
-    CompileReport report;
-    return compile_site(load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml"), report);
-  }();
-  return artifact;
-}
+using testing::paper_artifact;
 
 bool inside_polygon(const Artifact& a, const PolygonConstraint& p, const Vector2& v) {
   for (const int e : p.edges) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <iostream>
 #include <numbers>
 #include <random>
@@ -212,7 +213,7 @@ TEST(SolveCare, BoomCranePaperGain) {
   ASSERT_TRUE(result.ok) << result.message;
   std::cout << "[ info ] crane CARE: " << result.message << ", relative residual " << result.relative_residual
             << "\n[ info ] K =\n"
-            << result.K << "\n";
+            << std::setprecision(9) << result.K << std::setprecision(6) << "\n";
   double worst_relative = 0.0;
   for (Eigen::Index i = 0; i < paper_gain.rows(); ++i) {
     for (Eigen::Index j = 0; j < paper_gain.cols(); ++j) {

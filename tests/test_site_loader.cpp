@@ -109,6 +109,16 @@ TEST(SiteLoader, BadFieldsAreRefused) {
   expect_refused(replace(site, "initial_state: [0, 0, 105 deg, 90 deg, 0, 0, 0, 0]", "initial_state: [0, 0, 105 deg]"),
                  "scenarios[0].initial_state", "8 numbers");
   expect_refused(replace(site, "scenarios:", "surprise: 1\nscenarios:"), "surprise", "unknown field");
+  expect_refused(replace(site, "boom_mass: 2.5", "boom_mass: 2.5\n  boom_mass: -1"), "crane.boom_mass", "given twice");
+  expect_refused(replace(site, "boom_mass: 2.5", "boom_mass: 0x2.8p0"), "crane.boom_mass", "decimal");
+  expect_refused(replace(site, "design_pitch: 60 deg", "design_pitch: 400 deg"), "controller.design_pitch", "inside limits.pitch");
+  expect_refused(replace(site, "    input: [1, 1]\n", "    input: [1, 1]\n  gain_schedule: {enabled: maybe}\n"),
+                 "controller.gain_schedule.enabled", "true or false");
+  expect_refused(replace(site, "    input: [1, 1]\n", "    input: [1, 1]\n  gain_schedule: {points: 2.9}\n"),
+                 "controller.gain_schedule.points", "whole number");
+  expect_refused(replace(site, "description: The paper", "description: [a, b]\n# The paper"), "description", "must be a string");
+  expect_refused(replace(site, "governor_period: 0.01", "governor_period: 0.01\nsimulation: {plant_step: 1e-300}"),
+                 "simulation.plant_step", "must lie in");
 }
 
 TEST(SiteLoader, ErrorsNameTheLine) {

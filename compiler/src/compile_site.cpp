@@ -45,8 +45,12 @@ std::vector<LinearConstraint> linear_constraints(const Site& site) {
       throw InputError(site.path + ": ground_z: the load hits the ground at every pitch inside the limits");
     if (c > -1.0 && std::acos(c) < l.pitch_max) out.push_back(state_constraint("ground", "load above ground_z", 2, 1.0, std::acos(c)));
   }
-  if (l.yaw_min) out.push_back(state_constraint("yaw_min", "theta4 >= yaw_min", 3, -1.0, -*l.yaw_min));
-  if (l.yaw_max) out.push_back(state_constraint("yaw_max", "theta4 <= yaw_max", 3, 1.0, *l.yaw_max));
+  // The obstacles are embedded over the yaw span only, so v must stay inside it: the site's yaw
+  // limits where it has them, the span otherwise.
+  out.push_back(state_constraint("yaw_min", l.yaw_min ? "theta4 >= yaw_min" : "theta4 >= yaw span", 3, -1.0,
+                                 -l.yaw_min.value_or(site.compiler.yaw_span_min)));
+  out.push_back(state_constraint("yaw_max", l.yaw_max ? "theta4 <= yaw_max" : "theta4 <= yaw span", 3, 1.0,
+                                 l.yaw_max.value_or(site.compiler.yaw_span_max)));
   out.push_back(state_constraint("swing", "theta1 <= swing", 0, 1.0, l.swing));
   out.push_back(state_constraint("swing", "-theta1 <= swing", 0, -1.0, l.swing));
   out.push_back(state_constraint("swing", "theta2 <= swing", 1, 1.0, l.swing));
@@ -92,6 +96,9 @@ Artifact compile_site(const Site& site, CompileReport& report, const CompileProg
   const auto start = Clock::now();
   report = {};
   report.worst_lyapunov_eigenvalue = -std::numeric_limits<double>::infinity();
+  if ((site.limits.yaw_min && *site.limits.yaw_min < site.compiler.yaw_span_min) ||
+      (site.limits.yaw_max && *site.limits.yaw_max > site.compiler.yaw_span_max))
+    throw InputError(site.path + ": limits.yaw: reaches beyond compiler.yaw_span, where the obstacles are not embedded");
   if (site.limits.torque_u3 || site.limits.torque_u4)
     throw InputError(site.path + ": limits.torque: torque constraints are not supported by this compiler version");
   for (std::size_t i = 0; i < site.obstacles.size(); ++i) {
@@ -167,6 +174,11 @@ Artifact compile_site(const Site& site, CompileReport& report, const CompileProg
       const std::string where = site.path + ": scenarios[" + std::to_string(s) + "]." + field + ": ";
       if (p(0) < site.limits.pitch_min || p(0) > site.limits.pitch_max)
         throw InputError(where + "pitch " + std::to_string(p(0) / kDeg) + " deg lies outside limits.pitch");
+      const double yaw_lo = site.limits.yaw_min.value_or(site.compiler.yaw_span_min);
+      const double yaw_hi = site.limits.yaw_max.value_or(site.compiler.yaw_span_max);
+      if (p(1) < yaw_lo || p(1) > yaw_hi)
+        throw InputError(where + "yaw " + std::to_string(p(1) / kDeg) + " deg lies outside " +
+                         (site.limits.yaw_min ? "limits.yaw" : "compiler.yaw_span (the obstacles are embedded over it only)"));
       for (std::size_t i = 0; i < inflated.size(); ++i)
         if (image_contains(site.crane.boom_length, site.crane.rope_length, inflated[i], p(0), p(1)))
           throw InputError(where + "(" + std::to_string(p(0) / kDeg) + ", " + std::to_string(p(1) / kDeg) +

@@ -34,7 +34,7 @@ constexpr double kMarginShareOfGap = 0.1;
 constexpr double kMaxBlend = 1e-3;
 constexpr double kQuadraticDecrement = 0.25;      // full Newton steps are feasible and converge quadratically
 constexpr double kArmijoFraction = 0.01;
-constexpr int kMaxNewtonPerCentering = 60;
+constexpr int kMaxNewtonPerCentering = 150;  // the first centering starts far from the path
 constexpr int kMaxNewtonTotal = 600;
 constexpr int kMaxBacktracks = 60;
 

@@ -37,9 +37,12 @@ class Mapping {
   Mapping(const Context& ctx, const YAML::Node& node, std::string path, std::initializer_list<std::string_view> allowed)
       : ctx_(ctx), node_(node), path_(std::move(path)) {
     if (!node.IsMap()) fail(ctx, node, path_.empty() ? "(top level)" : path_, "must be a mapping of fields");
+    std::vector<std::string> seen;
     for (const auto& kv : node_) {
       const std::string key = kv.first.as<std::string>();
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) fail(ctx_, kv.first, field(key), "unknown field");
+      if (std::find(seen.begin(), seen.end(), key) != seen.end()) fail(ctx_, kv.first, field(key), "given twice");
+      seen.push_back(key);
     }
   }
   bool has(const std::string& key) {
@@ -80,6 +83,7 @@ double number(const Context& ctx, const YAML::Node& node, const std::string& fie
     if (strip_suffix("deg")) scale = std::numbers::pi / 180.0;
     else strip_suffix("rad");
   }
+  if (text.find_first_of("xX") != std::string::npos) fail(ctx, node, field, "must be a decimal number, got '" + node.Scalar() + "'");
   std::size_t used = 0;
   double value = 0.0;
   try {
@@ -109,6 +113,18 @@ double nonnegative(Mapping& m, const std::string& key, Unit unit, double fallbac
   const double v = field_number(m, key, unit, fallback);
   if (v < 0.0) fail(m.context(), m.get(key), m.field(key), "must not be negative, got " + std::to_string(v));
   return v;
+}
+
+bool flag(const Context& ctx, const YAML::Node& node, const std::string& field) {
+  const std::string text = node.IsScalar() ? node.Scalar() : "";
+  if (text == "true") return true;
+  if (text == "false") return false;
+  fail(ctx, node, field, "must be true or false");
+}
+
+std::string text_field(const Context& ctx, const YAML::Node& node, const std::string& field) {
+  if (!node.IsScalar()) fail(ctx, node, field, "must be a string");
+  return node.Scalar();
 }
 
 std::vector<double> numbers(const Context& ctx, const YAML::Node& node, const std::string& field, Unit unit,
@@ -182,11 +198,12 @@ ControllerDesign read_controller(Mapping m) {
   }
   if (m.has("gain_schedule")) {
     Mapping s(m.context(), m.get("gain_schedule"), m.field("gain_schedule"), {"enabled", "points", "exclusion"});
-    if (s.has("enabled")) d.gain_schedule = s.get("enabled").as<bool>(false);
+    if (s.has("enabled")) d.gain_schedule = flag(m.context(), s.get("enabled"), s.field("enabled"));
     if (s.has("points")) {
-      d.schedule_points = static_cast<int>(number(m.context(), s.get("points"), s.field("points"), Unit::plain));
-      if (d.schedule_points < 2 || d.schedule_points > 1000)
-        fail(m.context(), s.get("points"), s.field("points"), "must be between 2 and 1000");
+      const double points = number(m.context(), s.get("points"), s.field("points"), Unit::plain);
+      if (points != std::floor(points) || points < 2 || points > 1000)
+        fail(m.context(), s.get("points"), s.field("points"), "must be a whole number between 2 and 1000");
+      d.schedule_points = static_cast<int>(points);
     }
     d.schedule_exclusion = nonnegative(s, "exclusion", Unit::angle, d.schedule_exclusion);
     if (d.gain_schedule && d.gain)
@@ -257,12 +274,13 @@ CompilerSettings read_compiler(Mapping m) {
 
 void read_simulation(Mapping m, SimulationSettings& s) {
   s.plant_step = positive(m, "plant_step", Unit::plain, s.plant_step);
+  if (s.plant_step < 1e-6 || s.plant_step > 0.1) fail(m.context(), m.get("plant_step"), m.field("plant_step"), "must lie in [1e-6, 0.1] s");
   auto period_in_steps = [&](const std::string& key, int fallback) {
     if (!m.has(key)) return fallback;
     const double period = positive(m, key, Unit::plain, 0);
     const double ratio = period / s.plant_step;
-    if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 1)
-      fail(m.context(), m.get(key), m.field(key), "must be a whole multiple of plant_step");
+    if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 1 || ratio > 1e6)
+      fail(m.context(), m.get(key), m.field(key), "must be a whole multiple of plant_step (at most 1e6 of them)");
     return static_cast<int>(std::lround(ratio));
   };
   s.control_every = period_in_steps("control_period", s.control_every);
@@ -299,7 +317,7 @@ Scenario read_scenario(const Context& ctx, const YAML::Node& node, const std::st
       if (c.time > s.duration) fail(ctx, r.get("at"), r.field("at"), "lies after the scenario's duration");
       last_time = c.time;
     } else {
-      if (!r.get("after_settled").as<bool>(false)) fail(ctx, r.get("after_settled"), r.field("after_settled"), "must be true");
+      if (!flag(ctx, r.get("after_settled"), r.field("after_settled"))) fail(ctx, r.get("after_settled"), r.field("after_settled"), "must be true");
       if (i == 0) fail(ctx, refs[i], rf, "the first reference needs 'at: TIME'");
       c.trigger = ReferenceTrigger::after_settled;
     }
@@ -332,11 +350,13 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
     const YAML::Node name = m.required("name");
     site.name = name.IsScalar() ? name.Scalar() : "";
     if (site.name.empty()) fail(ctx, name, "name", "must be a non-empty string");
-    if (m.has("description")) site.description = m.get("description").as<std::string>();
+    if (m.has("description")) site.description = text_field(ctx, m.get("description"), "description");
     site.crane = read_crane(Mapping(ctx, m.required("crane"), "crane", {"boom_mass", "payload_mass", "ballast_mass", "boom_length", "rope_length", "ballast_length", "gravity", "inertia_x", "inertia_y", "inertia_z", "ballast_inertia"}));
     if (m.has("design_kinematics")) site.design_kinematics = read_kinematics(ctx, m.get("design_kinematics"), "design_kinematics");
     if (m.has("controller")) site.controller = read_controller(Mapping(ctx, m.get("controller"), "controller", {"design_pitch", "weights", "gain", "gain_schedule"}));
     if (m.has("limits")) site.limits = read_limits(Mapping(ctx, m.get("limits"), "limits", {"pitch", "swing", "yaw", "torque"}));
+    if (site.controller.design_pitch < site.limits.pitch_min || site.controller.design_pitch > site.limits.pitch_max)
+      fail(ctx, root["controller"]["design_pitch"], "controller.design_pitch", "must lie inside limits.pitch");
     site.load_radius = nonnegative(m, "load_radius", Unit::length, 0.0);
     if (m.has("ground_z")) site.ground_z = number(ctx, m.get("ground_z"), "ground_z", Unit::length);
     if (m.has("obstacles")) {
@@ -354,9 +374,11 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
     if (m.has("simulation")) read_simulation(Mapping(ctx, m.get("simulation"), "simulation", {"plant_step", "control_period", "record_period", "reach_tolerance", "settle_swing", "settle_hold"}), site.simulation);
     {
       const double ratio = site.erg.governor_period / site.simulation.plant_step;
-      if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 1)
+      if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 1 || ratio > 1e6)
         fail(ctx, root["erg"], "erg.governor_period", "must be a whole multiple of simulation.plant_step");
       site.simulation.governor_every = static_cast<int>(std::lround(ratio));
+      if (site.simulation.governor_every % site.simulation.control_every != 0)
+        fail(ctx, root["erg"], "erg.governor_period", "must be a whole multiple of simulation.control_period");
     }
     const YAML::Node scenarios = m.required("scenarios");
     if (!scenarios.IsSequence() || scenarios.size() == 0) fail(ctx, scenarios, "scenarios", "must be a non-empty list");

@@ -54,8 +54,9 @@ ConstraintSet::HalfPlane ConstraintSet::make(const LinearConstraint& c) {
 ConstraintSet::ConstraintSet(const Artifact& artifact) {
   for (const LinearConstraint& c : artifact.constraints) constraints_.push_back(make(c));
   for (const PolygonConstraint& p : artifact.polygons) {
-    polygons_.push_back({static_cast<int>(edges_.size()), static_cast<int>(p.edges.size())});
+    polygons_.push_back({static_cast<int>(edges_.size()), static_cast<int>(p.edges.size()), static_cast<int>(vertices_.size())});
     for (const int e : p.edges) edges_.push_back(make(artifact.edges[static_cast<std::size_t>(e)]));
+    vertices_.insert(vertices_.end(), p.vertices.begin(), p.vertices.end());
   }
   max_scale_.assign(shapes_.size(), 0.0);
   for (const HalfPlane& h : edges_) {
@@ -84,30 +85,20 @@ ConstraintSet::ConstraintSet(const Artifact& artifact) {
   cells3_ = static_cast<int>(std::ceil((artifact.limits.theta3_max + near_distance_ - origin3_) / cell_));
   cells4_ = static_cast<int>(std::ceil((hi4 + near_distance_ - origin4_) / cell_));
   std::vector<std::vector<int>> lists(static_cast<std::size_t>(cells3_) * static_cast<std::size_t>(cells4_));
+  // Every cell is tested (not only those near a polygon's bounding box): near a sharp vertex the
+  // region where all of a polygon's half-planes are closer than near_distance reaches far out.
   for (std::size_t j = 0; j < polygons_.size(); ++j) {
-    const PolygonConstraint& p = artifact.polygons[j];
-    double b3 = 1e300, e3 = -1e300, b4 = 1e300, e4 = -1e300;
-    for (const Vector2& vertex : p.vertices) {
-      b3 = std::min(b3, vertex(0));
-      e3 = std::max(e3, vertex(0));
-      b4 = std::min(b4, vertex(1));
-      e4 = std::max(e4, vertex(1));
-    }
-    const int i3a = std::max(0, static_cast<int>(std::floor((b3 - near_distance_ - origin3_) / cell_)));
-    const int i3b = std::min(cells3_ - 1, static_cast<int>(std::floor((e3 + near_distance_ - origin3_) / cell_)));
-    const int i4a = std::max(0, static_cast<int>(std::floor((b4 - near_distance_ - origin4_) / cell_)));
-    const int i4b = std::min(cells4_ - 1, static_cast<int>(std::floor((e4 + near_distance_ - origin4_) / cell_)));
-    for (int i3 = i3a; i3 <= i3b; ++i3)
-      for (int i4 = i4a; i4 <= i4b; ++i4) {
-        // Lower bound over the cell of max_l (d_l - beta_l^T x_v): it is linear, so a cell's
-        // minimum is at a corner.
+    for (int i3 = 0; i3 < cells3_; ++i3)
+      for (int i4 = 0; i4 < cells4_; ++i4) {
+        // Lower bound over the cell of max_l (d_l - beta_l^T x_v) = sqrt(Gamma_l): it is linear,
+        // so a cell's minimum is at a corner.
         double bound = -std::numeric_limits<double>::infinity();
-        for (int l = 0; l < polygons_[j].edge_count; ++l) {
+        for (int l = 0; l < polygons_[j].edge_count && bound < near_distance_; ++l) {
           const HalfPlane& h = edges_[static_cast<std::size_t>(polygons_[j].first_edge + l)];
           double corner_min = std::numeric_limits<double>::infinity();
           for (int c = 0; c < 4; ++c) {
             const Vector2 corner(origin3_ + (i3 + (c & 1)) * cell_, origin4_ + (i4 + (c >> 1)) * cell_);
-            corner_min = std::min(corner_min, h.d - h.beta_v.dot(corner));  // sqrt(Gamma) in the cell
+            corner_min = std::min(corner_min, h.d - h.beta_v.dot(corner));
           }
           bound = std::max(bound, corner_min);
         }
@@ -142,23 +133,40 @@ double ConstraintSet::lyapunov(const HalfPlane& h, const Vector8& e, const doubl
 }
 
 // Delta_l = max(d - beta^T x_v, 0)^2 - V_l (eq 22, the sign kept; beta^T P^-1 beta = 1).
-double ConstraintSet::polygon_margin(std::size_t j, const Vector2& v, const Vector8& e, const double* q, int& edge) const noexcept {
+double ConstraintSet::polygon_margin(std::size_t j, const Vector2& v, const Vector8& e, const double* q) const noexcept {
   const Polygon& p = polygons_[j];
   double best = -std::numeric_limits<double>::infinity();
   for (int l = 0; l < p.edge_count; ++l) {
     const HalfPlane& h = edges_[static_cast<std::size_t>(p.first_edge + l)];
     const double threshold = std::max(h.d - h.beta_v.dot(v), 0.0);
-    const double m = threshold * threshold - lyapunov(h, e, q);
-    if (m > best) {
-      best = m;
-      edge = p.first_edge + l;
-    }
+    best = std::max(best, threshold * threshold - lyapunov(h, e, q));
   }
   return best;
 }
 
-double ConstraintSet::margin(const Vector8& x, const Vector2& v, int& limiting, int* maximising_edge,
-                             Evaluated& evaluated) const noexcept {
+double ConstraintSet::polygon_distance(std::size_t j, const Vector2& v, Vector2& away) const noexcept {
+  const Polygon& p = polygons_[j];
+  bool inside = true;
+  double best = std::numeric_limits<double>::infinity();
+  for (int l = 0; l < p.edge_count; ++l) {
+    const HalfPlane& h = edges_[static_cast<std::size_t>(p.first_edge + l)];
+    inside = inside && h.d - h.beta_v.dot(v) < 0.0;
+    const Vector2& a = vertices_[static_cast<std::size_t>(p.first_vertex + l)];
+    const Vector2& b = vertices_[static_cast<std::size_t>(p.first_vertex + (l + 1) % p.edge_count)];
+    const Vector2 ab = b - a;
+    const double t = std::clamp((v - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    const Vector2 offset = v - (a + t * ab);
+    const double distance = offset.norm();
+    if (distance < best) {
+      best = distance;
+      // On the boundary itself, the edge's outward normal.
+      away = distance > 0.0 ? Vector2(offset / distance) : Vector2(-h.beta_v / h.beta_v_norm);
+    }
+  }
+  return inside ? 0.0 : best;
+}
+
+double ConstraintSet::margin(const Vector8& x, const Vector2& v, int& limiting, Evaluated& evaluated) const noexcept {
   Vector8 e = x;
   e(2) -= v(0);
   e(3) -= v(1);
@@ -177,7 +185,7 @@ double ConstraintSet::margin(const Vector8& x, const Vector2& v, int& limiting, 
   }
   const int n = static_cast<int>(constraints_.size());
   auto visit = [&](std::size_t j) {
-    const double m = polygon_margin(j, v, e, q, maximising_edge[j]);
+    const double m = polygon_margin(j, v, e, q);
     if (m < best) {
       best = m;
       limiting = n + static_cast<int>(j);

@@ -8,7 +8,6 @@ namespace boomgov {
 ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact, const Controller& controller,
                                                      const CraneModel& prediction_model)
     : constraints_(artifact),
-      maximising_edge_(artifact.polygons.size(), 0),
       controller_(controller),
       prediction_model_(prediction_model),
       erg_(artifact.erg),
@@ -29,27 +28,32 @@ std::string ExplicitReferenceGovernor::describe(int limiting) const {
 }
 
 double ExplicitReferenceGovernor::safety_margin(const Vector8& x, const Vector2& v, int& limiting) noexcept {
-  return erg_.k * constraints_.margin(x, v, limiting, maximising_edge_.data(), evaluated_);
+  return erg_.k * constraints_.margin(x, v, limiting, evaluated_);
 }
 
 Vector2 ExplicitReferenceGovernor::navigation_field(const Vector2& requested, const Vector2& v) const noexcept {
   // Attraction (eq 26).
   const Vector2 to_goal = requested - v;
   Vector2 field = to_goal / std::max(to_goal.norm(), erg_.eta);
-  // Repulsion (eqs 27-28) in v-space, away from each constraint that involves v and from the
-  // maximising half-plane of each polygon near v: weight max((zeta - dist)/(zeta - delta), 0).
-  auto repel = [&](const ConstraintSet::HalfPlane& h) {
-    if (h.beta_v_norm <= 0.0) return;
-    const double weight = std::max((erg_.zeta - ConstraintSet::distance(h, v)) / (erg_.zeta - erg_.delta), 0.0);
+  // Repulsion (eqs 27-28) in v-space with weight max((zeta - dist)/(zeta - delta), 0): from each
+  // stand-alone constraint that involves v, along its normal; from each polygon, away from its
+  // nearest point, dist being the distance to the polygon (the paper's maximising half-plane
+  // would repel from an edge's whole line: a thin piece then blocks references far from it).
+  const double span = erg_.zeta - erg_.delta;
+  for (const ConstraintSet::HalfPlane& h : constraints_.constraints()) {
+    if (h.beta_v_norm <= 0.0) continue;
+    const double weight = std::max((erg_.zeta - ConstraintSet::distance(h, v)) / span, 0.0);
     field -= weight * h.beta_v / h.beta_v_norm;
+  }
+  auto repel = [&](std::size_t j) {
+    Vector2 away;
+    const double weight = std::max((erg_.zeta - constraints_.polygon_distance(j, v, away)) / span, 0.0);
+    field += weight * away;
   };
-  for (const ConstraintSet::HalfPlane& h : constraints_.constraints()) repel(h);
-  const auto& edges = constraints_.edges();
   if (evaluated_.all) {
-    for (const int e : maximising_edge_) repel(edges[static_cast<std::size_t>(e)]);
+    for (std::size_t j = 0; j < constraints_.polygon_count(); ++j) repel(j);
   } else {
-    for (const int* j = evaluated_.begin; j != evaluated_.end; ++j)
-      repel(edges[static_cast<std::size_t>(maximising_edge_[static_cast<std::size_t>(*j)])]);
+    for (const int* j = evaluated_.begin; j != evaluated_.end; ++j) repel(static_cast<std::size_t>(*j));
   }
   return field;
 }

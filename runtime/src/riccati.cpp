@@ -115,7 +115,6 @@ RiccatiResult solve_care(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q
   bool converged = false;
   bool scaling = true;
   int sign_iterations = 0;
-  int extra_iterations = 0;
   while (sign_iterations < kMaxSignIterations) {
     Eigen::PartialPivLU<MatrixXd> lu(Z);
     // rcond ~ 0 means an eigenvalue at (or numerically at) zero on the way to
@@ -136,13 +135,10 @@ RiccatiResult solve_care(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q
     const double change = (next - Z).lpNorm<1>();
     const double size = next.lpNorm<1>();
     Z = next;
+    // The step after the criterion is met squares the error once more.
+    if (converged) break;
     if (change < 1e-2 * size) scaling = false;
-    if (converged) {
-      // One extra unscaled step after the criterion squares the error once more.
-      if (++extra_iterations >= 1) break;
-    } else if (change <= 1e-10 * size) {
-      converged = true;
-    }
+    if (change <= 1e-10 * size) converged = true;
   }
   result.iterations = sign_iterations;
   if (!converged) {

@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "artifact_source.hpp"
+#include "boomgov/compiler/site.hpp"
 #include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/report/embedding_view.hpp"
 #include "boomgov/report/run_report.hpp"
@@ -36,10 +37,9 @@ void run(const RunOptions& options) {
   Controller controller = artifact.controller();
   if (options.gain_schedule && controller.schedule.empty()) {
     std::string error;
-    Site defaults;  // the schedule's grid settings (docs/formats.md: controller.gain_schedule)
-    if (!design_gain_schedule(controller.model, LqrWeights{}, artifact.limits.theta3_min, artifact.limits.theta3_max,
-                              defaults.controller.schedule_points, defaults.controller.schedule_exclusion,
-                              controller.schedule, error))
+    const ControllerDesign defaults;  // the schedule's default grid (docs/formats.md: controller.gain_schedule)
+    if (!design_gain_schedule(controller.model, defaults.weights, artifact.limits.theta3_min, artifact.limits.theta3_max,
+                              defaults.schedule_points, defaults.schedule_exclusion, controller.schedule, error))
       throw InputError(options.input + ": controller.gain_schedule: " + error);
   }
   const PlantModel plant_kinematics = options.plant == "paper" ? PlantModel::paper : PlantModel::exact;
@@ -61,8 +61,9 @@ void run(const RunOptions& options) {
                                {"operational_space.svg", report::operational_space_svg(description, result)},
                                {"report.html", report::report_html(description, result, figures)}});
   std::cout << report::terminal_table(description, result);
-  if (erg && result.infeasible_start) std::cout << "  the start state violates a constraint: nothing was run\n";
   std::cout << "  wrote " << options.output << "/{trajectory.csv, summary.json, *.svg, report.html}\n";
+  if (result.infeasible_start)
+    throw InputError(options.input + ": scenarios (" + scenario->name + "): initial_state violates a constraint: nothing was run");
 }
 
 }  // namespace

@@ -30,8 +30,12 @@ struct MaxDetCertificate {
   double bound_margin = 0.0;             // t - e^T Q e (>= 0), +inf if no direction
   double q_max_margin = 0.0;             // min eig of q_max I - Q (>= 0)
   double q_min_eigenvalue = 0.0;         // min eig of Q (> 0)
-  double duality_gap = 0.0;              // mu * (sum of LMI sizes) at the final central point: bound on log det suboptimality
-  double newton_decrement = 0.0;         // at the final point, of the centering function (1/mu) (-log det Q) + barrier
+  // Bound on log det suboptimality: (upper bound on max log det from the dual
+  // point Z_k = tau F_k^-1 of the final central point) - log det Q. On the exact
+  // central path this is mu * (sum of LMI sizes); unlike that formula it stays
+  // valid when rounding leaves the point slightly off the path.
+  double duality_gap = 0.0;
+  double newton_decrement = 0.0;  // at the final central point, of (1/mu) (-log det Q) + barrier
 };
 
 struct MaxDetResult {
@@ -39,13 +43,21 @@ struct MaxDetResult {
   double log_det = 0.0;
   MaxDetCertificate certificate;
   int newton_iterations = 0;  // over all barrier steps
-  bool ok = false;            // converged and every certificate entry holds exactly (no tolerance)
+  // The feasibility entries of the certificate hold exactly as evaluated (no
+  // tolerance) and duality_gap <= 1e-4 (1 + |log_det|). The path is followed
+  // until mu * (sum of LMI sizes + 1) < 1e-8 (1 + |log det|); well-conditioned
+  // problems (the crane blocks) end there, badly conditioned ones stop earlier
+  // where rounding stops improving the gap, and the message says so.
+  bool ok = false;
   std::string message;
 };
 
 // Primal barrier method with Newton centering (analytic gradient and Hessian,
-// solved as a least-squares problem for accuracy), in coordinates whitened by
-// the Lyapunov solution of (A + alpha I) Q0 + Q0 (A + alpha I)^T = -I.
+// solved as a least-squares problem for accuracy) and a predictor step along
+// the central path, in coordinates whitened by the Lyapunov solution of
+// (A + alpha I) Q0 + Q0 (A + alpha I)^T = -I. The returned Q is pulled slightly
+// towards that interior point when it buys a Lyapunov slack well above
+// rounding for at most a tenth of the gap. Cost for n = 4: ~35 Newton steps.
 MaxDetResult solve_max_det(const MaxDetProblem& problem);
 
 }  // namespace boomgov

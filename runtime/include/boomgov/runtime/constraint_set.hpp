@@ -32,7 +32,8 @@ class ConstraintSet {
     Matrix8 P = Matrix8::Identity();
   };
   struct Polygon {
-    int first_edge = 0, edge_count = 0;
+    int first_edge = 0, edge_count = 0;  // edge l joins vertex l to vertex l + 1
+    int first_vertex = 0;
   };
 
   // Which polygons an evaluation looked at: a cell's list, or all of them.
@@ -42,10 +43,12 @@ class ConstraintSet {
     bool all = true;
   };
   // min(min_i Delta_i, min_j max_l Delta_jl) without the gain k, the limiting constraint
-  // (0..n-1 stand-alone, n + j polygon j), and for each polygon evaluated its maximising edge
-  // (maximising_edge has polygon_count() entries).
-  double margin(const Vector8& x, const Vector2& v, int& limiting, int* maximising_edge,
-                Evaluated& evaluated) const noexcept;
+  // (0..n-1 stand-alone, n + j polygon j), and which polygons it looked at.
+  double margin(const Vector8& x, const Vector2& v, int& limiting, Evaluated& evaluated) const noexcept;
+  // Euclidean distance from v to convex polygon j (0 inside) and the unit direction from its
+  // nearest point to v. Never below max_l of the edges' distances, so a polygon left out of an
+  // evaluation is at least near_distance() away.
+  double polygon_distance(std::size_t j, const Vector2& v, Vector2& away) const noexcept;
 
   // Signed distance of v to a half-plane's boundary (positive on the admissible side).
   static double distance(const HalfPlane& h, const Vector2& v) noexcept {
@@ -71,12 +74,13 @@ class ConstraintSet {
   HalfPlane make(const LinearConstraint& c);
   void shape_values(const Vector8& e, double* q) const noexcept;
   double lyapunov(const HalfPlane& h, const Vector8& e, const double* q) const noexcept;
-  double polygon_margin(std::size_t j, const Vector2& v, const Vector8& e, const double* q, int& edge) const noexcept;
+  double polygon_margin(std::size_t j, const Vector2& v, const Vector8& e, const double* q) const noexcept;
   int cell_of(const Vector2& v) const noexcept;
 
   std::vector<Shape> shapes_;
   std::vector<HalfPlane> constraints_, edges_;
   std::vector<Polygon> polygons_;
+  std::vector<Vector2> vertices_;
   // Bound of V over every edge: sum_s max_scale[s] q_s + full_lambda |e|^2.
   std::vector<double> max_scale_;
   double full_lambda_ = 0.0;

@@ -23,8 +23,8 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   // Dynamic safety margin Delta(x, v) = k min(min_i Delta_i, min_j max_l Delta_jl) (eqs 22, 24)
   // and the constraint that sets it: 0..n-1 a stand-alone constraint, n + j polygon j.
   double safety_margin(const Vector8& x, const Vector2& v, int& limiting) noexcept;
-  // Navigation field rho(r, v) = attraction + repulsion (eqs 25-28), using the maximising
-  // half-plane of each polygon near v from the last safety_margin() call at this v.
+  // Navigation field rho(r, v) = attraction + repulsion (eqs 25-28), over the polygons that the
+  // last safety_margin() call at this v looked at (every other one is farther than zeta).
   Vector2 navigation_field(const Vector2& requested, const Vector2& v) const noexcept;
   // Name of a constraint index as returned by safety_margin().
   std::string describe(int limiting) const;
@@ -36,7 +36,6 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   bool one_step_safe(const Vector8& x, const Vector2& v) noexcept;
 
   ConstraintSet constraints_;
-  std::vector<int> maximising_edge_;  // per polygon, from the last safety_margin()
   ConstraintSet::Evaluated evaluated_;
   std::vector<std::string> names_;
   Controller controller_;
