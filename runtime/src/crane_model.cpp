@@ -140,7 +140,9 @@ Vector4 gravity_vector(const CraneModel& model, const Vector4& q) {
 bool state_derivative(const CraneModel& model, const Vector8& x, const Vector2& u, Vector8& xdot) {
   if (!in_domain(model, x) || !u.allFinite()) return false;
   const CraneParameters& p = model.parameters;
-  const Vector4 q = x.head<4>(), qd = x.tail<4>();
+  // M, C qd and g do not depend on the yaw (rotating about the vertical keeps J^T J, J^T Jdot qd
+  // and J^T e_z): evaluate them at theta4 = 0 and save a sine and a cosine per call.
+  const Vector4 q(x(0), x(1), x(2), 0.0), qd = x.tail<4>();
   const LoadTerms t = load_terms(model, q, qd);
   const Matrix4 M = mass_matrix_from(p, t);
   // C(q, qd) qd: the load's m J^T Jdot qd plus the boom's gyroscopic terms.

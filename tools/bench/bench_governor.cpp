@@ -17,22 +17,36 @@ const Artifact& paper_artifact() {
   return artifact;
 }
 
-// A state on the way to reference 1: swinging, slewing, near the wall.
-Vector8 moving_state() {
+// The (x, v, r) of every governor step of the governed paper run: the benchmarks cycle through
+// them, so the figures are those of the scenario, near the obstacles and far from them.
+struct Sample {
   Vector8 x;
-  x << 0.03, -0.02, 1.75, 1.2, 0.05, -0.04, -0.2, -0.5;
-  return x;
+  Vector2 v, r;
+};
+const std::vector<Sample>& paper_samples() {
+  static const std::vector<Sample> samples = [] {
+    const Artifact& a = paper_artifact();
+    const Controller controller = a.controller();
+    ExplicitReferenceGovernor erg(a, controller, CraneModel{a.crane, a.design_kinematics});
+    const SimulationResult r = simulate(CraneModel{a.crane, PlantModel::exact}, controller, *a.find_scenario("paper"),
+                                        a.limits, a.simulation, &erg);
+    std::vector<Sample> out;
+    for (const TrajectorySample& s : r.samples) out.push_back({s.x, s.applied, s.requested});
+    return out;
+  }();
+  return samples;
 }
 
 void BM_SafetyMarginAndNavigationField(benchmark::State& state) {
   const Artifact& a = paper_artifact();
   ExplicitReferenceGovernor erg(a, a.controller(), CraneModel{a.crane, a.design_kinematics});
-  const Vector8 x = moving_state();
-  const Vector2 v(1.76, 1.25), r = a.scenarios[0].references[0].target;
+  const std::vector<Sample>& samples = paper_samples();
+  std::size_t i = 0;
   for (auto _ : state) {
+    const Sample& s = samples[i++ % samples.size()];
     int limiting = -1;
-    benchmark::DoNotOptimize(erg.safety_margin(x, v, limiting));
-    benchmark::DoNotOptimize(erg.navigation_field(r, v));
+    benchmark::DoNotOptimize(erg.safety_margin(s.x, s.v, limiting));
+    benchmark::DoNotOptimize(erg.navigation_field(s.r, s.v));
   }
   state.counters["constraints"] = static_cast<double>(a.constraints.size() + a.edges.size());
 }
@@ -41,13 +55,14 @@ BENCHMARK(BM_SafetyMarginAndNavigationField);
 void BM_GovernorStepWithPrediction(benchmark::State& state) {
   const Artifact& a = paper_artifact();
   ExplicitReferenceGovernor erg(a, a.controller(), CraneModel{a.crane, a.design_kinematics});
-  const Vector8 x = moving_state();
-  const Vector2 r = a.scenarios[0].references[0].target;
+  const std::vector<Sample>& samples = paper_samples();
+  std::size_t i = 0;
   for (auto _ : state) {
+    const Sample& s = samples[i++ % samples.size()];
     state.PauseTiming();
-    erg.reset(x, Vector2(1.76, 1.25));
+    erg.reset(s.x, s.v);
     state.ResumeTiming();
-    benchmark::DoNotOptimize(erg.step(x, r));
+    benchmark::DoNotOptimize(erg.step(s.x, s.r));
   }
 }
 BENCHMARK(BM_GovernorStepWithPrediction);
