@@ -99,5 +99,32 @@ TEST(Artifact, ConstraintsAreNormalisedAndCertified) {
     }
 }
 
+TEST(Artifact, PitchLimitLyapunovMatrixFollowsTheDecoupling) {
+  // The linearisation decouples (theta1, theta3) from (theta2, theta4): P has no cross-block
+  // terms, and where beta does not reach a block (the pitch limit's and the radial swing's
+  // (theta2, theta4) block) that block is the same unconstrained shape, up to scale.
+  const Artifact& a = paper_artifact();
+  const int block1[4] = {0, 2, 4, 6}, block2[4] = {1, 3, 5, 7};
+  auto second_block = [&](const LinearConstraint& c) {
+    Eigen::Matrix4d P2;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) P2(i, j) = c.P(block2[i], block2[j]);
+    return Eigen::Matrix4d(P2 / P2.norm());
+  };
+  const LinearConstraint* swing = nullptr;
+  for (const LinearConstraint& c : a.constraints)
+    if (c.name == "theta1 <= swing") swing = &c;
+  ASSERT_NE(swing, nullptr);
+  int checked = 0;
+  for (const LinearConstraint& c : a.constraints) {
+    if (c.kind != "pitch_min" && c.kind != "pitch_max") continue;
+    for (const int i : block1)
+      for (const int j : block2) EXPECT_EQ(c.P(i, j), 0.0) << c.name;
+    EXPECT_LT((second_block(c) - second_block(*swing)).norm(), 1e-9) << c.name;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2);
+}
+
 }  // namespace
 }  // namespace boomgov

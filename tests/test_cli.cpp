@@ -139,6 +139,24 @@ TEST_F(Cli, StaleAndCorruptArtifactsAreRefused) {
   EXPECT_FALSE(fs::exists(dir_ / "x"));
 }
 
+TEST_F(Cli, ObstacleAtThePivotIsRefusedAndOneOutOfReachDropped) {
+  std::string text = read(site_);
+  const std::string mason = "  - {name: mason, min: [1.30, -1.35, -2.20], max: [1.70, -0.95, -0.40]}";
+  text.replace(text.find(mason), mason.size(), mason + "\n  - {name: far_shed, min: [8, 8, -2.2], max: [9, 9, 0]}");
+  std::ofstream(site_) << text;
+  Result r = boomgov("compile " + site_.string() + " -o " + (dir_ / "a.json").string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("warning"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("far_shed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("dropped"), std::string::npos) << r.output;
+  text.replace(text.find("[8, 8, -2.2], max: [9, 9, 0]"), 28, "[-0.2, -0.2, -0.5], max: [0.2, 0.2, 0.3]");
+  std::ofstream(site_) << text;
+  r = boomgov("compile " + site_.string() + " -o " + (dir_ / "b.json").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("contains the crane's pivot"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "b.json"));
+}
+
 TEST_F(Cli, UnknownScenarioIsRefused) {
   const Result r = boomgov("run " + site_.string() + " --scenario nope -o " + (dir_ / "x").string());
   EXPECT_EQ(r.exit_code, 2);
