@@ -217,9 +217,7 @@ TEST(Lqr, ReproducesThePapersGain) {
       if (paper(r, c) == 0.0) {
         EXPECT_NEAR(design.K(r, c), 0.0, 1e-9);
       } else {
-        // The paper prints 4-6 significant digits: -11.28 is the least precise entry.
-        const double printed_precision = (c == 4 && r == 0) ? 5e-4 : 1e-4;
-        EXPECT_LT(std::abs(design.K(r, c) / paper(r, c) - 1.0), printed_precision)
+        EXPECT_LT(std::abs(design.K(r, c) / paper(r, c) - 1.0), 1e-4)
             << "K(" << r << "," << c << ") = " << design.K(r, c) << " vs " << paper(r, c);
       }
     }
