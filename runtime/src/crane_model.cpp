@@ -33,7 +33,8 @@ struct LoadTerms {
 LoadTerms load_terms(const CraneModel& model, const Vector4& q, const Vector4& qd) {
   const double L = model.parameters.boom_length, l = model.parameters.rope_length;
   const SwingHeight h = swing_height(model.kinematics, q(0), q(1));
-  const double s3 = std::sin(q(2)), c3 = std::cos(q(2)), s4 = std::sin(q(3)), c4 = std::cos(q(3));
+  const double s3 = std::sin(q(2)), c3 = std::cos(q(2));
+  const double s4 = q(3) == 0.0 ? 0.0 : std::sin(q(3)), c4 = q(3) == 0.0 ? 1.0 : std::cos(q(3));
   const Vector3 e_r(c4, s4, 0.0), e_t(-s4, c4, 0.0), e_z(0.0, 0.0, 1.0);
   const double a = L * s3 + l * q(0);  // radial distance of the load from the yaw axis
   const double b = l * q(1);           // tangential offset
@@ -79,6 +80,24 @@ Vector4 gravity_from(const CraneParameters& p, const LoadTerms& t) {
   Vector4 g = p.payload_mass * p.gravity * t.J.row(2).transpose();
   g(2) -= p.gravity * (0.5 * p.boom_mass * p.boom_length - 0.5 * p.ballast_mass * p.ballast_length) * t.s3;
   return g;
+}
+
+// M^-1 b for the symmetric positive definite 4x4 M: an unrolled Cholesky factorisation, a third
+// of the instructions of Eigen's general one at this size (the plant step's largest cost).
+Vector4 solve_spd4(const Matrix4& M, const Vector4& b) {
+  const double l00 = std::sqrt(M(0, 0));
+  const double l10 = M(1, 0) / l00, l20 = M(2, 0) / l00, l30 = M(3, 0) / l00;
+  const double l11 = std::sqrt(M(1, 1) - l10 * l10);
+  const double l21 = (M(2, 1) - l20 * l10) / l11, l31 = (M(3, 1) - l30 * l10) / l11;
+  const double l22 = std::sqrt(M(2, 2) - l20 * l20 - l21 * l21);
+  const double l32 = (M(3, 2) - l30 * l20 - l31 * l21) / l22;
+  const double l33 = std::sqrt(M(3, 3) - l30 * l30 - l31 * l31 - l32 * l32);
+  // L y = b, then L^T x = y.
+  const double y0 = b(0) / l00, y1 = (b(1) - l10 * y0) / l11, y2 = (b(2) - l20 * y0 - l21 * y1) / l22;
+  const double y3 = (b(3) - l30 * y0 - l31 * y1 - l32 * y2) / l33;
+  const double x3 = y3 / l33, x2 = (y2 - l32 * x3) / l22, x1 = (y1 - l21 * x2 - l31 * x3) / l11;
+  const double x0 = (y0 - l10 * x1 - l20 * x2 - l30 * x3) / l00;
+  return {x0, x1, x2, x3};
 }
 
 bool in_domain(const CraneModel& model, const Vector8& x) {
@@ -154,8 +173,8 @@ bool state_derivative(const CraneModel& model, const Vector8& x, const Vector2& 
   rhs(2) += u(0);
   rhs(3) += u(1);
   xdot.head<4>() = qd;
-  xdot.tail<4>() = M.llt().solve(rhs);
-  return true;
+  xdot.tail<4>() = solve_spd4(M, rhs);
+  return xdot.allFinite();
 }
 
 double kinetic_energy(const CraneModel& model, const Vector8& x) {
