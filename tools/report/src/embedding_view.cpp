@@ -57,9 +57,9 @@ std::string joint_space_svg(const Artifact& artifact, const Scenario& scenario, 
   Panel panel = joint_space_panel(data);
   Series state, applied;
   state.label = "(theta4, theta3) of the crane";
-  state.style = {"#1f77b4", 2.0, "", 1.0};
+  state.style = {"#c71585", 2.0, "", 1.0};  // colours no obstacle uses
   applied.label = "applied reference v";
-  applied.style = {"#2ca02c", 1.5, "5 3", 1.0};
+  applied.style = {"#111111", 1.5, "5 3", 1.0};
   for (const TrajectorySample& s : result.samples) {
     state.x.push_back(s.x(3) * kDeg);
     state.y.push_back(s.x(2) * kDeg);
