@@ -50,8 +50,9 @@ void run(const RunOptions& options) {
       simulate(plant, controller, *scenario, artifact.limits, artifact.simulation, erg ? &*erg : nullptr);
 
   report::RunDescription description{artifact.site_name, scenario->name, options.governor, options.plant, artifact.limits,
-                                     scenario->duration};
+                                     scenario->duration, ""};
   if (options.gain_schedule) description.governor += " (gain scheduled)";
+  if (erg) description.stalled_constraint = erg->describe(result.stalled_constraint);
   const std::vector<std::string> figures{"joint_space.svg", "time_series.svg", "operational_space.svg"};
   write_files(options.output, {{"trajectory.csv", report::trajectory_csv(result)},
                                {"summary.json", report::summary_json(description, result)},

@@ -28,7 +28,6 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   Vector2 navigation_field(const Vector2& requested, const Vector2& v) const noexcept;
   // Name of a constraint index as returned by safety_margin().
   std::string describe(int limiting) const;
-  const Vector2& applied() const { return applied_; }
 
  private:
   bool predict(Vector8& x, const Vector2& v) const noexcept;

@@ -13,6 +13,7 @@ struct RunDescription {
   std::string site, scenario, governor, plant;
   SafetyLimits limits;
   double duration = 0.0;
+  std::string stalled_constraint;  // name of the constraint that stalled the governor, if it did
 };
 
 std::string trajectory_csv(const SimulationResult& result);
