@@ -28,6 +28,7 @@ struct RunOptions {
 void run(const RunOptions& options) {
   const LoadedInput loaded = load_input(options.input, options.site);
   const Artifact& artifact = loaded.artifact;
+  for (const std::string& w : loaded.report.warnings) std::cerr << "boomgov: warning: " << w << "\n";
   const Scenario* scenario = artifact.find_scenario(options.scenario);
   if (scenario == nullptr) {
     std::string names;

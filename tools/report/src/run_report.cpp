@@ -267,7 +267,7 @@ std::string terminal_table(const RunDescription& run, const SimulationResult& re
   if (!result.violations.empty()) out << (result.violations.size() > 5 ? ", ...)" : ")");
   out << "\n";
   if (result.stalled_at >= 0.0)
-    out << "  STALLED at t = " << fixed(result.stalled_at, 2) << " s, limited by " << run.stalled_constraint << "\n";
+    out << "  STALLED at t = " << fixed(result.stalled_at, 2) << " s (r not reached; safety margin then set by " << run.stalled_constraint << ")\n";
   if (!result.governor_step_seconds.empty())
     out << "  governor step: median " << fixed(median(result.governor_step_seconds) * 1e6, 2) << " us, max "
         << fixed(*std::max_element(result.governor_step_seconds.begin(), result.governor_step_seconds.end()) * 1e6, 2) << " us\n";
