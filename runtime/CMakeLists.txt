@@ -7,6 +7,8 @@ add_library(boomgov_runtime STATIC
   src/explicit_reference_governor.cpp
   src/riccati.cpp
   src/lqr.cpp
+  src/planned_path_governors.cpp
+  src/reference_path.cpp
   src/safety.cpp
   src/simulator.cpp
 )

@@ -38,4 +38,12 @@ LoadedInput load_input(const std::string& input, const std::string& site_overrid
   return loaded;
 }
 
+const Scenario& find_scenario(const Artifact& artifact, const std::string& name, const std::string& input) {
+  const Scenario* scenario = artifact.find_scenario(name);
+  if (scenario != nullptr) return *scenario;
+  std::string names;
+  for (const Scenario& s : artifact.scenarios) names += (names.empty() ? "" : ", ") + s.name;
+  throw InputError(input + ": scenarios: no scenario named '" + name + "' (have: " + names + ")");
+}
+
 }  // namespace boomgov::cli

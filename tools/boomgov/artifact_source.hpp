@@ -18,5 +18,7 @@ struct LoadedInput {
 // `site_override`, when not empty, is the site file the artifact must have been compiled from.
 LoadedInput load_input(const std::string& input, const std::string& site_override);
 bool is_site_file(const std::string& path);
+// The scenario of that name, or an InputError that lists the ones there are.
+const Scenario& find_scenario(const Artifact& artifact, const std::string& name, const std::string& input);
 
 }  // namespace boomgov::cli

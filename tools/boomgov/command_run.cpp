@@ -8,7 +8,9 @@
 #include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/report/embedding_view.hpp"
 #include "boomgov/report/run_report.hpp"
+#include "boomgov/planner/plan_report.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "boomgov/runtime/planned_path_governors.hpp"
 #include "commands.hpp"
 #include "output_directory.hpp"
 
@@ -23,18 +25,15 @@ struct RunOptions {
   std::string plant = "exact";
   std::string output = "out/run";
   bool gain_schedule = false;
+  std::string assist_planner = "rrtstar";
+  unsigned assist_seed = 1;
 };
 
 void run(const RunOptions& options) {
   const LoadedInput loaded = load_input(options.input, options.site);
   const Artifact& artifact = loaded.artifact;
   for (const std::string& w : loaded.report.warnings) std::cerr << "boomgov: warning: " << w << "\n";
-  const Scenario* scenario = artifact.find_scenario(options.scenario);
-  if (scenario == nullptr) {
-    std::string names;
-    for (const Scenario& s : artifact.scenarios) names += (names.empty() ? "" : ", ") + s.name;
-    throw InputError(options.input + ": scenarios: no scenario named '" + options.scenario + "' (have: " + names + ")");
-  }
+  const Scenario* scenario = &find_scenario(artifact, options.scenario, options.input);
   Controller controller = artifact.controller();
   if (options.gain_schedule && controller.schedule.empty()) {
     std::string error;
@@ -45,20 +44,37 @@ void run(const RunOptions& options) {
   }
   const PlantModel plant_kinematics = options.plant == "paper" ? PlantModel::paper : PlantModel::exact;
   const CraneModel plant{artifact.crane, plant_kinematics};
+  const CraneModel prediction{artifact.crane, artifact.design_kinematics};
   std::optional<ExplicitReferenceGovernor> erg;
-  if (options.governor == "erg") erg.emplace(artifact, controller, CraneModel{artifact.crane, artifact.design_kinematics});
-  const SimulationResult result =
-      simulate(plant, controller, *scenario, artifact.limits, artifact.simulation, erg ? &*erg : nullptr);
+  std::optional<AssistedGovernor> assisted;
+  std::vector<report::JointSpacePath> paths;
+  if (options.governor == "erg") erg.emplace(artifact, controller, prediction);
+  if (options.governor == "assisted") {
+    // The path is planned once, before the run (offline), with the assist defaults.
+    planner::AssistOptions assist;
+    planner::parse_planner(options.assist_planner, assist.plan.planner);
+    assist.plan.seed = options.assist_seed;
+    const planner::ScenarioPlan plan = planner::plan_scenario(artifact, *scenario, assist.plan);
+    std::cout << "assist path (" << planner::ompl_planner_name(assist.plan.planner) << ", seed " << assist.plan.seed << "):\n"
+              << planner::plan_summary(plan, nullptr);
+    if (!plan.solved) throw std::runtime_error(options.input + ": no assist path found: " + plan.error);
+    assisted.emplace(artifact, controller, prediction, planner::planned_legs(plan), assist.lookahead);
+    for (std::size_t i = 0; i < plan.legs.size(); ++i)
+      paths.push_back({"assist path, leg " + std::to_string(i + 1), plan.legs[i].waypoints, "#1f9e89", "2 3"});
+  }
+  ReferenceGovernor* governor = erg ? static_cast<ReferenceGovernor*>(&*erg) : assisted ? &*assisted : nullptr;
+  const SimulationResult result = simulate(plant, controller, *scenario, artifact.limits, artifact.simulation, governor);
 
   report::RunDescription description{artifact.site_name, scenario->name, options.governor, options.plant, artifact.limits,
                                      scenario->duration, ""};
   if (options.gain_schedule) description.governor += " (gain scheduled)";
   if (erg) description.stalled_constraint = erg->describe(result.stalled_constraint);
+  if (assisted) description.stalled_constraint = assisted->describe(result.stalled_constraint);
   const std::vector<std::string> figures{"joint_space.svg", "time_series.svg", "operational_space.svg"};
   write_files(options.output, {{"trajectory.csv", report::trajectory_csv(result)},
                                {"summary.json", report::summary_json(description, result)},
                                {"joint_space.svg", report::joint_space_svg(artifact, *scenario, result,
-                                                   description.site + " / " + description.scenario + " - joint space, governor " + description.governor)},
+                                                   description.site + " / " + description.scenario + " - joint space, governor " + description.governor, paths)},
                                {"time_series.svg", report::time_series_svg(description, result)},
                                {"operational_space.svg", report::operational_space_svg(description, result)},
                                {"report.html", report::report_html(description, result, figures)}});
@@ -76,9 +92,12 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("input", options->input, "Site description (.yaml, compiled in memory) or compiled artifact (.json)")->required();
   cmd->add_option("--site", options->site, "Site file the artifact must have been compiled from (stale check)");
   cmd->add_option("--scenario", options->scenario, "Scenario name")->capture_default_str();
-  cmd->add_option("--governor", options->governor, "Reference governor")->check(CLI::IsMember({"none", "erg"}))->capture_default_str();
+  cmd->add_option("--governor", options->governor, "Reference governor")->check(CLI::IsMember({"none", "erg", "assisted"}))->capture_default_str();
   cmd->add_option("--plant", options->plant, "Plant kinematics: exact pendulum or the paper's small-swing model")
       ->check(CLI::IsMember({"exact", "paper"}))->capture_default_str();
+  cmd->add_option("--assist-planner", options->assist_planner, "Planner of the assisted governor's path")
+      ->check(CLI::IsMember({"rrtstar", "prmstar", "bitstar", "rrtconnect"}))->capture_default_str();
+  cmd->add_option("--assist-seed", options->assist_seed, "Its seed")->capture_default_str();
   cmd->add_flag("--gain-schedule", options->gain_schedule, "Recompute K by LQR at the applied reference (table over theta3)");
   cmd->add_option("-o,--output", options->output, "Output directory")->capture_default_str();
   cmd->callback([options] { run(*options); });

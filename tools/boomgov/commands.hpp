@@ -8,5 +8,7 @@ namespace boomgov::cli {
 void add_run_command(CLI::App& app);
 void add_compile_command(CLI::App& app);
 void add_design_command(CLI::App& app);
+void add_plan_command(CLI::App& app);
+void add_compare_command(CLI::App& app);
 
 }  // namespace boomgov::cli

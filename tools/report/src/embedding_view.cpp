@@ -44,7 +44,7 @@ EmbeddingFigureData embedding_view(const Artifact& artifact, const Scenario* sce
 }
 
 std::string joint_space_svg(const Artifact& artifact, const Scenario& scenario, const SimulationResult& result,
-                            const std::string& title) {
+                            const std::string& title, const std::vector<JointSpacePath>& paths) {
   constexpr double kDeg = 180.0 / std::numbers::pi;
   EmbeddingFigureData data = embedding_view(artifact, &scenario);
   data.title = title;
@@ -53,7 +53,12 @@ std::string joint_space_svg(const Artifact& artifact, const Scenario& scenario, 
     lo = std::min({lo, s.x(3), s.applied(1)});
     hi = std::max({hi, s.x(3), s.applied(1)});
   }
-  if (!result.samples.empty()) data.yaw_view = std::make_pair(lo - 0.35, hi + 0.35);
+  for (const JointSpacePath& p : paths)
+    for (const Vector2& v : p.points) {
+      lo = std::min(lo, v(1));
+      hi = std::max(hi, v(1));
+    }
+  if (lo <= hi) data.yaw_view = std::make_pair(lo - 0.35, hi + 0.35);
   Panel panel = joint_space_panel(data);
   Series state, applied;
   state.label = "(theta4, theta3) of the crane";
@@ -66,8 +71,20 @@ std::string joint_space_svg(const Artifact& artifact, const Scenario& scenario, 
     applied.x.push_back(s.applied(1) * kDeg);
     applied.y.push_back(s.applied(0) * kDeg);
   }
-  panel.series.push_back(state);
-  panel.series.push_back(applied);
+  for (const JointSpacePath& p : paths) {
+    Series s;
+    s.label = p.label;
+    s.style = {p.color, 2.0, p.dash, 1.0};
+    for (const Vector2& v : p.points) {
+      s.x.push_back(v(1) * kDeg);
+      s.y.push_back(v(0) * kDeg);
+    }
+    panel.series.push_back(s);
+  }
+  if (!result.samples.empty()) {
+    panel.series.push_back(state);
+    panel.series.push_back(applied);
+  }
   Figure figure;
   figure.title = title;
   figure.columns = 1;

@@ -3,6 +3,7 @@
 // joint-space figure of a run (its trajectory and applied reference over the embedding).
 
 #include <string>
+#include <vector>
 
 #include "boomgov/report/embedding_figure.hpp"
 #include "boomgov/runtime/artifact.hpp"
@@ -14,8 +15,17 @@ namespace boomgov::report {
 // every scenario).
 EmbeddingFigureData embedding_view(const Artifact& artifact, const Scenario* scenario = nullptr);
 
-// theta4 [deg] across, theta3 [deg] up: the embedding with the run's (theta3, theta4) and v.
+// A polyline drawn over the joint space: a planned path, another method's trajectory.
+struct JointSpacePath {
+  std::string label;
+  std::vector<Vector2> points;  // (theta3, theta4) [rad]
+  std::string color = "#1f9e89";
+  std::string dash;             // SVG dash array, "" solid
+};
+
+// theta4 [deg] across, theta3 [deg] up: the embedding with the run's (theta3, theta4) and v,
+// and the extra paths (a result without samples draws only the paths).
 std::string joint_space_svg(const Artifact& artifact, const Scenario& scenario, const SimulationResult& result,
-                            const std::string& title);
+                            const std::string& title, const std::vector<JointSpacePath>& paths = {});
 
 }  // namespace boomgov::report

@@ -1,0 +1,107 @@
+// boomgov plan: an OMPL path through the compiled free joint space, executed on the crane by the
+// same LQR at the fastest timing that keeps every limit.
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <numbers>
+
+#include "artifact_source.hpp"
+#include "boomgov/compiler/site_loader.hpp"
+#include "boomgov/planner/plan_report.hpp"
+#include "boomgov/report/embedding_view.hpp"
+#include "boomgov/report/run_report.hpp"
+#include "commands.hpp"
+#include "output_directory.hpp"
+
+namespace boomgov::cli {
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+struct PlanOptions {
+  std::string input, site;
+  std::string scenario = "paper";
+  std::string planner;
+  unsigned seed = 1;
+  int iterations = 4000;
+  double time_limit = 0.0;
+  double clearance_deg = 0.0;
+  bool true_images = false;
+  std::string plant = "exact";
+  std::string output = "out/plan";
+};
+
+void plan(const PlanOptions& options) {
+  const LoadedInput loaded = load_input(options.input, options.site);
+  const Artifact& artifact = loaded.artifact;
+  for (const std::string& w : loaded.report.warnings) std::cerr << "boomgov: warning: " << w << "\n";
+  const Scenario& scenario = find_scenario(artifact, options.scenario, options.input);
+  planner::PlanRequest request;
+  if (!planner::parse_planner(options.planner, request.planner))
+    throw InputError("--planner: unknown planner '" + options.planner + "'");
+  request.seed = options.seed;
+  request.iterations = options.iterations;
+  request.time_limit = options.time_limit;
+  if (options.time_limit > 0.0) request.iterations = std::numeric_limits<int>::max();  // --time alone bounds it
+  request.map.clearance = options.clearance_deg / kDeg;
+  request.map.true_images = options.true_images;
+
+  const planner::ScenarioPlan plan = planner::plan_scenario(artifact, scenario, request);
+  std::cout << artifact.site_name << " / " << scenario.name << ": " << planner::ompl_planner_name(request.planner) << ", seed "
+            << request.seed << ", " << request.iterations << " iterations\n";
+  if (!plan.solved) {
+    std::cout << planner::plan_summary(plan, nullptr);
+    throw std::runtime_error(options.input + ": no plan found: " + plan.error + " (try more --iterations or another --planner)");
+  }
+  const PlantModel plant_kinematics = options.plant == "paper" ? PlantModel::paper : PlantModel::exact;
+  const planner::ExecutedPlan executed = planner::execute_fastest(artifact, artifact.controller(), CraneModel{artifact.crane, plant_kinematics},
+                                                                  scenario, plan, planner::ExecutionSearch{});
+  std::cout << planner::plan_summary(plan, &executed);
+  if (!executed.safe)
+    throw std::runtime_error(options.input + ": the plan was found but no timing down to the slowest tried kept the limits");
+
+  const SimulationResult& result = executed.result;
+  report::RunDescription description{artifact.site_name, scenario.name,
+                                     std::string("plan ") + planner::to_string(request.planner) + " #" + std::to_string(request.seed),
+                                     options.plant, artifact.limits, scenario.duration, ""};
+  std::vector<report::JointSpacePath> paths;
+  for (std::size_t i = 0; i < plan.legs.size(); ++i)
+    paths.push_back({"planned path, leg " + std::to_string(i + 1), plan.legs[i].waypoints, "#1f9e89", "2 3"});
+  const std::vector<std::string> figures{"joint_space.svg", "time_series.svg", "operational_space.svg"};
+  write_files(options.output,
+              {{"trajectory.csv", report::trajectory_csv(result)},
+               {"summary.json", report::summary_json(description, result)},
+               {"plan.json", planner::plan_json(artifact.site_name, scenario.name, plan, executed)},
+               {"joint_space.svg", report::joint_space_svg(artifact, scenario, result,
+                                                           description.site + " / " + description.scenario + " - joint space, " + description.governor, paths)},
+               {"time_series.svg", report::time_series_svg(description, result)},
+               {"operational_space.svg", report::operational_space_svg(description, result)},
+               {"report.html", report::report_html(description, result, figures)}});
+  std::cout << report::terminal_table(description, result);
+  std::cout << "  wrote " << options.output << "/{trajectory.csv, summary.json, plan.json, *.svg, report.html}\n";
+}
+
+}  // namespace
+
+void add_plan_command(CLI::App& app) {
+  auto options = std::make_shared<PlanOptions>();
+  CLI::App* cmd = app.add_subcommand("plan", "Plan the scenario with OMPL and execute the plan at its fastest safe timing");
+  cmd->add_option("input", options->input, "Site description (.yaml, compiled in memory) or compiled artifact (.json)")->required();
+  cmd->add_option("--site", options->site, "Site file the artifact must have been compiled from (stale check)");
+  cmd->add_option("--scenario", options->scenario, "Scenario name")->capture_default_str();
+  cmd->add_option("--planner", options->planner, "OMPL planner")
+      ->required()->check(CLI::IsMember({"rrtstar", "prmstar", "bitstar", "rrtconnect"}));
+  cmd->add_option("--seed", options->seed, "Random seed (OMPL, fixed per plan)")->capture_default_str();
+  auto* iterations = cmd->add_option("--iterations", options->iterations, "Planner iterations (PRM*: roadmap milestones)")
+                         ->check(CLI::Range(1, 10000000))->capture_default_str();
+  cmd->add_option("--time", options->time_limit, "Also stop after this many seconds (not reproducible)")
+      ->check(CLI::PositiveNumber)->excludes(iterations);
+  cmd->add_option("--clearance", options->clearance_deg, "Keep this far from every constraint [deg]")
+      ->check(CLI::Range(0.0, 45.0))->capture_default_str();
+  cmd->add_flag("--true-images", options->true_images, "Also keep out of the exact joint-space images of the obstacles");
+  cmd->add_option("--plant", options->plant, "Plant kinematics")->check(CLI::IsMember({"exact", "paper"}))->capture_default_str();
+  cmd->add_option("-o,--output", options->output, "Output directory")->capture_default_str();
+  cmd->callback([options] { plan(*options); });
+}
+
+}  // namespace boomgov::cli
