@@ -105,6 +105,7 @@ Comparison run_comparison(const Artifact& artifact, const Scenario& scenario, do
     for (const LegPlan& l : plan.legs) {
       m.paths.push_back(l.waypoints);
       m.planned_length += l.length;
+      m.raw_length += l.raw_length;
       m.graph_states += l.graph_states;
     }
     m.compile_seconds = compile_seconds;
@@ -136,6 +137,7 @@ Comparison run_comparison(const Artifact& artifact, const Scenario& scenario, do
       for (const LegPlan& l : plan.legs) {
         m.paths.push_back(l.waypoints);
         m.planned_length += l.length;
+      m.raw_length += l.raw_length;
         m.graph_states += l.graph_states;
       }
       if (!plan.solved) {
@@ -332,12 +334,15 @@ std::string ompl_benchmark_log(const Comparison& c, const std::string& host) {
   static const char* properties[] = {
       "compile time REAL",         "execution time REAL", "graph states INTEGER",   "min clearance REAL",
       "online step max REAL",      "online step median REAL", "path length REAL", "peak swing REAL",
-      "simplified solution length REAL", "solved BOOLEAN", "status ENUM",        "time REAL",
+      "simplified solution length REAL", "solution length REAL", "solved BOOLEAN", "status ENUM", "time REAL",
       "timing search time REAL",   "timing speed REAL",   "violations INTEGER"};
   for (const std::string& name : names) {
     out << name << "\n";
     out << "1 common properties\n";
-    out << "iterations = " << (name.rfind("boomgov_ERG", 0) == 0 && name == "boomgov_ERG" ? 0 : c.settings.iterations) << "\n";
+    const int iterations = name == "boomgov_ERG" ? 0
+                           : name.rfind("boomgov_ERG_assisted", 0) == 0 ? c.settings.assist.plan.iterations
+                                                                       : c.settings.iterations;
+    out << "iterations = " << iterations << "\n";
     out << std::size(properties) << " properties for each run\n";
     for (const char* p : properties) out << p << "\n";
     std::vector<const MethodResult*> runs;
@@ -353,6 +358,7 @@ std::string ompl_benchmark_log(const Comparison& c, const std::string& host) {
       out << m->compile_seconds << "; " << value(k.finish >= 0.0, k.finish) << "; " << m->graph_states << "; "
           << value(ran, k.min_clearance) << "; " << value(ran, k.online_max) << "; " << value(ran, k.online_median) << "; "
           << value(ran, k.path_length) << "; " << value(ran, k.peak_swing) << "; " << m->planned_length << "; "
+          << m->raw_length << "; "
           << (solved ? 1 : 0) << "; " << static_cast<int>(status) << "; " << m->planning_seconds << "; "
           << m->search_seconds << "; " << value(m->safe && m->timing.speed > 0.0 && m->method != "erg" && m->method != "erg_assisted", m->timing.speed)
           << "; " << value(ran, k.violations) << "; \n";

@@ -31,7 +31,8 @@ struct MethodResult {
   TimingLaw timing;              // planners: the timing found
   SimulationResult result;
   std::vector<std::vector<Vector2>> paths;  // planned legs (planners, assisted)
-  double planned_length = 0.0;   // [rad]
+  double planned_length = 0.0;   // [rad], after simplification
+  double raw_length = 0.0;       // [rad], as the planner returned it
   long graph_states = 0;
   double planning_seconds = 0.0, search_seconds = 0.0, compile_seconds = 0.0;
 };
