@@ -294,7 +294,7 @@ TEST(AssistedGovernor, ReachesTheGoalWhereThePlainFieldStalls) {
   EXPECT_FALSE(stalled.references.front().reached);
   EXPECT_TRUE(stalled.violations.empty());
 
-  const AssistOptions assist;
+  const AssistOptions assist = default_assist(artifact);
   const ScenarioPlan plan = plan_scenario(artifact, scenario, assist.plan);
   ASSERT_TRUE(plan.solved) << plan.error;
   const SimulationResult assisted = govern_along_plan(artifact, controller, plant, scenario, plan, assist.lookahead);

@@ -51,7 +51,7 @@ void run(const RunOptions& options) {
   if (options.governor == "erg") erg.emplace(artifact, controller, prediction);
   if (options.governor == "assisted") {
     // The path is planned once, before the run (offline), with the assist defaults.
-    planner::AssistOptions assist;
+    planner::AssistOptions assist = planner::default_assist(artifact);
     planner::parse_planner(options.assist_planner, assist.plan.planner);
     assist.plan.seed = options.assist_seed;
     const planner::ScenarioPlan plan = planner::plan_scenario(artifact, *scenario, assist.plan);

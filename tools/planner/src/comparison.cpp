@@ -74,6 +74,8 @@ Comparison run_comparison(const Artifact& artifact, const Scenario& scenario, do
   c.scenario = scenario.name;
   c.compile_seconds = compile_seconds;
   c.settings = settings;
+  if (!c.settings.assist) c.settings.assist = default_assist(artifact);
+  const AssistOptions& assist = *c.settings.assist;
   const Controller controller = artifact.controller();
   const CraneModel plant{artifact.crane, PlantModel::exact};
   const CraneModel prediction{artifact.crane, artifact.design_kinematics};
@@ -97,9 +99,9 @@ Comparison run_comparison(const Artifact& artifact, const Scenario& scenario, do
     say("erg_assisted");
     MethodResult m;
     m.method = "erg_assisted";
-    m.planner_name = "boomgov_ERG_assisted_" + std::string(to_string(settings.assist.plan.planner));
-    m.seed = settings.assist.plan.seed;
-    const ScenarioPlan plan = plan_scenario(artifact, scenario, settings.assist.plan);
+    m.planner_name = "boomgov_ERG_assisted_" + std::string(to_string(assist.plan.planner));
+    m.seed = assist.plan.seed;
+    const ScenarioPlan plan = plan_scenario(artifact, scenario, assist.plan);
     m.planned = plan.solved;
     m.planning_seconds = plan.seconds;
     for (const LegPlan& l : plan.legs) {
@@ -110,7 +112,7 @@ Comparison run_comparison(const Artifact& artifact, const Scenario& scenario, do
     }
     m.compile_seconds = compile_seconds;
     if (plan.solved) {
-      m.result = govern_along_plan(artifact, controller, plant, scenario, plan, settings.assist.lookahead);
+      m.result = govern_along_plan(artifact, controller, plant, scenario, plan, assist.lookahead);
       m.safe = kept_limits(m.result);
       if (m.result.stalled_at >= 0.0) m.note = "stalled at " + fixed(m.result.stalled_at, 2) + " s";
     } else {
@@ -213,10 +215,10 @@ std::string comparison_json(const Comparison& c) {
                    {"iterations", c.settings.iterations},
                    {"clearance", c.settings.map.clearance},
                    {"true_images", c.settings.map.true_images},
-                   {"assist", {{"planner", to_string(c.settings.assist.plan.planner)},
-                               {"iterations", c.settings.assist.plan.iterations},
-                               {"clearance", c.settings.assist.plan.map.clearance},
-                               {"lookahead", c.settings.assist.lookahead}}}};
+                   {"assist", {{"planner", to_string(c.settings.assist->plan.planner)},
+                               {"iterations", c.settings.assist->plan.iterations},
+                               {"clearance", c.settings.assist->plan.map.clearance},
+                               {"lookahead", c.settings.assist->lookahead}}}};
   j["methods"] = json::array();
   for (const MethodResult& m : c.methods) {
     const MethodMetrics k = metrics(m);
@@ -340,7 +342,7 @@ std::string ompl_benchmark_log(const Comparison& c, const std::string& host) {
     out << name << "\n";
     out << "1 common properties\n";
     const int iterations = name == "boomgov_ERG" ? 0
-                           : name.rfind("boomgov_ERG_assisted", 0) == 0 ? c.settings.assist.plan.iterations
+                           : name.rfind("boomgov_ERG_assisted", 0) == 0 ? c.settings.assist->plan.iterations
                                                                        : c.settings.iterations;
     out << "iterations = " << iterations << "\n";
     out << std::size(properties) << " properties for each run\n";

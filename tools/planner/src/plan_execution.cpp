@@ -116,6 +116,15 @@ ExecutedPlan execute_fastest(const Artifact& artifact, const Controller& control
   return executed;
 }
 
+AssistOptions default_assist(const Artifact& artifact) {
+  AssistOptions options;
+  options.plan.planner = PlannerKind::rrtstar;
+  options.plan.seed = 1;
+  options.plan.iterations = 3000;
+  options.plan.map.clearance = artifact.erg.delta;
+  return options;
+}
+
 SimulationResult govern_along_plan(const Artifact& artifact, const Controller& controller, const CraneModel& plant,
                                    const Scenario& scenario, const ScenarioPlan& plan, double lookahead) {
   AssistedGovernor governor(artifact, controller, CraneModel{artifact.crane, artifact.design_kinematics},

@@ -58,7 +58,8 @@ std::string joint_space_svg(const Artifact& artifact, const Scenario& scenario, 
       lo = std::min(lo, v(1));
       hi = std::max(hi, v(1));
     }
-  if (lo <= hi) data.yaw_view = std::make_pair(lo - 0.35, hi + 0.35);
+  // Room on the right for the legend, which lists every extra path.
+  if (lo <= hi) data.yaw_view = std::make_pair(lo - 0.35, hi + 0.35 + (paths.empty() ? 0.0 : 0.9));
   Panel panel = joint_space_panel(data);
   Series state, applied;
   state.label = "(theta4, theta3) of the crane";

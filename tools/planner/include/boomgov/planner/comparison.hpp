@@ -3,6 +3,7 @@
 // seeds) on the same site, scenario, controller and plant, measured the same way.
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,7 @@ struct ComparisonSettings {
   JointSpaceOptions map;         // validity of the compared planners (clearance 0 by default)
   ExecutionSearch search;
   bool assisted = true;          // add the planner-assisted governor
-  AssistOptions assist;
+  std::optional<AssistOptions> assist;  // default_assist(artifact) when not set
 };
 
 struct MethodResult {

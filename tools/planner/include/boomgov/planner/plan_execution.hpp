@@ -47,9 +47,13 @@ SimulationResult execute_plan(const Artifact& artifact, const Controller& contro
                               const Scenario& scenario, const std::vector<PlannedLeg>& legs);
 
 struct AssistOptions {
-  PlanRequest plan{PlannerKind::rrtstar, 1, 3000, 0.0, {0.09, false, 0.0043633}, true};
+  PlanRequest plan;         // the path's planner, seed, iterations, clearance
   double lookahead = 0.15;  // [rad] carrot distance ahead of v on the path
 };
+// RRT*, 3000 iterations, seed 1, clearance = the governor's static margin delta: the field
+// repels within zeta of a constraint and stops at delta, so a path kept delta away from every
+// constraint is one the governor can follow (docs/erg.md).
+AssistOptions default_assist(const Artifact& artifact);
 
 // The planner-assisted governor on `plan` (planned with options.plan).
 SimulationResult govern_along_plan(const Artifact& artifact, const Controller& controller, const CraneModel& plant,
