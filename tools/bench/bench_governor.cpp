@@ -2,40 +2,14 @@
 // prediction, and the whole governed 120 s scenario with the plant at 1 kHz.
 #include <benchmark/benchmark.h>
 
-#include "boomgov/compiler/compile_site.hpp"
-#include "boomgov/compiler/site_loader.hpp"
-#include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "paper_run.hpp"
 
 namespace boomgov {
 namespace {
 
-const Artifact& paper_artifact() {
-  static const Artifact artifact = [] {
-    CompileReport report;
-    return compile_site(load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml"), report);
-  }();
-  return artifact;
-}
-
-// The (x, v, r) of every governor step of the governed paper run: the benchmarks cycle through
-// them, so the figures are those of the scenario, near the obstacles and far from them.
-struct Sample {
-  Vector8 x;
-  Vector2 v, r;
-};
-const std::vector<Sample>& paper_samples() {
-  static const std::vector<Sample> samples = [] {
-    const Artifact& a = paper_artifact();
-    const Controller controller = a.controller();
-    ExplicitReferenceGovernor erg(a, controller, CraneModel{a.crane, a.design_kinematics});
-    const SimulationResult r = simulate(CraneModel{a.crane, PlantModel::exact}, controller, *a.find_scenario("paper"),
-                                        a.limits, a.simulation, &erg);
-    std::vector<Sample> out;
-    for (const TrajectorySample& s : r.samples) out.push_back({s.x, s.applied, s.requested});
-    return out;
-  }();
-  return samples;
-}
+using bench::paper_artifact;
+using bench::paper_samples;
+using bench::Sample;
 
 void BM_SafetyMarginAndNavigationField(benchmark::State& state) {
   const Artifact& a = paper_artifact();

@@ -3,39 +3,16 @@
 // the timing search that makes a plan executable, and the online cost of following a plan.
 #include <benchmark/benchmark.h>
 
-#include "boomgov/compiler/compile_site.hpp"
-#include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/planner/plan_execution.hpp"
-#include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "paper_run.hpp"
 
 namespace boomgov {
 namespace {
 
-const Artifact& paper_artifact() {
-  static const Artifact artifact = [] {
-    CompileReport report;
-    return compile_site(load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml"), report);
-  }();
-  return artifact;
-}
+using bench::paper_artifact;
+using bench::Sample;
 const Scenario& paper_scenario() { return *paper_artifact().find_scenario("paper"); }
-
-// The (x, v, r) of every recorded step of the governed run, cycled through.
-struct Sample {
-  Vector8 x;
-  Vector2 v, r;
-};
-const std::vector<Sample>& governed_samples() {
-  static const std::vector<Sample> samples = [] {
-    const Artifact& a = paper_artifact();
-    ExplicitReferenceGovernor erg(a, a.controller(), CraneModel{a.crane, a.design_kinematics});
-    const SimulationResult r = simulate(CraneModel{a.crane, PlantModel::exact}, a.controller(), paper_scenario(), a.limits, a.simulation, &erg);
-    std::vector<Sample> out;
-    for (const TrajectorySample& s : r.samples) out.push_back({s.x, s.applied, s.requested});
-    return out;
-  }();
-  return samples;
-}
+const std::vector<Sample>& governed_samples() { return bench::paper_samples(); }
 
 void BM_Online_ErgStep(benchmark::State& state) {
   const Artifact& a = paper_artifact();

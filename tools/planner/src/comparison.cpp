@@ -14,26 +14,16 @@
 #include <ompl/config.h>
 
 #include "boomgov/report/embedding_view.hpp"
+#include "boomgov/report/numbers.hpp"
 #include "boomgov/report/plot.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
 
 namespace boomgov::planner {
 namespace {
 
+using report::fixed;
+using report::median;
 constexpr double kDeg = 180.0 / std::numbers::pi;
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
-
-std::string fixed(double v, int digits) {
-  if (!std::isfinite(v)) return "nan";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
 
 std::string label(const MethodResult& m) {
   if (m.method == "erg") return "erg";

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "boomgov/report/numbers.hpp"
 #include "boomgov/report/plot.hpp"
 
 namespace boomgov::report {
@@ -14,19 +15,7 @@ namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
-
 nlohmann::json time_or_null(double t) { return t < 0.0 ? nlohmann::json(nullptr) : nlohmann::json(t); }
-
-std::string fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
 
 Series column(const SimulationResult& r, const std::string& label, const std::string& color, double scale,
               double (*get)(const TrajectorySample&), const std::string& dash = "") {

@@ -1,0 +1,42 @@
+#pragma once
+// The paper's site compiled once per benchmark program, and the (x, v, r) of every recorded
+// step of its governed run: benchmarks cycle through them, so their figures are those of the
+// scenario, near the obstacles and far from them.
+
+#include <string>
+#include <vector>
+
+#include "boomgov/compiler/compile_site.hpp"
+#include "boomgov/compiler/site_loader.hpp"
+#include "boomgov/runtime/explicit_reference_governor.hpp"
+
+namespace boomgov::bench {
+
+inline const Artifact& paper_artifact() {
+  static const Artifact artifact = [] {
+    CompileReport report;
+    return compile_site(load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml"), report);
+  }();
+  return artifact;
+}
+
+struct Sample {
+  Vector8 x;
+  Vector2 v, r;
+};
+
+inline const std::vector<Sample>& paper_samples() {
+  static const std::vector<Sample> samples = [] {
+    const Artifact& a = paper_artifact();
+    const Controller controller = a.controller();
+    ExplicitReferenceGovernor erg(a, controller, CraneModel{a.crane, a.design_kinematics});
+    const SimulationResult r = simulate(CraneModel{a.crane, PlantModel::exact}, controller, *a.find_scenario("paper"),
+                                        a.limits, a.simulation, &erg);
+    std::vector<Sample> out;
+    for (const TrajectorySample& s : r.samples) out.push_back({s.x, s.applied, s.requested});
+    return out;
+  }();
+  return samples;
+}
+
+}  // namespace boomgov::bench
