@@ -13,6 +13,7 @@
 #include <random>
 #include <sstream>
 
+#include "boomgov/compiler/obstacle_image.hpp"
 #include "boomgov/planner/comparison.hpp"
 #include "boomgov/runtime/constraint_set.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
@@ -109,6 +110,33 @@ TEST(JointSpaceMap, ClearanceKeepsADiscFree) {
     }
   }
   EXPECT_GT(tested, 500);
+}
+
+TEST(JointSpaceMap, TrueImagesAreInsideThePolygonsSoTheOptionOnlyCrossChecks) {
+  // The embedding is conservative (tests/test_tangent_embedding.cpp): refusing the exact images
+  // as well refuses nothing more, and a plan made with the option stays outside them.
+  const Artifact& artifact = testing::paper_artifact();
+  JointSpaceOptions exact;
+  exact.true_images = true;
+  const JointSpaceMap with(artifact, exact), without(artifact, {});
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> pitch(0.2, 2.7), yaw(-M_PI, M_PI);
+  for (int i = 0; i < 20000; ++i) {
+    const Vector2 v(pitch(rng), yaw(rng));
+    ASSERT_EQ(with.valid(v), without.valid(v)) << v.transpose();
+  }
+  PlanRequest request;
+  request.planner = PlannerKind::bitstar;
+  request.map = exact;
+  const ScenarioPlan plan = plan_scenario(artifact, artifact.scenarios.front(), request);
+  ASSERT_TRUE(plan.solved) << plan.error;
+  for (const LegPlan& leg : plan.legs)
+    for (std::size_t i = 0; i + 1 < leg.waypoints.size(); ++i)
+      for (int k = 0; k <= 200; ++k) {
+        const Vector2 v = leg.waypoints[i] + (k / 200.0) * (leg.waypoints[i + 1] - leg.waypoints[i]);
+        for (const ObstacleRecord& o : artifact.obstacles)
+          EXPECT_FALSE(image_contains(artifact.crane.boom_length, artifact.crane.rope_length, o.inflated, v(0), v(1)));
+      }
 }
 
 TEST(Planner, EveryPlannerFindsTheSamePaperPlanTwice) {
