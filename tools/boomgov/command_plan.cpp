@@ -48,7 +48,10 @@ void plan(const PlanOptions& options) {
 
   const planner::ScenarioPlan plan = planner::plan_scenario(artifact, scenario, request);
   std::cout << artifact.site_name << " / " << scenario.name << ": " << planner::ompl_planner_name(request.planner) << ", seed "
-            << request.seed << ", " << request.iterations << " iterations\n";
+            << request.seed << ", "
+            << (options.time_limit > 0.0 ? std::to_string(options.time_limit) + " s time limit (not reproducible)"
+                                         : std::to_string(request.iterations) + " iterations")
+            << "\n";
   if (!plan.solved) {
     std::cout << planner::plan_summary(plan, nullptr);
     throw std::runtime_error(options.input + ": no plan found: " + plan.error + " (try more --iterations or another --planner)");
