@@ -23,6 +23,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 add_subdirectory(runtime)     # Eigen + JSON only: what a crane controller links
 add_subdirectory(tools/report) # SVG / HTML writers, no heavy dependencies
 add_subdirectory(compiler)    # offline: yaml-cpp, CGAL
+add_subdirectory(tools/verify) # trajectory replay against the real geometry (Cartesian)
 add_subdirectory(tools)       # the boomgov command
 
 if(BOOMGOV_BUILD_TESTS)

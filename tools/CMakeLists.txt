@@ -5,5 +5,7 @@ add_executable(boomgov
   boomgov/command_compile.cpp
   boomgov/command_design.cpp
   boomgov/command_run.cpp
+  boomgov/command_octomap.cpp
+  boomgov/command_verify.cpp
 )
-target_link_libraries(boomgov PRIVATE boomgov::compiler boomgov::runtime boomgov::report CLI11::CLI11 boomgov_warnings)
+target_link_libraries(boomgov PRIVATE boomgov::compiler boomgov::runtime boomgov::report boomgov::verify CLI11::CLI11 boomgov_warnings)

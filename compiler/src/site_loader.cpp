@@ -9,7 +9,9 @@
 #include <initializer_list>
 #include <string_view>
 #include <sstream>
+#include <filesystem>
 
+#include "boomgov/compiler/octree.hpp"
 #include "boomgov/runtime/content_hash.hpp"
 
 namespace boomgov {
@@ -326,6 +328,46 @@ Scenario read_scenario(const Context& ctx, const YAML::Node& node, const std::st
   return s;
 }
 
+SiteScan read_scan(Mapping m, const std::string& site_path) {
+  SiteScan scan;
+  const YAML::Node file = m.required("file");
+  scan.file = file.IsScalar() ? file.Scalar() : "";
+  if (scan.file.empty()) fail(m.context(), file, m.field("file"), "must be the path of an OctoMap .bt or .ot file");
+  const std::string ext = std::filesystem::path(scan.file).extension().string();
+  if (ext != ".bt" && ext != ".ot") fail(m.context(), file, m.field("file"), "must name an OctoMap .bt or .ot file, got '" + scan.file + "'");
+  const std::filesystem::path relative(scan.file);
+  scan.resolved_path = relative.is_absolute() ? scan.file : (std::filesystem::path(site_path).parent_path() / relative).string();
+  if (m.has("unknown")) {
+    const YAML::Node u = m.get("unknown");
+    const std::string text = u.IsScalar() ? u.Scalar() : "";
+    if (text == "occupied") scan.settings.unknown = UnknownSpace::occupied;
+    else if (text == "free") scan.settings.unknown = UnknownSpace::free;
+    else fail(m.context(), u, m.field("unknown"), "must be 'occupied' or 'free'");
+  }
+  if (m.has("bounds")) {
+    Mapping b(m.context(), m.get("bounds"), m.field("bounds"), {"min", "max"});
+    const auto lo = numbers(m.context(), b.required("min"), b.field("min"), Unit::length, 3);
+    const auto hi = numbers(m.context(), b.required("max"), b.field("max"), Unit::length, 3);
+    ScanBounds bounds;
+    for (int i = 0; i < 3; ++i) {
+      bounds.min(i) = lo[static_cast<std::size_t>(i)];
+      bounds.max(i) = hi[static_cast<std::size_t>(i)];
+      if (!(bounds.max(i) > bounds.min(i))) fail(m.context(), b.get("max"), b.field("max"), std::string("must exceed min in ") + "xyz"[i]);
+    }
+    scan.settings.bounds = bounds;
+  }
+  if (m.has("max_boxes")) {
+    const double v = number(m.context(), m.get("max_boxes"), m.field("max_boxes"), Unit::plain);
+    if (v != std::floor(v) || v < 1 || v > 100000) fail(m.context(), m.get("max_boxes"), m.field("max_boxes"), "must be a whole number between 1 and 100000");
+    scan.settings.max_boxes = static_cast<std::size_t>(v);
+  }
+  if (m.has("name")) {
+    scan.settings.name = text_field(m.context(), m.get("name"), m.field("name"));
+    if (scan.settings.name.empty()) fail(m.context(), m.get("name"), m.field("name"), "must be a non-empty string");
+  }
+  return scan;
+}
+
 }  // namespace
 
 Site parse_site(const std::string& yaml_text, const std::string& path) {
@@ -343,7 +385,7 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
   site.path = path;
   site.content_hash = content_hash(yaml_text);
   try {
-    Mapping m(ctx, root, "", {"format", "name", "description", "crane", "design_kinematics", "controller", "limits", "load_radius", "ground_z", "obstacles", "erg", "compiler", "simulation", "scenarios"});
+    Mapping m(ctx, root, "", {"format", "name", "description", "crane", "design_kinematics", "controller", "limits", "load_radius", "ground_z", "obstacles", "scan", "erg", "compiler", "simulation", "scenarios"});
     const YAML::Node format = m.required("format");
     if (!format.IsScalar() || format.Scalar() != "boomgov-site/1")
       fail(ctx, format, "format", "must be 'boomgov-site/1', got '" + (format.IsScalar() ? format.Scalar() : "?") + "'");
@@ -368,6 +410,24 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
           if (site.obstacles[j].name == site.obstacles[i].name)
             fail(ctx, obstacles[i]["name"], "obstacles[" + std::to_string(i) + "].name", "duplicate name '" + site.obstacles[i].name + "'");
       }
+    }
+    if (m.has("scan")) {
+      site.scan = read_scan(Mapping(ctx, m.get("scan"), "scan", {"file", "unknown", "bounds", "max_boxes", "name"}), path);
+      // The octree's errors name its own file; say which site field pointed there.
+      OctreeFile file;
+      try {
+        file = read_octree_file(site.scan->resolved_path);
+        site.scan->result = octree_boxes(file, site.scan->settings);
+      } catch (const InputError& e) {
+        fail(ctx, m.get("scan")["file"], "scan.file", e.what());
+      }
+      for (const Box& b : site.scan->result.boxes)
+        for (const Box& listed : site.obstacles)
+          if (listed.name == b.name)
+            fail(ctx, m.get("scan"), "scan.name", "box name '" + b.name + "' is taken by an obstacle (set scan.name)");
+      site.obstacles.insert(site.obstacles.end(), site.scan->result.boxes.begin(), site.scan->result.boxes.end());
+      // A changed octree makes compiled artifacts stale, as a changed site file does.
+      site.content_hash = content_hash(yaml_text + std::string(1, '\0') + file.bytes);
     }
     if (m.has("erg")) site.erg = read_erg(Mapping(ctx, m.get("erg"), "erg", {"k", "eta", "zeta", "delta", "governor_period", "stall_time", "stall_tolerance"}));
     if (m.has("compiler")) site.compiler = read_compiler(Mapping(ctx, m.get("compiler"), "compiler", {"tolerance", "decay_rate", "q_max", "yaw_span"}));

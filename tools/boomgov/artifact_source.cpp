@@ -32,7 +32,10 @@ LoadedInput load_input(const std::string& input, const std::string& site_overrid
   }
   std::ostringstream text;
   text << in.rdbuf();
-  if (content_hash(text.str()) != loaded.artifact.site_hash)
+  // A scanned site's hash covers its octree too (site_loader.cpp), so such a site is loaded.
+  const bool scanned = text.str().find("scan:") != std::string::npos;
+  const std::string hash = scanned ? load_site(site_path).content_hash : content_hash(text.str());
+  if (hash != loaded.artifact.site_hash)
     throw InputError(input + ": site.content_hash: stale artifact: " + site_path +
                      " has changed since it was compiled; run 'boomgov compile' again");
   return loaded;

@@ -8,5 +8,12 @@ namespace boomgov::cli {
 void add_run_command(CLI::App& app);
 void add_compile_command(CLI::App& app);
 void add_design_command(CLI::App& app);
+void add_octomap_command(CLI::App& app);
+void add_verify_command(CLI::App& app);
+
+// Thrown by a command that finished but must end with this exit status (verify: 3 = intrusion).
+struct ExitStatus {
+  int code;
+};
 
 }  // namespace boomgov::cli

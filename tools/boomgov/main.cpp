@@ -12,10 +12,14 @@ int main(int argc, char** argv) {
   boomgov::cli::add_compile_command(app);
   boomgov::cli::add_run_command(app);
   boomgov::cli::add_design_command(app);
+  boomgov::cli::add_octomap_command(app);
+  boomgov::cli::add_verify_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const boomgov::cli::ExitStatus& status) {
+    return status.code;
   } catch (const boomgov::InputError& e) {
     std::cerr << "boomgov: error: " << e.what() << "\n";
     return 2;

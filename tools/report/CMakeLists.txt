@@ -5,6 +5,7 @@ add_library(boomgov_report STATIC
   src/run_report.cpp
   src/embedding_view.cpp
   src/embedding_figure.cpp
+  src/trajectory_reader.cpp
 )
 add_library(boomgov::report ALIAS boomgov_report)
 target_include_directories(boomgov_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

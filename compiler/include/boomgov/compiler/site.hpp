@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "boomgov/compiler/octree.hpp"
 #include "boomgov/runtime/crane_parameters.hpp"
 #include "boomgov/runtime/erg_parameters.hpp"
 #include "boomgov/runtime/lqr.hpp"
@@ -40,6 +41,15 @@ struct CompilerSettings {
   double yaw_span_max = 6.283185307179586;
 };
 
+// A scanned site's octree (docs/formats.md, "scan"): its boxes are appended to Site::obstacles
+// when the site is loaded.
+struct SiteScan {
+  std::string file;           // as written in the site file
+  std::string resolved_path;  // relative to the site file's directory
+  OctreeBoxSettings settings;
+  OctreeBoxes result;         // what the octree gave (statistics; the boxes are in obstacles)
+};
+
 struct Site {
   std::string path;          // as given on the command line
   std::string content_hash;  // of the file's bytes
@@ -51,7 +61,8 @@ struct Site {
   SiteLimits limits;
   double load_radius = 0.0;  // [m]
   std::optional<double> ground_z;  // [m]
-  std::vector<Box> obstacles;
+  std::vector<Box> obstacles;  // the listed boxes, then the scan's
+  std::optional<SiteScan> scan;
   ErgParameters erg;
   CompilerSettings compiler;
   SimulationSettings simulation;

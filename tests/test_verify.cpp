@@ -1,0 +1,178 @@
+// boomgov::verify: its own kinematics agree with the runtime's; it finds an intrusion in a
+// trajectory built to enter a box and none in the governed paper run; the octree route agrees
+// with the box route within a voxel; the scanned paper site governs as safely as the boxes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <random>
+
+#include <unistd.h>
+
+#include "boomgov/compiler/octree.hpp"
+#include "boomgov/report/run_report.hpp"
+#include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "boomgov/verify/verify.hpp"
+#include "paper_artifact.hpp"
+
+namespace boomgov {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+const std::string kSites = std::string(BOOMGOV_SOURCE_DIR) + "/sites/";
+
+verify::Geometry boxes_of(const Site& site) {
+  verify::Geometry g;
+  g.source = site.path;
+  g.ground_z = site.ground_z;
+  for (const Box& b : site.obstacles) g.obstacles.push_back({b.name, {b}});
+  return g;
+}
+
+verify::CraneGeometry crane_of(const Site& site) { return {site.crane.boom_length, site.crane.rope_length, site.load_radius}; }
+
+SimulationResult governed_run(const Artifact& a) {
+  const Controller controller = a.controller();
+  ExplicitReferenceGovernor erg(a, controller, CraneModel{a.crane, a.design_kinematics});
+  return simulate(CraneModel{a.crane, PlantModel::exact}, controller, *a.find_scenario("paper"), a.limits, a.simulation, &erg);
+}
+
+report::TrajectoryTable table_of(const SimulationResult& r) { return report::parse_trajectory_csv(report::trajectory_csv(r), "run"); }
+
+double min_load_clearance(const verify::Report& r) {
+  double m = std::numeric_limits<double>::infinity();
+  for (const verify::Clearance& c : r.clearances)
+    if (c.name != "ground") m = std::min(m, c.load);
+  return m;
+}
+
+TEST(Verify, OwnKinematicsAgreeWithTheRuntimes) {
+  const CraneModel model{CraneParameters{}, PlantModel::exact};
+  const verify::CraneGeometry crane{model.parameters.boom_length, model.parameters.rope_length, 0.0};
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> swing(-0.4, 0.4), pitch(0.1, 3.0), yaw(-7.0, 7.0);
+  for (int i = 0; i < 10000; ++i) {
+    const Vector4 q(swing(random), swing(random), pitch(random), yaw(random));
+    ASSERT_LT((verify::load_point(crane, q) - load_position(model, q)).norm(), 1e-12) << q.transpose();
+    ASSERT_LT((verify::tip_position(crane, q) - boom_tip(model, q)).norm(), 1e-12) << q.transpose();
+  }
+}
+
+TEST(Verify, FindsTheIntrusionOfATrajectoryBuiltToEnterABox) {
+  // Yaw -35 deg, pitch 60 -> 100 deg in 4 s at 1 kHz: the load comes down into the mason's box
+  // through its top face (z = -0.4) when 2 cos(theta3) - 1 = -0.4, theta3 = acos(0.3).
+  const Site site = load_site(kSites + "mason_wall.yaml");
+  report::TrajectoryTable t;
+  for (int i = 0; i <= 4000; ++i) {
+    report::TrajectoryRow row;
+    row.time = 0.001 * i;
+    row.q = Vector4(0, 0, (60.0 + 10.0 * row.time) * kDeg, -35.0 * kDeg);
+    t.rows.push_back(row);
+  }
+  const verify::Report r = verify::verify_trajectory(t, "built", crane_of(site), boxes_of(site));
+  ASSERT_FALSE(r.clear());
+  const double entry = (std::acos(0.3) / kDeg - 60.0) / 10.0;
+  EXPECT_EQ(r.first_intrusion->obstacle, "mason");
+  EXPECT_NEAR(r.first_intrusion->time, entry, 0.0015);
+  EXPECT_NEAR(r.first_intrusion->point(2), -0.4, 0.002);
+  EXPECT_GT(r.intruding_samples, 1000u);
+  EXPECT_NE(verify::summary_line(r).find("INTRUSION"), std::string::npos);
+  EXPECT_NE(verify::report_json(r).find("\"first_intrusion\": {"), std::string::npos);
+  // The rope alone can intrude: a load radius that keeps the load out does not hide it.
+  report::TrajectoryTable rope_only;
+  for (int i = 0; i <= 100; ++i) {  // the load swung under the wall's top edge, rope across it
+    report::TrajectoryRow row;
+    row.time = 0.01 * i;
+    row.q = Vector4(0.0, 0.0, 0.0, 0.0);
+    rope_only.rows.push_back(row);
+  }
+  verify::Geometry bar;
+  bar.source = "bar";
+  bar.obstacles.push_back({"bar", {Box{"bar", Vector3(-0.1, -0.1, 1.4), Vector3(0.1, 0.1, 1.6), 0.0}}});
+  const verify::Report rope = verify::verify_trajectory(rope_only, "rope", {2.0, 1.0, 0.0}, bar);
+  ASSERT_FALSE(rope.clear());
+  EXPECT_EQ(rope.first_intrusion->part, "rope");
+  EXPECT_GT(rope.clearances[0].load, 0.3);
+}
+
+TEST(Verify, GovernedPaperRunIsClearAndAgreesWithTheSimulator) {
+  const Site site = load_site(kSites + "mason_wall.yaml");
+  const SimulationResult run = governed_run(testing::paper_artifact());
+  const verify::Report r = verify::verify_trajectory(table_of(run), "paper", crane_of(site), boxes_of(site));
+  EXPECT_TRUE(r.clear()) << verify::summary_line(r);
+  EXPECT_LT(r.max_recorded_deviation, 1e-6);  // the CSV's load_x/y/z, same kinematics
+  ASSERT_EQ(r.clearances.size(), 4u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    // The simulator checks every plant step, the CSV holds every 10th: never closer, within 1 cm.
+    EXPECT_GE(r.clearances[i].load, run.min_clearance[i] - 1e-9) << r.clearances[i].name;
+    EXPECT_LT(r.clearances[i].load, run.min_clearance[i] + 0.01) << r.clearances[i].name;
+    EXPECT_GT(r.clearances[i].rope, 0.0) << r.clearances[i].name;
+  }
+  std::printf("%s\n", verify::summary_line(r).c_str());
+}
+
+TEST(Verify, OctreeRouteAgreesWithTheBoxRouteWithinAVoxel) {
+  const Site site = load_site(kSites + "mason_wall.yaml");
+  const report::TrajectoryTable table = table_of(governed_run(testing::paper_artifact()));
+  const verify::Report by_boxes = verify::verify_trajectory(table, "paper", crane_of(site), boxes_of(site));
+  for (const double resolution : {0.05, 0.1}) {
+    const auto path = std::filesystem::temp_directory_path() / ("boomgov_verify_" + std::to_string(::getpid()) + ".bt");
+    {
+      std::ofstream out(path, std::ios::binary);
+      out << octree_from_boxes(site.obstacles, resolution);
+    }
+    OctreeBoxSettings voxels;
+    voxels.unknown = UnknownSpace::free;
+    voxels.max_boxes = std::numeric_limits<std::size_t>::max();
+    verify::Geometry g;
+    g.source = path.string();
+    g.obstacles.push_back({"occupied voxels", octree_boxes(read_octree_file(path.string()), voxels).boxes});
+    std::filesystem::remove(path);
+    const verify::Report by_voxels = verify::verify_trajectory(table, "paper", crane_of(site), g);
+    const double a = min_load_clearance(by_boxes), b = min_load_clearance(by_voxels);
+    EXPECT_LE(b, a + 1e-9) << "voxels cover the boxes";
+    EXPECT_GE(b, a - std::sqrt(3.0) * resolution) << "within a voxel";
+    std::printf("min load clearance: boxes %.4f m, %.2f m voxels %.4f m\n", a, resolution, b);
+  }
+}
+
+TEST(Verify, ScannedPaperSiteIsAsSafeAsTheBoxes) {
+  const Site boxes = load_site(kSites + "mason_wall.yaml");
+  const Site scanned = load_site(kSites + "mason_wall_scan.yaml");
+  CompileReport report;
+  const Artifact a = compile_site(scanned, report);
+  const SimulationResult run = governed_run(a);
+  EXPECT_FALSE(run.plant_failed) << run.failure;
+  for (const ViolationEvent& v : run.violations) ADD_FAILURE() << v.kind << " " << v.name << " at " << v.start << " s";
+  ASSERT_EQ(run.references.size(), 2u);
+  for (const ReferenceOutcome& o : run.references) EXPECT_TRUE(o.reached) << o.target.transpose();
+  // Against the real (original, box) geometry, independently of the compiler.
+  const verify::Report r = verify::verify_trajectory(table_of(run), "scanned run", crane_of(boxes), boxes_of(boxes));
+  EXPECT_TRUE(r.clear()) << verify::summary_line(r);
+  // Figures for docs/compiler.md.
+  const Artifact& paper = testing::paper_artifact();
+  const SimulationResult paper_run = governed_run(paper);
+  auto area = [](const Artifact& art) {
+    double s = 0.0, image = 0.0;
+    for (const ObstacleRecord& o : art.obstacles) s += o.polygon_area, image += o.image_area;
+    return std::make_pair(s, image);
+  };
+  const auto [pa, pi] = area(paper);
+  const auto [sa, si] = area(a);
+  std::printf("boxes:   %zu obstacles, %zu polygons, polygon area %.4f rad^2 (images %.4f), reference 1 within %.2f s, "
+              "reference 2 within %.2f s, min clearance %.3f m\n",
+              paper.obstacles.size(), paper.polygons.size(), pa, pi, paper_run.references[0].time_to_within,
+              paper_run.references[1].time_to_within,
+              min_load_clearance(verify::verify_trajectory(table_of(paper_run), "p", crane_of(boxes), boxes_of(boxes))));
+  std::printf("scanned: %zu obstacles, %zu polygons, polygon area %.4f rad^2 (images %.4f), reference 1 within %.2f s, "
+              "reference 2 within %.2f s, min clearance %.3f m, compile %.2f s\n",
+              a.obstacles.size(), a.polygons.size(), sa, si, run.references[0].time_to_within, run.references[1].time_to_within,
+              min_load_clearance(r), report.seconds_total);
+}
+
+}  // namespace
+}  // namespace boomgov

@@ -1,0 +1,220 @@
+#include "boomgov/verify/verify.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+namespace boomgov::verify {
+namespace {
+
+// A box in its own frame: centre, half sizes, yaw as cos/sin; plus its axis-aligned extent for
+// cheap lower bounds. Its own distance code (not runtime's signed_distance): independent.
+struct Solid {
+  Vector3 centre, half, lo, hi;
+  double c = 1.0, s = 0.0;
+};
+
+Solid solid(const Box& b) {
+  Solid k;
+  k.centre = 0.5 * (b.min + b.max);
+  k.half = 0.5 * (b.max - b.min);
+  k.c = std::cos(b.yaw);
+  k.s = std::sin(b.yaw);
+  const Vector3 reach(std::abs(k.c) * k.half(0) + std::abs(k.s) * k.half(1), std::abs(k.s) * k.half(0) + std::abs(k.c) * k.half(1),
+                      k.half(2));
+  k.lo = k.centre - reach;
+  k.hi = k.centre + reach;
+  return k;
+}
+
+// Signed Euclidean distance, negative inside (depth to the nearest face).
+double distance(const Solid& k, const Vector3& p) {
+  const Vector3 d = p - k.centre;
+  const double u = std::abs(k.c * d(0) + k.s * d(1)) - k.half(0);
+  const double v = std::abs(-k.s * d(0) + k.c * d(1)) - k.half(1);
+  const double w = std::abs(d(2)) - k.half(2);
+  const double ou = std::max(u, 0.0), ov = std::max(v, 0.0), ow = std::max(w, 0.0);
+  const double outside = std::sqrt(ou * ou + ov * ov + ow * ow);
+  return outside > 0.0 ? outside : std::max({u, v, w});
+}
+
+// Lower bound of the distance from anything inside [a, b] to the box, from the extents.
+double extent_gap(const Solid& k, const Vector3& a, const Vector3& b) {
+  double sum = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const double gap = std::max({k.lo(i) - b(i), a(i) - k.hi(i), 0.0});
+    sum += gap * gap;
+  }
+  return std::sqrt(sum);
+}
+
+// The signed distance to a convex set is convex along a segment: golden-section search for its
+// minimum, 40 steps (0.618^40 ~ 4e-9 of the rope's length), ends included.
+double segment_distance(const Solid& k, const Vector3& a, const Vector3& b, Vector3& nearest) {
+  constexpr double g = 0.6180339887498949;
+  auto f = [&](double t) { return distance(k, a + t * (b - a)); };
+  double lo = 0.0, hi = 1.0, x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo), f1 = f(x1), f2 = f(x2);
+  for (int i = 0; i < 40; ++i) {
+    if (f1 <= f2) {
+      hi = x2, x2 = x1, f2 = f1, x1 = hi - g * (hi - lo), f1 = f(x1);
+    } else {
+      lo = x1, x1 = x2, f1 = f2, x2 = lo + g * (hi - lo), f2 = f(x2);
+    }
+  }
+  double best_t = 0.5 * (lo + hi), best = f(best_t);
+  for (const double t : {0.0, 1.0})
+    if (const double v = f(t); v < best) best = v, best_t = t;
+  nearest = a + best_t * (b - a);
+  return best;
+}
+
+std::string fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+std::string point(const Vector3& p) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f)", p(0), p(1), p(2));
+  return buf;
+}
+
+}  // namespace
+
+Vector3 tip_position(const CraneGeometry& crane, const Vector4& q) {
+  const Vector3 radial(std::cos(q(3)), std::sin(q(3)), 0.0);
+  return crane.boom_length * (std::sin(q(2)) * radial + std::cos(q(2)) * Vector3::UnitZ());
+}
+
+Vector3 load_point(const CraneGeometry& crane, const Vector4& q) {
+  const Vector3 radial(std::cos(q(3)), std::sin(q(3)), 0.0), tangential(-std::sin(q(3)), std::cos(q(3)), 0.0);
+  const double hang = std::sqrt(std::max(0.0, 1.0 - q(0) * q(0) - q(1) * q(1)));
+  return tip_position(crane, q) + crane.rope_length * (q(0) * radial + q(1) * tangential - hang * Vector3::UnitZ());
+}
+
+Report verify_trajectory(const report::TrajectoryTable& trajectory, const std::string& trajectory_name,
+                         const CraneGeometry& crane, const Geometry& geometry) {
+  Report r;
+  r.trajectory = trajectory_name;
+  r.geometry = geometry.source;
+  r.samples = trajectory.rows.size();
+  if (r.samples == 0) return r;
+  r.start = trajectory.rows.front().time;
+  r.end = trajectory.rows.back().time;
+  std::vector<std::vector<Solid>> solids;
+  for (const Obstacle& o : geometry.obstacles) {
+    solids.emplace_back();
+    for (const Box& b : o.parts) solids.back().push_back(solid(b));
+    r.clearances.push_back(Clearance{o.name});
+  }
+  if (geometry.ground_z) r.clearances.push_back(Clearance{"ground"});
+  if (trajectory.has_recorded_load) r.max_recorded_deviation = 0.0;
+  Vector3 previous_load = Vector3::Zero();
+  for (std::size_t i = 0; i < trajectory.rows.size(); ++i) {
+    const report::TrajectoryRow& row = trajectory.rows[i];
+    const Vector3 tip = tip_position(crane, row.q), load = load_point(crane, row.q);
+    if (i > 0) r.max_load_step = std::max(r.max_load_step, (load - previous_load).norm());
+    previous_load = load;
+    if (trajectory.has_recorded_load) r.max_recorded_deviation = std::max(r.max_recorded_deviation, (load - row.recorded_load).norm());
+    const Vector3 seg_lo = tip.cwiseMin(load), seg_hi = tip.cwiseMax(load);
+    // Deepest intrusion at this sample, if any.
+    double worst = 0.0;
+    Intrusion here;
+    auto note = [&](double clearance, const std::string& name, const char* part, const Vector3& at) {
+      if (clearance < worst) worst = clearance, here = Intrusion{row.time, i, name, part, at, -clearance};
+    };
+    for (std::size_t o = 0; o < solids.size(); ++o) {
+      Clearance& c = r.clearances[o];
+      for (const Solid& k : solids[o]) {
+        // Skip a part that can neither intrude nor lower this obstacle's minimum.
+        const double bound_load = extent_gap(k, load, load) - crane.load_radius;
+        if (bound_load < 0.0 || bound_load < c.load) {
+          const double d = distance(k, load) - crane.load_radius;
+          if (d < c.load) c.load = d, c.load_time = row.time, c.load_at = load;
+          note(d, c.name, "load", load);
+        }
+        const double gap_rope = extent_gap(k, seg_lo, seg_hi);
+        if (gap_rope <= 0.0 || gap_rope < c.rope) {
+          Vector3 nearest;
+          const double d = segment_distance(k, tip, load, nearest);
+          if (d < c.rope) c.rope = d, c.rope_time = row.time, c.rope_at = nearest;
+          note(d, c.name, "rope", nearest);
+        }
+      }
+    }
+    if (geometry.ground_z) {
+      Clearance& c = r.clearances.back();
+      // The load is the rope's lowest point whenever it hangs below the tip; take both ends.
+      const double d_load = load(2) - crane.load_radius - *geometry.ground_z;
+      if (d_load < c.load) c.load = d_load, c.load_time = row.time, c.load_at = load;
+      note(d_load, "ground", "load", load);
+      const Vector3 low = tip(2) < load(2) ? tip : load;
+      const double d_rope = low(2) - *geometry.ground_z;
+      if (d_rope < c.rope) c.rope = d_rope, c.rope_time = row.time, c.rope_at = low;
+      note(d_rope, "ground", "rope", low);
+    }
+    if (worst < 0.0) {
+      ++r.intruding_samples;
+      if (!r.first_intrusion) r.first_intrusion = here;
+    }
+  }
+  return r;
+}
+
+std::string report_json(const Report& r) {
+  auto vec = [](const Vector3& p) { return nlohmann::json::array({p(0), p(1), p(2)}); };
+  nlohmann::json j;
+  j["format"] = "boomgov-verify/1";
+  j["trajectory"] = r.trajectory;
+  j["geometry"] = r.geometry;
+  j["clear"] = r.clear();
+  j["samples"] = r.samples;
+  j["start"] = r.start;
+  j["end"] = r.end;
+  j["max_load_step"] = r.max_load_step;
+  j["max_recorded_load_deviation"] = r.max_recorded_deviation < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.max_recorded_deviation);
+  j["intruding_samples"] = r.intruding_samples;
+  nlohmann::json list = nlohmann::json::array();
+  for (const Clearance& c : r.clearances) {
+    nlohmann::json e;
+    e["name"] = c.name;
+    e["load_clearance"] = c.load;
+    e["load_time"] = c.load_time;
+    e["load_at"] = vec(c.load_at);
+    e["rope_clearance"] = c.rope;
+    e["rope_time"] = c.rope_time;
+    e["rope_at"] = vec(c.rope_at);
+    list.push_back(e);
+  }
+  j["obstacles"] = list;
+  if (r.first_intrusion) {
+    const Intrusion& i = *r.first_intrusion;
+    j["first_intrusion"] = {{"time", i.time}, {"sample", i.row}, {"obstacle", i.obstacle}, {"part", i.part},
+                            {"point", vec(i.point)}, {"depth", i.depth}};
+  } else {
+    j["first_intrusion"] = nullptr;
+  }
+  return j.dump(2) + "\n";
+}
+
+std::string summary_line(const Report& r) {
+  std::string head = "verify " + r.trajectory + " against " + r.geometry + ": " + std::to_string(r.samples) + " samples, " +
+                     fixed(r.start, 2) + "-" + fixed(r.end, 2) + " s: ";
+  if (r.first_intrusion) {
+    const Intrusion& i = *r.first_intrusion;
+    return head + "INTRUSION: first at t = " + fixed(i.time, 3) + " s, the " + i.part + " " + fixed(i.depth, 3) + " m inside " +
+           i.obstacle + " at " + point(i.point) + " (" + std::to_string(r.intruding_samples) + " samples intrude)";
+  }
+  const Clearance* nearest = nullptr;
+  bool rope = false;
+  for (const Clearance& c : r.clearances) {
+    if (nearest == nullptr || c.load < std::min(nearest->load, nearest->rope)) nearest = &c, rope = false;
+    if (c.rope < std::min(nearest->load, nearest->rope)) nearest = &c, rope = true;
+  }
+  if (nearest == nullptr) return head + "clear (no obstacle)";
+  return head + "clear, min clearance " + fixed(rope ? nearest->rope : nearest->load, 3) + " m (" + (rope ? "rope" : "load") +
+         " to " + nearest->name + " at t = " + fixed(rope ? nearest->rope_time : nearest->load_time, 2) + " s)";
+}
+
+}  // namespace boomgov::verify
