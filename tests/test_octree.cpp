@@ -81,9 +81,10 @@ TEST(Octree, MaxBoxesCoarsensConservatively) {
   const fs::path bt = temp("coarse.bt");
   write(bt, octree_from_boxes(site.obstacles, 0.05));
   OctreeBoxSettings few;
-  few.max_boxes = 3;
+  few.max_boxes = 2;
+  few.min_fill = 1.0;  // exact merging: only coarsening can bring the count down
   const OctreeBoxes back = octree_boxes(read_octree_file(bt.string()), few);
-  EXPECT_LE(back.boxes.size(), 3u);
+  EXPECT_LE(back.boxes.size(), 2u);
   EXPECT_GT(back.merge_cell, 0.05);
   for (const Box& b : site.obstacles)
     for (const Vector3& p : {b.min, b.max, Vector3(0.5 * (b.min + b.max))}) EXPECT_TRUE(covered(back.boxes, p)) << b.name;
@@ -210,7 +211,7 @@ TEST(Octree, ScanFieldOfASite) {
   const Site scanned = load_site(kSites + "mason_wall_scan.yaml");
   ASSERT_TRUE(scanned.scan.has_value());
   EXPECT_EQ(scanned.obstacles.size(), scanned.scan->result.boxes.size());
-  EXPECT_LE(scanned.obstacles.size(), 400u);
+  EXPECT_LE(scanned.obstacles.size(), scanned.scan->settings.max_boxes);
   EXPECT_DOUBLE_EQ(scanned.scan->result.resolution, 0.05);
   // Every original box of the paper's site is inside the scan's boxes, up to the scan's
   // noise at the faces it saw (a voxel) and the ground layer the bounds leave out.
@@ -236,7 +237,7 @@ TEST(Octree, ScanFieldOfASite) {
   EXPECT_NE(with("file: mason_wall_scan.bt", "file: nowhere.bt").find("scan.file: "), std::string::npos);
   EXPECT_NE(with("file: mason_wall_scan.bt", "file: nowhere.bt").find("nowhere.bt: cannot open"), std::string::npos);
   EXPECT_NE(with("file: mason_wall_scan.bt", "file: scan.txt").find("must name an OctoMap .bt or .ot file"), std::string::npos);
-  EXPECT_NE(with("max_boxes: 400", "max_boxes: 0").find("scan.max_boxes"), std::string::npos);
+  EXPECT_NE(with("max_boxes: 1000", "max_boxes: 0").find("scan.max_boxes"), std::string::npos);
   EXPECT_NE(with("max: [1.90, 2.60, -0.35]", "max: [1.90, 2.60, -3]").find("scan.bounds.max: must exceed min in z"), std::string::npos);
   EXPECT_NE(with("name: scan\n", "name: scan\n  colour: red\n").find("scan.colour: unknown field"), std::string::npos);
 }

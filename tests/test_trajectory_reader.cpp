@@ -62,7 +62,7 @@ TEST(TrajectoryReader, BadInputNamesLineColumnAndProblem) {
   EXPECT_EQ(error_of("t,t,theta1,theta2,theta3,theta4\n"), "traj.csv:1: t: column given twice");
   EXPECT_EQ(error_of("t,theta1,theta2,theta3,theta4,load_x\n0,0,0,1,1,1\n"),
             "traj.csv:1: load_x/load_y/load_z: give all three columns or none");
-  EXPECT_EQ(error_of(header + "0,0,0,1.2,\x01\xff\n"), "traj.csv:2: theta4: not a number: '??'");
+  EXPECT_EQ(error_of(header + "0,0,0,1.2,\x01\xff\n"), "traj.csv:2: theta4: not a number: '?" "?'");
 }
 
 TEST(TrajectoryReader, ArbitraryBytesNeverCrash) {
