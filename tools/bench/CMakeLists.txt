@@ -5,3 +5,7 @@ foreach(name plant governor compiler)
   target_link_libraries(boomgov_bench_${name} PRIVATE boomgov::compiler boomgov::runtime benchmark::benchmark boomgov_warnings)
   target_compile_definitions(boomgov_bench_${name} PRIVATE BOOMGOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+add_executable(boomgov_bench_verify bench_verify.cpp)
+target_link_libraries(boomgov_bench_verify PRIVATE boomgov::compiler boomgov::runtime boomgov::report boomgov::verify
+  benchmark::benchmark boomgov_warnings)
+target_compile_definitions(boomgov_bench_verify PRIVATE BOOMGOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
