@@ -148,6 +148,7 @@ Artifact compile_site(const Site& site, CompileReport& report, const CompileProg
   });
   report.seconds_embedding = seconds_since(t);
   report.column_width = embedding.column_width;
+  std::vector<std::size_t> dropped;
   for (std::size_t i = 0; i < embedding.images.size(); ++i) {
     const ObstacleImage& image = embedding.images[i];
     ObstacleRecord record;
@@ -158,10 +159,18 @@ Artifact compile_site(const Site& site, CompileReport& report, const CompileProg
     record.polygon_area = image.polygon_area;
     record.max_excess = image.max_excess;
     record.dropped = image.dropped;
-    if (image.dropped)
-      report.warnings.push_back(site.path + ": obstacles[" + std::to_string(i) + "] (" + image.name +
-                                "): out of the load's reach within the limits: dropped");
+    if (image.dropped) dropped.push_back(i);
     a.obstacles.push_back(std::move(record));
+  }
+  // A scan drops hundreds of boxes (those near the ground): one warning then, not one each.
+  if (dropped.size() <= 5) {
+    for (const std::size_t i : dropped)
+      report.warnings.push_back(site.path + ": obstacles[" + std::to_string(i) + "] (" + site.obstacles[i].name +
+                                "): out of the load's reach within the limits: dropped");
+  } else {
+    report.warnings.push_back(site.path + ": obstacles: " + std::to_string(dropped.size()) + " of " +
+                              std::to_string(site.obstacles.size()) + " boxes (" + site.obstacles[dropped.front()].name +
+                              ", ...) are out of the load's reach within the limits: dropped");
   }
 
   // Scenario points must be admissible: outside every image and inside the limits.

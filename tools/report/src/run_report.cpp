@@ -257,8 +257,14 @@ std::string terminal_table(const RunDescription& run, const SimulationResult& re
   out << "  peak |theta1| " << fixed(result.peak_theta1 * kDeg, 2) << " deg, |theta2| " << fixed(result.peak_theta2 * kDeg, 2)
       << " deg (limit " << fixed(run.limits.swing_limit * kDeg, 2) << ")\n";
   out << "  peak |u3| " << fixed(result.peak_u3, 1) << " N m, |u4| " << fixed(result.peak_u4, 1) << " N m\n";
-  for (std::size_t b = 0; b < run.limits.boxes.size(); ++b)
-    out << "  min clearance to " << run.limits.boxes[b].name << ": " << fixed(result.min_clearance[b], 3) << " m\n";
+  if (run.limits.boxes.size() <= 12) {
+    for (std::size_t b = 0; b < run.limits.boxes.size(); ++b)
+      out << "  min clearance to " << run.limits.boxes[b].name << ": " << fixed(result.min_clearance[b], 3) << " m\n";
+  } else if (!result.min_clearance.empty()) {  // a scanned site: hundreds of boxes, name the nearest
+    const auto nearest = std::min_element(result.min_clearance.begin(), result.min_clearance.end()) - result.min_clearance.begin();
+    out << "  min clearance to the " << run.limits.boxes.size() << " boxes: " << fixed(result.min_clearance[static_cast<std::size_t>(nearest)], 3)
+        << " m (" << run.limits.boxes[static_cast<std::size_t>(nearest)].name << ")\n";
+  }
   out << "  violations: " << result.violations.size();
   for (std::size_t i = 0; i < std::min<std::size_t>(result.violations.size(), 5); ++i) {
     const ViolationEvent& v = result.violations[i];
