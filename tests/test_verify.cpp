@@ -149,12 +149,7 @@ TEST(Verify, ScannedPaperSiteIsAsSafeAsTheBoxes) {
   EXPECT_FALSE(run.plant_failed) << run.failure;
   for (const ViolationEvent& v : run.violations) ADD_FAILURE() << v.kind << " " << v.name << " at " << v.start << " s";
   ASSERT_EQ(run.references.size(), 2u);
-  EXPECT_TRUE(run.references[0].reached);
-  // Known gap (docs/compiler.md, "Scanned sites"): at 5 cm the scan's noisy faces grow the wall's
-  // top and the mason's front by a voxel each, which closes the passage the load descends
-  // through to reference 2: the governor stalls short of it, safely. Checked so that a change
-  // shows up here.
-  EXPECT_FALSE(run.references[1].reached);
+  for (const ReferenceOutcome& o : run.references) EXPECT_TRUE(o.reached) << o.target.transpose();
   // Against the real (original, box) geometry, independently of the compiler.
   const verify::Report r = verify::verify_trajectory(table_of(run), "scanned run", crane_of(boxes), boxes_of(boxes));
   EXPECT_TRUE(r.clear()) << verify::summary_line(r);
