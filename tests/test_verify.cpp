@@ -128,6 +128,8 @@ TEST(Verify, OctreeRouteAgreesWithTheBoxRouteWithinAVoxel) {
     OctreeBoxSettings voxels;
     voxels.unknown = UnknownSpace::free;
     voxels.max_boxes = std::numeric_limits<std::size_t>::max();
+    voxels.min_fill = 1.0;        // boxes hold occupied voxels only
+    voxels.close_gaps = false;
     verify::Geometry g;
     g.source = path.string();
     g.obstacles.push_back({"occupied voxels", octree_boxes(read_octree_file(path.string()), voxels).boxes});

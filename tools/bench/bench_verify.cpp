@@ -3,7 +3,10 @@
 // 120 s trajectory sampled at 1 kHz (CSV parsing included) against the paper's boxes.
 #include <benchmark/benchmark.h>
 
+#include <limits>
+
 #include "boomgov/compiler/compile_site.hpp"
+#include "boomgov/compiler/octree.hpp"
 #include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/report/run_report.hpp"
 #include "boomgov/report/trajectory_reader.hpp"
@@ -61,6 +64,29 @@ void BM_Verify120sAt1kHz(benchmark::State& state) {
   state.counters["samples"] = static_cast<double>(samples);
 }
 BENCHMARK(BM_Verify120sAt1kHz)->Unit(benchmark::kMillisecond);
+
+// The same against the scanned site's octree, its occupied voxels merged exactly (as
+// `boomgov verify --octomap` does): thousands of boxes.
+void BM_Verify120sAt1kHzAgainstScanVoxels(benchmark::State& state) {
+  const Site site = load_site(kSites + "mason_wall.yaml");
+  OctreeBoxSettings voxels;
+  voxels.unknown = UnknownSpace::free;
+  voxels.max_boxes = std::numeric_limits<std::size_t>::max();
+  voxels.min_fill = 1.0;
+  voxels.close_gaps = false;
+  verify::Geometry g;
+  g.source = "mason_wall_scan.bt";
+  g.ground_z = site.ground_z;
+  g.obstacles.push_back({"occupied voxels", octree_boxes(read_octree_file(kSites + "mason_wall_scan.bt"), voxels).boxes});
+  const verify::CraneGeometry crane{site.crane.boom_length, site.crane.rope_length, site.load_radius};
+  const std::string& csv = paper_csv_1khz();
+  for (auto _ : state) {
+    const verify::Report r = verify::verify_trajectory(report::parse_trajectory_csv(csv, "trajectory.csv"), "trajectory.csv", crane, g);
+    benchmark::DoNotOptimize(r.clearances.data());
+  }
+  state.counters["boxes"] = static_cast<double>(g.obstacles[0].parts.size());
+}
+BENCHMARK(BM_Verify120sAt1kHzAgainstScanVoxels)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace boomgov

@@ -38,7 +38,9 @@ verify::Geometry site_geometry(const Site& site) {
 verify::Geometry octree_geometry(const std::string& path, const Site& site) {
   OctreeBoxSettings settings;
   settings.unknown = UnknownSpace::free;  // the occupied voxels as they are
-  settings.max_boxes = std::numeric_limits<std::size_t>::max();  // exact union, never coarsened
+  settings.max_boxes = std::numeric_limits<std::size_t>::max();
+  settings.min_fill = 1.0;        // boxes hold occupied voxels only
+  settings.close_gaps = false;  // exact union, never coarsened
   const OctreeBoxes boxes = octree_boxes(read_octree_file(path), settings);
   verify::Geometry g;
   g.source = path;

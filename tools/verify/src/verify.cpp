@@ -1,6 +1,8 @@
 #include "boomgov/verify/verify.hpp"
 
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -80,6 +82,53 @@ std::string point(const Vector3& p) {
   return buf;
 }
 
+// Buckets over (x, y) of an obstacle's parts, so that a sample visits only the parts near it
+// (an octree's voxels merge into thousands of boxes). Small obstacles are scanned linearly.
+struct PartIndex {
+  Vector3 lo, hi;  // of all parts
+  double cell = 0.25;
+  int nx = 0, ny = 0;
+  std::vector<std::vector<std::size_t>> buckets;
+  std::vector<std::size_t> stamp;  // last query that visited each part
+  std::size_t query = 0;
+
+  explicit PartIndex(const std::vector<Solid>& parts) : stamp(parts.size(), 0) {
+    lo = Vector3::Constant(std::numeric_limits<double>::infinity());
+    hi = -lo;
+    for (const Solid& k : parts) lo = lo.cwiseMin(k.lo), hi = hi.cwiseMax(k.hi);
+    if (parts.size() < 32) return;
+    nx = std::min(512, static_cast<int>((hi(0) - lo(0)) / cell) + 1);
+    ny = std::min(512, static_cast<int>((hi(1) - lo(1)) / cell) + 1);
+    buckets.resize(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny));
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      const auto [x0, x1, y0, y1] = range(parts[i].lo, parts[i].hi);
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) buckets[static_cast<std::size_t>(y) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(x)].push_back(i);
+    }
+  }
+  std::array<int, 4> range(const Vector3& a, const Vector3& b) const {
+    auto clamp_cell = [](double v, int n) { return std::clamp(static_cast<int>(std::floor(v)), 0, n - 1); };
+    return {clamp_cell((a(0) - lo(0)) / cell, nx), clamp_cell((b(0) - lo(0)) / cell, nx), clamp_cell((a(1) - lo(1)) / cell, ny),
+            clamp_cell((b(1) - lo(1)) / cell, ny)};
+  }
+  // Calls f(part) once for every part whose extent may come within `reach` of [a, b].
+  template <class F>
+  void near(const Vector3& a, const Vector3& b, double reach, std::size_t count, F&& f) {
+    if (buckets.empty() || !std::isfinite(reach)) {
+      for (std::size_t i = 0; i < count; ++i) f(i);
+      return;
+    }
+    const Vector3 qa = a - Vector3::Constant(reach), qb = b + Vector3::Constant(reach);
+    if ((qb.array() < lo.array()).any() || (qa.array() > hi.array()).any()) return;
+    ++query;
+    const auto [x0, x1, y0, y1] = range(qa, qb);
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x)
+        for (const std::size_t i : buckets[static_cast<std::size_t>(y) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(x)])
+          if (stamp[i] != query) stamp[i] = query, f(i);
+  }
+};
+
 }  // namespace
 
 Vector3 tip_position(const CraneGeometry& crane, const Vector4& q) {
@@ -109,6 +158,8 @@ Report verify_trajectory(const report::TrajectoryTable& trajectory, const std::s
     r.clearances.push_back(Clearance{o.name});
   }
   if (geometry.ground_z) r.clearances.push_back(Clearance{"ground"});
+  std::vector<PartIndex> indices;
+  for (const std::vector<Solid>& parts : solids) indices.emplace_back(parts);
   if (trajectory.has_recorded_load) r.max_recorded_deviation = 0.0;
   Vector3 previous_load = Vector3::Zero();
   for (std::size_t i = 0; i < trajectory.rows.size(); ++i) {
@@ -126,7 +177,10 @@ Report verify_trajectory(const report::TrajectoryTable& trajectory, const std::s
     };
     for (std::size_t o = 0; o < solids.size(); ++o) {
       Clearance& c = r.clearances[o];
-      for (const Solid& k : solids[o]) {
+      // Only parts that could intrude or lower this obstacle's minima matter.
+      const double reach = std::max(std::max(c.load, 0.0) + crane.load_radius, std::max(c.rope, 0.0));
+      indices[o].near(seg_lo, seg_hi, reach, solids[o].size(), [&](std::size_t part) {
+        const Solid& k = solids[o][part];
         // Skip a part that can neither intrude nor lower this obstacle's minimum.
         const double bound_load = extent_gap(k, load, load) - crane.load_radius;
         if (bound_load < 0.0 || bound_load < c.load) {
@@ -141,7 +195,7 @@ Report verify_trajectory(const report::TrajectoryTable& trajectory, const std::s
           if (d < c.rope) c.rope = d, c.rope_time = row.time, c.rope_at = nearest;
           note(d, c.name, "rope", nearest);
         }
-      }
+      });
     }
     if (geometry.ground_z) {
       Clearance& c = r.clearances.back();
