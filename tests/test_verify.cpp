@@ -62,6 +62,40 @@ TEST(Verify, OwnKinematicsAgreeWithTheRuntimes) {
   }
 }
 
+// A large obstacle's parts are bucketed; the answer must be the one of every part on its own.
+TEST(Verify, BucketedPartsGiveTheSameMinimaAsSeparateObstacles) {
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> centre(-2.5, 2.5), height(-2.0, 1.0), size(0.05, 0.4), yaw(0.0, 1.5);
+  verify::Geometry one, many;
+  one.obstacles.push_back({"all", {}});
+  for (int i = 0; i < 300; ++i) {
+    const Vector3 c(centre(random), centre(random), height(random)), h(size(random), size(random), size(random));
+    std::string name = "b";
+    name += std::to_string(i);
+    const Box b{name, c - h, c + h, i % 3 == 0 ? yaw(random) : 0.0};
+    one.obstacles[0].parts.push_back(b);
+    many.obstacles.push_back({b.name, {b}});
+  }
+  report::TrajectoryTable t;
+  for (int i = 0; i <= 3000; ++i) {
+    report::TrajectoryRow row;
+    row.time = 0.01 * i;
+    row.q = Vector4(0.1 * std::sin(0.3 * row.time), 0.1 * std::cos(0.2 * row.time), 0.3 + 0.08 * row.time, -3.0 + 0.2 * row.time);
+    t.rows.push_back(row);
+  }
+  const verify::CraneGeometry crane{2.0, 1.0, 0.05};
+  const verify::Report a = verify::verify_trajectory(t, "t", crane, one), b = verify::verify_trajectory(t, "t", crane, many);
+  double load = 1e9, rope = 1e9;
+  for (const verify::Clearance& c : b.clearances) load = std::min(load, c.load), rope = std::min(rope, c.rope);
+  EXPECT_DOUBLE_EQ(a.clearances[0].load, load);
+  EXPECT_DOUBLE_EQ(a.clearances[0].rope, rope);
+  EXPECT_EQ(a.intruding_samples, b.intruding_samples);
+  ASSERT_EQ(a.clear(), b.clear());
+  if (!a.clear()) {
+    EXPECT_EQ(a.first_intrusion->time, b.first_intrusion->time);
+  }
+}
+
 TEST(Verify, FindsTheIntrusionOfATrajectoryBuiltToEnterABox) {
   // Yaw -35 deg, pitch 60 -> 100 deg in 4 s at 1 kHz: the load comes down into the mason's box
   // through its top face (z = -0.4) when 2 cos(theta3) - 1 = -0.4, theta3 = acos(0.3).
