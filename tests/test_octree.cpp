@@ -20,10 +20,19 @@ namespace fs = std::filesystem;
 
 const std::string kSites = std::string(BOOMGOV_SOURCE_DIR) + "/sites/";
 
+fs::path temp_dir() { return fs::temp_directory_path() / ("boomgov_octree_" + std::to_string(::getpid())); }
+
+// The test program's scratch directory goes when the program ends.
+struct ScratchCleanup {
+  ~ScratchCleanup() {
+    std::error_code ignored;
+    fs::remove_all(temp_dir(), ignored);
+  }
+} scratch_cleanup;
+
 fs::path temp(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("boomgov_octree_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
+  fs::create_directories(temp_dir());
+  return temp_dir() / name;
 }
 
 void write(const fs::path& p, const std::string& bytes) {
