@@ -24,6 +24,7 @@ add_subdirectory(runtime)     # Eigen + JSON only: what a crane controller links
 add_subdirectory(tools/report) # SVG / HTML writers, no heavy dependencies
 add_subdirectory(compiler)    # offline: yaml-cpp, CGAL
 add_subdirectory(tools/planner) # OMPL comparison planner (offline)
+add_subdirectory(tools/verify) # trajectory replay against the real geometry (Cartesian)
 add_subdirectory(tools)       # the boomgov command
 
 if(BOOMGOV_BUILD_TESTS)

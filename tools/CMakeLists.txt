@@ -7,5 +7,8 @@ add_executable(boomgov
   boomgov/command_run.cpp
   boomgov/command_plan.cpp
   boomgov/command_compare.cpp
+  boomgov/command_octomap.cpp
+  boomgov/command_verify.cpp
 )
-target_link_libraries(boomgov PRIVATE boomgov::compiler boomgov::runtime boomgov::report boomgov::planner CLI11::CLI11 boomgov_warnings)
+target_link_libraries(boomgov PRIVATE boomgov::compiler boomgov::runtime boomgov::report boomgov::planner boomgov::verify
+  CLI11::CLI11 boomgov_warnings)
