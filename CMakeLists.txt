@@ -11,6 +11,23 @@ endif()
 option(BOOMGOV_WERROR "Treat warnings as errors" OFF)
 option(BOOMGOV_BUILD_TESTS "Build the tests" ON)
 option(BOOMGOV_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(BOOMGOV_SANITIZE "Build everything under AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(BOOMGOV_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+
+# Sanitizers apply to every target, the project's libraries included (tools/test --sanitize).
+if(BOOMGOV_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(BOOMGOV_SANITIZED=1)  # tests may shrink their sizes (docs/robustness.md)
+endif()
+if(BOOMGOV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "BOOMGOV_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+  endif()
+  # Coverage instrumentation of the libraries the fuzz targets exercise; libFuzzer itself is
+  # linked into the fuzz targets only (tests/fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # One warning set for every target of the project.
 add_library(boomgov_warnings INTERFACE)

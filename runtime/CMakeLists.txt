@@ -4,6 +4,7 @@ add_library(boomgov_runtime STATIC
   src/artifact.cpp
   src/constraint_set.cpp
   src/crane_model.cpp
+  src/disturbance.cpp
   src/explicit_reference_governor.cpp
   src/riccati.cpp
   src/lqr.cpp

@@ -25,3 +25,12 @@ boomgov_add_test(svg)
 boomgov_add_test(swing_margin)
 boomgov_add_test(tangent_embedding)
 boomgov_add_test(embedding_render)
+
+if(BOOMGOV_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
+boomgov_add_test(disturbance)
+boomgov_add_test(campaign)
+target_link_libraries(boomgov_test_campaign PRIVATE boomgov::campaign)
+boomgov_add_test(output_directory)

@@ -23,6 +23,23 @@ TEST(NoAllocation, PlantStepAndController) {
   EXPECT_EQ(guard.count(), 0u);
 }
 
+TEST(NoAllocation, PlantStepWithWindAndNoise) {
+  const CraneModel model{CraneParameters{}, PlantModel::exact};
+  const Controller controller{model, design_lqr(model, std::numbers::pi / 3, LqrWeights{}).K, {}};
+  const WindField wind(WindSettings{1.0, 0.5, 0.3, 7});
+  MeasurementNoise noise(NoiseSettings{1e-3, 1e-2, 8});
+  Vector8 x = equilibrium_state(Vector2(1.8, 1.5));
+  const Vector2 v(1.0, -0.8);
+  testing::CountAllocations guard;
+  for (int i = 0; i < 1000; ++i) {
+    Vector8 measured = x;
+    noise.corrupt(measured);
+    const Vector2 u = controller.torque(measured, v);
+    ASSERT_TRUE(rk4_step(model, x, u, wind.force(i * 1e-3), 1e-3));
+  }
+  EXPECT_EQ(guard.count(), 0u);
+}
+
 TEST(NoAllocation, GovernorStep) {
   const Artifact& artifact = testing::paper_artifact();
   const Controller controller = artifact.controller();

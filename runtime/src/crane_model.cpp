@@ -156,7 +156,9 @@ Vector4 gravity_vector(const CraneModel& model, const Vector4& q) {
   return gravity_from(model.parameters, load_terms(model, q, Vector4::Zero()));
 }
 
-bool state_derivative(const CraneModel& model, const Vector8& x, const Vector2& u, Vector8& xdot) {
+namespace {
+
+bool derivative(const CraneModel& model, const Vector8& x, const Vector2& u, const Vector3* load_force, Vector8& xdot) {
   if (!in_domain(model, x) || !u.allFinite()) return false;
   const CraneParameters& p = model.parameters;
   // M, C qd and g do not depend on the yaw (rotating about the vertical keeps J^T J, J^T Jdot qd
@@ -172,9 +174,27 @@ bool state_derivative(const CraneModel& model, const Vector8& x, const Vector2& 
   Vector4 rhs = -coriolis - gravity_from(p, t);
   rhs(2) += u(0);
   rhs(3) += u(1);
+  if (load_force != nullptr) {
+    // J was evaluated at theta4 = 0: the force goes into that frame, rotated by -theta4.
+    const double s4 = std::sin(x(3)), c4 = std::cos(x(3));
+    const Vector3& F = *load_force;
+    const Vector3 local(c4 * F(0) + s4 * F(1), -s4 * F(0) + c4 * F(1), F(2));
+    rhs += t.J.transpose() * local;
+  }
   xdot.head<4>() = qd;
   xdot.tail<4>() = solve_spd4(M, rhs);
   return xdot.allFinite();
+}
+
+}  // namespace
+
+bool state_derivative(const CraneModel& model, const Vector8& x, const Vector2& u, Vector8& xdot) {
+  return derivative(model, x, u, nullptr, xdot);
+}
+
+bool state_derivative(const CraneModel& model, const Vector8& x, const Vector2& u, const Vector3& load_force,
+                      Vector8& xdot) {
+  return derivative(model, x, u, &load_force, xdot);
 }
 
 double kinetic_energy(const CraneModel& model, const Vector8& x) {

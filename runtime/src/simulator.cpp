@@ -27,6 +27,16 @@ bool rk4_step(const CraneModel& model, Vector8& x, const Vector2& u, double h) n
   return x.allFinite();
 }
 
+bool rk4_step(const CraneModel& model, Vector8& x, const Vector2& u, const Vector3& F, double h) noexcept {
+  Vector8 k1, k2, k3, k4;
+  if (!state_derivative(model, x, u, F, k1)) return false;
+  if (!state_derivative(model, x + 0.5 * h * k1, u, F, k2)) return false;
+  if (!state_derivative(model, x + 0.5 * h * k2, u, F, k3)) return false;
+  if (!state_derivative(model, x + h * k3, u, F, k4)) return false;
+  x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  return x.allFinite();
+}
+
 namespace {
 
 // Tracks open violation intervals per monitored limit (a slot) and closes them when the
@@ -90,6 +100,11 @@ class ReferenceSchedule {
     return requested_;
   }
   std::vector<ReferenceOutcome> take() { return std::move(outcomes_); }
+  bool all_reached() const {
+    for (const ReferenceOutcome& o : outcomes_)
+      if (!o.reached) return false;
+    return true;
+  }
 
  private:
   void track(double t, const Vector8& x, const Vector2& applied) {
@@ -124,7 +139,16 @@ class ReferenceSchedule {
 SimulationResult simulate(const CraneModel& plant, const Controller& controller,
                           const Scenario& scenario, const SafetyLimits& limits,
                           const SimulationSettings& settings, ReferenceGovernor* governor) {
+  return simulate(plant, controller, scenario, limits, settings, governor, PlantConditions{});
+}
+
+SimulationResult simulate(const CraneModel& plant, const Controller& controller, const Scenario& scenario,
+                          const SafetyLimits& limits, const SimulationSettings& settings, ReferenceGovernor* governor,
+                          const PlantConditions& conditions) {
   SimulationResult result;
+  const WindField wind(conditions.wind);
+  MeasurementNoise noise(conditions.noise);
+  Vector8 measured = Vector8::Zero();
   const double h = settings.plant_step;
   const long steps = std::lround(scenario.duration / h);
   result.samples.reserve(static_cast<std::size_t>(steps / std::max(1, settings.record_every) + 2));
@@ -155,10 +179,14 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
   for (long step = 0; step <= steps && !result.infeasible_start; ++step) {
     const double t = static_cast<double>(step) * h;
     const Vector2 requested = schedule.update(t, x, applied);
+    if (settings.stop_when_reached && !scenario.references.empty() && schedule.all_reached()) break;
+    // What the controller and the governor see this step (noise is drawn once per step).
+    measured = x;
+    noise.corrupt(measured);
     if (step % settings.governor_every == 0) {
       if (governor != nullptr) {
         const auto begin = std::chrono::steady_clock::now();
-        governed = governor->step(x, requested);
+        governed = governor->step(measured, requested);
         result.governor_step_seconds.push_back(
             std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
         if (governed.status == GovernorStatus::holding) ++result.governor_holding_steps;
@@ -171,7 +199,7 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
       }
       applied = governed.applied;
     }
-    if (step % settings.control_every == 0) u = controller.torque(x, applied);
+    if (step % settings.control_every == 0) u = controller.torque(measured, applied);
 
     // Checks at every plant step.
     const Vector3 load = load_position(plant, x.head<4>());
@@ -196,7 +224,8 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
     }
     result.end_time = t;
     if (step == steps) break;
-    if (!rk4_step(plant, x, u, h)) {
+    const bool stepped = wind.active() ? rk4_step(plant, x, u, wind.force(t), h) : rk4_step(plant, x, u, h);
+    if (!stepped) {
       result.plant_failed = true;
       result.failure = "the plant left its domain (swing beyond the pendulum's range or non-finite state) at t = " +
                        std::to_string(t) + " s";

@@ -8,5 +8,6 @@ namespace boomgov::cli {
 void add_run_command(CLI::App& app);
 void add_compile_command(CLI::App& app);
 void add_design_command(CLI::App& app);
+void add_campaign_command(CLI::App& app);
 
 }  // namespace boomgov::cli

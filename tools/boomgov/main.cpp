@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   boomgov::cli::add_compile_command(app);
   boomgov::cli::add_run_command(app);
   boomgov::cli::add_design_command(app);
+  boomgov::cli::add_campaign_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

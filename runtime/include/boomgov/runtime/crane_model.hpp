@@ -40,6 +40,10 @@ Vector4 gravity_vector(const CraneModel& model, const Vector4& q);
 // xdot = f(x, u). Returns false (xdot untouched) when the state leaves the model's domain
 // (exact kinematics need theta1^2 + theta2^2 < 1) or is not finite.
 bool state_derivative(const CraneModel& model, const Vector8& x, const Vector2& u, Vector8& xdot);
+// The same with an external force on the payload (crane frame, e.g. wind): adds the generalised
+// force J(q)^T F to the right-hand side.
+bool state_derivative(const CraneModel& model, const Vector8& x, const Vector2& u, const Vector3& load_force,
+                      Vector8& xdot);
 
 double kinetic_energy(const CraneModel& model, const Vector8& x);
 double potential_energy(const CraneModel& model, const Vector4& q);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "boomgov/runtime/controller.hpp"
+#include "boomgov/runtime/disturbance.hpp"
 #include "boomgov/runtime/reference_governor.hpp"
 #include "boomgov/runtime/safety.hpp"
 #include "boomgov/runtime/scenario.hpp"
@@ -14,6 +15,8 @@ namespace boomgov {
 
 // One RK4 step of length h with u held. False if the state left the model's domain.
 bool rk4_step(const CraneModel& model, Vector8& x, const Vector2& u, double h) noexcept;
+// The same with a force on the payload held over the step (crane frame) [N].
+bool rk4_step(const CraneModel& model, Vector8& x, const Vector2& u, const Vector3& load_force, double h) noexcept;
 
 struct SimulationSettings {
   double plant_step = 1e-3;      // [s]
@@ -23,6 +26,8 @@ struct SimulationSettings {
   double reach_tolerance = 0.5 * 3.14159265358979323846 / 180.0;  // |theta3,4 - r| [rad]
   double settle_swing = 0.5 * 3.14159265358979323846 / 180.0;     // |theta1,2| [rad]
   double settle_hold = 1.0;      // [s] the settled condition must hold this long
+  // End the run once every reference is reached (campaigns; not part of the artifact).
+  bool stop_when_reached = false;
 };
 
 struct TrajectorySample {
@@ -72,5 +77,11 @@ struct SimulationResult {
 SimulationResult simulate(const CraneModel& plant, const Controller& controller,
                           const Scenario& scenario, const SafetyLimits& limits,
                           const SimulationSettings& settings, ReferenceGovernor* governor);
+// The same on a plant with wind on the payload and noise on the state that the controller and
+// the governor see (the violation checks use the true state). The governor starts from the true
+// initial state. `plant` may differ from the models the controller and governor were built for.
+SimulationResult simulate(const CraneModel& plant, const Controller& controller, const Scenario& scenario,
+                          const SafetyLimits& limits, const SimulationSettings& settings, ReferenceGovernor* governor,
+                          const PlantConditions& conditions);
 
 }  // namespace boomgov

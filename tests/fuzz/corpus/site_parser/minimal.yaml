@@ -1,0 +1,2 @@
+format: boomgov-site/1
+name: x

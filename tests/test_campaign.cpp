@@ -1,0 +1,105 @@
+// The randomised safety campaign (tools/campaign, docs/robustness.md): a bounded one must show
+// zero constraint violations on the exact plant; the campaign repeats for a seed whatever the
+// thread count; the disturbance tightening absorbs the wind it was derived for.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "boomgov/campaign/campaign.hpp"
+#include "boomgov/compiler/compile_site.hpp"
+
+namespace boomgov::campaign {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Sanitized builds run the same campaigns smaller (docs/robustness.md, "Sanitizers").
+#ifdef BOOMGOV_SANITIZED
+constexpr int kScale = 8;
+#else
+constexpr int kScale = 1;
+#endif
+
+TEST(Campaign, BoundedRandomCampaignHasNoViolation) {
+  CampaignSettings s;
+  s.seed = 2026;
+  s.sites = 40 / kScale;
+  s.maneuvers_per_site = 6;
+  s.duration = 40.0;
+  s.threads = 2;
+  const CampaignResult r = run_campaign(s);
+  const CampaignTotals t = totals(r);
+  EXPECT_EQ(t.maneuvers, s.sites * s.maneuvers_per_site) << campaign_table(r);
+  EXPECT_EQ(t.ran, t.maneuvers);
+  EXPECT_EQ(t.with_violation, 0) << campaign_table(r);
+  EXPECT_EQ(t.plant_failed, 0);
+  // Random sites make local minima (stalls) on purpose; most goals are still reached.
+  EXPECT_GE(t.reached, t.maneuvers * 6 / 10) << campaign_table(r);
+  const nlohmann::json j = nlohmann::json::parse(campaign_json(r));
+  EXPECT_EQ(j["maneuvers"], t.maneuvers);
+  EXPECT_EQ(j["maneuvers_with_violation"], 0);
+  EXPECT_EQ(j["stalls"].size(), static_cast<std::size_t>(t.stalled));
+}
+
+TEST(Campaign, RepeatsForASeedWhateverTheThreadCount) {
+  CampaignSettings s;
+  s.seed = 7;
+  s.sites = 3;
+  s.maneuvers_per_site = 2;
+  s.duration = 15.0;
+  s.wind = 0.3;
+  s.gust = 0.2;
+  s.noise_angle = 0.05 * kDeg;
+  s.threads = 1;
+  const std::string one = campaign_csv(run_campaign(s));
+  s.threads = 3;
+  EXPECT_EQ(one, campaign_csv(run_campaign(s)));
+  s.seed = 8;
+  EXPECT_NE(one, campaign_csv(run_campaign(s)));
+}
+
+TEST(Campaign, RandomSitesCompileAndHoldTheirBoxCount) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const Site site = random_site(seed, 1, 8);
+    EXPECT_GE(site.obstacles.size(), 1u);
+    EXPECT_LE(site.obstacles.size(), 8u);
+    EXPECT_EQ(random_site(seed, 1, 8).obstacles.front().min, site.obstacles.front().min);
+  }
+  EXPECT_EQ(random_site(3, 4, 4).obstacles.size(), 4u);
+}
+
+TEST(Tightening, MarginIsTwiceTheWindDeflectionPlusTheNoise) {
+  const Site site = random_site(1, 1, 1);
+  const double mg = site.crane.payload_mass * site.crane.gravity;
+  const Tightening t = tighten_for(site, 1.0, 0.1 * kDeg);
+  EXPECT_NEAR(t.swing_angle, 2.0 * std::atan(1.0 / mg) + 0.1 * kDeg, 1e-15);
+  // The load radius makes up the reach the compiler no longer inflates for: l sqrt(2) tm.
+  EXPECT_NEAR(t.load_radius, site.crane.rope_length * std::numbers::sqrt2 * t.swing_angle, 2e-3);
+  const Site s = tightened(site, t);
+  EXPECT_DOUBLE_EQ(s.limits.swing, site.limits.swing - t.swing_angle);
+  EXPECT_DOUBLE_EQ(s.load_radius, site.load_radius + t.load_radius);
+  EXPECT_THROW(tighten_for(site, 5.0, 0.0), std::invalid_argument);  // more than the swing limit
+}
+
+TEST(Tightening, AbsorbsTheWindItWasDerivedForWhereTheNominalGovernorDoesNot) {
+  CampaignSettings s;
+  s.seed = 11;
+  s.sites = 16 / kScale;
+  s.maneuvers_per_site = 4;
+  s.duration = 40.0;
+  s.threads = 2;
+  s.wind = 0.6;
+  s.gust = 0.4;
+  s.tighten_force = 1.0;
+  const CampaignResult r = run_campaign(s);
+  const CampaignTotals t = totals(r);
+  ASSERT_GT(t.maneuvers, 0);
+  EXPECT_EQ(t.with_violation, 0) << campaign_table(r);
+  EXPECT_GT(t.untightened_with_violation, 0) << campaign_table(r);  // the test can fail
+  EXPECT_GT(t.compared, 0);
+}
+
+}  // namespace
+}  // namespace boomgov::campaign

@@ -1,0 +1,102 @@
+#pragma once
+// Randomised safety campaign (docs/robustness.md): seeded random sites around the crane, random
+// feasible start/goal pairs on each, every maneuver compiled, governed and checked on the exact
+// plant, optionally with payload/rope mismatch, wind and measurement noise. Deterministic for a
+// given seed whatever the number of threads.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "boomgov/compiler/site.hpp"
+#include "boomgov/runtime/disturbance.hpp"
+
+namespace boomgov::campaign {
+
+struct CampaignSettings {
+  std::uint64_t seed = 1;
+  int sites = 10;
+  int maneuvers_per_site = 10;
+  int threads = 0;                 // 0: one per core
+  int min_boxes = 1, max_boxes = 8;
+  double duration = 60.0;          // per maneuver at most [s]; a run ends once the goal is reached
+  double pitch_min = 0.2617993877991494, pitch_max = 1.4835298641951802;  // starts and goals: 15..85 deg
+  // Model mismatch: the plant's payload mass and rope length are the artifact's times a factor
+  // drawn uniformly from [min, max] per maneuver.
+  double mass_scale_min = 1.0, mass_scale_max = 1.0;
+  double rope_scale_min = 1.0, rope_scale_max = 1.0;
+  // Disturbances, per maneuver: mean wind uniform in [0, wind] [N] towards a random azimuth, gust
+  // bound `gust` [N]; noise bounds on the measured angles [rad] and rates [rad/s].
+  double wind = 0.0, gust = 0.0;
+  double noise_angle = 0.0, noise_rate = 0.0;
+  // Tighten the constraints for a disturbance (tighten_for(), docs/robustness.md); the same
+  // maneuvers also run untightened, for the cost in time to goal.
+  double tighten_force = 0.0;      // wind bound [N] (mean + gust) the margin absorbs
+  double tighten_noise = 0.0;      // angle noise bound [rad] it absorbs
+};
+
+// The margin for a disturbance and what it does to a site: the swing limit shrinks by the
+// angle, the load radius grows so the obstacle inflation and the ground keep the original swing.
+struct Tightening {
+  double swing_angle = 0.0;   // [rad]
+  double load_radius = 0.0;   // added [m]
+};
+Tightening tighten_for(const Site& site, double force_bound, double noise_angle_bound);
+Site tightened(const Site& site, const Tightening& tightening);
+
+// A random site: 1..8 boxes around the crane on the paper's crane, limits and governor.
+Site random_site(std::uint64_t seed, int min_boxes, int max_boxes);
+
+struct ManeuverRecord {
+  int site = 0, maneuver = 0, boxes = 0;
+  std::uint64_t seed = 0;
+  double start_pitch = 0, start_yaw = 0, goal_pitch = 0, goal_yaw = 0;  // [rad]
+  double mass_scale = 1, rope_scale = 1, wind = 0, gust = 0, wind_direction = 0;
+  bool ran = false;           // false: the start was refused (infeasible start)
+  bool reached = false;
+  double time_to_goal = -1;   // to within the reach tolerance [s]; -1 if never
+  double time_to_settled = -1;
+  bool stalled = false;
+  double stalled_at = -1, stalled_pitch = 0, stalled_yaw = 0;  // applied reference then [rad]
+  std::string stalled_constraint;
+  bool plant_failed = false;
+  int violations = 0;
+  std::string violation_kinds;                 // "swing_radial;obstacle", ...
+  double worst_swing = 0, worst_pitch = 0;     // largest excess [rad]
+  double worst_obstacle = 0, worst_ground = 0; // largest penetration [m]
+  double min_clearance = 1e300;                // over the boxes [m]
+  double peak_swing = 0;                       // [rad]
+  // With tightening: the same maneuver on the untightened artifact.
+  bool compared = false, reached_untightened = false;
+  double time_to_goal_untightened = -1;
+  int violations_untightened = 0;
+};
+
+struct CampaignResult {
+  CampaignSettings settings;
+  std::vector<ManeuverRecord> maneuvers;
+  int sites_compiled = 0, sites_rejected = 0;  // rejected: did not compile, or no feasible pair
+  int compile_warnings = 0;
+  double seconds = 0.0;
+};
+
+// progress(done, total) after each site, from a worker thread (serialised).
+using CampaignProgress = std::function<void(int done_sites, int total_sites, int violations)>;
+CampaignResult run_campaign(const CampaignSettings& settings, const CampaignProgress& progress = {});
+
+struct CampaignTotals {
+  int maneuvers = 0, ran = 0, reached = 0, stalled = 0, plant_failed = 0, with_violation = 0, violation_events = 0;
+  double worst_swing = 0, worst_pitch = 0, worst_obstacle = 0, worst_ground = 0;
+  double mean_time_to_goal = 0, median_time_to_goal = 0;
+  // Tightening comparison over maneuvers reached both ways.
+  int compared = 0, untightened_with_violation = 0;
+  double mean_time_to_goal_untightened = 0, mean_time_to_goal_both = 0;
+};
+CampaignTotals totals(const CampaignResult& result);
+
+std::string campaign_csv(const CampaignResult& result);
+std::string campaign_json(const CampaignResult& result);
+std::string campaign_table(const CampaignResult& result);
+
+}  // namespace boomgov::campaign

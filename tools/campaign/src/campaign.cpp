@@ -1,0 +1,428 @@
+#include "boomgov/campaign/campaign.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+#include <thread>
+
+#include "boomgov/compiler/compile_site.hpp"
+#include "boomgov/compiler/site_setup.hpp"
+#include "boomgov/compiler/swing_margin.hpp"
+#include "boomgov/runtime/explicit_reference_governor.hpp"
+
+namespace boomgov::campaign {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Independent streams from one seed: SplitMix64 of a combination of seed and index.
+std::uint64_t mix(std::uint64_t seed, std::uint64_t index) {
+  SplitMix64 g(seed ^ (0xD1B54A32D192ED03ull * (index + 1)));
+  return g.next();
+}
+
+// Distance in v = (theta3, theta4) from v to the nearest constraint: the quantity the compiler
+// compares with erg.delta (compile_site.cpp), positive inside the admissible set.
+double reference_clearance(const Artifact& a, const Vector2& v) {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const LinearConstraint& c : a.constraints) {
+    const Vector2 beta_v(c.beta(2), c.beta(3));
+    if (beta_v.norm() == 0.0) continue;
+    nearest = std::min(nearest, (c.d - beta_v.dot(v)) / beta_v.norm());
+  }
+  for (const PolygonConstraint& p : a.polygons) {
+    double distance = -std::numeric_limits<double>::infinity();
+    for (const int e : p.edges) {
+      const LinearConstraint& c = a.edges[static_cast<std::size_t>(e)];
+      distance = std::max(distance, c.d - c.beta(2) * v(0) - c.beta(3) * v(1));
+    }
+    nearest = std::min(nearest, distance);
+  }
+  return nearest;
+}
+
+double wrap(double angle) { return std::remainder(angle, 2.0 * std::numbers::pi); }
+
+struct SiteOutcome {
+  int compiled = 0, rejected = 0, warnings = 0;
+  std::vector<ManeuverRecord> records;
+};
+
+struct Pair {
+  Vector2 start, goal;
+};
+
+// Feasible pairs: the start at rest satisfies every constraint with a positive safety margin
+// (the governor accepts it), the goal lies farther than erg.delta from every constraint (else
+// the navigation field stops short of it, docs/erg.md) and the true load at both is clear of
+// every box; pitch within the range where the fixed-gain inner loop is stable.
+std::vector<Pair> sample_pairs(const CampaignSettings& s, const Artifact& artifact, ExplicitReferenceGovernor& erg,
+                               SplitMix64& random) {
+  std::vector<Pair> pairs;
+  const CraneModel model{artifact.crane, PlantModel::exact};
+  auto clear_of_boxes = [&](const Vector2& v) {
+    const Vector3 load = load_position(model, Vector4(0.0, 0.0, v(0), v(1)));
+    for (const Box& b : artifact.limits.boxes)
+      if (signed_distance(b, load) - artifact.limits.load_radius <= 0.05) return false;
+    return load(2) - artifact.limits.load_radius > artifact.limits.ground_z + 0.05;
+  };
+  auto draw = [&] { return Vector2(random.uniform(s.pitch_min, s.pitch_max), random.uniform(-std::numbers::pi, std::numbers::pi)); };
+  const int tries = 200 * s.maneuvers_per_site;
+  for (int t = 0; t < tries && static_cast<int>(pairs.size()) < s.maneuvers_per_site; ++t) {
+    const Vector2 start = draw(), goal = draw();
+    if (std::abs(goal(0) - start(0)) < 10 * kDeg && std::abs(wrap(goal(1) - start(1))) < 10 * kDeg) continue;
+    if (!clear_of_boxes(start) || !clear_of_boxes(goal)) continue;
+    if (reference_clearance(artifact, goal) < 1.2 * artifact.erg.delta) continue;
+    if (reference_clearance(artifact, start) <= 0.0) continue;
+    int limiting = -1;
+    if (erg.safety_margin(equilibrium_state(start), start, limiting) <= 0.0) continue;
+    pairs.push_back({start, goal});
+  }
+  return pairs;
+}
+
+SimulationResult run_one(const Artifact& artifact, const CraneModel& plant, const Scenario& scenario,
+                         const SimulationSettings& settings, const PlantConditions& conditions, std::string& stalled_name) {
+  const Controller controller = artifact.controller();
+  ExplicitReferenceGovernor erg(artifact, controller, CraneModel{artifact.crane, artifact.design_kinematics});
+  SimulationResult r = simulate(plant, controller, scenario, artifact.limits, settings, &erg, conditions);
+  stalled_name = r.stalled_at >= 0.0 ? erg.describe(r.stalled_constraint) : "";
+  return r;
+}
+
+void fill(ManeuverRecord& m, const SimulationResult& r, const std::string& stalled_name) {
+  m.ran = !r.infeasible_start;
+  m.plant_failed = r.plant_failed;
+  if (!r.references.empty()) {
+    m.time_to_goal = r.references.front().time_to_within;
+    m.time_to_settled = r.references.front().time_to_settled;
+    m.reached = m.time_to_goal >= 0.0;
+  }
+  m.stalled = r.stalled_at >= 0.0;
+  if (m.stalled) {
+    m.stalled_at = r.stalled_at;
+    m.stalled_constraint = stalled_name;
+    for (const TrajectorySample& sample : r.samples)
+      if (sample.time <= r.stalled_at + 1e-9) m.stalled_pitch = sample.applied(0), m.stalled_yaw = sample.applied(1);
+  }
+  m.violations = static_cast<int>(r.violations.size());
+  for (const ViolationEvent& e : r.violations) {
+    if (m.violation_kinds.find(e.kind) == std::string::npos) m.violation_kinds += (m.violation_kinds.empty() ? "" : ";") + e.kind;
+    if (e.kind == "pitch") m.worst_pitch = std::max(m.worst_pitch, e.worst);
+    else if (e.kind == "ground") m.worst_ground = std::max(m.worst_ground, e.worst);
+    else if (e.kind == "obstacle") m.worst_obstacle = std::max(m.worst_obstacle, e.worst);
+    else m.worst_swing = std::max(m.worst_swing, e.worst);
+  }
+  for (const double c : r.min_clearance) m.min_clearance = std::min(m.min_clearance, c);
+  m.peak_swing = std::max(r.peak_theta1, r.peak_theta2);
+}
+
+SiteOutcome run_site(const CampaignSettings& s, int site_index) {
+  SiteOutcome out;
+  const std::uint64_t site_seed = mix(s.seed, static_cast<std::uint64_t>(site_index));
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    const std::uint64_t seed = mix(site_seed, static_cast<std::uint64_t>(attempt));
+    const Site site = random_site(seed, s.min_boxes, s.max_boxes);
+    const bool tighten = s.tighten_force > 0.0 || s.tighten_noise > 0.0;
+    Artifact nominal, governed;
+    try {
+      CompileReport report;
+      nominal = compile_site(site, report);
+      out.warnings += static_cast<int>(report.warnings.size());
+      if (tighten) governed = compile_site(tightened(site, tighten_for(site, s.tighten_force, s.tighten_noise)), report);
+      else governed = nominal;
+    } catch (const std::exception&) {
+      ++out.rejected;  // e.g. a box that, inflated, contains the pivot
+      continue;
+    }
+    // Violations are always judged against the site's own limits.
+    governed.limits = nominal.limits;
+    SplitMix64 random(mix(seed, 77));
+    ExplicitReferenceGovernor sampler(governed, governed.controller(), CraneModel{governed.crane, governed.design_kinematics});
+    const std::vector<Pair> pairs = sample_pairs(s, governed, sampler, random);
+    if (pairs.empty()) {
+      ++out.rejected;
+      continue;
+    }
+    ++out.compiled;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      ManeuverRecord m;
+      m.site = site_index;
+      m.maneuver = static_cast<int>(k);
+      m.boxes = static_cast<int>(site.obstacles.size());
+      m.seed = mix(seed, 1000 + k);
+      m.start_pitch = pairs[k].start(0), m.start_yaw = pairs[k].start(1);
+      m.goal_pitch = pairs[k].goal(0), m.goal_yaw = pairs[k].goal(1);
+      SplitMix64 g(m.seed);
+      m.mass_scale = g.uniform(s.mass_scale_min, s.mass_scale_max);
+      m.rope_scale = g.uniform(s.rope_scale_min, s.rope_scale_max);
+      m.wind = g.uniform(0.0, s.wind);
+      m.gust = s.gust;
+      m.wind_direction = g.uniform(-std::numbers::pi, std::numbers::pi);
+      PlantConditions conditions;
+      conditions.wind = {m.wind, m.gust, m.wind_direction, g.next()};
+      conditions.noise = {s.noise_angle, s.noise_rate, g.next()};
+      CraneParameters p = nominal.crane;
+      p.payload_mass *= m.mass_scale;
+      p.rope_length *= m.rope_scale;
+      const CraneModel plant{p, PlantModel::exact};
+      Scenario scenario;
+      scenario.name = "campaign";
+      scenario.initial_state = equilibrium_state(pairs[k].start);
+      scenario.references = {{pairs[k].goal, ReferenceTrigger::at_time, 0.0}};
+      scenario.duration = s.duration;
+      SimulationSettings settings = governed.simulation;
+      settings.stop_when_reached = true;
+      // A steady wind holds the load deflected by atan(F / (m g)): "settled" allows for it.
+      const double deflection = std::atan((s.wind + s.gust) / (p.payload_mass * p.gravity));
+      settings.settle_swing = std::max(settings.settle_swing, 1.5 * deflection + 2.0 * s.noise_angle);
+      std::string stalled_name;
+      fill(m, run_one(governed, plant, scenario, settings, conditions, stalled_name), stalled_name);
+      if (tighten) {
+        ManeuverRecord u;
+        fill(u, run_one(nominal, plant, scenario, settings, conditions, stalled_name), stalled_name);
+        m.compared = true;
+        m.reached_untightened = u.reached;
+        m.time_to_goal_untightened = u.time_to_goal;
+        m.violations_untightened = u.violations;
+      }
+      out.records.push_back(std::move(m));
+    }
+    return out;
+  }
+  return out;
+}
+
+// Constraint names may hold commas ("polygon 3 (box0, box1)"): quote them as RFC 4180 says.
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+std::string fixed(double v, int digits) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
+  return buffer;
+}
+
+}  // namespace
+
+Tightening tighten_for(const Site& site, double force_bound, double noise_angle_bound) {
+  // A force F on the payload of a pendulum at rest deflects it by atan(F / (m g)); applied as a
+  // step to an undamped pendulum it swings to twice that, and the LQR only damps the swing, so
+  // 2 atan(F / (m g)) bounds the swing the model does not predict. Measurement noise on the
+  // angles adds its bound once: the governor may believe the swing is that much smaller.
+  Tightening t;
+  t.swing_angle = 2.0 * std::atan(force_bound / (site.crane.payload_mass * site.crane.gravity)) + noise_angle_bound;
+  if (t.swing_angle >= site.limits.swing)
+    throw std::invalid_argument("the disturbance margin " + std::to_string(t.swing_angle / kDeg) +
+                                " deg is not smaller than the swing limit");
+  // The compiler inflates the boxes by the load's reach under the (tightened) swing limit; the
+  // true swing can be the margin larger, so the load radius takes up the difference: the
+  // horizontal reach l sqrt(2) (tm - tm') plus the difference of the vertical rises.
+  const double l = site.crane.rope_length, tm = site.limits.swing, tm2 = tm - t.swing_angle;
+  const SwingMargin full = swing_margin(l, tm, site.design_kinematics), reduced = swing_margin(l, tm2, site.design_kinematics);
+  t.load_radius = (full.horizontal - reduced.horizontal) + (full.vertical_rise - reduced.vertical_rise);
+  return t;
+}
+
+Site tightened(const Site& site, const Tightening& t) {
+  Site s = site;
+  s.limits.swing -= t.swing_angle;
+  s.load_radius += t.load_radius;
+  return s;
+}
+
+Site random_site(std::uint64_t seed, int min_boxes, int max_boxes) {
+  SplitMix64 random(seed);
+  Site site;
+  site.name = "campaign_" + std::to_string(seed);
+  site.path = "campaign site " + std::to_string(seed);
+  site.description = "random boxes around the crane";
+  site.ground_z = -2.2;
+  site.load_radius = 0.05;
+  const int count = min_boxes + static_cast<int>(random.next() % static_cast<std::uint64_t>(std::max(1, max_boxes - min_boxes + 1)));
+  for (int i = 0; i < count; ++i) {
+    // Centres 0.7..3.2 m from the mast (the load reaches 0.5..3 m), any azimuth; from the
+    // ground up to 0.2..1.9 m; footprints 0.2..1.2 m, any yaw.
+    const double radius = random.uniform(0.7, 3.2), azimuth = random.uniform(-std::numbers::pi, std::numbers::pi);
+    const double hx = random.uniform(0.1, 0.6), hy = random.uniform(0.1, 0.6), height = random.uniform(0.2, 1.9);
+    Box b;
+    b.name = "box" + std::to_string(i);
+    const Vector3 centre(radius * std::cos(azimuth), radius * std::sin(azimuth), 0.0);
+    b.min = Vector3(centre(0) - hx, centre(1) - hy, -2.2);
+    b.max = Vector3(centre(0) + hx, centre(1) + hy, -2.2 + height);
+    b.yaw = random.uniform(0.0, 0.5 * std::numbers::pi);
+    site.obstacles.push_back(b);
+  }
+  return site;
+}
+
+CampaignResult run_campaign(const CampaignSettings& settings, const CampaignProgress& progress) {
+  const auto begin = std::chrono::steady_clock::now();
+  CampaignResult result;
+  result.settings = settings;
+  std::vector<SiteOutcome> outcomes(static_cast<std::size_t>(std::max(0, settings.sites)));
+  std::atomic<int> next{0};
+  std::mutex mutex;
+  int done = 0, violations = 0;
+  auto worker = [&] {
+    for (int i = next++; i < settings.sites; i = next++) {
+      SiteOutcome o = run_site(settings, i);
+      const std::lock_guard lock(mutex);
+      for (const ManeuverRecord& m : o.records) violations += m.violations > 0;
+      outcomes[static_cast<std::size_t>(i)] = std::move(o);
+      ++done;
+      if (progress) progress(done, settings.sites, violations);
+    }
+  };
+  int threads = settings.threads > 0 ? settings.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::min(threads, std::max(1, settings.sites));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  for (SiteOutcome& o : outcomes) {
+    result.sites_compiled += o.compiled;
+    result.sites_rejected += o.rejected;
+    result.compile_warnings += o.warnings;
+    for (ManeuverRecord& m : o.records) result.maneuvers.push_back(std::move(m));
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  return result;
+}
+
+CampaignTotals totals(const CampaignResult& result) {
+  CampaignTotals t;
+  std::vector<double> times;
+  double both = 0.0, both_untightened = 0.0;
+  for (const ManeuverRecord& m : result.maneuvers) {
+    ++t.maneuvers;
+    t.ran += m.ran;
+    t.reached += m.reached;
+    t.stalled += m.stalled;
+    t.plant_failed += m.plant_failed;
+    t.with_violation += m.violations > 0;
+    t.violation_events += m.violations;
+    t.worst_swing = std::max(t.worst_swing, m.worst_swing);
+    t.worst_pitch = std::max(t.worst_pitch, m.worst_pitch);
+    t.worst_obstacle = std::max(t.worst_obstacle, m.worst_obstacle);
+    t.worst_ground = std::max(t.worst_ground, m.worst_ground);
+    if (m.reached) times.push_back(m.time_to_goal);
+    if (m.compared) {
+      t.untightened_with_violation += m.violations_untightened > 0;
+      if (m.reached && m.reached_untightened) {
+        ++t.compared;
+        both += m.time_to_goal;
+        both_untightened += m.time_to_goal_untightened;
+      }
+    }
+  }
+  if (!times.empty()) {
+    double sum = 0.0;
+    for (const double x : times) sum += x;
+    t.mean_time_to_goal = sum / static_cast<double>(times.size());
+    std::nth_element(times.begin(), times.begin() + static_cast<long>(times.size() / 2), times.end());
+    t.median_time_to_goal = times[times.size() / 2];
+  }
+  if (t.compared > 0) {
+    t.mean_time_to_goal_both = both / t.compared;
+    t.mean_time_to_goal_untightened = both_untightened / t.compared;
+  }
+  return t;
+}
+
+std::string campaign_csv(const CampaignResult& result) {
+  std::ostringstream out;
+  out << "site,maneuver,boxes,seed,start_pitch_rad,start_yaw_rad,goal_pitch_rad,goal_yaw_rad,mass_scale,rope_scale,"
+         "wind_n,gust_n,wind_direction_rad,ran,reached,time_to_goal_s,time_to_settled_s,stalled,stalled_at_s,"
+         "stalled_pitch_rad,stalled_yaw_rad,stalled_constraint,plant_failed,violations,violation_kinds,"
+         "worst_swing_rad,worst_pitch_rad,worst_obstacle_m,worst_ground_m,min_clearance_m,peak_swing_rad,"
+         "reached_untightened,time_to_goal_untightened_s,violations_untightened\n";
+  for (const ManeuverRecord& m : result.maneuvers) {
+    out << m.site << ',' << m.maneuver << ',' << m.boxes << ',' << m.seed << ',' << fixed(m.start_pitch, 5) << ','
+        << fixed(m.start_yaw, 5) << ',' << fixed(m.goal_pitch, 5) << ',' << fixed(m.goal_yaw, 5) << ','
+        << fixed(m.mass_scale, 4) << ',' << fixed(m.rope_scale, 4) << ',' << fixed(m.wind, 4) << ',' << fixed(m.gust, 4) << ','
+        << fixed(m.wind_direction, 4) << ',' << m.ran << ',' << m.reached << ',' << fixed(m.time_to_goal, 3) << ','
+        << fixed(m.time_to_settled, 3) << ',' << m.stalled << ',' << fixed(m.stalled_at, 3) << ','
+        << fixed(m.stalled_pitch, 5) << ',' << fixed(m.stalled_yaw, 5) << ',' << csv_field(m.stalled_constraint) << ','
+        << m.plant_failed << ',' << m.violations << ',' << m.violation_kinds << ',' << fixed(m.worst_swing, 7) << ','
+        << fixed(m.worst_pitch, 7) << ',' << fixed(m.worst_obstacle, 6) << ',' << fixed(m.worst_ground, 6) << ','
+        << fixed(m.min_clearance > 1e299 ? -1.0 : m.min_clearance, 5) << ',' << fixed(m.peak_swing, 6) << ','
+        << m.reached_untightened << ',' << fixed(m.time_to_goal_untightened, 3) << ',' << m.violations_untightened << '\n';
+  }
+  return out.str();
+}
+
+std::string campaign_json(const CampaignResult& result) {
+  const CampaignSettings& s = result.settings;
+  const CampaignTotals t = totals(result);
+  nlohmann::json j;
+  j["format"] = "boomgov-campaign/1";
+  j["settings"] = {{"seed", s.seed}, {"sites", s.sites}, {"maneuvers_per_site", s.maneuvers_per_site},
+                   {"boxes", {s.min_boxes, s.max_boxes}}, {"duration_s", s.duration},
+                   {"pitch_rad", {s.pitch_min, s.pitch_max}},
+                   {"mass_scale", {s.mass_scale_min, s.mass_scale_max}}, {"rope_scale", {s.rope_scale_min, s.rope_scale_max}},
+                   {"wind_n", s.wind}, {"gust_n", s.gust}, {"noise_angle_rad", s.noise_angle},
+                   {"noise_rate_rad_s", s.noise_rate}, {"tighten_force_n", s.tighten_force},
+                   {"tighten_noise_rad", s.tighten_noise}};
+  j["sites_compiled"] = result.sites_compiled;
+  j["sites_rejected"] = result.sites_rejected;
+  j["compile_warnings"] = result.compile_warnings;
+  j["seconds"] = result.seconds;
+  j["maneuvers"] = t.maneuvers;
+  j["ran"] = t.ran;
+  j["reached"] = t.reached;
+  j["stalled"] = t.stalled;
+  j["plant_failed"] = t.plant_failed;
+  j["maneuvers_with_violation"] = t.with_violation;
+  j["violation_events"] = t.violation_events;
+  j["violation_rate"] = t.maneuvers > 0 ? static_cast<double>(t.with_violation) / t.maneuvers : 0.0;
+  j["worst"] = {{"swing_rad", t.worst_swing}, {"pitch_rad", t.worst_pitch},
+                {"obstacle_m", t.worst_obstacle}, {"ground_m", t.worst_ground}};
+  j["time_to_goal_s"] = {{"mean", t.mean_time_to_goal}, {"median", t.median_time_to_goal}};
+  if (s.tighten_force > 0.0 || s.tighten_noise > 0.0)
+    j["tightening"] = {{"compared", t.compared}, {"mean_time_to_goal_s", t.mean_time_to_goal_both},
+                       {"mean_time_to_goal_untightened_s", t.mean_time_to_goal_untightened},
+                       {"untightened_maneuvers_with_violation", t.untightened_with_violation}};
+  nlohmann::json stalls = nlohmann::json::array(), violating = nlohmann::json::array();
+  for (const ManeuverRecord& m : result.maneuvers) {
+    if (m.stalled)
+      stalls.push_back({{"site", m.site}, {"maneuver", m.maneuver}, {"at_s", m.stalled_at},
+                        {"applied_rad", {m.stalled_pitch, m.stalled_yaw}}, {"constraint", m.stalled_constraint}});
+    if (m.violations > 0)
+      violating.push_back({{"site", m.site}, {"maneuver", m.maneuver}, {"kinds", m.violation_kinds},
+                           {"worst_swing_rad", m.worst_swing}, {"worst_obstacle_m", m.worst_obstacle}});
+  }
+  j["stalls"] = stalls;
+  j["violations"] = violating;
+  return j.dump(2) + "\n";
+}
+
+std::string campaign_table(const CampaignResult& result) {
+  const CampaignTotals t = totals(result);
+  std::ostringstream out;
+  out << "  campaign seed " << result.settings.seed << ": " << result.sites_compiled << " sites (" << result.sites_rejected
+      << " drawn and rejected), " << fixed(result.seconds, 1) << " s\n";
+  out << "  maneuvers " << t.maneuvers << "  ran " << t.ran << "  reached " << t.reached << "  stalled " << t.stalled
+      << "  plant failed " << t.plant_failed << "\n";
+  out << "  violations: " << t.with_violation << " maneuvers (" << t.violation_events << " events)";
+  if (t.with_violation > 0)
+    out << ", worst swing " << fixed(t.worst_swing / kDeg, 3) << " deg, pitch " << fixed(t.worst_pitch / kDeg, 3)
+        << " deg, obstacle " << fixed(t.worst_obstacle * 1000.0, 1) << " mm, ground " << fixed(t.worst_ground * 1000.0, 1) << " mm";
+  out << "\n  time to goal: mean " << fixed(t.mean_time_to_goal, 2) << " s, median " << fixed(t.median_time_to_goal, 2) << " s\n";
+  if (result.settings.tighten_force > 0.0 || result.settings.tighten_noise > 0.0)
+    out << "  tightened vs untightened (" << t.compared << " reached both ways): mean time to goal "
+        << fixed(t.mean_time_to_goal_both, 2) << " s vs " << fixed(t.mean_time_to_goal_untightened, 2)
+        << " s; untightened maneuvers with a violation: " << t.untightened_with_violation << "\n";
+  return out.str();
+}
+
+}  // namespace boomgov::campaign
