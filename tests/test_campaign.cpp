@@ -75,30 +75,56 @@ TEST(Tightening, MarginIsTwiceTheWindDeflectionPlusTheNoise) {
   const double mg = site.crane.payload_mass * site.crane.gravity;
   const Tightening t = tighten_for(site, 1.0, 0.1 * kDeg);
   EXPECT_NEAR(t.swing_angle, 2.0 * std::atan(1.0 / mg) + 0.1 * kDeg, 1e-15);
-  // The load radius makes up the reach the compiler no longer inflates for: l sqrt(2) tm.
-  EXPECT_NEAR(t.load_radius, site.crane.rope_length * std::numbers::sqrt2 * t.swing_angle, 2e-3);
+  // The load radius makes up the reach the compiler no longer inflates for: horizontally
+  // l sqrt(2) (tm - tm'), vertically the difference of the rises l (1 - sqrt(1 - 2 tm^2)).
+  const double l = site.crane.rope_length, tm = site.limits.swing, tm2 = tm - t.swing_angle;
+  EXPECT_NEAR(t.load_radius,
+              l * std::numbers::sqrt2 * t.swing_angle + l * (std::sqrt(1 - 2 * tm2 * tm2) - std::sqrt(1 - 2 * tm * tm)), 1e-12);
   const Site s = tightened(site, t);
   EXPECT_DOUBLE_EQ(s.limits.swing, site.limits.swing - t.swing_angle);
   EXPECT_DOUBLE_EQ(s.load_radius, site.load_radius + t.load_radius);
+  EXPECT_GT(t.pitch, 0.1 * kDeg);  // the inner loop gives way to a steady force (no integral action)
+  EXPECT_DOUBLE_EQ(s.limits.pitch_min, site.limits.pitch_min + t.pitch);
   EXPECT_THROW(tighten_for(site, 5.0, 0.0), std::invalid_argument);  // more than the swing limit
 }
 
-TEST(Tightening, AbsorbsTheWindItWasDerivedForWhereTheNominalGovernorDoesNot) {
+TEST(Tightening, AbsorbsTheWindItWasDerivedFor) {
+  // 0.3 N mean + 0.2 N gusts, tightened for 0.5 N: no violation, and a cost in time to goal.
   CampaignSettings s;
-  s.seed = 11;
+  s.seed = 3;
   s.sites = 16 / kScale;
   s.maneuvers_per_site = 4;
-  s.duration = 40.0;
+  s.duration = 60.0;
   s.threads = 2;
-  s.wind = 0.6;
-  s.gust = 0.4;
-  s.tighten_force = 1.0;
+  s.wind = 0.3;
+  s.gust = 0.2;
+  s.tighten_force = 0.5;
   const CampaignResult r = run_campaign(s);
   const CampaignTotals t = totals(r);
   ASSERT_GT(t.maneuvers, 0);
   EXPECT_EQ(t.with_violation, 0) << campaign_table(r);
-  EXPECT_GT(t.untightened_with_violation, 0) << campaign_table(r);  // the test can fail
-  EXPECT_GT(t.compared, 0);
+  ASSERT_GT(t.compared, 0) << campaign_table(r);
+  EXPECT_GT(t.mean_time_to_goal_both, t.mean_time_to_goal_untightened) << campaign_table(r);
+}
+
+TEST(Tightening, PreventsAViolationTheNominalGovernorMakesInWind) {
+  // Site 23 of the seed-3 campaign under 1.0 N + 0.4 N gusts (docs/robustness.md): as compiled,
+  // one maneuver breaks the pitch limit; tightened for 1.4 N, none does.
+  CampaignSettings s;
+  s.seed = 3;
+  s.first_site = 23;
+  s.sites = 1;
+  s.maneuvers_per_site = 5;
+  s.duration = 60.0;
+  s.threads = 1;
+  s.wind = 1.0;
+  s.gust = 0.4;
+  s.tighten_force = 1.4;
+  const CampaignResult r = run_campaign(s);
+  const CampaignTotals t = totals(r);
+  ASSERT_EQ(t.maneuvers, 5);
+  EXPECT_EQ(t.with_violation, 0) << campaign_table(r);
+  EXPECT_GE(t.untightened_with_violation, 1) << campaign_table(r);
 }
 
 }  // namespace

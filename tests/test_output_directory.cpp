@@ -62,7 +62,9 @@ TEST_F(OutputDirectory, AKilledWriteLeavesTheOldContentOrTheNewOneNeverAHalfFile
     ::waitpid(child, &status, 0);
     const std::uintmax_t size = fs::file_size(dir_ / "artifact.json");
     EXPECT_TRUE(size == old_content.size() || size == new_content.size()) << size;
-    if (size == old_content.size()) EXPECT_EQ(read(dir_ / "artifact.json"), old_content);
+    if (size == old_content.size()) {
+      EXPECT_EQ(read(dir_ / "artifact.json"), old_content);
+    }
   }
 }
 

@@ -62,6 +62,7 @@ void add_campaign_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("campaign", "Randomised safety campaign: random sites and maneuvers, governed on the exact plant");
   cmd->add_option("--seed", s.seed, "Seed of everything random")->capture_default_str();
   cmd->add_option("--sites", s.sites, "Random sites")->check(CLI::Range(1, 1000000))->capture_default_str();
+  cmd->add_option("--first-site", s.first_site, "Index of the first site (replays one site of a larger campaign)")->check(CLI::Range(0, 100000000))->capture_default_str();
   cmd->add_option("--maneuvers-per-site", s.maneuvers_per_site, "Start/goal pairs per site")->check(CLI::Range(1, 10000))->capture_default_str();
   cmd->add_option("--threads", s.threads, "Worker threads (0: one per core)")->check(CLI::Range(0, 1024))->capture_default_str();
   cmd->add_option("--boxes", o->boxes, "Boxes per site: MIN MAX")->expected(2)->capture_default_str();

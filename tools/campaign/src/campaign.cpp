@@ -1,5 +1,8 @@
 #include "boomgov/campaign/campaign.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -231,6 +234,35 @@ Tightening tighten_for(const Site& site, double force_bound, double noise_angle_
   const double l = site.crane.rope_length, tm = site.limits.swing, tm2 = tm - t.swing_angle;
   const SwingMargin full = swing_margin(l, tm, site.design_kinematics), reduced = swing_margin(l, tm2, site.design_kinematics);
   t.load_radius = (full.horizontal - reduced.horizontal) + (full.vertical_rise - reduced.vertical_rise);
+  // Pitch: the inner loop has no integral action, so a steady force F on the load holds the
+  // boom off its reference by the static response of the linearised closed loop,
+  // x_ss = -(A - B K)^-1 [0; M^-1 J^T F]. Its largest pitch component over the pitch range
+  // within 20 deg of either end of the range, over horizontal directions, times 2 for a step's
+  // overshoot, plus the noise bound, is taken off each end of the range. Only pitches where the
+  // loop is stable count: beyond 90 deg the fixed gain cannot hold a reference at all
+  // (docs/compiler.md), so there is nothing to tighten for.
+  const Controller controller = design_controller(site);
+  double largest = 0.0;
+  constexpr double band = 20.0 * kDeg;  // what matters is the response near each end of the range
+  for (int k = 0; k <= 40; ++k) {
+    const double offset = band * (k % 21) / 20.0;
+    const double pitch = k <= 20 ? site.limits.pitch_min + offset : site.limits.pitch_max - offset;
+    const Linearization lin = linearize_at_equilibrium(controller.model, Vector2(pitch, 0.0));
+    const Matrix8 closed = lin.A - lin.B * controller.gain_at(pitch);
+    if (Eigen::EigenSolver<Matrix8>(closed).eigenvalues().real().maxCoeff() >= 0.0) continue;
+    const Vector4 q(0.0, 0.0, pitch, 0.0);
+    const Matrix4 M = mass_matrix(controller.model, q);
+    const Matrix34 J = load_jacobian(controller.model, q);
+    for (const Vector3& direction : {Vector3(1, 0, 0), Vector3(0, 1, 0)}) {  // wind is horizontal
+      Vector8 forcing = Vector8::Zero();
+      forcing.tail<4>() = M.llt().solve(J.transpose() * (force_bound * direction));
+      const Vector8 steady = -closed.fullPivLu().solve(forcing);
+      if (steady.allFinite()) largest = std::max(largest, std::abs(steady(2)));
+    }
+  }
+  t.pitch = 2.0 * largest + noise_angle_bound;
+  if (2.0 * t.pitch >= site.limits.pitch_max - site.limits.pitch_min)
+    throw std::invalid_argument("the disturbance's pitch margin leaves no pitch range");
   return t;
 }
 
@@ -238,6 +270,8 @@ Site tightened(const Site& site, const Tightening& t) {
   Site s = site;
   s.limits.swing -= t.swing_angle;
   s.load_radius += t.load_radius;
+  s.limits.pitch_min += t.pitch;
+  s.limits.pitch_max -= t.pitch;
   return s;
 }
 
@@ -270,13 +304,15 @@ CampaignResult run_campaign(const CampaignSettings& settings, const CampaignProg
   const auto begin = std::chrono::steady_clock::now();
   CampaignResult result;
   result.settings = settings;
+  if (settings.tighten_force > 0.0 || settings.tighten_noise > 0.0)
+    result.tightening = tighten_for(random_site(settings.seed, 1, 1), settings.tighten_force, settings.tighten_noise);
   std::vector<SiteOutcome> outcomes(static_cast<std::size_t>(std::max(0, settings.sites)));
   std::atomic<int> next{0};
   std::mutex mutex;
   int done = 0, violations = 0;
   auto worker = [&] {
     for (int i = next++; i < settings.sites; i = next++) {
-      SiteOutcome o = run_site(settings, i);
+      SiteOutcome o = run_site(settings, settings.first_site + i);
       const std::lock_guard lock(mutex);
       for (const ManeuverRecord& m : o.records) violations += m.violations > 0;
       outcomes[static_cast<std::size_t>(i)] = std::move(o);
@@ -366,7 +402,7 @@ std::string campaign_json(const CampaignResult& result) {
   const CampaignTotals t = totals(result);
   nlohmann::json j;
   j["format"] = "boomgov-campaign/1";
-  j["settings"] = {{"seed", s.seed}, {"sites", s.sites}, {"maneuvers_per_site", s.maneuvers_per_site},
+  j["settings"] = {{"seed", s.seed}, {"sites", s.sites}, {"first_site", s.first_site}, {"maneuvers_per_site", s.maneuvers_per_site},
                    {"boxes", {s.min_boxes, s.max_boxes}}, {"duration_s", s.duration},
                    {"pitch_rad", {s.pitch_min, s.pitch_max}},
                    {"mass_scale", {s.mass_scale_min, s.mass_scale_max}}, {"rope_scale", {s.rope_scale_min, s.rope_scale_max}},
@@ -389,7 +425,8 @@ std::string campaign_json(const CampaignResult& result) {
                 {"obstacle_m", t.worst_obstacle}, {"ground_m", t.worst_ground}};
   j["time_to_goal_s"] = {{"mean", t.mean_time_to_goal}, {"median", t.median_time_to_goal}};
   if (s.tighten_force > 0.0 || s.tighten_noise > 0.0)
-    j["tightening"] = {{"compared", t.compared}, {"mean_time_to_goal_s", t.mean_time_to_goal_both},
+    j["tightening"] = {{"swing_rad", result.tightening.swing_angle}, {"load_radius_m", result.tightening.load_radius},
+                       {"pitch_rad", result.tightening.pitch}, {"compared", t.compared}, {"mean_time_to_goal_s", t.mean_time_to_goal_both},
                        {"mean_time_to_goal_untightened_s", t.mean_time_to_goal_untightened},
                        {"untightened_maneuvers_with_violation", t.untightened_with_violation}};
   nlohmann::json stalls = nlohmann::json::array(), violating = nlohmann::json::array();
@@ -419,7 +456,10 @@ std::string campaign_table(const CampaignResult& result) {
         << " deg, obstacle " << fixed(t.worst_obstacle * 1000.0, 1) << " mm, ground " << fixed(t.worst_ground * 1000.0, 1) << " mm";
   out << "\n  time to goal: mean " << fixed(t.mean_time_to_goal, 2) << " s, median " << fixed(t.median_time_to_goal, 2) << " s\n";
   if (result.settings.tighten_force > 0.0 || result.settings.tighten_noise > 0.0)
-    out << "  tightened vs untightened (" << t.compared << " reached both ways): mean time to goal "
+    out << "  tightened by: swing " << fixed(result.tightening.swing_angle / kDeg, 3) << " deg, load radius +"
+        << fixed(result.tightening.load_radius * 1000.0, 1) << " mm, pitch " << fixed(result.tightening.pitch / kDeg, 3)
+        << " deg off each end\n"
+        << "  tightened vs untightened (" << t.compared << " reached both ways): mean time to goal "
         << fixed(t.mean_time_to_goal_both, 2) << " s vs " << fixed(t.mean_time_to_goal_untightened, 2)
         << " s; untightened maneuvers with a violation: " << t.untightened_with_violation << "\n";
   return out.str();

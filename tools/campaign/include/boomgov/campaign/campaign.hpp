@@ -17,6 +17,7 @@ namespace boomgov::campaign {
 struct CampaignSettings {
   std::uint64_t seed = 1;
   int sites = 10;
+  int first_site = 0;              // runs sites first_site .. first_site + sites - 1 (to replay one)
   int maneuvers_per_site = 10;
   int threads = 0;                 // 0: one per core
   int min_boxes = 1, max_boxes = 8;
@@ -37,11 +38,14 @@ struct CampaignSettings {
 };
 
 // The margin for a disturbance and what it does to a site: the swing limit shrinks by the
-// angle, the load radius grows so the obstacle inflation and the ground keep the original swing.
+// angle, the load radius grows so the obstacle inflation and the ground keep the original swing,
+// the pitch range shrinks by the pitch the force can push the inner loop off its reference.
 struct Tightening {
   double swing_angle = 0.0;   // [rad]
   double load_radius = 0.0;   // added [m]
+  double pitch = 0.0;         // [rad], off each end of the pitch range
 };
+// Throws std::invalid_argument when the margin leaves no swing or pitch range.
 Tightening tighten_for(const Site& site, double force_bound, double noise_angle_bound);
 Site tightened(const Site& site, const Tightening& tightening);
 
@@ -79,6 +83,7 @@ struct CampaignResult {
   int sites_compiled = 0, sites_rejected = 0;  // rejected: did not compile, or no feasible pair
   int compile_warnings = 0;
   double seconds = 0.0;
+  Tightening tightening;  // applied, when asked for (every site has the same crane and limits)
 };
 
 // progress(done, total) after each site, from a worker thread (serialised).
