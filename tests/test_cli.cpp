@@ -163,4 +163,20 @@ TEST_F(Cli, UnknownScenarioIsRefused) {
   EXPECT_NE(r.output.find("no scenario named 'nope'"), std::string::npos) << r.output;
 }
 
+TEST_F(Cli, CampaignWritesItsFilesAndRefusesBadRanges) {
+  const fs::path out = dir_ / "campaign";
+  Result r = boomgov("campaign --seed 5 --sites 2 --maneuvers-per-site 2 --duration 20 --threads 2 -q -o " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("maneuvers 4"), std::string::npos) << r.output;
+  EXPECT_NE(read(out / "summary.json").find("\"format\": \"boomgov-campaign/1\""), std::string::npos);
+  EXPECT_NE(read(out / "maneuvers.csv").find("site,maneuver,boxes,seed"), std::string::npos);
+  r = boomgov("campaign --boxes 5 2 -o " + (dir_ / "bad").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--boxes"), std::string::npos) << r.output;
+  r = boomgov("campaign --tighten-wind 5 -o " + (dir_ / "bad").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("swing limit"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
+}
+
 }  // namespace
