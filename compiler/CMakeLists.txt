@@ -19,3 +19,11 @@ add_library(boomgov_compiler STATIC
 add_library(boomgov::compiler ALIAS boomgov_compiler)
 target_include_directories(boomgov_compiler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(boomgov_compiler PUBLIC boomgov::runtime PRIVATE yaml-cpp CGAL::CGAL boomgov_warnings)
+
+# UndefinedBehaviorSanitizer's vptr check trips inside CGAL 5.5's own headers: its arrangement
+# iterators cast a face to the filtered iterator's value type (Arrangement_2_iterators.h:458,
+# "downcast of address ... which does not point to an object of type"). That is CGAL's code, not
+# ours; only the two CGAL translation units go without that one check (docs/robustness.md).
+if(BOOMGOV_SANITIZE)
+  set_source_files_properties(src/convex_runs.cpp src/embedding_booleans.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
+endif()
