@@ -54,6 +54,19 @@ TEST(Artifact, TruncatedIsRefused) {
   EXPECT_NE(error.find("a.json: not a valid artifact"), std::string::npos) << error;
 }
 
+// Found by fuzz_artifact_loader: 10^5 nested arrays overflowed the stack in the recursive
+// serialisation behind the payload hash.
+TEST(Artifact, DeeplyNestedJsonIsRefusedNotAStackOverflow) {
+  const std::string text = "{\"format\": \"boomgov-artifact\", \"schema_version\": 1, \"x\": " +
+                           std::string(100000, '[') + std::string(100000, ']') + "}";
+  Artifact out;
+  std::string error;
+  EXPECT_FALSE(parse_artifact(text, "deep.json", out, error));
+  EXPECT_NE(error.find("deep.json: not a valid artifact: nested deeper than"), std::string::npos) << error;
+  // A real artifact is well inside the limit.
+  EXPECT_TRUE(parse_artifact(serialize_artifact(paper_artifact()), "a.json", out, error)) << error;
+}
+
 TEST(Artifact, CorruptNumberIsRefused) {
   std::string text = serialize_artifact(paper_artifact());
   auto at = text.find("\"d\": ");

@@ -132,3 +132,25 @@ TEST(SiteLoader, ErrorsNameTheLine) {
 
 }  // namespace
 }  // namespace boomgov
+
+namespace boomgov {
+namespace {
+
+// Hostile inputs in the fuzz corpus's spirit (tests/fuzz): deep nesting and binary bytes get a
+// one-line InputError, not a crash or a stack overflow.
+TEST(SiteLoaderHostile, DeepNestingAndBinaryBytesAreInputErrors) {
+  for (const std::string& text : {std::string(20000, '['), std::string(5000 * 3, 'a').replace(1, 2, ": "),
+                                  std::string("format: boomgov-site/1\nname: \x01\xff\x00\x7f", 33)}) {
+    try {
+      parse_site(text, "hostile.yaml");
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+      EXPECT_EQ(message.rfind("hostile.yaml", 0), 0u) << message;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace boomgov

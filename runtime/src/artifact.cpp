@@ -334,7 +334,19 @@ std::string serialize_artifact(const Artifact& artifact) {
 }
 
 bool parse_artifact(const std::string& text_in, const std::string& path, Artifact& out, std::string& error) {
-  json j = json::parse(text_in, nullptr, /*allow_exceptions=*/false);
+  // An artifact nests a few levels; a hostile file can nest 10^5 (found by fuzz_artifact_loader),
+  // and the hash below serialises recursively: refuse deep documents while parsing.
+  constexpr int kMaxDepth = 64;
+  bool too_deep = false;
+  const json::parser_callback_t depth_check = [&too_deep](int depth, json::parse_event_t, json&) {
+    if (depth > kMaxDepth) too_deep = true;
+    return depth <= kMaxDepth;
+  };
+  json j = json::parse(text_in, depth_check, /*allow_exceptions=*/false);
+  if (too_deep) {
+    error = path + ": not a valid artifact: nested deeper than " + std::to_string(kMaxDepth) + " levels";
+    return false;
+  }
   if (j.is_discarded()) {
     error = path + ": not a valid artifact: the JSON is malformed or truncated";
     return false;
