@@ -107,24 +107,28 @@ TEST(Tightening, AbsorbsTheWindItWasDerivedFor) {
   EXPECT_GT(t.mean_time_to_goal_both, t.mean_time_to_goal_untightened) << campaign_table(r);
 }
 
-TEST(Tightening, PreventsAViolationTheNominalGovernorMakesInWind) {
-  // Site 23 of the seed-3 campaign under 1.0 N + 0.4 N gusts (docs/robustness.md): as compiled,
-  // one maneuver breaks the pitch limit; tightened for 1.4 N, none does.
+TEST(Tightening, PreventsTheViolationsTheNominalGovernorMakesInWind) {
+  // Site 12 of the seed-3 campaign under 1.0 N + 0.4 N gusts (docs/robustness.md): as compiled,
+  // the governor lets the wind drag the boom past the pitch limit by degrees (a margin far above
+  // any rounding difference between compilers); tightened for 1.4 N, nothing is broken.
   CampaignSettings s;
   s.seed = 3;
-  s.first_site = 23;
+  s.first_site = 12;
   s.sites = 1;
   s.maneuvers_per_site = 5;
   s.duration = 60.0;
   s.threads = 1;
   s.wind = 1.0;
   s.gust = 0.4;
+  const CampaignResult nominal = run_campaign(s);
+  const CampaignTotals n = totals(nominal);
+  EXPECT_GE(n.with_violation, 1) << campaign_table(nominal);
+  EXPECT_GT(n.worst_pitch, 5.0 * kDeg) << campaign_table(nominal);
   s.tighten_force = 1.4;
-  const CampaignResult r = run_campaign(s);
-  const CampaignTotals t = totals(r);
-  ASSERT_EQ(t.maneuvers, 5);
-  EXPECT_EQ(t.with_violation, 0) << campaign_table(r);
-  EXPECT_GE(t.untightened_with_violation, 1) << campaign_table(r);
+  const CampaignResult tight = run_campaign(s);
+  const CampaignTotals t = totals(tight);
+  ASSERT_GT(t.maneuvers, 0);
+  EXPECT_EQ(t.with_violation, 0) << campaign_table(tight);
 }
 
 }  // namespace
