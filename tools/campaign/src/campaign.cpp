@@ -75,7 +75,13 @@ std::vector<Pair> sample_pairs(const CampaignSettings& s, const Artifact& artifa
       if (signed_distance(b, load) - artifact.limits.load_radius <= 0.05) return false;
     return load(2) - artifact.limits.load_radius > artifact.limits.ground_z + 0.05;
   };
-  auto draw = [&] { return Vector2(random.uniform(s.pitch_min, s.pitch_max), random.uniform(-std::numbers::pi, std::numbers::pi)); };
+  // Two draws in sequence (yaw first): as arguments of one call their order would be the
+  // compiler's choice, and gcc and clang differ.
+  auto draw = [&] {
+    const double yaw = random.uniform(-std::numbers::pi, std::numbers::pi);
+    const double pitch = random.uniform(s.pitch_min, s.pitch_max);
+    return Vector2(pitch, yaw);
+  };
   const int tries = 200 * s.maneuvers_per_site;
   for (int t = 0; t < tries && static_cast<int>(pairs.size()) < s.maneuvers_per_site; ++t) {
     const Vector2 start = draw(), goal = draw();
