@@ -24,3 +24,11 @@ target_link_libraries(boomgov_compiler PUBLIC boomgov::runtime PRIVATE yaml-cpp 
 # OctoMap only behind compiler/include/boomgov/compiler/octree.hpp (plain types).
 target_include_directories(boomgov_compiler SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(boomgov_compiler PRIVATE ${OCTOMAP_LIBRARIES})
+
+# UndefinedBehaviorSanitizer's vptr check trips inside CGAL 5.5's own headers: its arrangement
+# iterators cast a face to the filtered iterator's value type (Arrangement_2_iterators.h:458,
+# "downcast of address ... which does not point to an object of type"). That is CGAL's code, not
+# ours; only the two CGAL translation units go without that one check (docs/robustness.md).
+if(BOOMGOV_SANITIZE)
+  set_source_files_properties(src/convex_runs.cpp src/embedding_booleans.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
+endif()

@@ -38,3 +38,12 @@ find_package(octomap REQUIRED)
 target_include_directories(boomgov_test_octree SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(boomgov_test_octree PRIVATE ${OCTOMAP_LIBRARIES})
 target_link_libraries(boomgov_test_verify PRIVATE boomgov::verify)
+
+if(BOOMGOV_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
+boomgov_add_test(disturbance)
+boomgov_add_test(campaign)
+target_link_libraries(boomgov_test_campaign PRIVATE boomgov::campaign)
+boomgov_add_test(output_directory)

@@ -11,31 +11,15 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli_runner.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code;
-  std::string output;
-};
-
-Result boomgov(const std::string& arguments) {
-  const std::string command = std::string(BOOMGOV_CLI) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (pipe && fgets(buffer, sizeof buffer, pipe)) output += buffer;
-  const int status = pipe ? pclose(pipe) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using boomgov::testing::boomgov;
+using boomgov::testing::read;
+using boomgov::testing::Result;
 
 class Cli : public ::testing::Test {
  protected:
@@ -161,6 +145,22 @@ TEST_F(Cli, UnknownScenarioIsRefused) {
   const Result r = boomgov("run " + site_.string() + " --scenario nope -o " + (dir_ / "x").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("no scenario named 'nope'"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, CampaignWritesItsFilesAndRefusesBadRanges) {
+  const fs::path out = dir_ / "campaign";
+  Result r = boomgov("campaign --seed 5 --sites 2 --maneuvers-per-site 2 --duration 20 --threads 2 -q -o " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("maneuvers 4"), std::string::npos) << r.output;
+  EXPECT_NE(read(out / "summary.json").find("\"format\": \"boomgov-campaign/1\""), std::string::npos);
+  EXPECT_NE(read(out / "maneuvers.csv").find("site,maneuver,boxes,seed"), std::string::npos);
+  r = boomgov("campaign --boxes 5 2 -o " + (dir_ / "bad").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--boxes"), std::string::npos) << r.output;
+  r = boomgov("campaign --tighten-wind 5 -o " + (dir_ / "bad").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("swing limit"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
 }
 
 }  // namespace

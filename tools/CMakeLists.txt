@@ -1,4 +1,12 @@
 find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# The randomised safety campaign (docs/robustness.md), a library so that tests can run one.
+add_library(boomgov_campaign STATIC campaign/src/campaign.cpp)
+add_library(boomgov::campaign ALIAS boomgov_campaign)
+target_include_directories(boomgov_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/campaign/include)
+target_link_libraries(boomgov_campaign PUBLIC boomgov::compiler boomgov::runtime Threads::Threads PRIVATE boomgov_warnings)
+
 add_executable(boomgov
   boomgov/main.cpp
   boomgov/artifact_source.cpp
@@ -9,6 +17,7 @@ add_executable(boomgov
   boomgov/command_compare.cpp
   boomgov/command_octomap.cpp
   boomgov/command_verify.cpp
+  boomgov/command_campaign.cpp
 )
 target_link_libraries(boomgov PRIVATE boomgov::compiler boomgov::runtime boomgov::report boomgov::planner boomgov::verify
-  CLI11::CLI11 boomgov_warnings)
+  boomgov::campaign CLI11::CLI11 boomgov_warnings)

@@ -17,5 +17,6 @@ void add_verify_command(CLI::App& app);
 struct ExitStatus {
   int code;
 };
+void add_campaign_command(CLI::App& app);
 
 }  // namespace boomgov::cli

@@ -1,0 +1,135 @@
+// The randomised safety campaign (tools/campaign, docs/robustness.md): a bounded one must show
+// zero constraint violations on the exact plant; the campaign repeats for a seed whatever the
+// thread count; the disturbance tightening absorbs the wind it was derived for.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "boomgov/campaign/campaign.hpp"
+#include "boomgov/compiler/compile_site.hpp"
+
+namespace boomgov::campaign {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Sanitized builds run the same campaigns smaller (docs/robustness.md, "Sanitizers").
+#ifdef BOOMGOV_SANITIZED
+constexpr int kScale = 8;
+#else
+constexpr int kScale = 1;
+#endif
+
+TEST(Campaign, BoundedRandomCampaignHasNoViolation) {
+  CampaignSettings s;
+  s.seed = 2026;
+  s.sites = 40 / kScale;
+  s.maneuvers_per_site = 6;
+  s.duration = 40.0;
+  s.threads = 2;
+  const CampaignResult r = run_campaign(s);
+  const CampaignTotals t = totals(r);
+  EXPECT_EQ(t.maneuvers, s.sites * s.maneuvers_per_site) << campaign_table(r);
+  EXPECT_EQ(t.ran, t.maneuvers);
+  EXPECT_EQ(t.with_violation, 0) << campaign_table(r);
+  EXPECT_EQ(t.plant_failed, 0);
+  // Random sites make local minima (stalls) on purpose; most goals are still reached.
+  EXPECT_GE(t.reached, t.maneuvers * 6 / 10) << campaign_table(r);
+  const nlohmann::json j = nlohmann::json::parse(campaign_json(r));
+  EXPECT_EQ(j["maneuvers"], t.maneuvers);
+  EXPECT_EQ(j["maneuvers_with_violation"], 0);
+  EXPECT_EQ(j["stalls"].size(), static_cast<std::size_t>(t.stalled));
+}
+
+TEST(Campaign, RepeatsForASeedWhateverTheThreadCount) {
+  CampaignSettings s;
+  s.seed = 7;
+  s.sites = 3;
+  s.maneuvers_per_site = 2;
+  s.duration = 15.0;
+  s.wind = 0.3;
+  s.gust = 0.2;
+  s.noise_angle = 0.05 * kDeg;
+  s.threads = 1;
+  const std::string one = campaign_csv(run_campaign(s));
+  s.threads = 3;
+  EXPECT_EQ(one, campaign_csv(run_campaign(s)));
+  s.seed = 8;
+  EXPECT_NE(one, campaign_csv(run_campaign(s)));
+}
+
+TEST(Campaign, RandomSitesCompileAndHoldTheirBoxCount) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const Site site = random_site(seed, 1, 8);
+    EXPECT_GE(site.obstacles.size(), 1u);
+    EXPECT_LE(site.obstacles.size(), 8u);
+    EXPECT_EQ(random_site(seed, 1, 8).obstacles.front().min, site.obstacles.front().min);
+  }
+  EXPECT_EQ(random_site(3, 4, 4).obstacles.size(), 4u);
+}
+
+TEST(Tightening, MarginIsTwiceTheWindDeflectionPlusTheNoise) {
+  const Site site = random_site(1, 1, 1);
+  const double mg = site.crane.payload_mass * site.crane.gravity;
+  const Tightening t = tighten_for(site, 1.0, 0.1 * kDeg);
+  EXPECT_NEAR(t.swing_angle, 2.0 * std::atan(1.0 / mg) + 0.1 * kDeg, 1e-15);
+  // The load radius makes up the reach the compiler no longer inflates for: horizontally
+  // l sqrt(2) (tm - tm'), vertically the difference of the rises l (1 - sqrt(1 - 2 tm^2)).
+  const double l = site.crane.rope_length, tm = site.limits.swing, tm2 = tm - t.swing_angle;
+  EXPECT_NEAR(t.load_radius,
+              l * std::numbers::sqrt2 * t.swing_angle + l * (std::sqrt(1 - 2 * tm2 * tm2) - std::sqrt(1 - 2 * tm * tm)), 1e-12);
+  const Site s = tightened(site, t);
+  EXPECT_DOUBLE_EQ(s.limits.swing, site.limits.swing - t.swing_angle);
+  EXPECT_DOUBLE_EQ(s.load_radius, site.load_radius + t.load_radius);
+  EXPECT_GT(t.pitch, 0.1 * kDeg);  // the inner loop gives way to a steady force (no integral action)
+  EXPECT_DOUBLE_EQ(s.limits.pitch_min, site.limits.pitch_min + t.pitch);
+  EXPECT_THROW(tighten_for(site, 5.0, 0.0), std::invalid_argument);  // more than the swing limit
+}
+
+TEST(Tightening, AbsorbsTheWindItWasDerivedFor) {
+  // 0.3 N mean + 0.2 N gusts, tightened for 0.5 N: no violation, and a cost in time to goal.
+  CampaignSettings s;
+  s.seed = 3;
+  s.sites = 16 / kScale;
+  s.maneuvers_per_site = 4;
+  s.duration = 60.0;
+  s.threads = 2;
+  s.wind = 0.3;
+  s.gust = 0.2;
+  s.tighten_force = 0.5;
+  const CampaignResult r = run_campaign(s);
+  const CampaignTotals t = totals(r);
+  ASSERT_GT(t.maneuvers, 0);
+  EXPECT_EQ(t.with_violation, 0) << campaign_table(r);
+  ASSERT_GT(t.compared, 0) << campaign_table(r);
+  EXPECT_GT(t.mean_time_to_goal_both, t.mean_time_to_goal_untightened) << campaign_table(r);
+}
+
+TEST(Tightening, PreventsTheViolationsTheNominalGovernorMakesInWind) {
+  // Site 12 of the seed-3 campaign under 1.0 N + 0.4 N gusts (docs/robustness.md): as compiled,
+  // the governor lets the wind drag the boom past the pitch limit by degrees (a margin far above
+  // any rounding difference between compilers); tightened for 1.4 N, nothing is broken.
+  CampaignSettings s;
+  s.seed = 3;
+  s.first_site = 12;
+  s.sites = 1;
+  s.maneuvers_per_site = 5;
+  s.duration = 60.0;
+  s.threads = 1;
+  s.wind = 1.0;
+  s.gust = 0.4;
+  const CampaignResult nominal = run_campaign(s);
+  const CampaignTotals n = totals(nominal);
+  EXPECT_GE(n.with_violation, 1) << campaign_table(nominal);
+  EXPECT_GT(n.worst_pitch, 5.0 * kDeg) << campaign_table(nominal);
+  s.tighten_force = 1.4;
+  const CampaignResult tight = run_campaign(s);
+  const CampaignTotals t = totals(tight);
+  ASSERT_GT(t.maneuvers, 0);
+  EXPECT_EQ(t.with_violation, 0) << campaign_table(tight);
+}
+
+}  // namespace
+}  // namespace boomgov::campaign
