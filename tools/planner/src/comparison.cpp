@@ -36,6 +36,19 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 bool kept_limits(const SimulationResult& r) { return r.violations.empty() && !r.plant_failed && !r.infeasible_start; }
 
+// A planner's row (not one of the two governors): it has a timing law.
+bool is_planner(const MethodResult& m) { return m.method != "erg" && m.method != "erg_assisted"; }
+
+// The plan's legs, lengths and graph sizes into the method's row.
+void take_plan(const ScenarioPlan& plan, MethodResult& m) {
+  for (const LegPlan& l : plan.legs) {
+    m.paths.push_back(l.waypoints);
+    m.planned_length += l.length;
+    m.raw_length += l.raw_length;
+    m.graph_states += l.graph_states;
+  }
+}
+
 }  // namespace
 
 MethodMetrics metrics(const MethodResult& m) {
@@ -94,12 +107,7 @@ Comparison run_comparison(const Artifact& artifact, const Scenario& scenario, do
     const ScenarioPlan plan = plan_scenario(artifact, scenario, assist.plan);
     m.planned = plan.solved;
     m.planning_seconds = plan.seconds;
-    for (const LegPlan& l : plan.legs) {
-      m.paths.push_back(l.waypoints);
-      m.planned_length += l.length;
-      m.raw_length += l.raw_length;
-      m.graph_states += l.graph_states;
-    }
+    take_plan(plan, m);
     m.compile_seconds = compile_seconds;
     if (plan.solved) {
       m.result = govern_along_plan(artifact, controller, plant, scenario, plan, assist.lookahead);
@@ -126,12 +134,7 @@ Comparison run_comparison(const Artifact& artifact, const Scenario& scenario, do
       m.planned = plan.solved;
       m.planning_seconds = plan.seconds;
       m.compile_seconds = compile_seconds;
-      for (const LegPlan& l : plan.legs) {
-        m.paths.push_back(l.waypoints);
-        m.planned_length += l.length;
-      m.raw_length += l.raw_length;
-        m.graph_states += l.graph_states;
-      }
+      take_plan(plan, m);
       if (!plan.solved) {
         m.note = plan.error;
         c.methods.push_back(std::move(m));
@@ -160,7 +163,7 @@ std::string comparison_csv(const Comparison& c) {
   for (const MethodResult& m : c.methods) {
     const MethodMetrics k = metrics(m);
     const bool ran = !m.result.samples.empty();
-    const bool timed = m.method != "erg" && m.method != "erg_assisted" && m.safe;
+    const bool timed = is_planner(m) && m.safe;
     std::vector<std::string> cells{m.method, m.method == "erg" ? "" : std::to_string(m.seed), m.planned ? "1" : "0",
                                    m.safe ? "1" : "0"};
     for (std::size_t r = 0; r < refs; ++r) cells.push_back(r < k.reach.size() && k.reach[r] >= 0 ? fixed(k.reach[r], 3) : "");
@@ -230,7 +233,7 @@ std::string comparison_json(const Comparison& c) {
     row["online_step_seconds"] = {{"median", k.online_median}, {"max", k.online_max}, {"count", m.result.governor_step_seconds.size()}};
     row["offline_seconds"] = {{"planning", m.planning_seconds}, {"timing_search", m.search_seconds},
                               {"compile", m.compile_seconds}, {"total", k.offline}};
-    if (m.method != "erg" && m.method != "erg_assisted" && m.safe)
+    if (is_planner(m) && m.safe)
       row["timing"] = {{"profile", to_string(m.timing.profile)}, {"speed", m.timing.speed},
                        {"acceleration", m.timing.profile == TimingLaw::Profile::trapezoidal ? json(m.timing.acceleration) : json(nullptr)}};
     row["paths"] = json::array();
@@ -250,7 +253,7 @@ std::string comparison_svg(const Artifact& artifact, const Scenario& scenario, c
   std::vector<report::JointSpacePath> paths;
   std::size_t colour = 0;
   for (const MethodResult& m : c.methods) {
-    if (m.method != "erg" && m.method != "erg_assisted" && m.seed != c.settings.first_seed) continue;
+    if (is_planner(m) && m.seed != c.settings.first_seed) continue;
     const std::string col = m.method == "erg" ? "#111111" : report::palette(2 + colour++);
     if (!m.result.samples.empty()) {
       report::JointSpacePath run{label(m) + " run", {}, col, ""};
@@ -352,7 +355,7 @@ std::string ompl_benchmark_log(const Comparison& c, const std::string& host) {
           << value(ran, k.path_length) << "; " << value(ran, k.peak_swing) << "; " << m->planned_length << "; "
           << m->raw_length << "; "
           << (solved ? 1 : 0) << "; " << static_cast<int>(status) << "; " << m->planning_seconds << "; "
-          << m->search_seconds << "; " << value(m->safe && m->timing.speed > 0.0 && m->method != "erg" && m->method != "erg_assisted", m->timing.speed)
+          << m->search_seconds << "; " << value(m->safe && m->timing.speed > 0.0 && is_planner(*m), m->timing.speed)
           << "; " << value(ran, k.violations) << "; \n";
     }
     out << ".\n";
