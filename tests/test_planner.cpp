@@ -234,24 +234,10 @@ std::vector<std::string> split(const std::string& line, char sep) {
   return out;
 }
 
-class PaperComparison : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    ComparisonSettings settings;
-    settings.planners = {PlannerKind::rrtconnect, PlannerKind::bitstar};
-    settings.seeds = 2;
-    settings.iterations = 1500;
-    settings.search = quick_search();
-    const Artifact& artifact = testing::paper_artifact();
-    comparison_ = new Comparison(run_comparison(artifact, artifact.scenarios.front(), 0.03, settings));
-  }
-  static void TearDownTestSuite() { delete comparison_; }
-  static Comparison* comparison_;
-};
-Comparison* PaperComparison::comparison_ = nullptr;
-
-TEST_F(PaperComparison, EveryMethodHasEveryColumn) {
-  const Comparison& c = *comparison_;
+// The paper comparison is computed once and checked by the three parts below: one test, not a
+// fixture of three, because ctest runs every discovered test in a process of its own and the
+// comparison costs ~2 min under ASan.
+void every_method_has_every_column(const Comparison& c) {
   ASSERT_EQ(c.methods.size(), 2u + 2u * 2u);
   std::vector<std::string> lines = split(comparison_csv(c), '\n');
   ASSERT_TRUE(lines.back().empty());  // the file ends with a newline
@@ -277,8 +263,7 @@ TEST_F(PaperComparison, EveryMethodHasEveryColumn) {
   for (const MethodResult& m : c.methods) EXPECT_NE(table.find(m.method), std::string::npos);
 }
 
-TEST_F(PaperComparison, EveryMethodIsSafeAndTheAssistedGovernorIsNotSlower) {
-  const Comparison& c = *comparison_;
+void every_method_is_safe_and_the_assisted_governor_is_not_slower(const Comparison& c) {
   for (const MethodResult& m : c.methods) {
     EXPECT_TRUE(m.planned) << m.method << ": " << m.note;
     EXPECT_TRUE(m.safe) << m.method;
@@ -290,11 +275,11 @@ TEST_F(PaperComparison, EveryMethodIsSafeAndTheAssistedGovernorIsNotSlower) {
   EXPECT_LE(assisted, 1.10 * plain) << "assisted " << assisted << " s against plain " << plain << " s";
 }
 
-TEST_F(PaperComparison, OmplsOwnParserReadsTheBenchmarkLog) {
+void ompls_own_parser_reads_the_benchmark_log(const Comparison& c) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("boomgov_benchlog_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  { std::ofstream(dir / "benchmark.log") << ompl_benchmark_log(*comparison_, "testhost"); }
+  { std::ofstream(dir / "benchmark.log") << ompl_benchmark_log(c, "testhost"); }
   const std::string command = "cd " + dir.string() + " && ompl_benchmark_statistics benchmark.log -d bench.db >/dev/null && "
                               "python3 -c \"import sqlite3; c = sqlite3.connect('bench.db'); "
                               "print(c.execute('select count(*) from plannerConfigs').fetchone()[0], "
@@ -312,9 +297,31 @@ TEST_F(PaperComparison, OmplsOwnParserReadsTheBenchmarkLog) {
   int planners = 0, runs = 0, solved = 0, erg = 0;
   ASSERT_EQ(std::sscanf(buffer, "%d %d %d %d", &planners, &runs, &solved, &erg), 4) << buffer;
   EXPECT_EQ(planners, 4);  // erg, erg_assisted, two planners
-  EXPECT_EQ(runs, static_cast<int>(comparison_->methods.size()));
+  EXPECT_EQ(runs, static_cast<int>(c.methods.size()));
   EXPECT_EQ(solved, runs);
   EXPECT_EQ(erg, 1);
+}
+
+TEST(PaperComparison, ColumnsSafetyAndOmplsOwnParser) {
+  ComparisonSettings settings;
+  settings.planners = {PlannerKind::rrtconnect, PlannerKind::bitstar};
+  settings.seeds = 2;
+  settings.iterations = 1500;
+  settings.search = quick_search();
+  const Artifact& artifact = testing::paper_artifact();
+  const Comparison comparison = run_comparison(artifact, artifact.scenarios.front(), 0.03, settings);
+  {
+    SCOPED_TRACE("every method has every column");
+    every_method_has_every_column(comparison);
+  }
+  {
+    SCOPED_TRACE("every method is safe, the assisted governor not slower");
+    every_method_is_safe_and_the_assisted_governor_is_not_slower(comparison);
+  }
+  {
+    SCOPED_TRACE("OMPL's own parser reads the benchmark log");
+    ompls_own_parser_reads_the_benchmark_log(comparison);
+  }
 }
 
 TEST(AssistedGovernor, ReachesTheGoalWhereThePlainFieldStalls) {
