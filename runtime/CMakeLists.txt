@@ -1,7 +1,9 @@
 # boomgov::runtime: loads a compiled artifact and governs the crane.
-# Depends on Eigen and nlohmann_json only (no CGAL, OMPL, OctoMap, yaml-cpp).
+# Depends on Eigen and nlohmann_json, and privately on libsodium (artifact signatures, verified
+# where the artifact is loaded: on the crane); no CGAL, OMPL, OctoMap, yaml-cpp.
 add_library(boomgov_runtime STATIC
   src/artifact.cpp
+  src/artifact_validation.cpp
   src/constraint_set.cpp
   src/crane_model.cpp
   src/disturbance.cpp
@@ -11,9 +13,12 @@ add_library(boomgov_runtime STATIC
   src/planned_path_governors.cpp
   src/reference_path.cpp
   src/safety.cpp
+  src/signature.cpp
   src/simulator.cpp
 )
 add_library(boomgov::runtime ALIAS boomgov_runtime)
 target_include_directories(boomgov_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 target_link_libraries(boomgov_runtime PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE boomgov_warnings)
+  PRIVATE PkgConfig::SODIUM boomgov_warnings)

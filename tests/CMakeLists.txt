@@ -13,6 +13,8 @@ function(boomgov_add_test name)
 endfunction()
 
 boomgov_add_test(artifact)
+boomgov_add_test(artifact_validation)
+boomgov_add_test(artifact_trust_cli)
 boomgov_add_test(cli)
 boomgov_add_test(constraint_set)
 boomgov_add_test(crane_model)

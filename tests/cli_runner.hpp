@@ -17,14 +17,20 @@ struct Result {
   std::string output;
 };
 
-inline Result boomgov(const std::string& arguments) {
-  const std::string command = std::string(BOOMGOV_CLI) + " " + arguments + " 2>&1";
+inline Result boomgov_command(const std::string& command_line) {
+  const std::string command = command_line + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   std::string output;
   char buffer[4096];
   while (pipe && fgets(buffer, sizeof buffer, pipe)) output += buffer;
   const int status = pipe ? pclose(pipe) : -1;
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+inline Result boomgov(const std::string& arguments) { return boomgov_command(std::string(BOOMGOV_CLI) + " " + arguments); }
+
+// The same, run from `directory` (as `cd DIRECTORY && boomgov ...`).
+inline Result boomgov_in(const std::string& directory, const std::string& arguments) {
+  return boomgov_command("cd '" + directory + "' && " + std::string(BOOMGOV_CLI) + " " + arguments);
 }
 
 inline std::string read(const std::filesystem::path& p) {

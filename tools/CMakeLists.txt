@@ -18,6 +18,7 @@ add_executable(boomgov
   boomgov/command_octomap.cpp
   boomgov/command_verify.cpp
   boomgov/command_campaign.cpp
+  boomgov/command_keygen.cpp
 )
 target_link_libraries(boomgov PRIVATE boomgov::compiler boomgov::runtime boomgov::report boomgov::planner boomgov::verify
   boomgov::campaign CLI11::CLI11 boomgov_warnings)

@@ -109,7 +109,7 @@ Artifact compile_site(const Site& site, CompileReport& report, const CompileProg
   Artifact a;
   a.compiler_version = compiler_version();
   a.site_name = site.name;
-  a.site_path = site.path;
+  a.site_path = site.canonical_path.empty() ? site.path : site.canonical_path;
   a.site_hash = site.content_hash;
   a.crane = site.crane;
   a.design_kinematics = site.design_kinematics;

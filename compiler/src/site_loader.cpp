@@ -13,6 +13,7 @@
 
 #include "boomgov/compiler/octree.hpp"
 #include "boomgov/runtime/content_hash.hpp"
+#include "boomgov/runtime/parameter_ranges.hpp"
 
 namespace boomgov {
 namespace {
@@ -203,8 +204,9 @@ ControllerDesign read_controller(Mapping m) {
     if (s.has("enabled")) d.gain_schedule = flag(m.context(), s.get("enabled"), s.field("enabled"));
     if (s.has("points")) {
       const double points = number(m.context(), s.get("points"), s.field("points"), Unit::plain);
-      if (points != std::floor(points) || points < 2 || points > 1000)
-        fail(m.context(), s.get("points"), s.field("points"), "must be a whole number between 2 and 1000");
+      if (points != std::floor(points) || points < ranges::kSchedulePointsMin || points > ranges::kSchedulePointsMax)
+        fail(m.context(), s.get("points"), s.field("points"),
+             "must be a whole number between " + std::to_string(ranges::kSchedulePointsMin) + " and " + std::to_string(ranges::kSchedulePointsMax));
       d.schedule_points = static_cast<int>(points);
     }
     d.schedule_exclusion = nonnegative(s, "exclusion", Unit::angle, d.schedule_exclusion);
@@ -217,10 +219,10 @@ ControllerDesign read_controller(Mapping m) {
 SiteLimits read_limits(Mapping m) {
   SiteLimits l;
   std::tie(l.pitch_min, l.pitch_max) = range(m, "pitch", Unit::angle, {l.pitch_min, l.pitch_max});
-  if (l.pitch_min <= 0.0 || l.pitch_max >= std::numbers::pi)
+  if (l.pitch_min <= ranges::kPitchMin || l.pitch_max >= ranges::kPitchMax)
     fail(m.context(), m.get("pitch"), m.field("pitch"), "must lie inside (0, pi): the boom points up");
   l.swing = positive(m, "swing", Unit::angle, l.swing);
-  if (l.swing >= 0.5) fail(m.context(), m.get("swing"), m.field("swing"), "must be below 0.5 rad (the model is a small-swing one)");
+  if (l.swing >= ranges::kSwingMax) fail(m.context(), m.get("swing"), m.field("swing"), "must be below 0.5 rad (the model is a small-swing one)");
   if (m.has("yaw")) {
     const auto [lo, hi] = range(m, "yaw", Unit::angle, {0, 0});
     l.yaw_min = lo;
@@ -276,12 +278,12 @@ CompilerSettings read_compiler(Mapping m) {
 
 void read_simulation(Mapping m, SimulationSettings& s) {
   s.plant_step = positive(m, "plant_step", Unit::plain, s.plant_step);
-  if (s.plant_step < 1e-6 || s.plant_step > 0.1) fail(m.context(), m.get("plant_step"), m.field("plant_step"), "must lie in [1e-6, 0.1] s");
+  if (s.plant_step < ranges::kPlantStepMin || s.plant_step > ranges::kPlantStepMax) fail(m.context(), m.get("plant_step"), m.field("plant_step"), "must lie in [1e-6, 0.1] s");
   auto period_in_steps = [&](const std::string& key, int fallback) {
     if (!m.has(key)) return fallback;
     const double period = positive(m, key, Unit::plain, 0);
     const double ratio = period / s.plant_step;
-    if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 1 || ratio > 1e6)
+    if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 1 || ratio > ranges::kMaxStepsPerPeriod)
       fail(m.context(), m.get(key), m.field(key), "must be a whole multiple of plant_step (at most 1e6 of them)");
     return static_cast<int>(std::lround(ratio));
   };
@@ -434,7 +436,7 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
     if (m.has("simulation")) read_simulation(Mapping(ctx, m.get("simulation"), "simulation", {"plant_step", "control_period", "record_period", "reach_tolerance", "settle_swing", "settle_hold"}), site.simulation);
     {
       const double ratio = site.erg.governor_period / site.simulation.plant_step;
-      if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 1 || ratio > 1e6)
+      if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 1 || ratio > ranges::kMaxStepsPerPeriod)
         fail(ctx, root["erg"], "erg.governor_period", "must be a whole multiple of simulation.plant_step");
       site.simulation.governor_every = static_cast<int>(std::lround(ratio));
       if (site.simulation.governor_every % site.simulation.control_every != 0)
@@ -462,7 +464,12 @@ Site load_site(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw InputError(path + ": cannot read the site file");
-  return parse_site(text.str(), path);
+  Site site = parse_site(text.str(), path);
+  // An artifact names its site by this path, so that the stale check finds the site from any
+  // working directory (a relative path would name another file, or none, elsewhere).
+  std::error_code ec;
+  site.canonical_path = std::filesystem::canonical(path, ec).string();
+  return site;
 }
 
 }  // namespace boomgov

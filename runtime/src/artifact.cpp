@@ -5,7 +5,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "artifact_validation.hpp"
 #include "boomgov/runtime/content_hash.hpp"
+#include "boomgov/runtime/parameter_ranges.hpp"
+#include "boomgov/runtime/signature.hpp"
 
 namespace boomgov {
 namespace {
@@ -76,6 +79,14 @@ double number(const json& j, const std::string& path) {
   return v;
 }
 double number(const json& j, const std::string& key, const std::string& path) { return number(at(j, key, path), join(path, key)); }
+// A whole number in [lo, hi], checked before the cast (a cast of 1e300 to int is undefined).
+int whole(const json& j, const std::string& key, const std::string& path, double lo, double hi) {
+  const double v = number(j, key, path);
+  if (v != std::floor(v) || v < lo || v > hi)
+    throw ReadError{join(path, key), "must be a whole number in [" + std::to_string(static_cast<long long>(lo)) + ", " +
+                                         std::to_string(static_cast<long long>(hi)) + "]"};
+  return static_cast<int>(v);
+}
 std::string text(const json& j, const std::string& key, const std::string& path) {
   const json& v = at(j, key, path);
   if (!v.is_string()) throw ReadError{join(path, key), "must be a string"};
@@ -252,15 +263,12 @@ Artifact from_json(const json& j) {
   a.erg.stall_tolerance = number(e, "stall_tolerance", "erg");
   const json& s = at(j, "simulation", "");
   a.simulation.plant_step = number(s, "plant_step", "simulation");
-  a.simulation.control_every = static_cast<int>(number(s, "control_every", "simulation"));
-  a.simulation.governor_every = static_cast<int>(number(s, "governor_every", "simulation"));
-  a.simulation.record_every = static_cast<int>(number(s, "record_every", "simulation"));
+  a.simulation.control_every = whole(s, "control_every", "simulation", 1, ranges::kMaxStepsPerPeriod);
+  a.simulation.governor_every = whole(s, "governor_every", "simulation", 1, ranges::kMaxStepsPerPeriod);
+  a.simulation.record_every = whole(s, "record_every", "simulation", 1, ranges::kMaxStepsPerPeriod);
   a.simulation.reach_tolerance = number(s, "reach_tolerance", "simulation");
   a.simulation.settle_swing = number(s, "settle_swing", "simulation");
   a.simulation.settle_hold = number(s, "settle_hold", "simulation");
-  if (a.simulation.control_every < 1 || a.simulation.governor_every < 1 || a.simulation.record_every < 1 ||
-      !(a.simulation.plant_step > 0))
-    throw ReadError{"simulation", "periods must be positive"};
   const json& l = at(j, "limits", "");
   a.limits.theta3_min = number(l, "theta3_min", "limits");
   a.limits.theta3_max = number(l, "theta3_max", "limits");
@@ -289,7 +297,7 @@ Artifact from_json(const json& j) {
       if (!n.is_string()) throw ReadError{pp + ".obstacles", "must be strings"};
       poly.obstacles.push_back(n.get<std::string>());
     }
-    poly.yaw_copy = static_cast<int>(number(polygons[i], "yaw_copy", pp));
+    poly.yaw_copy = whole(polygons[i], "yaw_copy", pp, -1e6, 1e6);
     poly.vertices = points(at(polygons[i], "vertices", pp), pp + ".vertices");
     for (const json& k : array(polygons[i], "edges", pp)) {
       if (!k.is_number_integer() || k.get<long>() < 0 || k.get<std::size_t>() >= a.edges.size())
@@ -324,16 +332,60 @@ Artifact from_json(const json& j) {
   return a;
 }
 
+// A signature, when present, is well formed; with a trusted key it must be present and verify
+// over the payload with that key (never with the key the file names).
+bool check_signature(const json& signature, const std::string& payload, const PublicKey* trusted_key, const std::string& path,
+                     std::string& error) {
+  Signature value{};
+  PublicKey named{};
+  if (!signature.is_null()) {
+    const bool well_formed = signature.is_object() && signature.size() == 3 && signature.value("algorithm", json()) == "ed25519" &&
+                             signature.value("public_key", json()).is_string() && signature.value("value", json()).is_string() &&
+                             from_hex(signature["public_key"].get<std::string>(), named.data(), named.size()) &&
+                             from_hex(signature["value"].get<std::string>(), value.data(), value.size());
+    if (!well_formed) {
+      error = path + ": signature: must be {algorithm: ed25519, public_key: 64 hex digits, value: 128 hex digits}";
+      return false;
+    }
+  }
+  if (trusted_key == nullptr) return true;
+  const std::string trusted_hex = to_hex(trusted_key->data(), trusted_key->size());
+  if (signature.is_null()) {
+    error = path + ": signature: missing: the artifact is unsigned and a trusted key (" + trusted_hex.substr(0, 16) + "...) is required";
+    return false;
+  }
+  if (named != *trusted_key) {
+    error = path + ": signature: made with key " + to_hex(named.data(), named.size()).substr(0, 16) + "..., not with the trusted key " +
+            trusted_hex.substr(0, 16) + "...";
+    return false;
+  }
+  if (!verify_signature(payload, value, *trusted_key)) {
+    error = path + ": signature: does not verify with the trusted key: the artifact was changed after it was signed";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
-std::string serialize_artifact(const Artifact& artifact) {
+std::string serialize_artifact(const Artifact& artifact, const SecretKey* signing_key) {
   json j = to_json(artifact);
-  // The integrity hash covers everything else, so a corrupted number is caught, not just bad JSON.
-  j["payload_hash"] = content_hash(j.dump());
+  // The payload: the compact dump of every key but payload_hash and signature. The integrity
+  // hash covers it, so a corrupted number is caught, not just bad JSON; the signature covers the
+  // same bytes, so an edit needs the secret key, not ten lines of code.
+  const std::string payload = j.dump();
+  if (signing_key != nullptr) {
+    const Signature signature = sign_message(payload, *signing_key);
+    j["signature"] = {{"algorithm", "ed25519"},
+                      {"public_key", to_hex(signing_key->data() + 32, 32)},  // libsodium: seed, then public key
+                      {"value", to_hex(signature.data(), signature.size())}};
+  }
+  j["payload_hash"] = content_hash(payload);
   return j.dump(1) + "\n";
 }
 
-bool parse_artifact(const std::string& text_in, const std::string& path, Artifact& out, std::string& error) {
+bool parse_artifact(const std::string& text_in, const std::string& path, Artifact& out, std::string& error,
+                    const PublicKey* trusted_key) {
   // An artifact nests a few levels; a hostile file can nest 10^5 (found by fuzz_artifact_loader),
   // and the hash below serialises recursively: refuse deep documents while parsing.
   constexpr int kMaxDepth = 64;
@@ -373,12 +425,20 @@ bool parse_artifact(const std::string& text_in, const std::string& path, Artifac
     }
     const std::string stored = j["payload_hash"].get<std::string>();
     j.erase("payload_hash");
-    if (content_hash(j.dump()) != stored) {
+    const json signature = j.contains("signature") ? j["signature"] : json();
+    j.erase("signature");
+    const std::string payload = j.dump();
+    if (content_hash(payload) != stored) {
       error = path + ": payload_hash: does not match the content: the artifact is corrupt or was edited";
       return false;
     }
+    if (!check_signature(signature, payload, trusted_key, path, error)) return false;
     out = from_json(j);
     out.schema_version = version;
+    if (const auto problem = validate_artifact(out)) {
+      error = path + ": " + problem->field + ": " + problem->problem;
+      return false;
+    }
   } catch (const ReadError& e) {
     error = path + ": " + e.field + ": " + e.problem;
     return false;
@@ -389,7 +449,7 @@ bool parse_artifact(const std::string& text_in, const std::string& path, Artifac
   return true;
 }
 
-bool load_artifact(const std::string& path, Artifact& out, std::string& error) {
+bool load_artifact(const std::string& path, Artifact& out, std::string& error, const PublicKey* trusted_key) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     error = path + ": cannot open the artifact (missing or unreadable)";
@@ -397,7 +457,7 @@ bool load_artifact(const std::string& path, Artifact& out, std::string& error) {
   }
   std::ostringstream text_stream;
   text_stream << in.rdbuf();
-  return parse_artifact(text_stream.str(), path, out, error);
+  return parse_artifact(text_stream.str(), path, out, error, trusted_key);
 }
 
 }  // namespace boomgov

@@ -8,36 +8,68 @@
 #include "boomgov/runtime/content_hash.hpp"
 
 namespace boomgov::cli {
+namespace {
+
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  return std::filesystem::equivalent(a, b, ec) && !ec;
+}
+
+// Stale: the site the artifact names (or the one given) no longer has the compiled content.
+void check_against_site(const std::string& input, const InputOptions& options, LoadedInput& loaded) {
+  const Artifact& artifact = loaded.artifact;
+  const std::string site_path = options.site.empty() ? artifact.site_path : options.site;
+  std::ifstream in(site_path, std::ios::binary);
+  if (!in) {
+    if (!options.site.empty()) throw InputError(options.site + ": cannot open the site file");
+    if (!options.allow_missing_site)
+      throw InputError(input + ": site.path: cannot read " + site_path +
+                       ", the site it was compiled from, so it cannot be checked for staleness: pass --site FILE, or "
+                       "--allow-missing-site to run it unchecked");
+    loaded.warnings.push_back("site file " + site_path + " not read (--allow-missing-site): the artifact was not checked against its site");
+    return;
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (content_hash(text.str()) == artifact.site_hash) return;  // a site without a scan: its hash is its bytes
+  // A scanned site's hash covers its octree too (site_loader.cpp): whether the site has a scan
+  // is known once it is parsed.
+  if (load_site(site_path).content_hash == artifact.site_hash) return;
+  if (!options.site.empty() && !same_file(options.site, artifact.site_path))
+    throw InputError(input + ": site.path: the artifact comes from another site: it was compiled from " + artifact.site_path +
+                     " (site '" + artifact.site_name + "'), not from " + options.site);
+  throw InputError(input + ": site.content_hash: stale artifact: " + site_path +
+                   " has changed since it was compiled; run 'boomgov compile' again");
+}
+
+}  // namespace
+
+void add_input_options(CLI::App& command, InputOptions& options) {
+  command.add_option("--site", options.site, "Site file the artifact must have been compiled from (stale check)");
+  command.add_option("--trusted-key", options.trusted_key, "Public key file (boomgov keygen): refuse an artifact not signed with it");
+  command.add_flag("--allow-missing-site", options.allow_missing_site,
+                   "Run an artifact whose site file cannot be read (not checked for staleness; a warning in the report)");
+}
 
 bool is_site_file(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
   return ext == ".yaml" || ext == ".yml";
 }
 
-LoadedInput load_input(const std::string& input, const std::string& site_override) {
+LoadedInput load_input(const std::string& input, const InputOptions& options) {
   LoadedInput loaded;
   if (is_site_file(input)) {
+    if (!options.trusted_key.empty())
+      throw InputError(input + ": --trusted-key: a site file carries no signature: compile and sign it, then run the artifact");
     loaded.artifact = compile_site(load_site(input), loaded.report);
     loaded.compiled = true;
     return loaded;
   }
   std::string error;
-  if (!load_artifact(input, loaded.artifact, error)) throw InputError(error);
-  // Stale: the site the artifact names (or the one given) no longer has the compiled content.
-  const std::string site_path = site_override.empty() ? loaded.artifact.site_path : site_override;
-  std::ifstream in(site_path, std::ios::binary);
-  if (!in) {
-    if (!site_override.empty()) throw InputError(site_override + ": cannot open the site file");
-    return loaded;  // the artifact travels without its site: nothing to compare
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  // A scanned site's hash covers its octree too (site_loader.cpp), so such a site is loaded.
-  const bool scanned = text.str().find("scan:") != std::string::npos;
-  const std::string hash = scanned ? load_site(site_path).content_hash : content_hash(text.str());
-  if (hash != loaded.artifact.site_hash)
-    throw InputError(input + ": site.content_hash: stale artifact: " + site_path +
-                     " has changed since it was compiled; run 'boomgov compile' again");
+  PublicKey trusted{};
+  if (!options.trusted_key.empty() && !read_public_key(options.trusted_key, trusted, error)) throw InputError(error);
+  if (!load_artifact(input, loaded.artifact, error, options.trusted_key.empty() ? nullptr : &trusted)) throw InputError(error);
+  check_against_site(input, options, loaded);
   return loaded;
 }
 

@@ -18,7 +18,8 @@ namespace {
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
 struct CompareOptions {
-  std::string input, site;
+  std::string input;
+  InputOptions source;
   std::string scenario = "paper";
   std::vector<std::string> planners{"rrtstar", "prmstar", "bitstar", "rrtconnect"};
   int seeds = 3;
@@ -30,9 +31,10 @@ struct CompareOptions {
 };
 
 void compare(const CompareOptions& options) {
-  const LoadedInput loaded = load_input(options.input, options.site);
+  const LoadedInput loaded = load_input(options.input, options.source);
   const Artifact& artifact = loaded.artifact;
   for (const std::string& w : loaded.report.warnings) std::cerr << "boomgov: warning: " << w << "\n";
+  for (const std::string& w : loaded.warnings) std::cerr << "boomgov: warning: " << w << "\n";
   const Scenario& scenario = find_scenario(artifact, options.scenario, options.input);
   planner::ComparisonSettings settings;
   settings.planners.clear();
@@ -71,7 +73,7 @@ void add_compare_command(CLI::App& app) {
   auto options = std::make_shared<CompareOptions>();
   CLI::App* cmd = app.add_subcommand("compare", "Compare the governor with OMPL planners on one site and scenario");
   cmd->add_option("input", options->input, "Site description (.yaml, compiled in memory) or compiled artifact (.json)")->required();
-  cmd->add_option("--site", options->site, "Site file the artifact must have been compiled from (stale check)");
+  add_input_options(*cmd, options->source);
   cmd->add_option("--scenario", options->scenario, "Scenario name")->capture_default_str();
   cmd->add_option("--planners", options->planners, "Planners to compare")
       ->check(CLI::IsMember({"rrtstar", "prmstar", "bitstar", "rrtconnect"}))->delimiter(',')->capture_default_str();

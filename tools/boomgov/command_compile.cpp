@@ -18,6 +18,7 @@ struct CompileOptions {
   std::string site;
   std::string output;
   std::string svg;
+  std::string sign;  // secret key file
   bool quiet = false;
 };
 
@@ -55,6 +56,9 @@ void print_report(const Artifact& a, const CompileReport& report) {
 }
 
 void compile(const CompileOptions& options) {
+  SecretKey key{};
+  std::string error;
+  if (!options.sign.empty() && !read_secret_key(options.sign, key, error)) throw InputError(error);  // before the work
   const Site site = load_site(options.site);
   CompileReport report;
   const bool show_progress = !options.quiet && site.obstacles.size() >= 20;
@@ -63,11 +67,12 @@ void compile(const CompileOptions& options) {
   });
   if (show_progress) std::fprintf(stderr, "\n");
   for (const std::string& w : report.warnings) std::cerr << "boomgov: warning: " << w << "\n";
-  std::vector<std::pair<std::string, std::string>> files{{options.output, serialize_artifact(artifact)}};
+  std::vector<std::pair<std::string, std::string>> files{{options.output, serialize_artifact(artifact, options.sign.empty() ? nullptr : &key)}};
   if (!options.svg.empty()) files.push_back({options.svg, report::render_embedding_svg(report::embedding_view(artifact))});
   write_files("", files);
   if (!options.quiet) print_report(artifact, report);
-  std::cout << "  wrote " << options.output << (options.svg.empty() ? "" : " and " + options.svg) << "\n";
+  std::cout << "  wrote " << options.output << (options.sign.empty() ? "" : " (signed, ed25519)")
+            << (options.svg.empty() ? "" : " and " + options.svg) << "\n";
 }
 
 }  // namespace
@@ -78,6 +83,7 @@ void add_compile_command(CLI::App& app) {
   cmd->add_option("site", options->site, "Site description (YAML)")->required();
   cmd->add_option("-o,--output", options->output, "Artifact file to write (JSON)")->required();
   cmd->add_option("--svg", options->svg, "Also write the tangent embedding picture (SVG)");
+  cmd->add_option("--sign", options->sign, "Secret key file (boomgov keygen): sign the artifact with ed25519");
   cmd->add_flag("-q,--quiet", options->quiet, "Print only warnings and errors");
   cmd->callback([options] { compile(*options); });
 }

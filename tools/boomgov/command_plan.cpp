@@ -19,7 +19,8 @@ namespace {
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
 struct PlanOptions {
-  std::string input, site;
+  std::string input;
+  InputOptions source;
   std::string scenario = "paper";
   std::string planner;
   unsigned seed = 1;
@@ -32,7 +33,7 @@ struct PlanOptions {
 };
 
 void plan(const PlanOptions& options) {
-  const LoadedInput loaded = load_input(options.input, options.site);
+  const LoadedInput loaded = load_input(options.input, options.source);
   const Artifact& artifact = loaded.artifact;
   for (const std::string& w : loaded.report.warnings) std::cerr << "boomgov: warning: " << w << "\n";
   const Scenario& scenario = find_scenario(artifact, options.scenario, options.input);
@@ -66,7 +67,7 @@ void plan(const PlanOptions& options) {
   const SimulationResult& result = executed.result;
   report::RunDescription description{artifact.site_name, scenario.name,
                                      std::string("plan ") + planner::to_string(request.planner) + " #" + std::to_string(request.seed),
-                                     options.plant, artifact.limits, scenario.duration, ""};
+                                     options.plant, artifact.limits, scenario.duration, "", loaded.warnings};
   std::vector<report::JointSpacePath> paths;
   for (std::size_t i = 0; i < plan.legs.size(); ++i)
     paths.push_back({"planned path, leg " + std::to_string(i + 1), plan.legs[i].waypoints, "#1f9e89", "2 3"});
@@ -90,7 +91,7 @@ void add_plan_command(CLI::App& app) {
   auto options = std::make_shared<PlanOptions>();
   CLI::App* cmd = app.add_subcommand("plan", "Plan the scenario with OMPL and execute the plan at its fastest safe timing");
   cmd->add_option("input", options->input, "Site description (.yaml, compiled in memory) or compiled artifact (.json)")->required();
-  cmd->add_option("--site", options->site, "Site file the artifact must have been compiled from (stale check)");
+  add_input_options(*cmd, options->source);
   cmd->add_option("--scenario", options->scenario, "Scenario name")->capture_default_str();
   cmd->add_option("--planner", options->planner, "OMPL planner")
       ->required()->check(CLI::IsMember({"rrtstar", "prmstar", "bitstar", "rrtconnect"}));

@@ -19,7 +19,7 @@ namespace {
 
 struct RunOptions {
   std::string input;
-  std::string site;
+  InputOptions source;
   std::string scenario = "paper";
   std::string governor = "erg";
   std::string plant = "exact";
@@ -30,7 +30,7 @@ struct RunOptions {
 };
 
 void run(const RunOptions& options) {
-  const LoadedInput loaded = load_input(options.input, options.site);
+  const LoadedInput loaded = load_input(options.input, options.source);
   const Artifact& artifact = loaded.artifact;
   for (const std::string& w : loaded.report.warnings) std::cerr << "boomgov: warning: " << w << "\n";
   const Scenario* scenario = &find_scenario(artifact, options.scenario, options.input);
@@ -66,7 +66,7 @@ void run(const RunOptions& options) {
   const SimulationResult result = simulate(plant, controller, *scenario, artifact.limits, artifact.simulation, governor);
 
   report::RunDescription description{artifact.site_name, scenario->name, options.governor, options.plant, artifact.limits,
-                                     scenario->duration, ""};
+                                     scenario->duration, "", loaded.warnings};
   if (options.gain_schedule) description.governor += " (gain scheduled)";
   if (erg) description.stalled_constraint = erg->describe(result.stalled_constraint);
   if (assisted) description.stalled_constraint = assisted->describe(result.stalled_constraint);
@@ -90,7 +90,7 @@ void add_run_command(CLI::App& app) {
   auto options = std::make_shared<RunOptions>();
   CLI::App* cmd = app.add_subcommand("run", "Simulate a scenario on the nonlinear crane and write the report");
   cmd->add_option("input", options->input, "Site description (.yaml, compiled in memory) or compiled artifact (.json)")->required();
-  cmd->add_option("--site", options->site, "Site file the artifact must have been compiled from (stale check)");
+  add_input_options(*cmd, options->source);
   cmd->add_option("--scenario", options->scenario, "Scenario name")->capture_default_str();
   cmd->add_option("--governor", options->governor, "Reference governor")->check(CLI::IsMember({"none", "erg", "assisted"}))->capture_default_str();
   cmd->add_option("--plant", options->plant, "Plant kinematics: exact pendulum or the paper's small-swing model")

@@ -12,6 +12,7 @@ void add_plan_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_octomap_command(CLI::App& app);
 void add_verify_command(CLI::App& app);
+void add_keygen_command(CLI::App& app);
 
 // Thrown by a command that finished but must end with this exit status (verify: 3 = intrusion).
 struct ExitStatus {

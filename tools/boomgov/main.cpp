@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   boomgov::cli::add_octomap_command(app);
   boomgov::cli::add_verify_command(app);
   boomgov::cli::add_campaign_command(app);
+  boomgov::cli::add_keygen_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

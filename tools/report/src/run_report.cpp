@@ -74,6 +74,7 @@ std::string summary_json(const RunDescription& run, const SimulationResult& resu
   j["infeasible_start"] = result.infeasible_start;
   j["plant_failed"] = result.plant_failed;
   j["failure"] = result.failure;
+  j["warnings"] = run.warnings;
   j["references"] = nlohmann::json::array();
   for (const ReferenceOutcome& o : result.references) {
     j["references"].push_back({{"target", {o.target(0), o.target(1)}},
@@ -233,6 +234,7 @@ std::string operational_space_svg(const RunDescription& run, const SimulationRes
 std::string terminal_table(const RunDescription& run, const SimulationResult& result) {
   std::ostringstream out;
   out << run.site << " / " << run.scenario << "  governor " << run.governor << ", plant " << run.plant << "\n";
+  for (const std::string& w : run.warnings) out << "  WARNING: " << w << "\n";
   if (result.infeasible_start) out << "  INFEASIBLE START: " << result.failure << "\n";
   if (result.plant_failed) out << "  PLANT FAILED: " << result.failure << "\n";
   out << "  reference              reached  within 0.5 deg  settled\n";

@@ -51,7 +51,8 @@ struct SiteScan {
 };
 
 struct Site {
-  std::string path;          // as given on the command line
+  std::string path;          // as given on the command line (for messages)
+  std::string canonical_path;  // absolute, symlinks resolved, when read from a file: what an artifact records
   std::string content_hash;  // of the file's bytes
   std::string name;
   std::string description;

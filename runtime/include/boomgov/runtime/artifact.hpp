@@ -11,6 +11,7 @@
 #include "boomgov/runtime/erg_parameters.hpp"
 #include "boomgov/runtime/safety.hpp"
 #include "boomgov/runtime/scenario.hpp"
+#include "boomgov/runtime/signature.hpp"
 #include "boomgov/runtime/simulator.hpp"
 
 namespace boomgov {
@@ -82,10 +83,15 @@ struct Artifact {
   }
 };
 
-// JSON text <-> Artifact. parse_artifact returns false with a one-line message naming the
-// field on a wrong format, a newer schema, a corrupt or truncated file; it never throws.
-std::string serialize_artifact(const Artifact& artifact);
-bool parse_artifact(const std::string& text, const std::string& path, Artifact& out, std::string& error);
-bool load_artifact(const std::string& path, Artifact& out, std::string& error);
+// JSON text <-> Artifact. serialize_artifact signs the payload when given a secret key.
+// parse_artifact returns false with a one-line message naming the file and the field on a wrong
+// format, a newer schema, a corrupt or truncated file, a payload_hash that does not match, a
+// field no compiler run could have written (semantic validation, docs/formats.md), and, given a
+// trusted key, an unsigned artifact or one whose signature does not verify with that key. It
+// never throws.
+std::string serialize_artifact(const Artifact& artifact, const SecretKey* signing_key = nullptr);
+bool parse_artifact(const std::string& text, const std::string& path, Artifact& out, std::string& error,
+                    const PublicKey* trusted_key = nullptr);
+bool load_artifact(const std::string& path, Artifact& out, std::string& error, const PublicKey* trusted_key = nullptr);
 
 }  // namespace boomgov

@@ -14,6 +14,7 @@ struct RunDescription {
   SafetyLimits limits;
   double duration = 0.0;
   std::string stalled_constraint;  // name of the constraint that stalled the governor, if it did
+  std::vector<std::string> warnings;  // what was not checked before the run (e.g. --allow-missing-site)
 };
 
 std::string trajectory_csv(const SimulationResult& result);

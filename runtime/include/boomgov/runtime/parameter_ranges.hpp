@@ -1,0 +1,18 @@
+#pragma once
+// The ranges a site's numbers must lie in, defined once: the site loader refuses a site outside
+// them (compiler/src/site_loader.cpp) and the artifact validator refuses an artifact outside them
+// (runtime/src/artifact_validation.cpp), so an artifact holds only what a site could have given.
+
+#include <numbers>
+
+namespace boomgov::ranges {
+
+inline constexpr double kPitchMin = 0.0, kPitchMax = std::numbers::pi;  // limits.pitch inside (0, pi) [rad]: the boom points up
+inline constexpr double kSwingMax = 0.5;             // limits.swing in (0, 0.5) [rad]: the model is a small-swing one
+inline constexpr double kPlantStepMin = 1e-6;        // simulation.plant_step in [1e-6, 0.1] [s]
+inline constexpr double kPlantStepMax = 0.1;
+inline constexpr double kMaxStepsPerPeriod = 1e6;    // a period (control, record, governor) in plant steps, at most
+inline constexpr int kSchedulePointsMin = 2;         // controller.gain_schedule.points
+inline constexpr int kSchedulePointsMax = 1000;
+
+}  // namespace boomgov::ranges

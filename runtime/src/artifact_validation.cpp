@@ -1,0 +1,284 @@
+#include "artifact_validation.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <cstdio>
+#include <initializer_list>
+#include <limits>
+#include <numbers>
+#include <set>
+#include <vector>
+
+#include "boomgov/runtime/parameter_ranges.hpp"
+
+namespace boomgov {
+namespace {
+
+[[noreturn]] void refuse(const std::string& field, const std::string& problem) { throw FieldProblem{field, problem}; }
+
+std::string number_text(double v) {
+  char out[32];
+  std::snprintf(out, sizeof out, "%.6g", v);
+  return out;
+}
+void positive(double v, const std::string& field) {
+  if (!(v > 0.0)) refuse(field, "must be positive, got " + number_text(v));
+}
+void nonnegative(double v, const std::string& field) {
+  if (v < 0.0) refuse(field, "must not be negative, got " + number_text(v));
+}
+// Equal up to rounding: what the compiler computed and what is recomputed here from the same
+// inputs agree to far better than this.
+bool same(double a, double b) { return std::abs(a - b) <= 1e-9 * (1.0 + std::abs(a) + std::abs(b)); }
+bool within(double v, double lo, double hi) { return v >= lo - 1e-9 && v <= hi + 1e-9; }
+std::string indexed(const std::string& list, std::size_t i) { return list + "[" + std::to_string(i) + "]"; }
+
+void check_crane(const CraneParameters& c) {
+  positive(c.boom_mass, "crane.boom_mass");
+  positive(c.payload_mass, "crane.payload_mass");
+  nonnegative(c.ballast_mass, "crane.ballast_mass");
+  positive(c.boom_length, "crane.boom_length");
+  positive(c.rope_length, "crane.rope_length");
+  nonnegative(c.ballast_length, "crane.ballast_length");
+  positive(c.gravity, "crane.gravity");
+  nonnegative(c.inertia_x, "crane.inertia_x");
+  positive(c.inertia_y, "crane.inertia_y");
+  nonnegative(c.inertia_z, "crane.inertia_z");
+  nonnegative(c.ballast_inertia, "crane.ballast_inertia");
+}
+
+void check_limits(const SafetyLimits& l) {
+  if (!(l.theta3_min > ranges::kPitchMin) || !(l.theta3_max < ranges::kPitchMax) || !(l.theta3_min < l.theta3_max))
+    refuse("limits.theta3_min", "the pitch range [" + number_text(l.theta3_min) + ", " + number_text(l.theta3_max) +
+                                    "] rad must be increasing and inside (0, pi)");
+  if (!(l.swing_limit > 0.0) || !(l.swing_limit < ranges::kSwingMax))
+    refuse("limits.swing", "must lie in (0, " + number_text(ranges::kSwingMax) + ") rad, got " + number_text(l.swing_limit));
+  nonnegative(l.load_radius, "limits.load_radius");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < l.boxes.size(); ++i) {
+    const Box& b = l.boxes[i];
+    const std::string field = indexed("limits.boxes", i);
+    if (b.name.empty() || !names.insert(b.name).second) refuse(field + ".name", "must be a non-empty, unique name");
+    for (int k = 0; k < 3; ++k)
+      if (!(b.max(k) > b.min(k))) refuse(field + ".max", std::string("must exceed min in ") + "xyz"[k]);
+  }
+}
+
+void check_timing(const ErgParameters& e, const SimulationSettings& s) {
+  positive(e.k, "erg.k");
+  positive(e.eta, "erg.eta");
+  positive(e.delta, "erg.delta");
+  if (!(e.zeta > e.delta)) refuse("erg.zeta", "must exceed erg.delta (" + number_text(e.delta) + "), got " + number_text(e.zeta));
+  positive(e.governor_period, "erg.governor_period");
+  positive(e.stall_time, "erg.stall_time");
+  positive(e.stall_tolerance, "erg.stall_tolerance");
+  if (!(s.plant_step >= ranges::kPlantStepMin && s.plant_step <= ranges::kPlantStepMax))
+    refuse("simulation.plant_step", "must lie in [" + number_text(ranges::kPlantStepMin) + ", " + number_text(ranges::kPlantStepMax) +
+                                        "] s, got " + number_text(s.plant_step));
+  const std::initializer_list<std::pair<int, const char*>> periods{
+      {s.control_every, "control_every"}, {s.governor_every, "governor_every"}, {s.record_every, "record_every"}};
+  for (const auto& [every, name] : periods)
+    if (every < 1 || every > ranges::kMaxStepsPerPeriod)
+      refuse(std::string("simulation.") + name, "must be between 1 and " + number_text(ranges::kMaxStepsPerPeriod) + " plant steps");
+  if (s.governor_every % s.control_every != 0) refuse("simulation.governor_every", "must be a whole multiple of control_every");
+  if (!same(e.governor_period, s.governor_every * s.plant_step))
+    refuse("erg.governor_period", "must equal simulation.governor_every x plant_step (" + number_text(s.governor_every * s.plant_step) + " s)");
+  positive(s.reach_tolerance, "simulation.reach_tolerance");
+  positive(s.settle_swing, "simulation.settle_swing");
+  nonnegative(s.settle_hold, "simulation.settle_hold");
+}
+
+void check_controller(const Artifact& a) {
+  const SafetyLimits& l = a.limits;
+  if (!within(a.design_pitch, l.theta3_min, l.theta3_max)) refuse("controller.design_pitch", "must lie inside the pitch limits");
+  if (a.gain_schedule.theta3.size() != a.gain_schedule.gains.size()) refuse("controller.gain_schedule", "one gain per theta3");
+  for (std::size_t i = 0; i < a.gain_schedule.theta3.size(); ++i)
+    if (!within(a.gain_schedule.theta3[i], l.theta3_min, l.theta3_max))
+      refuse(indexed("controller.gain_schedule", i) + ".theta3", "must lie inside the pitch limits");
+  positive(a.decay_rate, "lyapunov.decay_rate");
+  positive(a.q_max, "lyapunov.q_max");
+  positive(a.swing_margin_horizontal, "swing_margin.horizontal");
+  nonnegative(a.swing_margin_vertical, "swing_margin.vertical");
+}
+
+// Every constraint: P symmetric (checked while reading) positive definite, beta^T P^-1 beta = 1,
+// certified over a pitch range inside the limits.
+void check_lyapunov(const LinearConstraint& c, const SafetyLimits& l, const std::string& field) {
+  const Eigen::LLT<Matrix8> cholesky(c.P);
+  if (cholesky.info() != Eigen::Success) refuse(field + ".P", "must be positive definite (its Cholesky factorisation fails)");
+  const double level = c.beta.dot(cholesky.solve(c.beta));
+  if (!(std::abs(level - 1.0) <= 1e-6)) refuse(field + ".P", "must be normalised, beta^T P^-1 beta = 1 (got " + number_text(level) + ")");
+  if (!(c.certified_pitch[0] <= c.certified_pitch[1]) || !within(c.certified_pitch[0], l.theta3_min, l.theta3_max) ||
+      !within(c.certified_pitch[1], l.theta3_min, l.theta3_max))
+    refuse(field + ".certified_pitch", "must be an increasing range inside the pitch limits");
+}
+
+Vector8 unit(int index, double sign) {
+  Vector8 v = Vector8::Zero();
+  v(index) = sign;
+  return v;
+}
+
+// The stand-alone constraints are those compile_site writes from `limits` (paper eqs 8-13):
+// each of pitch_min, pitch_max, yaw_min, yaw_max once, the four swing bounds, and the ground
+// exactly where the limits make one.
+void check_standard_constraints(const Artifact& a) {
+  const SafetyLimits& l = a.limits;
+  const CraneParameters& crane = a.crane;
+  const double ground_c = (l.ground_z + crane.rope_length + l.load_radius) / crane.boom_length;
+  if (ground_c >= std::cos(l.theta3_min)) refuse("limits.ground_z", "the load would hit the ground at every pitch inside the limits");
+  const bool ground_needed = ground_c > -1.0 && std::acos(ground_c) < l.theta3_max;
+  struct Expected {
+    const char* kind;
+    Vector8 beta;
+    double d;  // NaN: not fixed by the limits (the yaw range)
+    int count = 0;
+  };
+  const double free = std::numeric_limits<double>::quiet_NaN();
+  Expected expected[] = {{"pitch_min", unit(2, -1.0), -l.theta3_min},
+                         {"pitch_max", unit(2, 1.0), l.theta3_max},
+                         {"ground", unit(2, 1.0), ground_needed ? std::acos(ground_c) : free},
+                         {"yaw_min", unit(3, -1.0), free},
+                         {"yaw_max", unit(3, 1.0), free},
+                         {"swing", unit(0, 1.0), l.swing_limit},
+                         {"swing", unit(0, -1.0), l.swing_limit},
+                         {"swing", unit(1, 1.0), l.swing_limit},
+                         {"swing", unit(1, -1.0), l.swing_limit}};
+  double yaw_min = free, yaw_max = free;
+  for (std::size_t i = 0; i < a.constraints.size(); ++i) {
+    const LinearConstraint& c = a.constraints[i];
+    const std::string field = indexed("constraints", i);
+    Expected* match = nullptr;
+    for (Expected& e : expected)
+      if (c.kind == e.kind && c.beta == e.beta) match = &e;
+    if (match == nullptr) refuse(field, "kind '" + c.kind + "' with this beta is not a constraint the compiler writes");
+    if (c.kind == std::string("ground") && !ground_needed) refuse(field, "a ground constraint where limits.ground_z makes none");
+    if (!std::isnan(match->d) && !same(c.d, match->d))
+      refuse(field + ".d", "must be " + number_text(match->d) + " (from limits), got " + number_text(c.d));
+    if (++match->count > 1) refuse(field, "a second '" + c.kind + "' constraint with the same beta");
+    if (c.kind == std::string("yaw_min")) yaw_min = -c.d;
+    if (c.kind == std::string("yaw_max")) yaw_max = c.d;
+    check_lyapunov(c, l, field);
+  }
+  for (const Expected& e : expected)
+    if (e.count == 0 && (std::string(e.kind) != "ground" || ground_needed))
+      refuse("constraints", std::string("the '") + e.kind + "' constraint is missing");
+  if (!(yaw_min < yaw_max)) refuse("constraints", "yaw_min must lie below yaw_max");
+  for (std::size_t s = 0; s < a.scenarios.size(); ++s) {
+    const Scenario& sc = a.scenarios[s];
+    const std::string field = indexed("scenarios", s);
+    std::vector<std::pair<std::string, Vector2>> points{{".initial_state", sc.initial_state.segment<2>(2)}};
+    for (std::size_t r = 0; r < sc.references.size(); ++r) points.push_back({indexed(".references", r) + ".target", sc.references[r].target});
+    for (const auto& [where, p] : points)
+      if (!within(p(0), l.theta3_min, l.theta3_max) || !within(p(1), yaw_min, yaw_max))
+        refuse(field + where, "lies outside the pitch or yaw limits");
+  }
+}
+
+// Polygons (tangent embedding, docs/compiler.md): counter-clockwise and convex, n vertices and n
+// edges, edge i the half-plane of v_i -> v_i+1 exactly as compile_site's add_polygon writes it;
+// every edge belongs to exactly one polygon.
+void check_polygons(const Artifact& a, const std::set<std::string>& kept_obstacles) {
+  std::vector<int> owner(a.edges.size(), -1);
+  std::set<std::string> covered;
+  for (std::size_t p = 0; p < a.polygons.size(); ++p) {
+    const PolygonConstraint& poly = a.polygons[p];
+    const std::string field = indexed("polygons", p);
+    const std::size_t n = poly.vertices.size();
+    if (n < 3 || poly.edges.size() != n) refuse(field + ".vertices", "a polygon needs n >= 3 vertices and as many edges");
+    if (poly.obstacles.empty()) refuse(field + ".obstacles", "must name the obstacles it embeds");
+    for (const std::string& name : poly.obstacles) {
+      if (kept_obstacles.count(name) == 0) refuse(field + ".obstacles", "'" + name + "' is not an obstacle of this artifact within reach");
+      covered.insert(name);
+    }
+    double turning = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vector2 t = poly.vertices[(i + 1) % n] - poly.vertices[i];
+      const Vector2 next = poly.vertices[(i + 2) % n] - poly.vertices[(i + 1) % n];
+      if (t.norm() == 0.0) refuse(field + ".vertices", "two consecutive vertices coincide");
+      const double cross = t(0) * next(1) - t(1) * next(0);
+      if (cross < -1e-12 * t.norm() * next.norm()) refuse(field + ".vertices", "not convex and counter-clockwise (turns right at vertex " + std::to_string((i + 1) % n) + ")");
+      turning += std::atan2(cross, t.dot(next));
+      const int e = poly.edges[i];
+      if (owner[static_cast<std::size_t>(e)] >= 0) refuse(field + ".edges", "edge " + std::to_string(e) + " belongs to another polygon too");
+      owner[static_cast<std::size_t>(e)] = static_cast<int>(p);
+      const LinearConstraint& c = a.edges[static_cast<std::size_t>(e)];
+      const Vector2 outward(t(1), -t(0));
+      const Vector2 beta_v = -outward / outward.norm();
+      const std::string edge_field = indexed("edges", static_cast<std::size_t>(e));
+      if (c.kind != "edge") refuse(edge_field + ".kind", "must be 'edge'");
+      const bool only_v = c.beta(0) == 0 && c.beta(1) == 0 && c.beta.tail<4>().isZero(0.0);
+      if (!only_v || !same(c.beta(2), beta_v(0)) || !same(c.beta(3), beta_v(1)) || !same(c.d, beta_v.dot(poly.vertices[i])))
+        refuse(edge_field, "is not the half-plane of " + field + "'s edge " + std::to_string(i));
+    }
+    // Left turns only that add up to one turn: a convex, simple polygon (not a star winding twice).
+    if (std::abs(turning - 2.0 * std::numbers::pi) > 1e-6) refuse(field + ".vertices", "does not wind once counter-clockwise");
+  }
+  for (std::size_t e = 0; e < owner.size(); ++e)
+    if (owner[e] < 0) refuse(indexed("edges", e), "belongs to no polygon");
+  for (const std::string& name : kept_obstacles)
+    if (covered.count(name) == 0) refuse("polygons", "obstacle '" + name + "' is within reach but no polygon embeds it");
+}
+
+// One record per box of `limits`, in order; inflated by the swing margin and the load radius.
+std::set<std::string> check_obstacles(const Artifact& a) {
+  if (a.obstacles.size() != a.limits.boxes.size())
+    refuse("obstacles", "must hold one record per box of limits.boxes (" + std::to_string(a.limits.boxes.size()) + "), has " +
+                            std::to_string(a.obstacles.size()));
+  const double horizontal = a.swing_margin_horizontal + a.limits.load_radius, vertical = a.limits.load_radius;
+  std::set<std::string> kept;
+  for (std::size_t i = 0; i < a.obstacles.size(); ++i) {
+    const ObstacleRecord& o = a.obstacles[i];
+    const Box& b = a.limits.boxes[i];
+    const std::string field = indexed("obstacles", i);
+    if (o.box.name != b.name || o.box.min != b.min || o.box.max != b.max || o.box.yaw != b.yaw)
+      refuse(field + ".box", "must be limits.boxes[" + std::to_string(i) + "] ('" + b.name + "')");
+    const Vector3 by(horizontal, horizontal, vertical);
+    for (int k = 0; k < 3; ++k)
+      if (!same(o.inflated.min(k), b.min(k) - by(k)) || !same(o.inflated.max(k), b.max(k) + by(k)))
+        refuse(field + ".inflated", "must be the box grown by the swing margin and the load radius");
+    if (!o.dropped) kept.insert(o.box.name);
+  }
+  return kept;
+}
+
+void check_scenarios(const std::vector<Scenario>& scenarios) {
+  if (scenarios.empty()) refuse("scenarios", "must not be empty");
+  std::set<std::string> names;
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
+    const Scenario& sc = scenarios[s];
+    const std::string field = indexed("scenarios", s);
+    if (sc.name.empty() || !names.insert(sc.name).second) refuse(field + ".name", "must be a non-empty, unique name");
+    positive(sc.duration, field + ".duration");
+    if (sc.references.empty() || sc.references.front().trigger != ReferenceTrigger::at_time)
+      refuse(field + ".references", "must be a non-empty list whose first reference has a time");
+    double last = 0.0;
+    for (std::size_t r = 0; r < sc.references.size(); ++r) {
+      const ReferenceCommand& ref = sc.references[r];
+      if (ref.trigger != ReferenceTrigger::at_time) continue;
+      if (ref.time < last || ref.time > sc.duration) refuse(field + indexed(".references", r) + ".at", "times must not decrease and lie within the duration");
+      last = ref.time;
+    }
+  }
+}
+
+}  // namespace
+
+std::optional<FieldProblem> validate_artifact(const Artifact& a) {
+  try {
+    check_crane(a.crane);
+    check_limits(a.limits);
+    check_timing(a.erg, a.simulation);
+    check_controller(a);
+    check_scenarios(a.scenarios);
+    check_standard_constraints(a);
+    const std::set<std::string> kept = check_obstacles(a);
+    check_polygons(a, kept);  // the shape first: an edge's P is normalised to its (checked) beta
+    for (std::size_t i = 0; i < a.edges.size(); ++i) check_lyapunov(a.edges[i], a.limits, indexed("edges", i));
+  } catch (const FieldProblem& problem) {
+    return problem;
+  }
+  return std::nullopt;
+}
+
+}  // namespace boomgov

@@ -1,0 +1,201 @@
+// Semantic validation on load and signatures (docs/formats.md, "Trust"): hostile edits that are
+// re-sealed with a true payload_hash are refused with one line naming the file and the field; a
+// signed artifact loads only with its key; whatever the compiler writes is accepted.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "boomgov/runtime/artifact.hpp"
+#include "boomgov/runtime/content_hash.hpp"
+#include "boomgov/runtime/signature.hpp"
+
+#include "paper_artifact.hpp"
+
+namespace boomgov {
+namespace {
+
+using nlohmann::json;
+using testing::paper_artifact;
+
+json paper_json() { return json::parse(serialize_artifact(paper_artifact())); }
+
+// What an attacker's ten lines do: edit, then recompute the FNV hash over the payload.
+std::string reseal(json j) {
+  j.erase("payload_hash");
+  j.erase("signature");
+  j["payload_hash"] = content_hash(j.dump());
+  return j.dump(1);
+}
+
+// The refusal for a re-sealed edit: one line, naming the file and `field`.
+std::string refusal(const std::string& text, const PublicKey* key = nullptr) {
+  Artifact out;
+  std::string error;
+  if (parse_artifact(text, "edited.json", out, error, key)) return "accepted";
+  EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+  EXPECT_EQ(error.rfind("edited.json: ", 0), 0u) << error;
+  return error;
+}
+
+#define EXPECT_REFUSED(text, what) EXPECT_NE(refusal(text).find(what), std::string::npos) << refusal(text)
+
+TEST(ArtifactValidation, TheCompiledArtifactIsAccepted) {
+  Artifact out;
+  std::string error;
+  EXPECT_TRUE(parse_artifact(reseal(paper_json()), "a.json", out, error)) << error;
+}
+
+TEST(ArtifactValidation, NegatedLyapunovMatricesAreRefused) {
+  json j = paper_json();
+  for (const char* list : {"constraints", "edges"})
+    for (json& c : j[list])
+      for (json& row : c["P"])
+        for (json& v : row) v = -v.get<double>();
+  EXPECT_REFUSED(reseal(j), "edited.json: constraints[0].P: must be positive definite");
+  // Positive definite but not normalised (beta^T P^-1 beta = 1) is refused too.
+  json k = paper_json();
+  for (json& row : k["constraints"][0]["P"])
+    for (json& v : row) v = 4.0 * v.get<double>();
+  EXPECT_REFUSED(reseal(k), "constraints[0].P: must be normalised");
+}
+
+TEST(ArtifactValidation, NumbersOutsideTheSiteRangesAreRefused) {
+  auto edited = [](const char* section, const char* key, double value) {
+    json j = paper_json();
+    j[section][key] = value;
+    return reseal(j);
+  };
+  EXPECT_REFUSED(edited("limits", "swing", 3.0), "edited.json: limits.swing: must lie in (0, 0.5) rad, got 3");
+  EXPECT_REFUSED(edited("erg", "k", -30.0), "edited.json: erg.k: must be positive, got -30");
+  EXPECT_REFUSED(edited("erg", "zeta", 0.05), "edited.json: erg.zeta: must exceed erg.delta");
+  EXPECT_REFUSED(edited("simulation", "plant_step", 1e-9), "edited.json: simulation.plant_step: must lie in [1e-06, 0.1] s, got 1e-09");
+  EXPECT_REFUSED(edited("simulation", "governor_every", 1e300), "simulation.governor_every: must be a whole number");
+  EXPECT_REFUSED(edited("simulation", "control_every", 3.0), "simulation.governor_every: must be a whole multiple of control_every");
+  EXPECT_REFUSED(edited("crane", "rope_length", 0.0), "crane.rope_length: must be positive");
+  EXPECT_REFUSED(edited("limits", "theta3_max", 4.0), "limits.theta3_min: the pitch range");
+}
+
+TEST(ArtifactValidation, StandardConstraintsMustMatchTheLimits) {
+  json j = paper_json();
+  // A wider swing limit written into the constraints only: the run checks one, the governor the other.
+  for (json& c : j["constraints"])
+    if (c["kind"] == "swing") c["d"] = 0.4;
+  EXPECT_REFUSED(reseal(j), ".d: must be 0.0872665 (from limits), got 0.4");
+  json k = paper_json();
+  json kept = json::array();
+  for (const json& c : k["constraints"])
+    if (c["kind"] != "pitch_max") kept.push_back(c);
+  k["constraints"] = kept;
+  EXPECT_REFUSED(reseal(k), "edited.json: constraints: the 'pitch_max' constraint is missing");
+  json g = paper_json();  // the paper site has a ground: its constraint follows from ground_z
+  g["limits"]["ground_z"] = -2.0;
+  EXPECT_REFUSED(reseal(g), "must be");
+}
+
+TEST(ArtifactValidation, StrippedPolygonsAndBoxesAreRefused) {
+  json j = paper_json();
+  j["polygons"] = json::array();
+  EXPECT_REFUSED(reseal(j), "edited.json: edges[0]: belongs to no polygon");
+  j["edges"] = json::array();
+  EXPECT_REFUSED(reseal(j), "' is within reach but no polygon embeds it");
+  j["limits"]["boxes"] = json::array();
+  EXPECT_REFUSED(reseal(j), "edited.json: obstacles: must hold one record per box of limits.boxes (0), has 3");
+  // Everything stripped consistently is an artifact of a site without obstacles: semantically
+  // valid, so only a signature tells it from the compiled one (SignedArtifactsLoadOnlyWithTheirKey).
+  j["obstacles"] = json::array();
+  EXPECT_EQ(refusal(reseal(j)), "accepted");
+}
+
+TEST(ArtifactValidation, PolygonsMustBeConvexAndCarryTheirEdges) {
+  json j = paper_json();
+  json& poly = j["polygons"][0];
+  const std::size_t n = poly["vertices"].size();
+  ASSERT_GE(n, 3u);
+  // Pull vertex 1 to the centroid: a reflex vertex. Its two edges are rewritten to match, so
+  // only the shape is wrong.
+  double cx = 0, cy = 0;
+  for (const json& v : poly["vertices"]) cx += v[0].get<double>() / n, cy += v[1].get<double>() / n;
+  poly["vertices"][1] = {cx, cy};
+  for (const std::size_t i : {std::size_t{0}, std::size_t{1}}) {
+    const json& p = poly["vertices"][i];
+    const json& q = poly["vertices"][(i + 1) % n];
+    const double tx = q[0].get<double>() - p[0].get<double>(), ty = q[1].get<double>() - p[1].get<double>();
+    const double norm = std::hypot(tx, ty);
+    json& e = j["edges"][poly["edges"][i].get<std::size_t>()];
+    e["beta"][2] = -ty / norm;
+    e["beta"][3] = tx / norm;
+    e["d"] = (-ty * p[0].get<double>() + tx * p[1].get<double>()) / norm;
+  }
+  EXPECT_REFUSED(reseal(j), "edited.json: polygons[0].vertices: not convex and counter-clockwise");
+  // A half-plane moved off its edge (the polygon shrinks on the governor's side).
+  json k = paper_json();
+  const std::size_t e0 = k["polygons"][0]["edges"][0].get<std::size_t>();
+  k["edges"][e0]["d"] = k["edges"][e0]["d"].get<double>() + 0.1;
+  EXPECT_REFUSED(reseal(k), "edited.json: edges[" + std::to_string(e0) + "]: is not the half-plane of polygons[0]'s edge 0");
+  // Reversed (clockwise) vertices.
+  json r = paper_json();
+  json reversed = json::array();
+  for (auto it = r["polygons"][0]["vertices"].rbegin(); it != r["polygons"][0]["vertices"].rend(); ++it) reversed.push_back(*it);
+  r["polygons"][0]["vertices"] = reversed;
+  EXPECT_REFUSED(reseal(r), "polygons[0].vertices: not convex and counter-clockwise");
+}
+
+TEST(ArtifactValidation, InflatedBoxesFollowTheSwingMargin) {
+  json j = paper_json();
+  j["obstacles"][0]["inflated"]["max"][0] = j["obstacles"][0]["box"]["max"][0];  // no swing margin on the wall's far side
+  EXPECT_REFUSED(reseal(j), "edited.json: obstacles[0].inflated: must be the box grown by the swing margin");
+}
+
+TEST(ArtifactValidation, SignedArtifactsLoadOnlyWithTheirKey) {
+  KeyPair key, other;
+  std::string error;
+  ASSERT_TRUE(generate_key_pair(key, error) && generate_key_pair(other, error)) << error;
+  const std::string signed_text = serialize_artifact(paper_artifact(), &key.secret_key);
+  Artifact out;
+  EXPECT_TRUE(parse_artifact(signed_text, "a.json", out, error, &key.public_key)) << error;
+  EXPECT_TRUE(parse_artifact(signed_text, "a.json", out, error)) << error;  // no key given: the hash and the validation only
+  // The signed bytes are the payload the hash covers: an unsigned artifact is byte for byte the
+  // same but for the signature block.
+  json unsigned_json = json::parse(signed_text);
+  unsigned_json.erase("signature");
+  EXPECT_EQ(unsigned_json.dump(1) + "\n", serialize_artifact(paper_artifact()));
+
+  EXPECT_NE(refusal(serialize_artifact(paper_artifact()), &key.public_key).find("edited.json: signature: missing: the artifact is unsigned"),
+            std::string::npos);
+  EXPECT_NE(refusal(signed_text, &other.public_key).find("edited.json: signature: made with key"), std::string::npos);
+  // One bit of the signature flipped.
+  json flipped = json::parse(signed_text);
+  std::string value = flipped["signature"]["value"];
+  value[5] = value[5] == '0' ? '1' : '0';
+  flipped["signature"]["value"] = value;
+  EXPECT_NE(refusal(flipped.dump(1), &key.public_key).find("edited.json: signature: does not verify with the trusted key"), std::string::npos);
+  // The consistent strip of StrippedPolygonsAndBoxesAreRefused, re-sealed with the signature kept.
+  json stripped = json::parse(signed_text);
+  for (const char* list : {"polygons", "edges", "obstacles"}) stripped[list] = json::array();
+  stripped["limits"]["boxes"] = json::array();
+  const json signature = stripped["signature"];
+  json resealed = json::parse(reseal(stripped));
+  resealed["signature"] = signature;
+  EXPECT_NE(refusal(resealed.dump(1), &key.public_key).find("signature: does not verify"), std::string::npos);
+  // A malformed signature block is refused with or without a key.
+  json bad = json::parse(signed_text);
+  bad["signature"]["algorithm"] = "rsa";
+  EXPECT_NE(refusal(bad.dump(1)).find("edited.json: signature: must be {algorithm: ed25519"), std::string::npos);
+}
+
+TEST(ArtifactValidation, KeysRoundTripThroughHex) {
+  KeyPair key;
+  std::string error;
+  ASSERT_TRUE(generate_key_pair(key, error));
+  PublicKey back{};
+  const std::string text = public_key_text(key.public_key);
+  EXPECT_EQ(text.rfind("boomgov-ed25519-public ", 0), 0u);
+  EXPECT_TRUE(from_hex(text.substr(23, 64), back.data(), back.size()));
+  EXPECT_EQ(back, key.public_key);
+  EXPECT_FALSE(from_hex(text.substr(23, 63), back.data(), back.size()));
+  EXPECT_FALSE(from_hex(std::string(64, 'g'), back.data(), back.size()));
+}
+
+}  // namespace
+}  // namespace boomgov
