@@ -14,6 +14,7 @@ endfunction()
 
 boomgov_add_test(artifact)
 boomgov_add_test(artifact_validation)
+target_link_libraries(boomgov_test_artifact_validation PRIVATE boomgov::campaign)
 boomgov_add_test(artifact_trust_cli)
 boomgov_add_test(cli)
 boomgov_add_test(constraint_set)

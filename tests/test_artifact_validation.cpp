@@ -4,8 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "boomgov/campaign/campaign.hpp"
+#include "boomgov/compiler/compile_site.hpp"
+#include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/runtime/artifact.hpp"
 #include "boomgov/runtime/content_hash.hpp"
 #include "boomgov/runtime/signature.hpp"
@@ -44,6 +48,39 @@ TEST(ArtifactValidation, TheCompiledArtifactIsAccepted) {
   Artifact out;
   std::string error;
   EXPECT_TRUE(parse_artifact(reseal(paper_json()), "a.json", out, error)) << error;
+}
+
+// The validator must accept whatever the compiler writes: every site of sites/ (the scanned one
+// is covered by test_artifact_trust_cli) and random campaign sites, as compiled and tightened
+// (a load radius, a smaller swing and pitch range).
+TEST(ArtifactValidation, EveryCompiledSiteIsAccepted) {
+  std::vector<Site> sites;
+  for (const char* name : {"mason_wall", "building_corner", "screen_wall", "yard_behind"})
+    sites.push_back(load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/" + name + ".yaml"));
+#ifdef BOOMGOV_SANITIZED
+  const int random_sites = 2;
+#else
+  const int random_sites = 6;
+#endif
+  for (int seed = 1; seed <= random_sites; ++seed) {
+    const Site site = campaign::random_site(static_cast<std::uint64_t>(seed), 1, 8);
+    sites.push_back(seed % 2 ? site : campaign::tightened(site, campaign::tighten_for(site, 0.5, 0.002)));
+  }
+  int compiled = 0;
+  for (const Site& site : sites) {
+    CompileReport report;
+    Artifact artifact;
+    try {
+      artifact = compile_site(site, report);
+    } catch (const InputError&) {
+      continue;  // a random site the compiler refuses has no artifact to load
+    }
+    ++compiled;
+    Artifact out;
+    std::string error;
+    EXPECT_TRUE(parse_artifact(serialize_artifact(artifact), site.name + ".json", out, error)) << error;
+  }
+  EXPECT_GE(compiled, 4 + random_sites / 2);
 }
 
 TEST(ArtifactValidation, NegatedLyapunovMatricesAreRefused) {

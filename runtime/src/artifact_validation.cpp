@@ -243,7 +243,6 @@ std::set<std::string> check_obstacles(const Artifact& a) {
 }
 
 void check_scenarios(const std::vector<Scenario>& scenarios) {
-  if (scenarios.empty()) refuse("scenarios", "must not be empty");
   std::set<std::string> names;
   for (std::size_t s = 0; s < scenarios.size(); ++s) {
     const Scenario& sc = scenarios[s];
