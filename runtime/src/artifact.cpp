@@ -4,6 +4,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
 
 #include "artifact_validation.hpp"
 #include "boomgov/runtime/content_hash.hpp"
@@ -433,12 +434,13 @@ bool parse_artifact(const std::string& text_in, const std::string& path, Artifac
       return false;
     }
     if (!check_signature(signature, payload, trusted_key, path, error)) return false;
-    out = from_json(j);
-    out.schema_version = version;
-    if (const auto problem = validate_artifact(out)) {
+    Artifact parsed = from_json(j);
+    parsed.schema_version = version;
+    if (const auto problem = validate_artifact(parsed)) {
       error = path + ": " + problem->field + ": " + problem->problem;
       return false;
     }
+    out = std::move(parsed);  // `out` is left as it was on any refusal
   } catch (const ReadError& e) {
     error = path + ": " + e.field + ": " + e.problem;
     return false;
