@@ -2,10 +2,17 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
 # The randomised safety campaign (docs/robustness.md), a library so that tests can run one.
-add_library(boomgov_campaign STATIC campaign/src/campaign.cpp)
+add_library(boomgov_campaign STATIC campaign/src/campaign.cpp campaign/src/campaign_shards.cpp campaign/src/confidence.cpp)
 add_library(boomgov::campaign ALIAS boomgov_campaign)
 target_include_directories(boomgov_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/campaign/include)
 target_link_libraries(boomgov_campaign PUBLIC boomgov::compiler boomgov::runtime Threads::Threads PRIVATE boomgov_warnings)
+# Campaigns over MPI ranks where MPI is installed (tools/deps installs OpenMPI).
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  add_library(boomgov_campaign_mpi STATIC campaign/src/campaign_mpi.cpp)
+  add_library(boomgov::campaign_mpi ALIAS boomgov_campaign_mpi)
+  target_link_libraries(boomgov_campaign_mpi PUBLIC boomgov::campaign PRIVATE MPI::MPI_CXX boomgov_warnings)
+endif()
 
 add_executable(boomgov
   boomgov/main.cpp
@@ -21,3 +28,7 @@ add_executable(boomgov
 )
 target_link_libraries(boomgov PRIVATE boomgov::compiler boomgov::runtime boomgov::report boomgov::planner boomgov::verify
   boomgov::campaign CLI11::CLI11 boomgov_warnings)
+if(MPI_CXX_FOUND)
+  target_link_libraries(boomgov PRIVATE boomgov::campaign_mpi)
+  target_compile_definitions(boomgov PRIVATE BOOMGOV_HAVE_MPI=1)
+endif()

@@ -1,10 +1,17 @@
 // boomgov campaign: the randomised safety campaign of docs/robustness.md.
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <sstream>
 
 #include "boomgov/campaign/campaign.hpp"
+#include "boomgov/campaign/campaign_shards.hpp"
+#ifdef BOOMGOV_HAVE_MPI
+#include "boomgov/campaign/campaign_mpi.hpp"
+#endif
 #include "boomgov/compiler/site_loader.hpp"
 #include "commands.hpp"
 #include "output_directory.hpp"
@@ -18,8 +25,28 @@ struct CampaignOptions {
   std::vector<double> mass_scale{1.0, 1.0}, rope_scale{1.0, 1.0};
   double noise_angle_deg = 0.0, noise_rate_deg = 0.0, tighten_noise_deg = 0.0;
   std::string output = "out/campaign";
+  std::string shard;  // "K/N"
+  bool mpi = false;
   bool quiet = false;
 };
+
+// "K/N" with 0 <= K < N.
+void parse_shard(const std::string& text, campaign::CampaignSettings& s) {
+  int k = -1, n = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || n > 100000 || k < 0 || k >= n)
+    throw InputError("--shard: expected K/N with 0 <= K < N <= 100000, got '" + text + "'");
+  s.shard_index = k, s.shard_count = n;
+}
+
+void write_campaign(const std::string& output, const campaign::CampaignResult& result, bool with_shard) {
+  std::vector<std::pair<std::string, std::string>> files = {{"maneuvers.csv", campaign::campaign_csv(result)},
+                                                            {"summary.json", campaign::campaign_json(result)}};
+  if (with_shard) files.emplace_back("shard.json", campaign::shard_json(result));
+  write_files(output, files);
+  std::cout << campaign::campaign_table(result);
+  std::cout << "  wrote " << output << "/{maneuvers.csv, summary.json" << (with_shard ? ", shard.json" : "") << "}\n";
+}
 
 void run(CampaignOptions options) {
   constexpr double deg = std::numbers::pi / 180.0;
@@ -43,15 +70,55 @@ void run(CampaignOptions options) {
       throw InputError(std::string("--tighten-wind/--tighten-noise: ") + e.what());
     }
   }
+  if (!options.shard.empty()) parse_shard(options.shard, s);
+  if (options.mpi && !options.shard.empty()) throw InputError("--mpi and --shard: the ranks are the shards, give one of them");
   const bool quiet = options.quiet;
-  const campaign::CampaignResult result = campaign::run_campaign(s, [quiet](int done, int total, int violations) {
+  const campaign::CampaignProgress progress = [quiet](int done, int total, int violations) {
     if (!quiet) std::cerr << "\r  sites " << done << "/" << total << ", maneuvers with a violation: " << violations << std::flush;
-  });
+  };
+  if (options.mpi) {
+#ifdef BOOMGOV_HAVE_MPI
+    const campaign::MpiCampaign mpi = campaign::run_campaign_mpi(s, progress);
+    if (!mpi.root) return;  // rank 0 writes
+    if (!quiet) std::cerr << "\n";
+    std::cout << "  MPI: " << mpi.ranks << (mpi.ranks == 1 ? " rank" : " ranks") << ", each a shard of the sites\n";
+    write_campaign(options.output, mpi.result, false);
+    return;
+#else
+    throw InputError("--mpi: this boomgov was built without MPI (install libopenmpi-dev and rebuild)");
+#endif
+  }
+  const campaign::CampaignResult result = campaign::run_campaign(s, progress);
   if (!quiet) std::cerr << "\n";
-  write_files(options.output, {{"maneuvers.csv", campaign::campaign_csv(result)},
-                               {"summary.json", campaign::campaign_json(result)}});
-  std::cout << campaign::campaign_table(result);
-  std::cout << "  wrote " << options.output << "/{maneuvers.csv, summary.json}\n";
+  write_campaign(options.output, result, s.shard_count > 1);
+}
+
+struct MergeOptions {
+  std::vector<std::string> directories;
+  std::string output;
+};
+
+void merge(const MergeOptions& options) {
+  std::vector<campaign::CampaignResult> shards;
+  for (const std::string& directory : options.directories) {
+    const std::string path = directory + "/shard.json";
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path + ": cannot read it (a directory written by boomgov campaign --shard K/N?)");
+    std::ostringstream text;
+    text << in.rdbuf();
+    try {
+      shards.push_back(campaign::parse_shard_json(text.str()));
+    } catch (const std::exception& e) {
+      throw InputError(path + ": " + e.what());
+    }
+  }
+  campaign::CampaignResult merged;
+  try {
+    merged = campaign::merge_shards(shards);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("campaign merge: ") + e.what());
+  }
+  write_campaign(options.output, merged, false);
 }
 
 }  // namespace
@@ -75,9 +142,19 @@ void add_campaign_command(CLI::App& app) {
   cmd->add_option("--noise-rate", o->noise_rate_deg, "Measured rate noise bound (uniform) [deg/s]")->check(CLI::Range(0.0, 100.0))->capture_default_str();
   cmd->add_option("--tighten-wind", s.tighten_force, "Tighten the constraints for a wind bound (mean + gust) [N]")->check(CLI::Range(0.0, 1e3))->capture_default_str();
   cmd->add_option("--tighten-noise", o->tighten_noise_deg, "Tighten the constraints for an angle noise bound [deg]")->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  cmd->add_option("--shard", o->shard, "Run only shard K of N (sites i with i mod N = K); merge with 'campaign merge'");
+  cmd->add_flag("--mpi", o->mpi, "Spread the sites over the MPI ranks (mpirun -n N boomgov campaign --mpi ...); rank 0 writes");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
   cmd->add_option("-o,--output", o->output, "Output directory")->capture_default_str();
-  cmd->callback([o] { run(*o); });
+
+  auto m = std::make_shared<MergeOptions>();
+  CLI::App* merge_cmd = cmd->add_subcommand("merge", "Merge the outputs of 'campaign --shard K/N' runs into the unsharded campaign's files");
+  merge_cmd->add_option("directories", m->directories, "The shards' output directories, one per shard")->required();
+  merge_cmd->add_option("-o,--output", m->output, "Output directory")->required();
+  merge_cmd->callback([m] { merge(*m); });
+  cmd->callback([o, merge_cmd] {
+    if (!merge_cmd->parsed()) run(*o);
+  });
 }
 
 }  // namespace boomgov::cli

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "boomgov/campaign/confidence.hpp"
 #include "boomgov/compiler/compile_site.hpp"
 #include "boomgov/compiler/site_setup.hpp"
 #include "boomgov/compiler/swing_margin.hpp"
@@ -222,6 +223,21 @@ std::string fixed(double v, int digits) {
   return buffer;
 }
 
+// "0 violations in 240 maneuvers run: rate < 1.24e-02 at 95 % ...": what the campaign shows.
+std::string confidence_statement(const CampaignTotals& t) {
+  char buffer[200];
+  if (t.with_violation == 0 && t.ran >= 100)  // the rule of three holds for large n only
+    std::snprintf(buffer, sizeof buffer, "0 violations in %d maneuvers run: violation rate < %.2e at 95 %% (exact binomial; 3/n = %.2e)",
+                  t.ran, t.violation_rate_bound_95, 3.0 / t.ran);
+  else if (t.with_violation == 0)
+    std::snprintf(buffer, sizeof buffer, "0 violations in %d maneuvers run: violation rate < %.2e at 95 %% (exact binomial)",
+                  t.ran, t.violation_rate_bound_95);
+  else
+    std::snprintf(buffer, sizeof buffer, "%d maneuvers with a violation in %d run: violation rate < %.2e at 95 %% (exact binomial)",
+                  t.with_violation, t.ran, t.violation_rate_bound_95);
+  return buffer;
+}
+
 }  // namespace
 
 Tightening tighten_for(const Site& site, double force_bound, double noise_angle_bound) {
@@ -312,22 +328,27 @@ CampaignResult run_campaign(const CampaignSettings& settings, const CampaignProg
   result.settings = settings;
   if (settings.tighten_force > 0.0 || settings.tighten_noise > 0.0)
     result.tightening = tighten_for(random_site(settings.seed, 1, 1), settings.tighten_force, settings.tighten_noise);
-  std::vector<SiteOutcome> outcomes(static_cast<std::size_t>(std::max(0, settings.sites)));
+  if (settings.shard_count < 1 || settings.shard_index < 0 || settings.shard_index >= settings.shard_count)
+    throw std::invalid_argument("shard " + std::to_string(settings.shard_index) + " of " + std::to_string(settings.shard_count));
+  std::vector<int> mine;  // this shard's sites, in campaign order
+  for (int i = settings.shard_index; i < settings.sites; i += settings.shard_count) mine.push_back(i);
+  const int count = static_cast<int>(mine.size());
+  std::vector<SiteOutcome> outcomes(mine.size());
   std::atomic<int> next{0};
   std::mutex mutex;
   int done = 0, violations = 0;
   auto worker = [&] {
-    for (int i = next++; i < settings.sites; i = next++) {
-      SiteOutcome o = run_site(settings, settings.first_site + i);
+    for (int k = next++; k < count; k = next++) {
+      SiteOutcome o = run_site(settings, settings.first_site + mine[static_cast<std::size_t>(k)]);
       const std::lock_guard lock(mutex);
       for (const ManeuverRecord& m : o.records) violations += m.violations > 0;
-      outcomes[static_cast<std::size_t>(i)] = std::move(o);
+      outcomes[static_cast<std::size_t>(k)] = std::move(o);
       ++done;
-      if (progress) progress(done, settings.sites, violations);
+      if (progress) progress(done, count, violations);
     }
   };
   int threads = settings.threads > 0 ? settings.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::min(threads, std::max(1, settings.sites));
+  threads = std::min(threads, std::max(1, count));
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
@@ -374,6 +395,7 @@ CampaignTotals totals(const CampaignResult& result) {
     std::nth_element(times.begin(), times.begin() + static_cast<long>(times.size() / 2), times.end());
     t.median_time_to_goal = times[times.size() / 2];
   }
+  t.violation_rate_bound_95 = binomial_upper_bound(t.with_violation, t.ran);
   if (t.compared > 0) {
     t.mean_time_to_goal_both = both / t.compared;
     t.mean_time_to_goal_untightened = both_untightened / t.compared;
@@ -408,6 +430,7 @@ std::string campaign_json(const CampaignResult& result) {
   const CampaignTotals t = totals(result);
   nlohmann::json j;
   j["format"] = "boomgov-campaign/1";
+  if (s.shard_count > 1) j["shard"] = {{"index", s.shard_index}, {"count", s.shard_count}};
   j["settings"] = {{"seed", s.seed}, {"sites", s.sites}, {"first_site", s.first_site}, {"maneuvers_per_site", s.maneuvers_per_site},
                    {"boxes", {s.min_boxes, s.max_boxes}}, {"duration_s", s.duration},
                    {"pitch_rad", {s.pitch_min, s.pitch_max}},
@@ -427,6 +450,9 @@ std::string campaign_json(const CampaignResult& result) {
   j["maneuvers_with_violation"] = t.with_violation;
   j["violation_events"] = t.violation_events;
   j["violation_rate"] = t.maneuvers > 0 ? static_cast<double>(t.with_violation) / t.maneuvers : 0.0;
+  j["violation_rate_bound"] = {{"confidence", 0.95}, {"upper", t.violation_rate_bound_95}, {"trials", t.ran},
+                               {"method", "exact binomial (Clopper-Pearson), one-sided"},
+                               {"statement", confidence_statement(t)}};
   j["worst"] = {{"swing_rad", t.worst_swing}, {"pitch_rad", t.worst_pitch},
                 {"obstacle_m", t.worst_obstacle}, {"ground_m", t.worst_ground}};
   j["time_to_goal_s"] = {{"mean", t.mean_time_to_goal}, {"median", t.median_time_to_goal}};
@@ -460,7 +486,8 @@ std::string campaign_table(const CampaignResult& result) {
   if (t.with_violation > 0)
     out << ", worst swing " << fixed(t.worst_swing / kDeg, 3) << " deg, pitch " << fixed(t.worst_pitch / kDeg, 3)
         << " deg, obstacle " << fixed(t.worst_obstacle * 1000.0, 1) << " mm, ground " << fixed(t.worst_ground * 1000.0, 1) << " mm";
-  out << "\n  time to goal: mean " << fixed(t.mean_time_to_goal, 2) << " s, median " << fixed(t.median_time_to_goal, 2) << " s\n";
+  out << "\n  " << confidence_statement(t) << "\n";
+  out << "  time to goal: mean " << fixed(t.mean_time_to_goal, 2) << " s, median " << fixed(t.median_time_to_goal, 2) << " s\n";
   if (result.settings.tighten_force > 0.0 || result.settings.tighten_noise > 0.0)
     out << "  tightened by: swing " << fixed(result.tightening.swing_angle / kDeg, 3) << " deg, load radius +"
         << fixed(result.tightening.load_radius * 1000.0, 1) << " mm, pitch " << fixed(result.tightening.pitch / kDeg, 3)

@@ -20,6 +20,9 @@ struct CampaignSettings {
   int first_site = 0;              // runs sites first_site .. first_site + sites - 1 (to replay one)
   int maneuvers_per_site = 10;
   int threads = 0;                 // 0: one per core
+  // Runs only the sites i (0 <= i < sites) with i mod shard_count == shard_index
+  // (campaign_shards.hpp): shards of one campaign merge into the unsharded result.
+  int shard_index = 0, shard_count = 1;
   int min_boxes = 1, max_boxes = 8;
   double duration = 60.0;          // per maneuver at most [s]; a run ends once the goal is reached
   double pitch_min = 0.2617993877991494, pitch_max = 1.4835298641951802;  // starts and goals: 15..85 deg
@@ -94,6 +97,8 @@ struct CampaignTotals {
   int maneuvers = 0, ran = 0, reached = 0, stalled = 0, plant_failed = 0, with_violation = 0, violation_events = 0;
   double worst_swing = 0, worst_pitch = 0, worst_obstacle = 0, worst_ground = 0;
   double mean_time_to_goal = 0, median_time_to_goal = 0;
+  // Exact binomial bound on the rate of maneuvers with a violation, over the maneuvers that ran.
+  double violation_rate_bound_95 = 1.0;
   // Tightening comparison over maneuvers reached both ways.
   int compared = 0, untightened_with_violation = 0;
   double mean_time_to_goal_untightened = 0, mean_time_to_goal_both = 0;

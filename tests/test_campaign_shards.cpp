@@ -1,0 +1,216 @@
+// Campaigns beyond one process (docs/robustness.md "Sharded and MPI campaigns"): one seed gives
+// the same maneuvers whether it runs whole, on 2 threads, as 3 shards merged, or over 3 MPI
+// ranks; the merge refuses shards that are not one campaign; the confidence bound is the exact
+// binomial one.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include "boomgov/campaign/campaign_shards.hpp"
+#include "boomgov/campaign/confidence.hpp"
+#include "cli_runner.hpp"
+
+namespace boomgov::campaign {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::boomgov;
+using testing::read;
+using testing::Result;
+
+CampaignSettings small_campaign() {
+  CampaignSettings s;
+  s.seed = 11;
+  s.sites = 5;
+  s.maneuvers_per_site = 2;
+  s.duration = 15.0;
+  s.wind = 0.3;
+  s.gust = 0.1;
+  s.threads = 1;
+  return s;
+}
+
+// summary.json without the wall-clock time, which no two runs share.
+nlohmann::json figures(const CampaignResult& r) {
+  nlohmann::json j = nlohmann::json::parse(campaign_json(r));
+  j.erase("seconds");
+  return j;
+}
+
+TEST(CampaignShards, OneShardThreeShardsMergedAndTwoThreadsGiveTheSameManeuvers) {
+  const CampaignSettings whole = small_campaign();
+  const CampaignResult one = run_campaign(whole);
+  ASSERT_GT(one.maneuvers.size(), 4u);
+
+  CampaignSettings threaded = whole;
+  threaded.threads = 2;
+  EXPECT_EQ(campaign_csv(run_campaign(threaded)), campaign_csv(one));
+
+  std::vector<CampaignResult> shards;
+  for (int k : {2, 0, 1}) {  // any order
+    CampaignSettings s = whole;
+    s.shard_index = k;
+    s.shard_count = 3;
+    const CampaignResult shard = run_campaign(s);
+    for (const ManeuverRecord& m : shard.maneuvers) EXPECT_EQ(m.site % 3, k);
+    shards.push_back(parse_shard_json(shard_json(shard)));  // through the file format
+  }
+  const CampaignResult merged = merge_shards(shards);
+  EXPECT_EQ(campaign_csv(merged), campaign_csv(one));
+  EXPECT_EQ(figures(merged), figures(one));
+  EXPECT_EQ(campaign_table(merged).substr(campaign_table(merged).find('\n')),
+            campaign_table(one).substr(campaign_table(one).find('\n')));  // all but the line with the time
+}
+
+TEST(CampaignShards, TheShardFileIsLossless) {
+  CampaignSettings s = small_campaign();
+  s.sites = 2;
+  s.shard_index = 1;
+  s.shard_count = 2;
+  const CampaignResult r = run_campaign(s);
+  const std::string text = shard_json(r);
+  const CampaignResult back = parse_shard_json(text);
+  EXPECT_EQ(shard_json(back), text);
+  ASSERT_EQ(back.maneuvers.size(), r.maneuvers.size());
+  for (std::size_t i = 0; i < r.maneuvers.size(); ++i) {
+    EXPECT_EQ(back.maneuvers[i].peak_swing, r.maneuvers[i].peak_swing);  // bit for bit
+    EXPECT_EQ(back.maneuvers[i].seed, r.maneuvers[i].seed);
+  }
+  EXPECT_THROW(parse_shard_json("{}"), std::invalid_argument);
+  EXPECT_THROW(parse_shard_json("not json"), std::invalid_argument);
+  nlohmann::json j = nlohmann::json::parse(text);
+  j["maneuvers"][0].erase("peak_swing");
+  try {
+    parse_shard_json(j.dump());
+    ADD_FAILURE() << "a row without peak_swing was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("peak_swing"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CampaignShards, MergeRefusesWhatIsNotOneCampaign) {
+  CampaignSettings s = small_campaign();
+  s.sites = 2;
+  s.maneuvers_per_site = 1;
+  s.shard_count = 2;
+  s.shard_index = 0;
+  const CampaignResult a = run_campaign(s);
+  s.shard_index = 1;
+  const CampaignResult b = run_campaign(s);
+  EXPECT_NO_THROW(merge_shards({a, b}));
+  EXPECT_THROW(merge_shards({a}), std::invalid_argument);     // shard 1 missing
+  EXPECT_THROW(merge_shards({a, a}), std::invalid_argument);  // shard 0 twice
+  CampaignResult other = b;
+  other.settings.seed = 12;
+  EXPECT_THROW(merge_shards({a, other}), std::invalid_argument);  // another campaign
+  other = b;
+  other.settings.shard_count = 3;
+  EXPECT_THROW(merge_shards({a, other}), std::invalid_argument);
+  EXPECT_THROW(merge_shards({}), std::invalid_argument);
+  CampaignSettings bad = s;
+  bad.shard_index = 2;
+  EXPECT_THROW(run_campaign(bad), std::invalid_argument);
+}
+
+// P(X <= k; n, p) by direct summation, independent of the implementation's log-space sum.
+double cdf(int k, int n, double p) {
+  double sum = 0.0, term = std::pow(1.0 - p, n);  // i = 0
+  for (int i = 0; i <= k; ++i) {
+    sum += term;
+    term *= (n - i) / static_cast<double>(i + 1) * p / (1.0 - p);
+  }
+  return sum;
+}
+
+TEST(Confidence, ExactBinomialUpperBound) {
+  // No failure: 1 - 0.05^(1/n), which the rule of three approximates by 3/n.
+  EXPECT_NEAR(binomial_upper_bound(0, 10), 1.0 - std::pow(0.05, 0.1), 1e-15);
+  EXPECT_NEAR(binomial_upper_bound(0, 3'000'000) * 3'000'000, 2.9957, 1e-4);
+  EXPECT_LT(binomial_upper_bound(0, 100000), 3.0 / 100000);
+  // Clopper-Pearson one-sided 95 % (two-sided 90 %) for 1 in 10 and 5 in 100: 0.3942, 0.1023.
+  EXPECT_NEAR(binomial_upper_bound(1, 10), 0.3942, 1e-4);
+  EXPECT_NEAR(binomial_upper_bound(5, 100), 0.1023, 1e-4);
+  for (const auto& [k, n] : {std::pair{1, 10}, {3, 40}, {5, 100}, {20, 1000}})
+    EXPECT_NEAR(cdf(k, n, binomial_upper_bound(k, n)), 0.05, 1e-9) << k << " in " << n;
+  EXPECT_EQ(binomial_upper_bound(0, 0), 1.0);
+  EXPECT_EQ(binomial_upper_bound(7, 7), 1.0);
+  EXPECT_LT(binomial_upper_bound(1, 10, 0.9), binomial_upper_bound(1, 10, 0.99));
+}
+
+class CampaignCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("boomgov_shards_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+constexpr const char* kCampaign = "campaign --seed 4 --sites 4 --maneuvers-per-site 2 --duration 15 -q";
+
+TEST_F(CampaignCli, ShardsMergedWriteTheUnshardedFiles) {
+  Result whole = boomgov(std::string(kCampaign) + " --threads 1 -o " + (dir_ / "whole").string());
+  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+  EXPECT_NE(whole.output.find("violation rate < "), std::string::npos) << whole.output;
+  EXPECT_FALSE(fs::exists(dir_ / "whole" / "shard.json"));
+  std::string shards;
+  for (int k = 0; k < 3; ++k) {
+    const fs::path out = dir_ / ("s" + std::to_string(k));
+    const Result r = boomgov(std::string(kCampaign) + " --threads 1 --shard " + std::to_string(k) + "/3 -o " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(fs::exists(out / "shard.json"));
+    shards += " " + out.string();
+  }
+  const Result merged = boomgov("campaign merge" + shards + " -o " + (dir_ / "merged").string());
+  ASSERT_EQ(merged.exit_code, 0) << merged.output;
+  EXPECT_EQ(read(dir_ / "merged" / "maneuvers.csv"), read(dir_ / "whole" / "maneuvers.csv"));
+  nlohmann::json a = nlohmann::json::parse(read(dir_ / "merged" / "summary.json"));
+  nlohmann::json b = nlohmann::json::parse(read(dir_ / "whole" / "summary.json"));
+  a.erase("seconds"), b.erase("seconds");
+  EXPECT_EQ(a, b);
+
+  // Refused, with one line: a missing shard, a bad --shard, a directory without shard.json.
+  Result r = boomgov("campaign merge " + (dir_ / "s0").string() + " " + (dir_ / "s1").string() + " -o " + (dir_ / "bad").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("shard 2 of 3 is missing"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
+  r = boomgov(std::string(kCampaign) + " --shard 3/3 -o " + (dir_ / "bad").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--shard"), std::string::npos) << r.output;
+  r = boomgov("campaign merge " + (dir_ / "whole").string() + " -o " + (dir_ / "bad").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("shard.json"), std::string::npos) << r.output;
+}
+
+#ifdef BOOMGOV_MPIRUN
+TEST_F(CampaignCli, ThreeMpiRanksWriteTheUnshardedFiles) {
+  Result whole = boomgov(std::string(kCampaign) + " --threads 1 -o " + (dir_ / "whole").string());
+  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+  // Root may run mpirun only when told so; 3 ranks on a 2-core machine need --oversubscribe.
+  // Under ASan, LeakSanitizer would report OpenMPI's own allocations that live until exit.
+  const std::string command = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ASAN_OPTIONS=\"$ASAN_OPTIONS:detect_leaks=0\" " +
+                              std::string(BOOMGOV_MPIRUN) + " --oversubscribe -n 3 " + BOOMGOV_CLI + " " + kCampaign +
+                              " --threads 1 --mpi -o " + (dir_ / "mpi").string() + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string output;
+  char buffer[4096];
+  while (fgets(buffer, sizeof buffer, pipe)) output += buffer;
+  const int status = pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << output;
+  EXPECT_NE(output.find("MPI: 3 ranks"), std::string::npos) << output;
+  EXPECT_EQ(read(dir_ / "mpi" / "maneuvers.csv"), read(dir_ / "whole" / "maneuvers.csv"));
+  nlohmann::json a = nlohmann::json::parse(read(dir_ / "mpi" / "summary.json"));
+  nlohmann::json b = nlohmann::json::parse(read(dir_ / "whole" / "summary.json"));
+  a.erase("seconds"), b.erase("seconds");
+  EXPECT_EQ(a, b);
+}
+#endif
+
+}  // namespace
+}  // namespace boomgov::campaign

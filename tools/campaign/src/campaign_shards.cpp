@@ -1,0 +1,169 @@
+#include "boomgov/campaign/campaign_shards.hpp"
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace boomgov::campaign {
+namespace {
+
+using nlohmann::json;
+
+// Every field of the settings but the shard: shards of one campaign agree on all of these.
+json settings_json(const CampaignSettings& s) {
+  return {{"seed", s.seed}, {"sites", s.sites}, {"first_site", s.first_site}, {"maneuvers_per_site", s.maneuvers_per_site},
+          {"threads", s.threads}, {"min_boxes", s.min_boxes}, {"max_boxes", s.max_boxes}, {"duration", s.duration},
+          {"pitch_min", s.pitch_min}, {"pitch_max", s.pitch_max}, {"mass_scale_min", s.mass_scale_min},
+          {"mass_scale_max", s.mass_scale_max}, {"rope_scale_min", s.rope_scale_min}, {"rope_scale_max", s.rope_scale_max},
+          {"wind", s.wind}, {"gust", s.gust}, {"noise_angle", s.noise_angle}, {"noise_rate", s.noise_rate},
+          {"tighten_force", s.tighten_force}, {"tighten_noise", s.tighten_noise}};
+}
+
+// Threads change nothing in the rows (tests/test_campaign.cpp), so shards may differ in them.
+json comparable(const CampaignSettings& s) {
+  json j = settings_json(s);
+  j.erase("threads");
+  return j;
+}
+
+template <typename T>
+T field(const json& j, const char* name, const char* where) {
+  if (!j.is_object() || !j.contains(name)) throw std::invalid_argument(std::string(where) + "." + name + ": missing");
+  try {
+    return j.at(name).get<T>();
+  } catch (const json::exception&) {
+    throw std::invalid_argument(std::string(where) + "." + name + ": not the expected type");
+  }
+}
+
+CampaignSettings parse_settings(const json& j) {
+  CampaignSettings s;
+  const char* w = "settings";
+  s.seed = field<std::uint64_t>(j, "seed", w);
+  s.sites = field<int>(j, "sites", w);
+  s.first_site = field<int>(j, "first_site", w);
+  s.maneuvers_per_site = field<int>(j, "maneuvers_per_site", w);
+  s.threads = field<int>(j, "threads", w);
+  s.min_boxes = field<int>(j, "min_boxes", w);
+  s.max_boxes = field<int>(j, "max_boxes", w);
+  s.duration = field<double>(j, "duration", w);
+  s.pitch_min = field<double>(j, "pitch_min", w);
+  s.pitch_max = field<double>(j, "pitch_max", w);
+  s.mass_scale_min = field<double>(j, "mass_scale_min", w);
+  s.mass_scale_max = field<double>(j, "mass_scale_max", w);
+  s.rope_scale_min = field<double>(j, "rope_scale_min", w);
+  s.rope_scale_max = field<double>(j, "rope_scale_max", w);
+  s.wind = field<double>(j, "wind", w);
+  s.gust = field<double>(j, "gust", w);
+  s.noise_angle = field<double>(j, "noise_angle", w);
+  s.noise_rate = field<double>(j, "noise_rate", w);
+  s.tighten_force = field<double>(j, "tighten_force", w);
+  s.tighten_noise = field<double>(j, "tighten_noise", w);
+  return s;
+}
+
+// One list of a record's fields, read and written alike.
+template <typename Record, typename Visit>
+void each_field(Record& m, Visit&& visit) {
+  visit("site", m.site), visit("maneuver", m.maneuver), visit("boxes", m.boxes), visit("seed", m.seed);
+  visit("start_pitch", m.start_pitch), visit("start_yaw", m.start_yaw), visit("goal_pitch", m.goal_pitch);
+  visit("goal_yaw", m.goal_yaw), visit("mass_scale", m.mass_scale), visit("rope_scale", m.rope_scale);
+  visit("wind", m.wind), visit("gust", m.gust), visit("wind_direction", m.wind_direction), visit("ran", m.ran);
+  visit("reached", m.reached), visit("time_to_goal", m.time_to_goal), visit("time_to_settled", m.time_to_settled);
+  visit("stalled", m.stalled), visit("stalled_at", m.stalled_at), visit("stalled_pitch", m.stalled_pitch);
+  visit("stalled_yaw", m.stalled_yaw), visit("stalled_constraint", m.stalled_constraint);
+  visit("plant_failed", m.plant_failed), visit("violations", m.violations), visit("violation_kinds", m.violation_kinds);
+  visit("worst_swing", m.worst_swing), visit("worst_pitch", m.worst_pitch), visit("worst_obstacle", m.worst_obstacle);
+  visit("worst_ground", m.worst_ground), visit("min_clearance", m.min_clearance), visit("peak_swing", m.peak_swing);
+  visit("compared", m.compared), visit("reached_untightened", m.reached_untightened);
+  visit("time_to_goal_untightened", m.time_to_goal_untightened), visit("violations_untightened", m.violations_untightened);
+}
+
+}  // namespace
+
+std::string shard_json(const CampaignResult& r) {
+  json j;
+  j["format"] = "boomgov-campaign-shard/1";
+  j["settings"] = settings_json(r.settings);
+  j["shard"] = {{"index", r.settings.shard_index}, {"count", r.settings.shard_count}};
+  j["sites_compiled"] = r.sites_compiled;
+  j["sites_rejected"] = r.sites_rejected;
+  j["compile_warnings"] = r.compile_warnings;
+  j["seconds"] = r.seconds;
+  j["tightening"] = {{"swing_angle", r.tightening.swing_angle}, {"load_radius", r.tightening.load_radius},
+                     {"pitch", r.tightening.pitch}};
+  json rows = json::array();
+  for (const ManeuverRecord& m : r.maneuvers) {
+    json row;
+    each_field(m, [&row](const char* name, const auto& value) { row[name] = value; });
+    rows.push_back(std::move(row));
+  }
+  j["maneuvers"] = std::move(rows);
+  return j.dump() + "\n";
+}
+
+CampaignResult parse_shard_json(const std::string& text) {
+  const json j = json::parse(text, nullptr, false);
+  if (j.is_discarded()) throw std::invalid_argument("not JSON");
+  if (!j.is_object() || j.value("format", std::string()) != "boomgov-campaign-shard/1")
+    throw std::invalid_argument("format: expected \"boomgov-campaign-shard/1\"");
+  CampaignResult r;
+  r.settings = parse_settings(j.contains("settings") ? j["settings"] : json());
+  r.settings.shard_index = field<int>(j.value("shard", json()), "index", "shard");
+  r.settings.shard_count = field<int>(j.value("shard", json()), "count", "shard");
+  if (r.settings.shard_count < 1 || r.settings.shard_index < 0 || r.settings.shard_index >= r.settings.shard_count)
+    throw std::invalid_argument("shard: index " + std::to_string(r.settings.shard_index) + " of " +
+                                std::to_string(r.settings.shard_count) + " shards");
+  r.sites_compiled = field<int>(j, "sites_compiled", "shard file");
+  r.sites_rejected = field<int>(j, "sites_rejected", "shard file");
+  r.compile_warnings = field<int>(j, "compile_warnings", "shard file");
+  r.seconds = field<double>(j, "seconds", "shard file");
+  const json tightening = j.value("tightening", json());
+  r.tightening.swing_angle = field<double>(tightening, "swing_angle", "tightening");
+  r.tightening.load_radius = field<double>(tightening, "load_radius", "tightening");
+  r.tightening.pitch = field<double>(tightening, "pitch", "tightening");
+  if (!j.contains("maneuvers") || !j["maneuvers"].is_array()) throw std::invalid_argument("maneuvers: missing");
+  for (const json& row : j["maneuvers"]) {
+    ManeuverRecord m;
+    each_field(m, [&row](const char* name, auto& value) { value = field<std::decay_t<decltype(value)>>(row, name, "maneuvers[]"); });
+    r.maneuvers.push_back(std::move(m));
+  }
+  return r;
+}
+
+CampaignResult merge_shards(const std::vector<CampaignResult>& shards) {
+  if (shards.empty()) throw std::invalid_argument("no shard to merge");
+  const int count = shards.front().settings.shard_count;
+  const json settings = comparable(shards.front().settings);
+  std::vector<int> seen(static_cast<std::size_t>(std::max(count, 0)), 0);
+  CampaignResult merged;
+  merged.settings = shards.front().settings;
+  merged.settings.shard_index = 0;
+  merged.settings.shard_count = 1;
+  merged.tightening = shards.front().tightening;
+  for (const CampaignResult& s : shards) {
+    const int index = s.settings.shard_index;
+    if (s.settings.shard_count != count)
+      throw std::invalid_argument("shard " + std::to_string(index) + " is one of " + std::to_string(s.settings.shard_count) +
+                                  " shards, another one of " + std::to_string(count));
+    if (comparable(s.settings) != settings)
+      throw std::invalid_argument("shard " + std::to_string(index) + " has other settings than shard " +
+                                  std::to_string(shards.front().settings.shard_index) + ": not one campaign");
+    if (index < 0 || index >= count || seen[static_cast<std::size_t>(index)]++ > 0)
+      throw std::invalid_argument("shard " + std::to_string(index) + " of " + std::to_string(count) + " given twice or out of range");
+    merged.sites_compiled += s.sites_compiled;
+    merged.sites_rejected += s.sites_rejected;
+    merged.compile_warnings += s.compile_warnings;
+    merged.seconds = std::max(merged.seconds, s.seconds);
+    merged.maneuvers.insert(merged.maneuvers.end(), s.maneuvers.begin(), s.maneuvers.end());
+  }
+  for (int i = 0; i < count; ++i)
+    if (seen[static_cast<std::size_t>(i)] == 0)
+      throw std::invalid_argument("shard " + std::to_string(i) + " of " + std::to_string(count) + " is missing");
+  std::stable_sort(merged.maneuvers.begin(), merged.maneuvers.end(), [](const ManeuverRecord& a, const ManeuverRecord& b) {
+    return a.site != b.site ? a.site < b.site : a.maneuver < b.maneuver;
+  });
+  return merged;
+}
+
+}  // namespace boomgov::campaign
