@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(boomgov VERSION 0.1.0 LANGUAGES CXX)
+project(boomgov VERSION 0.1.0 LANGUAGES CXX C)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -29,6 +29,11 @@ if(BOOMGOV_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+# Static libraries end up in the Python module (a shared object) too: position-independent.
+if(NOT BOOMGOV_SANITIZE AND NOT BOOMGOV_FUZZ)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 # One warning set for every target of the project.
 add_library(boomgov_warnings INTERFACE)
 target_compile_options(boomgov_warnings INTERFACE -Wall -Wextra -Wpedantic
@@ -43,6 +48,7 @@ add_subdirectory(compiler)    # offline: yaml-cpp, CGAL
 add_subdirectory(tools/planner) # OMPL comparison planner (offline)
 add_subdirectory(tools/verify) # trajectory replay against the real geometry (Cartesian)
 add_subdirectory(tools)       # the boomgov command
+add_subdirectory(tools/python) # the Python module (pybind11), when its packages are installed
 
 if(BOOMGOV_BUILD_TESTS)
   enable_testing()

@@ -17,3 +17,4 @@ add_library(boomgov::runtime ALIAS boomgov_runtime)
 target_include_directories(boomgov_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(boomgov_runtime PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE boomgov_warnings)
+add_subdirectory(c)          # boomgov::c, the C API

@@ -55,3 +55,20 @@ if(TARGET boomgov_campaign_mpi)
     target_compile_definitions(boomgov_test_campaign_shards PRIVATE BOOMGOV_MPIRUN="${BOOMGOV_MPIEXEC}")
   endif()
 endif()
+
+# The C API, compiled as C99 (runtime/c): against the paper's artifact, compiled by the CLI first.
+add_executable(boomgov_test_c_api test_c_api.c)
+set_target_properties(boomgov_test_c_api PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF LINKER_LANGUAGE CXX)
+target_compile_options(boomgov_test_c_api PRIVATE -Wall -Wextra -Wpedantic $<$<BOOL:${BOOMGOV_WERROR}>:-Werror>)
+target_link_libraries(boomgov_test_c_api PRIVATE boomgov::c boomgov::runtime m)
+add_test(NAME CApi.PaperArtifactSetup COMMAND boomgov compile ${PROJECT_SOURCE_DIR}/sites/mason_wall.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/c_api/mason_wall.artifact.json)
+set_tests_properties(CApi.PaperArtifactSetup PROPERTIES FIXTURES_SETUP c_api_artifact)
+add_test(NAME CApi.GovernsThroughTheCInterface COMMAND boomgov_test_c_api ${CMAKE_CURRENT_BINARY_DIR}/c_api/mason_wall.artifact.json)
+set_tests_properties(CApi.GovernsThroughTheCInterface PROPERTIES FIXTURES_REQUIRED c_api_artifact)
+
+# The Python module's tests (tests/python), with Debian's python3 and pytest.
+if(TARGET boomgov_python)
+  add_test(NAME Python.pytest COMMAND ${BOOMGOV_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.pytest PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${BOOMGOV_PYTHON_DIR};BOOMGOV_CLI=$<TARGET_FILE:boomgov>;BOOMGOV_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+endif()

@@ -41,6 +41,21 @@ void BM_GovernorStepWithPrediction(benchmark::State& state) {
 }
 BENCHMARK(BM_GovernorStepWithPrediction);
 
+// reset + step as one timed pair, without PauseTiming (which costs about a microsecond itself):
+// the C++ side of tools/bench/bench_python.py, which times the same pair through Python.
+void BM_GovernorResetAndStep(benchmark::State& state) {
+  const Artifact& a = paper_artifact();
+  ExplicitReferenceGovernor erg(a, a.controller(), CraneModel{a.crane, a.design_kinematics});
+  const std::vector<Sample>& samples = paper_samples();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Sample& s = samples[i++ % samples.size()];
+    benchmark::DoNotOptimize(erg.reset(s.x, s.v));
+    benchmark::DoNotOptimize(erg.step(s.x, s.r));
+  }
+}
+BENCHMARK(BM_GovernorResetAndStep);
+
 void BM_PaperScenarioGoverned(benchmark::State& state) {
   const Artifact& a = paper_artifact();
   const Controller controller = a.controller();

@@ -1,6 +1,7 @@
 #include "boomgov/report/run_report.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -38,10 +39,13 @@ std::string trajectory_csv(const SimulationResult& result) {
       "applied_theta3,applied_theta4,requested_theta3,requested_theta4,load_x,load_y,load_z,"
       "governor_status,safety_margin,limiting_constraint\n";
   out.reserve(result.samples.size() * 300);
+  // Shortest text that reads back as the same double: a replay (verify, Python, a reader of
+  // the file) sees the run's values exactly.
   char buf[64];
   auto add = [&](double v) {
-    std::snprintf(buf, sizeof buf, "%.9g,", v);
-    out += buf;
+    const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf - 1, v);
+    *r.ptr = ',';
+    out.append(buf, static_cast<std::size_t>(r.ptr + 1 - buf));
   };
   for (const TrajectorySample& s : result.samples) {
     add(s.time);

@@ -1,0 +1,178 @@
+// The Python module `boomgov` (pybind11, docs/python.md): compile a site, load an artifact, step
+// the governor with numpy arrays, simulate a scenario into numpy arrays. Errors raise
+// boomgov.Error with the command line's one-line message.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <string>
+
+#include "boomgov/compiler/compile_site.hpp"
+#include "boomgov/compiler/site_loader.hpp"
+#include "boomgov/runtime/artifact.hpp"
+#include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "boomgov/runtime/simulator.hpp"
+
+namespace py = pybind11;
+
+namespace boomgov::python {
+namespace {
+
+// A compiled site and what compiling it said.
+struct PyArtifact {
+  Artifact artifact;
+  std::vector<std::string> warnings;
+};
+
+std::shared_ptr<PyArtifact> compile_file(const std::string& path) {
+  auto out = std::make_shared<PyArtifact>();
+  const Site site = load_site(path);  // InputError: FILE:LINE: FIELD: problem
+  CompileReport report;
+  out->artifact = compile_site(site, report);
+  out->warnings = report.warnings;
+  return out;
+}
+
+std::shared_ptr<PyArtifact> load_file(const std::string& path) {
+  auto out = std::make_shared<PyArtifact>();
+  std::string error;
+  if (!load_artifact(path, out->artifact, error)) throw InputError(error);
+  return out;
+}
+
+void save_file(const PyArtifact& a, const std::string& path) {
+  const std::string text = serialize_artifact(a.artifact);
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) throw InputError(path + ": cannot write the file");
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  if (std::fclose(f) != 0 || !ok) throw InputError(path + ": cannot write the file");
+}
+
+// The governor with the artifact it was built from kept alive beside it.
+class PyGovernor {
+ public:
+  explicit PyGovernor(std::shared_ptr<PyArtifact> a)
+      : artifact_(std::move(a)),
+        controller_(artifact_->artifact.controller()),
+        erg_(artifact_->artifact, controller_, CraneModel{artifact_->artifact.crane, artifact_->artifact.design_kinematics}) {}
+
+  py::tuple reset(const Vector8& x0, const Vector2& v0) { return result(erg_.reset(x0, v0)); }
+  py::tuple step(const Vector8& x, const Vector2& r) { return result(erg_.step(x, r)); }
+  Vector2 torque(const Vector8& x, const Vector2& v) const { return controller_.torque(x, v); }
+  std::string describe(int limiting) const { return erg_.describe(limiting); }
+
+ private:
+  static py::tuple result(const GovernorOutput& o) {
+    return py::make_tuple(o.applied, to_string(o.status), o.safety_margin, o.limiting_constraint);
+  }
+  std::shared_ptr<PyArtifact> artifact_;
+  Controller controller_;
+  ExplicitReferenceGovernor erg_;
+};
+
+// boomgov run's simulation (tools/boomgov/command_run.cpp), as numpy arrays.
+py::dict simulate_scenario(const PyArtifact& a, const std::string& scenario_name, const std::string& governor,
+                           const std::string& plant_kinematics) {
+  const Artifact& artifact = a.artifact;
+  const Scenario* scenario = artifact.find_scenario(scenario_name);
+  if (!scenario) throw InputError("scenario '" + scenario_name + "': not in the artifact");
+  if (governor != "erg" && governor != "none") throw InputError("governor '" + governor + "': expected 'erg' or 'none'");
+  if (plant_kinematics != "exact" && plant_kinematics != "paper")
+    throw InputError("plant '" + plant_kinematics + "': expected 'exact' or 'paper'");
+  const Controller controller = artifact.controller();
+  const CraneModel plant{artifact.crane, plant_kinematics == "paper" ? PlantModel::paper : PlantModel::exact};
+  std::unique_ptr<ExplicitReferenceGovernor> erg;
+  if (governor == "erg") erg = std::make_unique<ExplicitReferenceGovernor>(artifact, controller, CraneModel{artifact.crane, artifact.design_kinematics});
+  SimulationResult r;
+  {
+    py::gil_scoped_release release;  // a 120 s scenario takes ~0.1 s
+    r = simulate(plant, controller, *scenario, artifact.limits, artifact.simulation, erg.get());
+  }
+  const auto n = static_cast<py::ssize_t>(r.samples.size());
+  py::array_t<double> t(n), margin(n);
+  py::array_t<double> x({n, py::ssize_t{8}}), u({n, py::ssize_t{2}}), v({n, py::ssize_t{2}}), req({n, py::ssize_t{2}}),
+      load({n, py::ssize_t{3}});
+  py::array_t<int> limiting(n);
+  py::list status;
+  auto T = t.mutable_unchecked<1>();
+  auto M = margin.mutable_unchecked<1>();
+  auto X = x.mutable_unchecked<2>();
+  auto U = u.mutable_unchecked<2>();
+  auto V = v.mutable_unchecked<2>();
+  auto R = req.mutable_unchecked<2>();
+  auto P = load.mutable_unchecked<2>();
+  auto L = limiting.mutable_unchecked<1>();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const TrajectorySample& s = r.samples[static_cast<std::size_t>(i)];
+    T(i) = s.time;
+    M(i) = s.safety_margin;
+    L(i) = s.limiting_constraint;
+    for (int k = 0; k < 8; ++k) X(i, k) = s.x(k);
+    for (int k = 0; k < 2; ++k) U(i, k) = s.u(k), V(i, k) = s.applied(k), R(i, k) = s.requested(k);
+    for (int k = 0; k < 3; ++k) P(i, k) = s.load(k);
+    status.append(to_string(s.status));
+  }
+  py::list violations, references;
+  for (const ViolationEvent& e : r.violations)
+    violations.append(py::dict(py::arg("kind") = e.kind, py::arg("name") = e.name, py::arg("start") = e.start,
+                               py::arg("end") = e.end, py::arg("worst") = e.worst));
+  for (const ReferenceOutcome& o : r.references)
+    references.append(py::dict(py::arg("target") = o.target, py::arg("requested_at") = o.requested_at,
+                               py::arg("reached") = o.reached, py::arg("time_to_within") = o.time_to_within,
+                               py::arg("time_to_settled") = o.time_to_settled));
+  py::dict out;
+  out["t"] = t, out["x"] = x, out["u"] = u, out["applied"] = v, out["requested"] = req, out["load"] = load;
+  out["safety_margin"] = margin, out["limiting_constraint"] = limiting, out["status"] = status;
+  out["violations"] = violations, out["references"] = references, out["min_clearance"] = r.min_clearance;
+  out["peak_swing"] = std::max(r.peak_theta1, r.peak_theta2);
+  out["stalled_at"] = r.stalled_at, out["infeasible_start"] = r.infeasible_start;
+  out["plant_failed"] = r.plant_failed, out["failure"] = r.failure, out["end_time"] = r.end_time;
+  return out;
+}
+
+}  // namespace
+}  // namespace boomgov::python
+
+PYBIND11_MODULE(boomgov, m) {
+  using namespace boomgov;
+  using namespace boomgov::python;
+  m.doc() = "boomgov: constraint control of a boom crane (Explicit Reference Governor over an LQR). docs/python.md";
+  // boomgov.Error (a ValueError) carries the one-line message of the command line.
+  py::register_exception<InputError>(m, "Error", PyExc_ValueError);
+
+  py::class_<PyArtifact, std::shared_ptr<PyArtifact>>(m, "Artifact", "A compiled site (docs/formats.md)")
+      .def_property_readonly("site_name", [](const PyArtifact& a) { return a.artifact.site_name; })
+      .def_property_readonly("site_path", [](const PyArtifact& a) { return a.artifact.site_path; })
+      .def_property_readonly("warnings", [](const PyArtifact& a) { return a.warnings; })
+      .def_property_readonly("scenarios", [](const PyArtifact& a) {
+        std::vector<std::string> names;
+        for (const Scenario& s : a.artifact.scenarios) names.push_back(s.name);
+        return names;
+      })
+      .def_property_readonly("governor_period", [](const PyArtifact& a) { return a.artifact.erg.governor_period; })
+      .def_property_readonly("polygons", [](const PyArtifact& a) { return a.artifact.polygons.size(); })
+      .def_property_readonly("limits", [](const PyArtifact& a) {
+        const SafetyLimits& l = a.artifact.limits;
+        return py::dict(py::arg("pitch_min") = l.theta3_min, py::arg("pitch_max") = l.theta3_max,
+                        py::arg("swing") = l.swing_limit, py::arg("ground_z") = l.ground_z,
+                        py::arg("load_radius") = l.load_radius, py::arg("obstacles") = l.boxes.size());
+      })
+      .def("save", &save_file, py::arg("path"), "Write the artifact (JSON, docs/formats.md)");
+
+  m.def("compile_site", &compile_file, py::arg("site_path"), "Compile a site file (YAML) into an Artifact");
+  m.def("load_artifact", &load_file, py::arg("path"), "Load a compiled artifact; refused when corrupt or stale");
+
+  py::class_<PyGovernor>(m, "Governor", "The Explicit Reference Governor of an artifact (docs/erg.md)")
+      .def(py::init<std::shared_ptr<PyArtifact>>(), py::arg("artifact"))
+      .def("reset", &PyGovernor::reset, py::arg("x0"), py::arg("v0"),
+           "Start from state x0 [8] with applied reference v0 [2]: (v, status, safety_margin, limiting_constraint)")
+      .def("step", &PyGovernor::step, py::arg("x"), py::arg("r"),
+           "One governor period: (v, status, safety_margin, limiting_constraint)")
+      .def("torque", &PyGovernor::torque, py::arg("x"), py::arg("v"), "The inner loop's torque u [2] (eq 20)")
+      .def("describe", &PyGovernor::describe, py::arg("limiting_constraint"), "Name of a constraint index");
+
+  m.def("simulate", &simulate_scenario, py::arg("artifact"), py::arg("scenario") = "paper", py::arg("governor") = "erg",
+        py::arg("plant") = "exact", "Simulate a scenario as `boomgov run` does: a dict of numpy arrays");
+}
