@@ -22,3 +22,4 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 target_link_libraries(boomgov_runtime PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::SODIUM boomgov_warnings)
+add_subdirectory(c)          # boomgov::c, the C API
