@@ -64,9 +64,14 @@ add_executable(boomgov_test_c_api test_c_api.c)
 set_target_properties(boomgov_test_c_api PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF LINKER_LANGUAGE CXX)
 target_compile_options(boomgov_test_c_api PRIVATE -Wall -Wextra -Wpedantic $<$<BOOL:${BOOMGOV_WERROR}>:-Werror>)
 target_link_libraries(boomgov_test_c_api PRIVATE boomgov::c boomgov::runtime m)
-add_test(NAME CApi.PaperArtifactSetup COMMAND boomgov compile ${PROJECT_SOURCE_DIR}/sites/mason_wall.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/c_api/mason_wall.artifact.json)
+set(c_api ${CMAKE_CURRENT_BINARY_DIR}/c_api)
+add_test(NAME CApi.PaperArtifactSetup COMMAND sh -c "rm -rf '${c_api}' && mkdir -p '${c_api}' && \
+  '$<TARGET_FILE:boomgov>' keygen -o '${c_api}/key' >/dev/null && '$<TARGET_FILE:boomgov>' keygen -o '${c_api}/other' >/dev/null && \
+  '$<TARGET_FILE:boomgov>' compile '${PROJECT_SOURCE_DIR}/sites/mason_wall.yaml' -o '${c_api}/mason_wall.artifact.json' >/dev/null && \
+  '$<TARGET_FILE:boomgov>' compile '${PROJECT_SOURCE_DIR}/sites/mason_wall.yaml' -o '${c_api}/signed.artifact.json' --sign '${c_api}/key.key' >/dev/null")
 set_tests_properties(CApi.PaperArtifactSetup PROPERTIES FIXTURES_SETUP c_api_artifact)
-add_test(NAME CApi.GovernsThroughTheCInterface COMMAND boomgov_test_c_api ${CMAKE_CURRENT_BINARY_DIR}/c_api/mason_wall.artifact.json)
+add_test(NAME CApi.GovernsThroughTheCInterface COMMAND boomgov_test_c_api ${c_api}/mason_wall.artifact.json
+  ${c_api}/signed.artifact.json ${c_api}/key.pub ${c_api}/other.pub)
 set_tests_properties(CApi.GovernsThroughTheCInterface PROPERTIES FIXTURES_REQUIRED c_api_artifact)
 
 # The Python module's tests (tests/python), with Debian's python3 and pytest.

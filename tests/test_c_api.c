@@ -1,7 +1,7 @@
 /* The C API (runtime/c/include/boomgov/boomgov.h), compiled as C99: load errors, reset, a
  * governed loop in which the C caller integrates a crude model of its own (the governor only
  * sees states), invalid input, status strings. Run under ASan + UBSan in CI like every test.
- * Usage: boomgov_test_c_api ARTIFACT.json */
+ * Usage: boomgov_test_c_api ARTIFACT.json SIGNED.json KEY.pub OTHER.pub (SIGNED signed with KEY) */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -20,8 +20,8 @@ static int failures = 0;
 static const double kDeg = 3.14159265358979323846 / 180.0;
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    fprintf(stderr, "usage: %s ARTIFACT.json\n", argv[0]);
+  if (argc != 5) {
+    fprintf(stderr, "usage: %s ARTIFACT.json SIGNED.json KEY.pub OTHER.pub\n", argv[0]);
     return 2;
   }
   char error[512];
@@ -35,6 +35,17 @@ int main(int argc, char** argv) {
   CHECK(boomgov_governor_load(NULL, error, sizeof error) == NULL);
   CHECK(boomgov_governor_load("/nonexistent", NULL, 0) == NULL);
   boomgov_governor_free(NULL);
+
+  /* Signatures: the signed artifact loads with its key; refused unsigned, or with another key. */
+  boomgov_governor* signed_one = boomgov_governor_load_signed(argv[2], argv[3], error, sizeof error);
+  CHECK(signed_one != NULL);
+  boomgov_governor_free(signed_one);
+  CHECK(boomgov_governor_load_signed(argv[1], argv[3], error, sizeof error) == NULL);
+  CHECK(strstr(error, "signature") != NULL);
+  CHECK(boomgov_governor_load_signed(argv[2], argv[4], error, sizeof error) == NULL);
+  CHECK(boomgov_governor_load_signed(argv[2], NULL, error, sizeof error) == NULL);
+  CHECK(boomgov_governor_load_signed(argv[2], "/nonexistent/key.pub", error, sizeof error) == NULL);
+  CHECK(strstr(error, "/nonexistent/key.pub") != NULL);
 
   boomgov_governor* g = boomgov_governor_load(argv[1], error, sizeof error);
   if (!g) {

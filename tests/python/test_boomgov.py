@@ -121,3 +121,17 @@ def test_the_documented_example_runs(tmp_path):
     assert p.returncode == 0, p.stderr
     assert out.stat().st_size > 10000
     assert "references reached after" in p.stdout
+
+
+def test_a_trusted_key_refuses_an_unsigned_artifact(paper, tmp_path):
+    key = str(tmp_path / "key")
+    assert subprocess.run([CLI, "keygen", "-o", key], capture_output=True).returncode == 0
+    signed = str(tmp_path / "signed.json")
+    p = subprocess.run([CLI, "compile", SITE, "-o", signed, "--sign", key + ".key"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert boomgov.load_artifact(signed, trusted_key=key + ".pub").site_name == "mason_wall"
+    unsigned = str(tmp_path / "unsigned.json")
+    paper.save(unsigned)
+    with pytest.raises(boomgov.Error) as e:
+        boomgov.load_artifact(unsigned, trusted_key=key + ".pub")
+    assert "signature" in str(e.value)

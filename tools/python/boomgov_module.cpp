@@ -7,12 +7,14 @@
 #include <pybind11/stl.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "boomgov/compiler/compile_site.hpp"
 #include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/runtime/artifact.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "boomgov/runtime/signature.hpp"
 #include "boomgov/runtime/simulator.hpp"
 
 namespace py = pybind11;
@@ -35,10 +37,12 @@ std::shared_ptr<PyArtifact> compile_file(const std::string& path) {
   return out;
 }
 
-std::shared_ptr<PyArtifact> load_file(const std::string& path) {
+std::shared_ptr<PyArtifact> load_file(const std::string& path, const std::optional<std::string>& trusted_key) {
   auto out = std::make_shared<PyArtifact>();
   std::string error;
-  if (!load_artifact(path, out->artifact, error)) throw InputError(error);
+  PublicKey key{};
+  if (trusted_key && !read_public_key(*trusted_key, key, error)) throw InputError(error);
+  if (!load_artifact(path, out->artifact, error, trusted_key ? &key : nullptr)) throw InputError(error);
   return out;
 }
 
@@ -162,7 +166,9 @@ PYBIND11_MODULE(boomgov, m) {
       .def("save", &save_file, py::arg("path"), "Write the artifact (JSON, docs/formats.md)");
 
   m.def("compile_site", &compile_file, py::arg("site_path"), "Compile a site file (YAML) into an Artifact");
-  m.def("load_artifact", &load_file, py::arg("path"), "Load a compiled artifact; refused when corrupt or stale");
+  m.def("load_artifact", &load_file, py::arg("path"), py::arg("trusted_key") = py::none(),
+        "Load a compiled artifact; refused when corrupt or invalid, and, given a public key file (boomgov keygen), "
+        "when it is not signed by that key");
 
   py::class_<PyGovernor>(m, "Governor", "The Explicit Reference Governor of an artifact (docs/erg.md)")
       .def(py::init<std::shared_ptr<PyArtifact>>(), py::arg("artifact"))

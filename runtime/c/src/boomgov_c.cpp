@@ -10,6 +10,7 @@
 
 #include "boomgov/runtime/artifact.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "boomgov/runtime/signature.hpp"
 
 struct boomgov_governor {
   boomgov::Artifact artifact;
@@ -64,15 +65,22 @@ static_assert(static_cast<int>(boomgov::GovernorStatus::invalid_input) == BOOMGO
 
 extern "C" {
 
-boomgov_governor* boomgov_governor_load(const char* artifact_path, char* error, size_t error_size) {
+namespace {
+
+boomgov_governor* load(const char* artifact_path, const char* trusted_key_path, char* error, size_t error_size) noexcept {
   try {
     if (!artifact_path) {
       write_error(error, error_size, "boomgov_governor_load: artifact_path is NULL");
       return nullptr;
     }
-    boomgov::Artifact artifact;
     std::string message;
-    if (!boomgov::load_artifact(artifact_path, artifact, message)) {
+    boomgov::PublicKey key{};
+    if (trusted_key_path && !boomgov::read_public_key(trusted_key_path, key, message)) {
+      write_error(error, error_size, message);
+      return nullptr;
+    }
+    boomgov::Artifact artifact;
+    if (!boomgov::load_artifact(artifact_path, artifact, message, trusted_key_path ? &key : nullptr)) {
       write_error(error, error_size, message);
       return nullptr;
     }
@@ -87,6 +95,21 @@ boomgov_governor* boomgov_governor_load(const char* artifact_path, char* error, 
     write_error(error, error_size, std::string(artifact_path) + ": unknown error while loading");
   }
   return nullptr;
+}
+
+}  // namespace
+
+boomgov_governor* boomgov_governor_load(const char* artifact_path, char* error, size_t error_size) {
+  return load(artifact_path, nullptr, error, error_size);
+}
+
+boomgov_governor* boomgov_governor_load_signed(const char* artifact_path, const char* trusted_key_path, char* error,
+                                               size_t error_size) {
+  if (!trusted_key_path) {
+    write_error(error, error_size, "boomgov_governor_load_signed: trusted_key_path is NULL");
+    return nullptr;
+  }
+  return load(artifact_path, trusted_key_path, error, error_size);
 }
 
 void boomgov_governor_free(boomgov_governor* governor) { delete governor; }

@@ -47,6 +47,11 @@ typedef struct boomgov_limits {
  * one-line message naming the file and the field into error (truncated to error_size, always
  * NUL-terminated when error_size > 0; error may be NULL). */
 boomgov_governor* boomgov_governor_load(const char* artifact_path, char* error, size_t error_size);
+/* The same, refusing an artifact that is unsigned or not signed by the key in the public key file
+ * trusted_key_path (written by `boomgov keygen`; docs/formats.md "Signatures and trust"). For
+ * artifacts that cross a trust boundary, e.g. from the office to the crane. */
+boomgov_governor* boomgov_governor_load_signed(const char* artifact_path, const char* trusted_key_path, char* error,
+                                               size_t error_size);
 void boomgov_governor_free(boomgov_governor* governor); /* NULL is allowed */
 
 /* Starts from state x0 with applied reference v0 (usually x0's pitch and yaw). Writes the applied
