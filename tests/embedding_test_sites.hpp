@@ -19,6 +19,17 @@ struct EmbeddingSite {
   std::vector<Box> original, inflated;
 };
 
+// The exact image of a box for the body the settings embed (rope, hook block or segment).
+inline ImageGeometry geometry_of(const EmbeddingSettings& s, const Box& box) {
+  return s.body == ImageBody::segment ? segment_image_geometry(s.boom_length, s.pitch_min, s.pitch_max, box)
+                                      : image_geometry(s.boom_length, s.rope_length, s.pitch_min, s.pitch_max, box);
+}
+// Membership as the tests define it: the rope's image_contains, the segment's slab test.
+inline bool image_member(const EmbeddingSettings& s, const Box& box, const Vector2& v) {
+  if (s.body == ImageBody::segment) return segment_image_contains(s.boom_length, box, v.x(), v.y());
+  return image_contains(s.boom_length, s.rope_length, box, v.x(), v.y());
+}
+
 inline Box make_box(const std::string& name, Vector3 min, Vector3 max, double yaw = 0.0) {
   Box b;
   b.name = name;
@@ -77,6 +88,34 @@ inline EmbeddingSite random_site(std::mt19937& engine, int count, bool cover_axi
     add_obstacle(site, box);
     ++made;
   }
+  return site;
+}
+
+// The same boxes as one of the crane's bodies sees them (docs/compiler.md s.1b): `body` and
+// `length` (the segment's, or the tip's distance for a rope of length `rope`), each box grown by
+// `growth` in every axis and, for the ballast arm, reflected through the pivot. A box that the
+// growth brings around the pivot is left out (the compiler refuses such a site).
+inline EmbeddingSite body_site(const EmbeddingSite& base, ImageBody body, double length, double rope, double growth,
+                               bool reflect) {
+  EmbeddingSite site;
+  site.settings = base.settings;
+  site.settings.body = body;
+  site.settings.boom_length = length;
+  site.settings.rope_length = rope;
+  for (const Box& box : base.original) {
+    Box grown = inflate(box, growth, growth);
+    if (reflect) grown = reflect_through_pivot(grown);
+    if (signed_distance(grown, Vector3::Zero()) <= 0.0) continue;
+    site.original.push_back(box);
+    site.inflated.push_back(grown);
+  }
+  return site;
+}
+
+// sites/tower_mast.yaml's mast beside the paper's crane.
+inline EmbeddingSite tower_mast_site() {
+  EmbeddingSite site = paper_settings_site();
+  add_obstacle(site, make_box("mast", {0.94, 0.50, -2.20}, {1.14, 0.70, 1.80}));
   return site;
 }
 

@@ -81,13 +81,13 @@ TEST(Artifact, CorruptNumberIsRefused) {
 
 TEST(Artifact, NewerSchemaIsRefused) {
   std::string text = serialize_artifact(paper_artifact());
-  const auto at = text.find("\"schema_version\": 1");
+  const auto at = text.find("\"schema_version\": 2");
   ASSERT_NE(at, std::string::npos);
-  text.replace(at, 19, "\"schema_version\": 2");
+  text.replace(at, 19, "\"schema_version\": 3");
   Artifact out;
   std::string error;
   EXPECT_FALSE(parse_artifact(text, "a.json", out, error));
-  EXPECT_NE(error.find("schema_version: 2 is newer"), std::string::npos) << error;
+  EXPECT_NE(error.find("schema_version: 3 is newer"), std::string::npos) << error;
 }
 
 TEST(Artifact, ForeignJsonIsRefused) {

@@ -40,7 +40,7 @@ report::EmbeddingFigureData figure_data(const test::EmbeddingSite& site, const T
     }
     data.obstacles.push_back(std::move(o));
   }
-  for (const ConvexPiece& p : e.pieces) data.pieces.push_back({p.obstacles, p.vertices});
+  for (const ConvexPiece& p : e.pieces) data.pieces.push_back({p.obstacles, "load", p.vertices});
   data.points = {{"start", {deg(105), deg(90)}}, {"reference 1", {deg(59), deg(-48)}}, {"reference 2", {deg(88), deg(-58)}}};
   return data;
 }

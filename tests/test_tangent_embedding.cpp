@@ -65,7 +65,7 @@ void expect_covered(const EmbeddingSite& site, const TangentEmbedding& e, const 
   const EmbeddingSettings& s = site.settings;
   if (point.x() < s.pitch_min || point.x() > s.pitch_max) return;
   if (point.y() < s.yaw_span_min || point.y() > s.yaw_span_max) return;
-  if (!image_contains(s.boom_length, s.rope_length, box, point.x(), point.y())) return;
+  if (!test::image_member(s, box, point)) return;
   ++inside;
   if (!index.covers(box.name, point)) {
     if (misses < 10)
@@ -82,10 +82,14 @@ CoverageCount check_conservative(const EmbeddingSite& site, const TangentEmbeddi
   CoverageCount count;
   std::mt19937 engine(seed);
   std::uniform_real_distribution<double> pitch(s.pitch_min, s.pitch_max), yaw(s.yaw_span_min, s.yaw_span_max);
+  std::vector<ImageGeometry> geometries;
+  for (const Box& box : site.inflated) geometries.push_back(test::geometry_of(s, box));
   for (long i = 0; i < random_samples; ++i) {
-    const Vector2 point(pitch(engine), yaw(engine));
+    const double theta3 = pitch(engine);
+    const Vector2 point(theta3, yaw(engine));
     const long before = count.random_inside;
-    for (const Box& box : site.inflated) expect_covered(site, e, index, box, point, count.random_inside, count.misses);
+    for (std::size_t b = 0; b < site.inflated.size(); ++b)
+      expect_covered(site, e, index, site.inflated[b], point, count.random_inside, count.misses);
     count.in_any_image += count.random_inside > before ? 1 : 0;
     count.in_any_piece += std::any_of(e.pieces.begin(), e.pieces.end(),
                                       [&](const ConvexPiece& p) { return convex_piece_contains(p.vertices, point); });
@@ -93,8 +97,9 @@ CoverageCount check_conservative(const EmbeddingSite& site, const TangentEmbeddi
   // On each true boundary and just inside it: theta3 ends of the slices at many yaws (an offset
   // keeps them off the column edges), theta4 ends of the slices at many pitches, all copies.
   const double inward = 1e-6;
-  for (const Box& box : site.inflated) {
-    const ImageGeometry g = image_geometry(s.boom_length, s.rope_length, s.pitch_min, s.pitch_max, box);
+  for (std::size_t b = 0; b < site.inflated.size(); ++b) {
+    const Box& box = site.inflated[b];
+    const ImageGeometry& g = geometries[b];
     if (g.window_empty) continue;
     for (double theta4 = s.yaw_span_min + 0.37 * boundary_step; theta4 <= s.yaw_span_max; theta4 += boundary_step) {
       const PitchSet slice = pitch_slice(g, theta4);
@@ -182,7 +187,7 @@ void expect_vertices_near_image(const EmbeddingSite& site, const TangentEmbeddin
           for (const std::string& name : p.obstacles) {
             const Box& box = *std::find_if(site.inflated.begin(), site.inflated.end(),
                                            [&](const Box& b) { return b.name == name; });
-            if (image_contains(s.boom_length, s.rope_length, box, q.x(), q.y())) found = true;
+            if (test::image_member(s, box, q)) found = true;
           }
         }
       }
@@ -363,6 +368,108 @@ TEST(TangentEmbedding, OutOfReachBoxIsDropped) {
   EXPECT_FALSE(image_named(e, "wall").dropped);
   for (const ConvexPiece& p : e.pieces)
     for (const std::string& name : p.obstacles) EXPECT_TRUE(name != "far" && name != "high");
+}
+
+// ---- The crane's bodies (docs/compiler.md s.1b): the same embedding over the boom's, the hook
+// block's and the ballast arm's exact images, held to the same guarantee.
+
+#ifdef BOOMGOV_SANITIZED
+constexpr long kBodySamples = 20000;
+#else
+constexpr long kBodySamples = 100000;
+#endif
+
+// The segment's slices are exact: just inside each end is in the image, just outside is not.
+TEST(TangentEmbedding, SegmentSlicesAreExact) {
+  std::mt19937 engine(77);
+  const EmbeddingSite base = test::random_site(engine, 8, true);
+  const EmbeddingSite site = test::body_site(base, ImageBody::segment, 2.0, 0.0, 0.05, false);
+  long checked = 0;
+  for (const Box& box : site.inflated) {
+    const ImageGeometry g = segment_image_geometry(2.0, 0.0, kPi, box);
+    if (g.window_empty) continue;
+    for (double theta4 = -kPi + 0.013; theta4 < kPi; theta4 += 0.011) {
+      const PitchSet slice = pitch_slice(g, theta4);
+      for (int k = 0; k < slice.count; ++k) {
+        const Interval v = slice.interval[static_cast<std::size_t>(k)];
+        const double eps = 1e-7;
+        if (v.hi - v.lo > 2 * eps) {
+          EXPECT_TRUE(segment_image_contains(2.0, box, v.lo + eps, theta4)) << box.name;
+          EXPECT_TRUE(segment_image_contains(2.0, box, v.hi - eps, theta4)) << box.name;
+        }
+        if (v.lo - eps > 0.0) {
+          EXPECT_FALSE(segment_image_contains(2.0, box, v.lo - eps, theta4)) << box.name;
+        }
+        if (v.hi + eps < kPi) {
+          EXPECT_FALSE(segment_image_contains(2.0, box, v.hi + eps, theta4)) << box.name;
+        }
+        ++checked;
+      }
+    }
+    for (double theta3 = 0.011; theta3 < kPi; theta3 += 0.007) {
+      for (const Interval& arc : yaw_slice(g, theta3)) {
+        if (arc.hi - arc.lo >= 2.0 * kPi - 1e-9) continue;
+        EXPECT_TRUE(segment_image_contains(2.0, box, theta3, 0.5 * (arc.lo + arc.hi))) << box.name;
+        EXPECT_FALSE(segment_image_contains(2.0, box, theta3, arc.lo - 1e-6)) << box.name;
+        EXPECT_FALSE(segment_image_contains(2.0, box, theta3, arc.hi + 1e-6)) << box.name;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+void expect_body_conservative(const char* title, const EmbeddingSite& site, unsigned seed, bool print) {
+  const TangentEmbedding e = embed_obstacles(site.settings, site.inflated);
+  SCOPED_TRACE(title);
+  expect_well_formed(site, e);
+  const CoverageCount c = check_conservative(site, e, seed, kBodySamples, e.column_width / 2.0);
+  if (print) {
+    print_report(title, e, site.settings);
+    std::printf("  samples inside an image: %ld random (of %ld), %ld boundary; misses %ld\n", c.random_inside, kBodySamples,
+                c.boundary_inside, c.misses);
+  }
+  EXPECT_EQ(c.misses, 0);
+  expect_tight(e, site.settings);
+}
+
+TEST(TangentEmbedding, BoomImagesOfTheTowerMastSiteAreConservative) {
+  const EmbeddingSite mast = test::tower_mast_site();
+  // sites/tower_mast.yaml: boom 0.04 + 0.06 m, hook block 0.06 + 0.06 m, ballast arm 0.08 + 0.05 m.
+  const EmbeddingSite boom = test::body_site(mast, ImageBody::segment, 2.0, 0.0, 0.10, false);
+  const TangentEmbedding e = embed_obstacles(boom.settings, boom.inflated);
+  ASSERT_FALSE(e.images[0].dropped);
+  // The boom's image spans the pitches from where the segment clears the mast's top (atan2 of
+  // 1.0 m out, 1.9 m up: 27.8 deg) to where it no longer reaches it (2 sin theta3 = 1.0 m).
+  double lo = 1e9, hi = -1e9;
+  for (const ConvexPiece& p : e.pieces)
+    for (const Vector2& v : p.vertices) lo = std::min(lo, v.x()), hi = std::max(hi, v.x());
+  EXPECT_LT(lo, deg(30.0));
+  EXPECT_GT(hi, deg(145.0));
+  expect_body_conservative("tower mast: boom", boom, 31, true);
+  expect_body_conservative("tower mast: hook block", test::body_site(mast, ImageBody::rope, 2.0, 0.0, 0.12, false), 32, true);
+  const EmbeddingSite ballast = test::body_site(mast, ImageBody::segment, 0.5, 0.0, 0.13, true);
+  EXPECT_TRUE(embed_obstacles(ballast.settings, ballast.inflated).images[0].dropped) << "the mast is 1 m beyond the ballast arm";
+}
+
+// Seeded random sites: boxes from 2.5 m below to 1.8 m above the pivot, every third site with one
+// over the pivot (the boom's image is then a band over every yaw near the vertical).
+TEST(TangentEmbedding, BodyImagesOfRandomSitesAreConservative) {
+  std::mt19937 engine(4242);
+  std::uniform_int_distribution<int> count(1, 8);
+  std::uniform_real_distribution<double> growth(0.0, 0.15);
+  for (int trial = 0; trial < 8; ++trial) {
+    const EmbeddingSite base = test::random_site(engine, count(engine), trial % 3 == 0);
+    const double g = growth(engine);
+    const std::string t = "random site " + std::to_string(trial);
+    expect_body_conservative((t + ": boom").c_str(), test::body_site(base, ImageBody::segment, 2.0, 0.0, g, false),
+                             200 + trial, trial == 0);
+    expect_body_conservative((t + ": hook block").c_str(), test::body_site(base, ImageBody::rope, 2.0, 0.0, g + 0.05, false),
+                             300 + trial, false);
+    // A ballast arm as long as the boom, so that the reflected boxes are within its reach.
+    expect_body_conservative((t + ": ballast arm").c_str(), test::body_site(base, ImageBody::segment, 2.0, 0.0, g, true),
+                             400 + trial, trial == 0);
+  }
 }
 
 TEST(TangentEmbedding, RejectsBadSettings) {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <cstdio>
 #include <sstream>
 
 #include "cli_runner.hpp"
@@ -123,6 +124,38 @@ TEST_F(VerifyCli, OctomapFromPointsAndItsErrors) {
   EXPECT_NE(c.output.find("scan.file: "), std::string::npos) << c.output;
   EXPECT_NE(c.output.find("s.bt: header: not an OctoMap file"), std::string::npos) << c.output;
   EXPECT_FALSE(fs::exists(dir_ / "s.json"));
+}
+
+// sites/tower_mast.yaml: the mast is out of the load's way and in the boom's. Governed with the
+// body images the boom stays clear; without them (compiler.body_images: false), or ungoverned,
+// verify finds the boom inside the mast.
+TEST(VerifyCliTowerMast, TheBoomIsKeptClearOnlyWithItsImages) {
+  const std::string mast = std::string(BOOMGOV_SOURCE_DIR) + "/sites/tower_mast.yaml";
+  const fs::path dir = fs::temp_directory_path() / ("boomgov_verify_mast_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  write(dir / "no_bodies.yaml", read(mast) + "\ncompiler: {body_images: false}\n");
+  struct Case {
+    std::string name, site, governor;
+    int exit;
+  };
+  for (const Case& c : {Case{"governed", mast, "erg", 0}, Case{"load images only", (dir / "no_bodies.yaml").string(), "erg", 3},
+                        Case{"ungoverned", mast, "none", 3}}) {
+    SCOPED_TRACE(c.name);
+    const fs::path out = dir / (c.governor + std::to_string(c.exit));
+    const Result run = boomgov("run " + c.site + " --governor " + c.governor + " -o " + out.string());
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    if (c.site != mast) EXPECT_NE(run.output.find("body_images: false"), std::string::npos) << run.output;
+    const Result v = boomgov("verify " + (out / "trajectory.csv").string() + " --site " + mast);
+    std::printf("%s: %s", c.name.c_str(), v.output.c_str());
+    EXPECT_EQ(v.exit_code, c.exit) << v.output;
+    EXPECT_NE(v.output.find("; boom "), std::string::npos) << "every run reports the boom: " << v.output;
+    EXPECT_NE(v.output.find("ballast arm "), std::string::npos) << v.output;
+    EXPECT_NE(v.output.find("hook block "), std::string::npos) << v.output;
+    if (c.exit == 3) EXPECT_NE(v.output.find("the boom "), std::string::npos) << "the boom, not the load, strikes: " << v.output;
+    if (c.exit == 3) EXPECT_NE(v.output.find("inside mast"), std::string::npos) << v.output;
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -39,11 +39,26 @@ std::vector<LinearConstraint> linear_constraints(const Site& site) {
   out.push_back(state_constraint("pitch_min", "theta3 >= pitch_min", 2, -1.0, -l.pitch_min));
   out.push_back(state_constraint("pitch_max", "theta3 <= pitch_max", 2, 1.0, l.pitch_max));
   if (site.ground_z) {
-    // The load is lowest at rest (a swing only lifts it): L cos theta3 - l - r >= ground_z.
-    const double c = (*site.ground_z + site.crane.rope_length + site.load_radius) / site.crane.boom_length;
+    // The load is lowest at rest (a swing only lifts it): L cos theta3 - l - r >= ground_z. The
+    // boom's lowest point is its tip (the pivot is above ground), L cos theta3 - r_boom, and the
+    // hook block's L cos theta3 - r_hook: the deepest of the three below the tip decides.
+    double below_tip = site.crane.rope_length + site.load_radius;
+    if (site.compiler.body_images) {
+      below_tip = std::max(below_tip, site.bodies.boom_growth());
+      if (site.bodies.hook_block) below_tip = std::max(below_tip, site.bodies.hook_growth());
+    }
+    const double c = (*site.ground_z + below_tip) / site.crane.boom_length;
     if (c >= std::cos(l.pitch_min))
       throw InputError(site.path + ": ground_z: the load hits the ground at every pitch inside the limits");
     if (c > -1.0 && std::acos(c) < l.pitch_max) out.push_back(state_constraint("ground", "load above ground_z", 2, 1.0, std::acos(c)));
+    // The ballast arm's end, L1 behind the pivot, is lowest at the smallest pitch:
+    // -L1 cos theta3 - r_ballast >= ground_z. On most sites it never binds (docs/compiler.md s.1b).
+    const double cb = (-*site.ground_z - site.bodies.ballast_growth()) / site.crane.ballast_length;
+    if (site.compiler.body_images && cb < std::cos(l.pitch_min)) {
+      if (cb <= -1.0 || std::acos(cb) >= l.pitch_max)
+        throw InputError(site.path + ": ground_z: the ballast arm hits the ground at every pitch inside the limits");
+      out.push_back(state_constraint("ballast_ground", "ballast arm above ground_z", 2, -1.0, -std::acos(cb)));
+    }
   }
   // The obstacles are embedded over the yaw span only, so v must stay inside it: the site's yaw
   // limits where it has them, the span otherwise.
@@ -60,8 +75,9 @@ std::vector<LinearConstraint> linear_constraints(const Site& site) {
 
 // Half-planes of a counter-clockwise convex polygon in (theta3, theta4): edge p_i -> p_i+1 has the
 // outward normal n = (t_y, -t_x); outside the polygon across it means -n^T v <= -n^T p_i.
-void add_polygon(const ConvexPiece& piece, std::size_t piece_index, Artifact& a) {
+void add_polygon(const ConvexPiece& piece, std::size_t piece_index, const std::string& family, Artifact& a) {
   PolygonConstraint polygon;
+  polygon.family = family;
   polygon.obstacles = piece.obstacles;
   polygon.yaw_copy = piece.yaw_copy;
   polygon.vertices = piece.vertices;
@@ -81,6 +97,47 @@ void add_polygon(const ConvexPiece& piece, std::size_t piece_index, Artifact& a)
     a.edges.push_back(c);
   }
   a.polygons.push_back(std::move(polygon));
+}
+
+// A family of images other than the load's (docs/compiler.md s.1b): a body of the crane and the
+// obstacle boxes as that body's embedding sees them.
+struct BodyFamily {
+  std::string name;   // boom, hook_block, ballast_arm
+  std::string words;  // for messages
+  EmbeddingSettings settings;
+  std::vector<Box> boxes;
+  TangentEmbedding embedding;
+};
+
+std::vector<BodyFamily> body_families(const Site& site, const EmbeddingSettings& load) {
+  std::vector<BodyFamily> out;
+  if (!site.compiler.body_images) return out;
+  const CraneBodies& b = site.bodies;
+  auto grown = [&](double by) {
+    std::vector<Box> boxes;
+    for (const Box& box : site.obstacles) boxes.push_back(inflate(box, by, by));
+    return boxes;
+  };
+  BodyFamily boom{"boom", "the boom", load, grown(b.boom_growth()), {}};
+  boom.settings.body = ImageBody::segment;
+  out.push_back(std::move(boom));
+  // A hook block no larger than the boom's radius lies inside the boom's capsule at the tip.
+  if (b.hook_block && b.hook_growth() > b.boom_growth()) {
+    BodyFamily hook{"hook_block", "the hook block", load, grown(b.hook_growth()), {}};
+    hook.settings.rope_length = 0.0;  // a point at the tip, grown by the block's radius
+    out.push_back(std::move(hook));
+  }
+  BodyFamily ballast{"ballast_arm", "the ballast arm", load, grown(b.ballast_growth()), {}};
+  ballast.settings.body = ImageBody::segment;
+  ballast.settings.boom_length = site.crane.ballast_length;
+  for (Box& box : ballast.boxes) box = reflect_through_pivot(box);
+  out.push_back(std::move(ballast));
+  return out;
+}
+
+bool family_contains(const BodyFamily& f, std::size_t i, const Vector2& v) {
+  if (f.settings.body == ImageBody::segment) return segment_image_contains(f.settings.boom_length, f.boxes[i], v(0), v(1));
+  return image_contains(f.settings.boom_length, f.settings.rope_length, f.boxes[i], v(0), v(1));
 }
 
 Matrix8 closed_loop_at(const Controller& controller, double theta3) {
@@ -146,9 +203,41 @@ Artifact compile_site(const Site& site, CompileReport& report, const CompileProg
   const TangentEmbedding embedding = embed_obstacles(settings, inflated, [&](std::size_t done, std::size_t total) {
     if (progress) progress("embedding", done, total);
   });
+  // 3b. The crane's bodies: their own images and embeddings, one family each.
+  std::vector<BodyFamily> families = body_families(site, settings);
+  for (BodyFamily& f : families)
+    for (std::size_t i = 0; i < f.boxes.size(); ++i)
+      if (signed_distance(f.boxes[i], Vector3::Zero()) <= 0.0)
+        throw InputError(site.path + ": obstacles[" + std::to_string(i) + "] (" + site.obstacles[i].name + "): grown by the radius and clearance of " +
+                         f.words + " it contains the crane's pivot");
+  for (BodyFamily& f : families)
+    f.embedding = embed_obstacles(f.settings, f.boxes, [&](std::size_t done, std::size_t total) {
+      if (progress) progress("embedding " + f.name, done, total);
+    });
+  a.bodies = site.bodies;
+  a.body_images = site.compiler.body_images;
+  std::vector<std::string> reached_by(site.obstacles.size());  // the bodies whose image of it is embedded
+  for (const BodyFamily& f : families)
+    for (std::size_t i = 0; i < f.embedding.images.size(); ++i) {
+      const ObstacleImage& image = f.embedding.images[i];
+      if (image.dropped) continue;
+      reached_by[i] += (reached_by[i].empty() ? "" : ", ") + f.words;
+      BodyImageRecord record;
+      record.family = f.name;
+      record.obstacle = site.obstacles[i].name;
+      record.grown = image.inflated;
+      for (const ImageOutline& o : image.outline) record.outline.push_back({o.outer, o.holes});
+      record.image_area = image.image_area;
+      record.polygon_area = image.polygon_area;
+      record.max_excess = image.max_excess;
+      a.body_images_list.push_back(std::move(record));
+    }
+  if (!site.compiler.body_images)
+    report.warnings.push_back(site.path + ": compiler.body_images: false: the boom, the hook block and the ballast arm are "
+                              "not kept clear of the obstacles");
   report.seconds_embedding = seconds_since(t);
   report.column_width = embedding.column_width;
-  std::vector<std::size_t> dropped;
+  std::vector<std::size_t> dropped, load_only_dropped;
   for (std::size_t i = 0; i < embedding.images.size(); ++i) {
     const ObstacleImage& image = embedding.images[i];
     ObstacleRecord record;
@@ -159,18 +248,32 @@ Artifact compile_site(const Site& site, CompileReport& report, const CompileProg
     record.polygon_area = image.polygon_area;
     record.max_excess = image.max_excess;
     record.dropped = image.dropped;
-    if (image.dropped) dropped.push_back(i);
+    if (image.dropped) (reached_by[i].empty() ? dropped : load_only_dropped).push_back(i);
     a.obstacles.push_back(std::move(record));
   }
   // A scan drops hundreds of boxes (those near the ground): one warning then, not one each.
+  // Dropped means out of reach of every body the compiler embeds; a box only the load cannot
+  // reach stays, embedded for the bodies that can.
+  std::string whose = "the load's";
+  for (std::size_t f = 0; f < families.size(); ++f)
+    whose += (f + 1 == families.size() ? " and " : ", ") + families[f].words + "'s";
   if (dropped.size() <= 5) {
     for (const std::size_t i : dropped)
-      report.warnings.push_back(site.path + ": obstacles[" + std::to_string(i) + "] (" + site.obstacles[i].name +
-                                "): out of the load's reach within the limits: dropped");
+      report.warnings.push_back(site.path + ": obstacles[" + std::to_string(i) + "] (" + site.obstacles[i].name + "): out of " +
+                                whose + " reach within the limits: dropped");
   } else {
     report.warnings.push_back(site.path + ": obstacles: " + std::to_string(dropped.size()) + " of " +
                               std::to_string(site.obstacles.size()) + " boxes (" + site.obstacles[dropped.front()].name +
-                              ", ...) are out of the load's reach within the limits: dropped");
+                              ", ...) are out of " + whose + " reach within the limits: dropped");
+  }
+  if (load_only_dropped.size() <= 5) {
+    for (const std::size_t i : load_only_dropped)
+      report.warnings.push_back(site.path + ": obstacles[" + std::to_string(i) + "] (" + site.obstacles[i].name +
+                                "): out of the load's reach within the limits: embedded for " + reached_by[i] + " only");
+  } else {
+    report.warnings.push_back(site.path + ": obstacles: " + std::to_string(load_only_dropped.size()) + " of " +
+                              std::to_string(site.obstacles.size()) + " boxes (" + site.obstacles[load_only_dropped.front()].name +
+                              ", ...) are out of the load's reach within the limits: embedded for the crane's bodies only");
   }
 
   // Scenario points must be admissible: outside every image and inside the limits.
@@ -192,6 +295,11 @@ Artifact compile_site(const Site& site, CompileReport& report, const CompileProg
         if (image_contains(site.crane.boom_length, site.crane.rope_length, inflated[i], p(0), p(1)))
           throw InputError(where + "(" + std::to_string(p(0) / kDeg) + ", " + std::to_string(p(1) / kDeg) +
                            ") deg puts the load inside obstacle '" + site.obstacles[i].name + "' (inflated by the swing margin)");
+      for (const BodyFamily& f : families)
+        for (std::size_t i = 0; i < f.boxes.size(); ++i)
+          if (family_contains(f, i, p))
+            throw InputError(where + "(" + std::to_string(p(0) / kDeg) + ", " + std::to_string(p(1) / kDeg) + ") deg puts " + f.words +
+                             " inside obstacle '" + site.obstacles[i].name + "' (grown by its radius and clearance)");
     }
   }
 
@@ -208,13 +316,21 @@ Artifact compile_site(const Site& site, CompileReport& report, const CompileProg
 
   // 4. Half-planes.
   a.constraints = linear_constraints(site);
-  for (std::size_t p = 0; p < embedding.pieces.size(); ++p) add_polygon(embedding.pieces[p], p, a);
+  for (std::size_t p = 0; p < embedding.pieces.size(); ++p) add_polygon(embedding.pieces[p], p, "load", a);
+  for (const BodyFamily& f : families)
+    for (const ConvexPiece& piece : f.embedding.pieces) add_polygon(piece, a.polygons.size(), f.name, a);
   for (const LinearConstraint& c : a.constraints)
     if (c.kind == "ground")
       for (const auto& sc : site.scenarios)
         for (const auto& r : sc.references)
           if (r.target(0) > c.d)
             throw InputError(site.path + ": scenarios (" + sc.name + "): a reference puts the load below ground_z");
+  for (const LinearConstraint& c : a.constraints)
+    if (c.kind == "ballast_ground")
+      for (const auto& sc : site.scenarios)
+        for (const auto& r : sc.references)
+          if (-r.target(0) > c.d)
+            throw InputError(site.path + ": scenarios (" + sc.name + "): a reference puts the ballast arm below ground_z");
 
   // A reference closer than delta to a constraint cannot be reached: the navigation field's
   // repulsion balances the attraction at distance delta (docs/erg.md).
@@ -235,7 +351,8 @@ Artifact compile_site(const Site& site, CompileReport& report, const CompileProg
           const LinearConstraint& c = a.edges[static_cast<std::size_t>(e)];
           distance = std::max(distance, c.d - c.beta(2) * target(0) - c.beta(3) * target(1));
         }
-        if (distance < nearest) nearest = distance, what = "the embedding of " + p.obstacles.front();
+        if (distance < nearest)
+          nearest = distance, what = (p.family == "load" ? "the embedding of " : "the " + p.family + " embedding of ") + p.obstacles.front();
       }
       if (nearest < site.erg.delta)
         report.warnings.push_back(site.path + ": scenarios[" + std::to_string(s) + "].references[" + std::to_string(r) +

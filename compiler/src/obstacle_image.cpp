@@ -57,7 +57,175 @@ int clip(const Vector2* in, int n, Vector2* out, F f) {
   return m;
 }
 
+// The segment s u, s in [0, length], against the box: slab clipping in the box's axes.
+bool segment_meets(const ImageGeometry& g, double theta3, double theta4) {
+  const double horizontal = std::sin(theta3);
+  const Vector2 origin = to_local(g, Vector2::Zero());
+  const Vector2 u(horizontal * std::cos(theta4), horizontal * std::sin(theta4));
+  const Vector2 d(g.cos_yaw * u.x() + g.sin_yaw * u.y(), -g.sin_yaw * u.x() + g.cos_yaw * u.y());
+  double s_lo = 0.0, s_hi = g.boom_length;
+  auto slab = [&](double o, double dir, double lo, double hi) {
+    if (dir == 0.0) {
+      if (o < lo || o > hi) s_lo = 1.0, s_hi = 0.0;
+      return;
+    }
+    const double t1 = (lo - o) / dir, t2 = (hi - o) / dir;
+    s_lo = std::max(s_lo, std::min(t1, t2));
+    s_hi = std::min(s_hi, std::max(t1, t2));
+  };
+  slab(origin.x(), d.x(), -g.half.x(), g.half.x());
+  slab(origin.y(), d.y(), -g.half.y(), g.half.y());
+  slab(0.0, std::cos(theta3), g.zmin, g.zmax);
+  return s_lo <= s_hi;
+}
+
+// segment_pitch_set with the rectangle [radii] x [zmin, zmax] and the length grown by `guard`
+// (relative): the rounding of the sqrt and atan2 below stays well inside that growth.
+PitchSet segment_pitches(double length, Interval radii, double zmin, double zmax, double window_lo,
+                         double window_hi, double guard) {
+  PitchSet set;
+  const double g = guard * length;
+  radii.lo = std::max(0.0, radii.lo * (1.0 - guard) - g);
+  radii.hi = radii.hi * (1.0 + guard) + g;
+  zmin -= g + guard * std::abs(zmin);
+  zmax += g + guard * std::abs(zmax);
+  const double L = length * (1.0 + guard), L2 = L * L;
+  if (radii.hi < radii.lo || zmax < zmin || window_lo > window_hi) return set;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  auto add = [&](double rho, double z) {
+    const double angle = std::atan2(rho, z);
+    lo = std::min(lo, angle);
+    hi = std::max(hi, angle);
+  };
+  for (const double rho : {radii.lo, radii.hi})
+    for (const double z : {zmin, zmax})
+      if (rho * rho + z * z <= L2) add(rho, z);
+  for (const double rho : {radii.lo, radii.hi}) {
+    if (rho > L) continue;
+    const double z = std::sqrt(L2 - rho * rho);
+    for (const double zc : {z, -z})
+      if (zmin <= zc && zc <= zmax) add(rho, zc);
+  }
+  for (const double z : {zmin, zmax}) {
+    if (std::abs(z) > L) continue;
+    const double rho = std::sqrt(L2 - z * z);
+    if (radii.lo <= rho && rho <= radii.hi) add(rho, z);
+  }
+  lo = std::max(lo, window_lo);
+  hi = std::min(hi, window_hi);
+  if (lo <= hi) set.interval[set.count++] = {lo, hi};
+  return set;
+}
+
+// Yaw arcs of the segment image at one pitch: the azimuths whose radial run [rho_a, rho_b] (the
+// part of the segment inside the z slab) meets the rectangle. Membership changes only where an
+// end of that run crosses the rectangle's boundary or at a corner's azimuth: test between those.
+std::vector<Interval> segment_yaw_slice(const ImageGeometry& g, double theta3) {
+  std::vector<Interval> arcs;
+  if (g.window_empty || theta3 < g.window_lo || theta3 > g.window_hi) return arcs;
+  const double c = std::cos(theta3), sn = std::sin(theta3), L = g.boom_length;
+  double s_lo = 0.0, s_hi = L;
+  if (c > 0.0) s_lo = std::max(s_lo, g.zmin / c), s_hi = std::min(s_hi, g.zmax / c);
+  else if (c < 0.0) s_lo = std::max(s_lo, g.zmax / c), s_hi = std::min(s_hi, g.zmin / c);
+  else if (g.zmin > 0.0 || g.zmax < 0.0) return arcs;
+  if (s_lo > s_hi) return arcs;
+  const double rho_a = s_lo * sn, rho_b = s_hi * sn;
+  const Vector2 origin = to_local(g, Vector2::Zero());
+  if (!(rho_b > 0.0)) {
+    if (inside_local(g, origin)) arcs.push_back({-kPi, kPi});
+    return arcs;
+  }
+  const double box_yaw = std::atan2(g.sin_yaw, g.cos_yaw);
+  std::vector<double> cuts;
+  for (const double rho : {rho_a, rho_b}) {
+    if (!(rho > 0.0)) continue;
+    for (int sign = -1; sign <= 1; sign += 2) {
+      const double cx = (sign * g.half.x() - origin.x()) / rho;
+      if (std::abs(cx) <= 1.0) cuts.push_back(std::acos(cx) + box_yaw), cuts.push_back(-std::acos(cx) + box_yaw);
+      const double sy = (sign * g.half.y() - origin.y()) / rho;
+      if (std::abs(sy) <= 1.0) cuts.push_back(std::asin(sy) + box_yaw), cuts.push_back(kPi - std::asin(sy) + box_yaw);
+    }
+  }
+  for (int sx = -1; sx <= 1; sx += 2)
+    for (int sy = -1; sy <= 1; sy += 2) {
+      const Vector2 corner = to_world(g, Vector2(sx * g.half.x(), sy * g.half.y()));
+      cuts.push_back(std::atan2(corner.y(), corner.x()));
+    }
+  for (double& t : cuts) t -= 2.0 * kPi * std::floor(t / (2.0 * kPi));
+  std::sort(cuts.begin(), cuts.end());
+  auto member = [&](double t) {
+    Interval radii;
+    return ray_radii(g, t, radii) && radii.lo <= rho_b && radii.hi >= rho_a;
+  };
+  std::vector<Interval> world;
+  for (std::size_t i = 0; i < cuts.size(); ++i) {
+    const double t0 = cuts[i], t1 = i + 1 < cuts.size() ? cuts[i + 1] : cuts[0] + 2.0 * kPi;
+    if (!(t1 > t0) || !member(0.5 * (t0 + t1))) continue;
+    if (!world.empty() && world.back().hi == t0) world.back().hi = t1;
+    else world.push_back({t0, t1});
+  }
+  if (world.size() >= 2 && world.back().hi == world.front().lo + 2.0 * kPi) {
+    world.front().lo = world.back().lo - 2.0 * kPi;
+    world.pop_back();
+  }
+  for (const Interval& arc : world) {
+    if (arc.hi - arc.lo >= 2.0 * kPi) {
+      arcs.push_back({-kPi, kPi});
+      continue;
+    }
+    double lo = std::remainder(arc.lo, 2.0 * kPi);
+    if (lo >= kPi) lo -= 2.0 * kPi;
+    arcs.push_back({lo, lo + (arc.hi - arc.lo)});
+  }
+  return arcs;
+}
+
 }  // namespace
+
+bool segment_image_contains(double length, const Box& grown, double theta3, double theta4) {
+  return segment_meets(segment_image_geometry(length, 0.0, kPi, grown), theta3, theta4);
+}
+
+Box reflect_through_pivot(const Box& box) {
+  Box r = box;
+  r.min = -box.max;
+  r.max = -box.min;
+  return r;
+}
+
+ImageGeometry segment_image_geometry(double length, double pitch_min, double pitch_max, const Box& grown) {
+  ImageGeometry g = image_geometry(length, 0.0, pitch_min, pitch_max, grown);
+  g.body = ImageBody::segment;
+  g.window_empty = true;
+  g.padded_window_lo = 1.0;
+  g.padded_window_hi = 0.0;
+  if (signed_distance(grown, Vector3::Zero()) > length * (1.0 + kRoundingGuard)) return g;
+  // A point p of the box within `length`: cos theta3 = p_z / |p|, so theta3 <= acos(zmin / length)
+  // when zmin > 0 and theta3 >= acos(zmax / length) when zmax < 0.
+  auto window = [&](double guard, double& lo, double& hi) {
+    lo = g.zmax < 0.0 ? std::acos(std::max(-1.0, std::min(1.0, g.zmax / length + guard))) : 0.0;
+    hi = g.zmin > 0.0 ? std::acos(std::min(1.0, std::max(-1.0, g.zmin / length - guard))) : kPi;
+    lo = std::max(lo, pitch_min);
+    hi = std::min(hi, pitch_max);
+  };
+  window(0.0, g.window_lo, g.window_hi);
+  g.window_empty = g.window_lo > g.window_hi;
+  window(kRoundingGuard, g.padded_window_lo, g.padded_window_hi);
+  return g;
+}
+
+bool geometry_contains(const ImageGeometry& image, double theta3, double theta4) {
+  if (image.body == ImageBody::segment) return segment_meets(image, theta3, theta4);
+  const double tip_z = image.boom_length * std::cos(theta3);
+  if (tip_z < image.zmin || tip_z - image.rope_length > image.zmax) return false;
+  const double rho = image.boom_length * std::sin(theta3);
+  return inside_local(image, to_local(image, rho * Vector2(std::cos(theta4), std::sin(theta4))));
+}
+
+PitchSet segment_pitch_set(double length, const Interval& radii, double zmin, double zmax, double window_lo,
+                           double window_hi) {
+  return segment_pitches(length, radii, zmin, zmax, window_lo, window_hi, 0.0);
+}
 
 bool image_contains(double boom_length, double rope_length, const Box& inflated, double theta3,
                     double theta4) {
@@ -72,11 +240,14 @@ ImageGeometry image_geometry(double boom_length, double rope_length, double pitc
                              double pitch_max, const Box& inflated) {
   ImageGeometry g;
   g.boom_length = boom_length;
+  g.rope_length = rope_length;
   g.centre = 0.5 * (inflated.min.head<2>() + inflated.max.head<2>());
   g.half = 0.5 * (inflated.max.head<2>() - inflated.min.head<2>());
   g.cos_yaw = std::cos(inflated.yaw);
   g.sin_yaw = std::sin(inflated.yaw);
   const double zmin = inflated.min.z(), zmax = inflated.max.z();
+  g.zmin = zmin;
+  g.zmax = zmax;
   double lo = 0.0, hi = 0.0;
   g.window_empty = true;
   if (z_window(boom_length, rope_length, zmin, zmax, 0.0, lo, hi)) {
@@ -178,12 +349,20 @@ PitchSet pitch_set(double boom_length, const Interval& radii, double window_lo, 
 PitchSet pitch_slice(const ImageGeometry& image, double theta4) {
   Interval radii;
   if (image.window_empty || !ray_radii(image, theta4, radii)) return {};
+  if (image.body == ImageBody::segment)
+    return segment_pitch_set(image.boom_length, radii, image.zmin, image.zmax, image.window_lo, image.window_hi);
   return pitch_set(image.boom_length, radii, image.window_lo, image.window_hi);
 }
 
 PitchSet column_cell(const ImageGeometry& image, double a, double b) {
   Interval radii;
   if (!wedge_radii(image, a, b, radii)) return {};
+  if (image.body == ImageBody::segment) {
+    PitchSet set = segment_pitches(image.boom_length, radii, image.zmin, image.zmax, image.padded_window_lo,
+                                   image.padded_window_hi, kRoundingGuard);
+    for (int i = 0; i < set.count; ++i) set.interval[i].lo -= kCellPadding, set.interval[i].hi += kCellPadding;
+    return set;
+  }
   const double guard = kRoundingGuard * image.boom_length;
   radii.lo = std::max(0.0, radii.lo * (1.0 - kRoundingGuard) - guard);
   radii.hi = radii.hi * (1.0 + kRoundingGuard) + guard;
@@ -200,6 +379,7 @@ PitchSet column_cell(const ImageGeometry& image, double a, double b) {
 }
 
 std::vector<Interval> yaw_slice(const ImageGeometry& image, double theta3) {
+  if (image.body == ImageBody::segment) return segment_yaw_slice(image, theta3);
   std::vector<Interval> arcs;
   if (image.window_empty || theta3 < image.window_lo || theta3 > image.window_hi) return arcs;
   const double rho = image.boom_length * std::sin(theta3);

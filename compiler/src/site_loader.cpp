@@ -271,7 +271,34 @@ CompilerSettings read_compiler(Mapping m) {
   c.decay_rate = nonnegative(m, "decay_rate", Unit::plain, c.decay_rate);
   c.q_max = positive(m, "q_max", Unit::plain, c.q_max);
   std::tie(c.yaw_span_min, c.yaw_span_max) = range(m, "yaw_span", Unit::angle, {c.yaw_span_min, c.yaw_span_max});
+  if (m.has("body_images")) {
+    const YAML::Node v = m.get("body_images");
+    bool on = true;
+    if (!v.IsScalar() || !YAML::convert<bool>::decode(v, on)) fail(m.context(), v, m.field("body_images"), "must be true or false");
+    c.body_images = on;
+  }
   return c;
+}
+
+// boom: {radius, clearance, hook_block: {radius, clearance}, ballast_arm: {radius, clearance}}
+CraneBodies read_bodies(const Context& ctx, Mapping m) {
+  CraneBodies b;
+  b.boom_radius = nonnegative(m, "radius", Unit::length, 0.0);
+  b.boom_clearance = nonnegative(m, "clearance", Unit::length, 0.0);
+  b.ballast_radius = b.boom_radius;
+  b.ballast_clearance = b.boom_clearance;
+  if (m.has("hook_block")) {
+    Mapping h(ctx, m.get("hook_block"), m.field("hook_block"), {"radius", "clearance"});
+    b.hook_block = true;
+    b.hook_radius = positive(h, "radius", Unit::length, 0.0, true);
+    b.hook_clearance = nonnegative(h, "clearance", Unit::length, 0.0);
+  }
+  if (m.has("ballast_arm")) {
+    Mapping a(ctx, m.get("ballast_arm"), m.field("ballast_arm"), {"radius", "clearance"});
+    b.ballast_radius = nonnegative(a, "radius", Unit::length, b.ballast_radius);
+    b.ballast_clearance = nonnegative(a, "clearance", Unit::length, b.ballast_clearance);
+  }
+  return b;
 }
 
 void read_simulation(Mapping m, SimulationSettings& s) {
@@ -385,7 +412,7 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
   site.path = path;
   site.content_hash = content_hash(yaml_text);
   try {
-    Mapping m(ctx, root, "", {"format", "name", "description", "crane", "design_kinematics", "controller", "limits", "load_radius", "ground_z", "obstacles", "scan", "erg", "compiler", "simulation", "scenarios"});
+    Mapping m(ctx, root, "", {"format", "name", "description", "crane", "design_kinematics", "controller", "limits", "load_radius", "ground_z", "boom", "obstacles", "scan", "erg", "compiler", "simulation", "scenarios"});
     const YAML::Node format = m.required("format");
     if (!format.IsScalar() || format.Scalar() != "boomgov-site/1")
       fail(ctx, format, "format", "must be 'boomgov-site/1', got '" + (format.IsScalar() ? format.Scalar() : "?") + "'");
@@ -400,6 +427,7 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
     if (site.controller.design_pitch < site.limits.pitch_min || site.controller.design_pitch > site.limits.pitch_max)
       fail(ctx, root["controller"]["design_pitch"], "controller.design_pitch", "must lie inside limits.pitch");
     site.load_radius = nonnegative(m, "load_radius", Unit::length, 0.0);
+    if (m.has("boom")) site.bodies = read_bodies(ctx, Mapping(ctx, m.get("boom"), "boom", {"radius", "clearance", "hook_block", "ballast_arm"}));
     if (m.has("ground_z")) site.ground_z = number(ctx, m.get("ground_z"), "ground_z", Unit::length);
     if (m.has("obstacles")) {
       const YAML::Node obstacles = m.get("obstacles");
@@ -430,7 +458,7 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
       site.content_hash = content_hash(yaml_text + std::string(1, '\0') + file.bytes);
     }
     if (m.has("erg")) site.erg = read_erg(Mapping(ctx, m.get("erg"), "erg", {"k", "eta", "zeta", "delta", "governor_period", "stall_time", "stall_tolerance"}));
-    if (m.has("compiler")) site.compiler = read_compiler(Mapping(ctx, m.get("compiler"), "compiler", {"tolerance", "decay_rate", "q_max", "yaw_span"}));
+    if (m.has("compiler")) site.compiler = read_compiler(Mapping(ctx, m.get("compiler"), "compiler", {"tolerance", "decay_rate", "q_max", "yaw_span", "body_images"}));
     if (m.has("simulation")) read_simulation(Mapping(ctx, m.get("simulation"), "simulation", {"plant_step", "control_period", "record_period", "reach_tolerance", "settle_swing", "settle_hold"}), site.simulation);
     {
       const double ratio = site.erg.governor_period / site.simulation.plant_step;

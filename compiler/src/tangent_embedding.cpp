@@ -49,8 +49,8 @@ struct ObstacleColumns {
 
 void validate(const EmbeddingSettings& s) {
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (!positive(s.boom_length) || !positive(s.rope_length) || !positive(s.tolerance))
-    throw std::invalid_argument("embed_obstacles: boom length, rope length and tolerance must be > 0");
+  if (!positive(s.boom_length) || !(std::isfinite(s.rope_length) && s.rope_length >= 0.0) || !positive(s.tolerance))
+    throw std::invalid_argument("embed_obstacles: boom length and tolerance must be > 0, rope length >= 0");
   if (!(s.pitch_min >= 0.0 && s.pitch_min <= s.pitch_max && s.pitch_max <= std::numbers::pi))
     throw std::invalid_argument("embed_obstacles: need 0 <= pitch_min <= pitch_max <= pi");
   if (!(std::isfinite(s.yaw_span_min) && std::isfinite(s.yaw_span_max) && s.yaw_span_min < s.yaw_span_max))
@@ -177,8 +177,10 @@ TangentEmbedding embed_obstacles(const EmbeddingSettings& settings, const std::v
     image.name = inflated_boxes[i].name;
     image.inflated = inflated_boxes[i];
     ObstacleColumns& c = columns[i];
-    c.geometry = image_geometry(settings.boom_length, settings.rope_length, settings.pitch_min,
-                                settings.pitch_max, inflated_boxes[i]);
+    c.geometry = settings.body == ImageBody::segment
+                     ? segment_image_geometry(settings.boom_length, settings.pitch_min, settings.pitch_max, inflated_boxes[i])
+                     : image_geometry(settings.boom_length, settings.rope_length, settings.pitch_min,
+                                      settings.pitch_max, inflated_boxes[i]);
     geometries.push_back(c.geometry);
     image.dropped = true;
     if (!c.geometry.window_empty) {

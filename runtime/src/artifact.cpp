@@ -45,6 +45,15 @@ json constraint_json(const LinearConstraint& c) {
           {"d", c.d},           {"P", matrix_json<8, 8>(c.P)},
           {"certified_pitch", {c.certified_pitch[0], c.certified_pitch[1]}}};
 }
+json outline_json(const std::vector<ImageOutlineData>& rings) {
+  json outline = json::array();
+  for (const ImageOutlineData& ring : rings) {
+    json holes = json::array();
+    for (const auto& h : ring.holes) holes.push_back(points_json(h));
+    outline.push_back({{"outer", points_json(ring.outer)}, {"holes", holes}});
+  }
+  return outline;
+}
 json scenario_json(const Scenario& s) {
   json refs = json::array();
   for (const ReferenceCommand& r : s.references) {
@@ -133,6 +142,23 @@ LinearConstraint constraint(const json& j, const std::string& path) {
     throw ReadError{join(path, "P"), "must be symmetric"};
   return c;
 }
+std::vector<ImageOutlineData> outline(const json& j, const std::string& key, const std::string& path) {
+  std::vector<ImageOutlineData> rings;
+  for (const json& ring : array(j, key, path)) {
+    ImageOutlineData d;
+    d.outer = points(at(ring, "outer", join(path, key)), join(path, key) + ".outer");
+    for (const json& h : array(ring, "holes", join(path, key))) d.holes.push_back(points(h, join(path, key) + ".holes"));
+    rings.push_back(std::move(d));
+  }
+  return rings;
+}
+bool boolean(const json& j, const std::string& key, const std::string& path) {
+  const json& v = at(j, key, path);
+  if (!v.is_boolean()) throw ReadError{join(path, key), "must be true or false"};
+  return v.get<bool>();
+}
+bool body_family(const std::string& f) { return f == "boom" || f == "hook_block" || f == "ballast_arm"; }
+
 Scenario scenario(const json& j, const std::string& path) {
   Scenario s;
   s.name = text(j, "name", path);
@@ -191,7 +217,7 @@ json to_json(const Artifact& a) {
   for (const LinearConstraint& k : a.edges) j["edges"].push_back(constraint_json(k));
   j["polygons"] = json::array();
   for (const PolygonConstraint& p : a.polygons)
-    j["polygons"].push_back({{"obstacles", p.obstacles}, {"yaw_copy", p.yaw_copy}, {"vertices", points_json(p.vertices)}, {"edges", p.edges}});
+    j["polygons"].push_back({{"family", p.family}, {"obstacles", p.obstacles}, {"yaw_copy", p.yaw_copy}, {"vertices", points_json(p.vertices)}, {"edges", p.edges}});
   j["obstacles"] = json::array();
   for (const ObstacleRecord& o : a.obstacles) {
     json outline = json::array();
@@ -204,6 +230,16 @@ json to_json(const Artifact& a) {
                               {"image_area", o.image_area}, {"polygon_area", o.polygon_area},
                               {"max_excess", o.max_excess}, {"dropped", o.dropped}});
   }
+  const CraneBodies& b = a.bodies;
+  j["bodies"] = {{"boom_radius", b.boom_radius},       {"boom_clearance", b.boom_clearance},
+                 {"hook_block", b.hook_block},         {"hook_radius", b.hook_radius},
+                 {"hook_clearance", b.hook_clearance}, {"ballast_radius", b.ballast_radius},
+                 {"ballast_clearance", b.ballast_clearance}, {"embedded", a.body_images}};
+  j["body_images"] = json::array();
+  for (const BodyImageRecord& r : a.body_images_list)
+    j["body_images"].push_back({{"family", r.family}, {"obstacle", r.obstacle}, {"grown", box_json(r.grown)},
+                                {"outline", outline_json(r.outline)}, {"image_area", r.image_area},
+                                {"polygon_area", r.polygon_area}, {"max_excess", r.max_excess}});
   j["scenarios"] = json::array();
   for (const Scenario& sc : a.scenarios) j["scenarios"].push_back(scenario_json(sc));
   return j;
@@ -284,6 +320,9 @@ Artifact from_json(const json& j) {
   for (std::size_t i = 0; i < polygons.size(); ++i) {
     const std::string pp = "polygons[" + std::to_string(i) + "]";
     PolygonConstraint poly;
+    poly.family = text(polygons[i], "family", pp);
+    if (poly.family != "load" && !body_family(poly.family))
+      throw ReadError{pp + ".family", "must be load, boom, hook_block or ballast_arm"};
     const json& names = array(polygons[i], "obstacles", pp);
     for (const json& n : names) {
       if (!n.is_string()) throw ReadError{pp + ".obstacles", "must be strings"};
@@ -318,6 +357,31 @@ Artifact from_json(const json& j) {
     if (!dropped.is_boolean()) throw ReadError{op + ".dropped", "must be true or false"};
     o.dropped = dropped.get<bool>();
     a.obstacles.push_back(std::move(o));
+  }
+  const json& bodies = at(j, "bodies", "");
+  for (const char* key : {"boom_radius", "boom_clearance", "hook_radius", "hook_clearance", "ballast_radius", "ballast_clearance"})
+    if (number(bodies, key, "bodies") < 0.0) throw ReadError{std::string("bodies.") + key, "must not be negative"};
+  a.bodies.boom_radius = number(bodies, "boom_radius", "bodies");
+  a.bodies.boom_clearance = number(bodies, "boom_clearance", "bodies");
+  a.bodies.hook_block = boolean(bodies, "hook_block", "bodies");
+  a.bodies.hook_radius = number(bodies, "hook_radius", "bodies");
+  a.bodies.hook_clearance = number(bodies, "hook_clearance", "bodies");
+  a.bodies.ballast_radius = number(bodies, "ballast_radius", "bodies");
+  a.bodies.ballast_clearance = number(bodies, "ballast_clearance", "bodies");
+  a.body_images = boolean(bodies, "embedded", "bodies");
+  const json& body_images = array(j, "body_images", "");
+  for (std::size_t i = 0; i < body_images.size(); ++i) {
+    const std::string bp = "body_images[" + std::to_string(i) + "]";
+    BodyImageRecord r;
+    r.family = text(body_images[i], "family", bp);
+    if (!body_family(r.family)) throw ReadError{bp + ".family", "must be boom, hook_block or ballast_arm"};
+    r.obstacle = text(body_images[i], "obstacle", bp);
+    r.grown = box(at(body_images[i], "grown", bp), bp + ".grown");
+    r.outline = outline(body_images[i], "outline", bp);
+    r.image_area = number(body_images[i], "image_area", bp);
+    r.polygon_area = number(body_images[i], "polygon_area", bp);
+    r.max_excess = number(body_images[i], "max_excess", bp);
+    a.body_images_list.push_back(std::move(r));
   }
   const json& scenarios = array(j, "scenarios", "");
   for (std::size_t i = 0; i < scenarios.size(); ++i) a.scenarios.push_back(scenario(scenarios[i], "scenarios[" + std::to_string(i) + "]"));

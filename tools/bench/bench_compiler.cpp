@@ -1,4 +1,5 @@
-// The compiler: the paper's site, and generated sites of 1..200 boxes (growth with the count).
+// The compiler: the paper's site, and generated sites of 1..200 boxes (growth with the count);
+// with and without the crane's body families (docs/compiler.md s.1b).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -21,6 +22,24 @@ void BM_CompilePaperSite(benchmark::State& state) {
   state.counters["certify_ms"] = report.seconds_certify * 1e3;
 }
 BENCHMARK(BM_CompilePaperSite)->Unit(benchmark::kMillisecond);
+
+std::size_t body_pieces(const Artifact& a) {
+  std::size_t n = 0;
+  for (const PolygonConstraint& p : a.polygons) n += p.family != "load" ? 1 : 0;
+  return n;
+}
+
+// The same without the boom's, hook block's and ballast arm's images (compiler.body_images: false):
+// what the body families cost.
+void BM_CompilePaperSiteLoadImagesOnly(benchmark::State& state) {
+  Site site = load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
+  site.compiler.body_images = false;
+  CompileReport report;
+  for (auto _ : state) benchmark::DoNotOptimize(compile_site(site, report).edges.size());
+  state.counters["pieces"] = static_cast<double>(compile_site(site, report).polygons.size());
+  state.counters["embedding_ms"] = report.seconds_embedding * 1e3;
+}
+BENCHMARK(BM_CompilePaperSiteLoadImagesOnly)->Unit(benchmark::kMillisecond);
 
 // Boxes of 0.1-0.6 m scattered around the crane (0.8-2.6 m from the pivot, any azimuth),
 // seeded: the same site for every run.
@@ -47,11 +66,29 @@ void BM_CompileGeneratedSite(benchmark::State& state) {
   const Site site = generated_site(static_cast<int>(state.range(0)));
   CompileReport report;
   std::size_t pieces = 0;
-  for (auto _ : state) pieces = compile_site(site, report).polygons.size();
+  std::size_t bodies = 0;
+  for (auto _ : state) {
+    const Artifact a = compile_site(site, report);
+    pieces = a.polygons.size();
+    bodies = body_pieces(a);
+  }
   state.counters["pieces"] = static_cast<double>(pieces);
+  state.counters["body_pieces"] = static_cast<double>(bodies);
+  state.counters["embedding_ms"] = report.seconds_embedding * 1e3;
   state.SetComplexityN(state.range(0));
 }
 BENCHMARK(BM_CompileGeneratedSite)->Arg(1)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->Complexity();
+
+void BM_CompileGeneratedSiteLoadImagesOnly(benchmark::State& state) {
+  Site site = generated_site(static_cast<int>(state.range(0)));
+  site.compiler.body_images = false;
+  CompileReport report;
+  std::size_t pieces = 0;
+  for (auto _ : state) pieces = compile_site(site, report).polygons.size();
+  state.counters["pieces"] = static_cast<double>(pieces);
+  state.counters["embedding_ms"] = report.seconds_embedding * 1e3;
+}
+BENCHMARK(BM_CompileGeneratedSiteLoadImagesOnly)->Arg(100)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace boomgov

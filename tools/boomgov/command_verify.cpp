@@ -62,7 +62,11 @@ void run_verify(const VerifyOptions& o) {
   }
   const Site site = load_site(o.site);
   const verify::Geometry geometry = o.octomap.empty() ? site_geometry(site) : octree_geometry(o.octomap, site);
-  const verify::CraneGeometry crane{site.crane.boom_length, site.crane.rope_length, site.load_radius};
+  verify::CraneGeometry crane{site.crane.boom_length, site.crane.rope_length, site.load_radius};
+  crane.boom_radius = site.bodies.boom_radius;
+  crane.ballast_length = site.crane.ballast_length;
+  crane.ballast_radius = site.bodies.ballast_radius;
+  crane.hook_radius = site.bodies.hook_block ? site.bodies.hook_radius : 0.0;
   const verify::Report report = verify::verify_trajectory(table, o.trajectory, crane, geometry);
   if (!o.output.empty()) {
     const bool file = o.output.size() > 5 && o.output.substr(o.output.size() - 5) == ".json";
@@ -76,7 +80,7 @@ void run_verify(const VerifyOptions& o) {
 
 void add_verify_command(CLI::App& app) {
   auto o = std::make_shared<VerifyOptions>();
-  CLI::App* cmd = app.add_subcommand("verify", "Replay a trajectory.csv and measure the load and rope against the original geometry (exit 3 on intrusion)");
+  CLI::App* cmd = app.add_subcommand("verify", "Replay a trajectory.csv and measure the load, rope, boom, ballast arm and hook block against the original geometry (exit 3 on intrusion)");
   cmd->add_option("trajectory", o->trajectory, "trajectory.csv written by 'boomgov run'")->required();
   cmd->add_option("--site", o->site, "Site file: its crane, load radius and ground; its boxes unless --octomap is given")->required();
   cmd->add_option("--octomap", o->octomap, "Measure against this octree's occupied voxels instead of the site's boxes (.bt/.ot)");

@@ -78,6 +78,8 @@ JointSpaceMap::JointSpaceMap(const Artifact& artifact, const JointSpaceOptions& 
   }
   for (const ObstacleRecord& o : artifact.obstacles)
     if (!o.dropped) inflated_.push_back(o.inflated);
+  for (const BodyImageRecord& b : artifact.body_images_list)
+    body_boxes_.push_back({b.grown, b.family == "ballast_arm" ? artifact.crane.ballast_length : boom_length_, b.family != "hook_block"});
 }
 
 double JointSpaceMap::clearance(const Vector2& v) const noexcept { return segment_clearance(v, v); }
@@ -100,6 +102,9 @@ double JointSpaceMap::segment_clearance(const Vector2& a, const Vector2& b) cons
 bool JointSpaceMap::in_true_image(const Vector2& v) const noexcept {
   for (const Box& box : inflated_)
     if (image_contains(boom_length_, rope_length_, box, v(0), v(1))) return true;
+  for (const BodyBox& b : body_boxes_)
+    if (b.segment ? segment_image_contains(b.length, b.grown, v(0), v(1)) : image_contains(b.length, 0.0, b.grown, v(0), v(1)))
+      return true;
   return false;
 }
 

@@ -69,6 +69,13 @@ std::vector<Vector2> side_outline(const Box& box) {
   return {{lo, box.min.z()}, {hi, box.min.z()}, {hi, box.max.z()}, {lo, box.max.z()}};
 }
 
+// "boom", "hook block", "ballast arm" for the legend.
+std::string body_words(const std::string& family) {
+  std::string out = family;
+  std::replace(out.begin(), out.end(), '_', ' ');
+  return out;
+}
+
 Polygon filled(const std::string& label, const std::vector<Vector2>& ring, const std::string& color, double opacity) {
   Polygon g;
   g.label = label;
@@ -146,6 +153,21 @@ Panel joint_space_panel(const EmbeddingFigureData& data) {
     const std::string color = color_of(data, owner);
     std::vector<Vector2> ring;
     for (const Vector2& v : piece.vertices) ring.emplace_back(v.y() * kDeg, v.x() * kDeg);
+    if (piece.family != "load") {
+      // A body's pieces: faint fill, dashed outline, no tangent lines (they would hide the load's).
+      const std::string key = owner + " " + piece.family;
+      const bool first = std::find(labelled.begin(), labelled.end(), key) == labelled.end();
+      if (first) labelled.push_back(key);
+      Polygon g = filled("", ring, color, 0.05);
+      g.style.stroke_width = 0.0;
+      p.polygons.push_back(std::move(g));
+      Series outline;
+      outline.label = first ? owner + " " + body_words(piece.family) + " pieces" : "";
+      outline.style = LineStyle{color, 0.9, "5 3", 0.9};
+      append_ring(outline, ring);
+      p.series.push_back(std::move(outline));
+      continue;
+    }
     const bool first = std::find(labelled.begin(), labelled.end(), owner) == labelled.end();
     if (first) labelled.push_back(owner);
     Polygon g = filled(first ? owner + " pieces" : "", ring, color, 0.10);
@@ -178,6 +200,17 @@ Panel joint_space_panel(const EmbeddingFigureData& data) {
     s.label = o.name + " image";
     s.style = LineStyle{obstacle_color(o.name, i), 1.8, "", 1.0};
     for (const auto& ring : o.boundary) {
+      std::vector<Vector2> r;
+      for (const Vector2& v : ring) r.emplace_back(v.y() * kDeg, v.x() * kDeg);
+      append_ring(s, r);
+    }
+    p.series.push_back(std::move(s));
+  }
+  for (const EmbeddingFigureBodyImage& b : data.body_images) {
+    Series s;
+    s.label = b.obstacle + " " + body_words(b.family) + " image";
+    s.style = LineStyle{color_of(data, b.obstacle), 1.6, "1.5 2.5", 1.0};
+    for (const auto& ring : b.boundary) {
       std::vector<Vector2> r;
       for (const Vector2& v : ring) r.emplace_back(v.y() * kDeg, v.x() * kDeg);
       append_ring(s, r);

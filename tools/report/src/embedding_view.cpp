@@ -30,7 +30,15 @@ EmbeddingFigureData embedding_view(const Artifact& artifact, const Scenario* sce
     }
     data.obstacles.push_back(std::move(f));
   }
-  for (const PolygonConstraint& p : artifact.polygons) data.pieces.push_back({p.obstacles, p.vertices});
+  for (const PolygonConstraint& p : artifact.polygons) data.pieces.push_back({p.obstacles, p.family, p.vertices});
+  for (const BodyImageRecord& b : artifact.body_images_list) {
+    EmbeddingFigureBodyImage f{b.family, b.obstacle, {}};
+    for (const ImageOutlineData& ring : b.outline) {
+      f.boundary.push_back(ring.outer);
+      for (const auto& hole : ring.holes) f.boundary.push_back(hole);
+    }
+    data.body_images.push_back(std::move(f));
+  }
   auto add_points = [&](const Scenario& s) {
     const std::string prefix = scenario == nullptr && artifact.scenarios.size() > 1 ? s.name + ": " : "";
     data.points.push_back({prefix + "start", Vector2(s.initial_state(2), s.initial_state(3))});

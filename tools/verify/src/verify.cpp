@@ -142,6 +142,10 @@ Vector3 load_point(const CraneGeometry& crane, const Vector4& q) {
   return tip_position(crane, q) + crane.rope_length * (q(0) * radial + q(1) * tangential - hang * Vector3::UnitZ());
 }
 
+Vector3 ballast_end(const CraneGeometry& crane, const Vector4& q) {
+  return -(crane.ballast_length / crane.boom_length) * tip_position(crane, q);
+}
+
 Report verify_trajectory(const report::TrajectoryTable& trajectory, const std::string& trajectory_name,
                          const CraneGeometry& crane, const Geometry& geometry) {
   Report r;
@@ -197,6 +201,41 @@ Report verify_trajectory(const report::TrajectoryTable& trajectory, const std::s
         }
       });
     }
+    // The crane's bodies: boom and ballast arm (capsules from the pivot), hook block (a ball at the tip).
+    struct Body {
+      const char* part;
+      Vector3 a, b;
+      double radius;
+      BodyClearance Clearance::*field;
+    };
+    const Vector3 pivot = Vector3::Zero(), ballast = ballast_end(crane, row.q);
+    const Body bodies[3] = {{"boom", pivot, tip, crane.boom_radius, &Clearance::boom},
+                            {"ballast arm", pivot, ballast, crane.ballast_radius, &Clearance::ballast_arm},
+                            {"hook block", tip, tip, crane.hook_radius, &Clearance::hook_block}};
+    const int body_count = crane.hook_radius > 0.0 ? 3 : 2;
+    for (int bi = 0; bi < body_count; ++bi) {
+      const Body& body = bodies[bi];
+      const Vector3 lo = body.a.cwiseMin(body.b), hi = body.a.cwiseMax(body.b);
+      for (std::size_t o = 0; o < solids.size(); ++o) {
+        BodyClearance& c = r.clearances[o].*body.field;
+        indices[o].near(lo, hi, std::max(c.value, 0.0) + body.radius, solids[o].size(), [&](std::size_t part) {
+          const Solid& k = solids[o][part];
+          const double gap = extent_gap(k, lo, hi) - body.radius;
+          if (!(gap <= 0.0 || gap < c.value)) return;
+          Vector3 nearest;
+          const double d = segment_distance(k, body.a, body.b, nearest) - body.radius;
+          if (d < c.value) c = {d, row.time, nearest};
+          note(d, r.clearances[o].name, body.part, nearest);
+        });
+      }
+      if (geometry.ground_z) {
+        BodyClearance& c = r.clearances.back().*body.field;
+        const Vector3 low = body.a(2) < body.b(2) ? body.a : body.b;
+        const double d = low(2) - body.radius - *geometry.ground_z;
+        if (d < c.value) c = {d, row.time, low};
+        note(d, "ground", body.part, low);
+      }
+    }
     if (geometry.ground_z) {
       Clearance& c = r.clearances.back();
       // The load is the rope's lowest point whenever it hangs below the tip; take both ends.
@@ -239,6 +278,14 @@ std::string report_json(const Report& r) {
     e["rope_clearance"] = c.rope;
     e["rope_time"] = c.rope_time;
     e["rope_at"] = vec(c.rope_at);
+    auto body = [&](const char* key, const BodyClearance& b) {
+      e[std::string(key) + "_clearance"] = std::isfinite(b.value) ? nlohmann::json(b.value) : nlohmann::json(nullptr);
+      e[std::string(key) + "_time"] = b.time;
+      e[std::string(key) + "_at"] = vec(b.at);
+    };
+    body("boom", c.boom);
+    body("ballast_arm", c.ballast_arm);
+    if (std::isfinite(c.hook_block.value)) body("hook_block", c.hook_block);
     list.push_back(e);
   }
   j["obstacles"] = list;
@@ -252,13 +299,28 @@ std::string report_json(const Report& r) {
   return j.dump(2) + "\n";
 }
 
+// "; boom 0.412 m (to mast at t = 3.20 s), ballast arm ..." : every run reports its bodies.
+static std::string body_summary(const Report& r) {
+  std::string out;
+  for (const auto& [label, field] : {std::pair{"boom", &Clearance::boom}, std::pair{"ballast arm", &Clearance::ballast_arm},
+                                     std::pair{"hook block", &Clearance::hook_block}}) {
+    const Clearance* nearest = nullptr;
+    for (const Clearance& c : r.clearances)
+      if (std::isfinite((c.*field).value) && (nearest == nullptr || (c.*field).value < (nearest->*field).value)) nearest = &c;
+    if (nearest == nullptr) continue;
+    out += std::string(out.empty() ? "; " : ", ") + label + " " + fixed((nearest->*field).value, 3) + " m (to " + nearest->name +
+           " at t = " + fixed((nearest->*field).time, 2) + " s)";
+  }
+  return out;
+}
+
 std::string summary_line(const Report& r) {
   std::string head = "verify " + r.trajectory + " against " + r.geometry + ": " + std::to_string(r.samples) + " samples, " +
                      fixed(r.start, 2) + "-" + fixed(r.end, 2) + " s: ";
   if (r.first_intrusion) {
     const Intrusion& i = *r.first_intrusion;
     return head + "INTRUSION: first at t = " + fixed(i.time, 3) + " s, the " + i.part + " " + fixed(i.depth, 3) + " m inside " +
-           i.obstacle + " at " + point(i.point) + " (" + std::to_string(r.intruding_samples) + " samples intrude)";
+           i.obstacle + " at " + point(i.point) + " (" + std::to_string(r.intruding_samples) + " samples intrude)" + body_summary(r);
   }
   const Clearance* nearest = nullptr;
   bool rope = false;
@@ -268,7 +330,7 @@ std::string summary_line(const Report& r) {
   }
   if (nearest == nullptr) return head + "clear (no obstacle)";
   return head + "clear, min clearance " + fixed(rope ? nearest->rope : nearest->load, 3) + " m (" + (rope ? "rope" : "load") +
-         " to " + nearest->name + " at t = " + fixed(rope ? nearest->rope_time : nearest->load_time, 2) + " s)";
+         " to " + nearest->name + " at t = " + fixed(rope ? nearest->rope_time : nearest->load_time, 2) + " s)" + body_summary(r);
 }
 
 }  // namespace boomgov::verify

@@ -39,6 +39,9 @@ struct CompilerSettings {
   double q_max = 100.0;                     // Q = P^-1 <= q_max I (normalised directions), docs/compiler.md
   double yaw_span_min = -6.283185307179586; // yaw range the obstacle images must cover [rad]
   double yaw_span_max = 6.283185307179586;
+  // Embed the images of the boom, hook block and ballast arm (docs/compiler.md s.1b). Off only to
+  // show what the load's images alone let through.
+  bool body_images = true;
 };
 
 // A scanned site's octree (docs/formats.md, "scan"): its boxes are appended to Site::obstacles
@@ -60,6 +63,7 @@ struct Site {
   ControllerDesign controller;
   SiteLimits limits;
   double load_radius = 0.0;  // [m]
+  CraneBodies bodies;        // boom (and hook block, ballast arm) sizes; radius 0 by default
   std::optional<double> ground_z;  // [m]
   std::vector<Box> obstacles;  // the listed boxes, then the scan's
   std::optional<SiteScan> scan;

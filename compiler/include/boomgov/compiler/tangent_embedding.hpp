@@ -20,12 +20,16 @@
 #include <string>
 #include <vector>
 
+#include "boomgov/compiler/obstacle_image.hpp"
 #include "boomgov/runtime/crane_model.hpp"
 #include "boomgov/runtime/safety.hpp"
 
 namespace boomgov {
 
 struct EmbeddingSettings {
+  // Whose images: the rope (tip at L, rope l; l = 0 for a hook block at the tip) or a segment
+  // of length L from the pivot (the boom; the ballast arm against reflected boxes).
+  ImageBody body = ImageBody::rope;
   double boom_length = 2.0, rope_length = 1.0;                      // L, l [m]
   double pitch_min = 0.17453292519943295, pitch_max = 2.792526803190927;  // theta3 limits [rad]
   // theta4 range the images must cover, every 2 pi copy of an image that meets it [rad].
@@ -72,7 +76,7 @@ struct TangentEmbedding {
 
 // The inflated boxes must not contain the pivot (the caller reports that as an error).
 // progress(done, total) is called as the work advances. Throws std::invalid_argument for
-// settings out of range (L, l, tolerance > 0; 0 <= pitch_min <= pitch_max <= pi;
+// settings out of range (L, tolerance > 0, l >= 0; 0 <= pitch_min <= pitch_max <= pi;
 // yaw_span_min < yaw_span_max).
 TangentEmbedding embed_obstacles(const EmbeddingSettings& settings,
                                  const std::vector<Box>& inflated_boxes,

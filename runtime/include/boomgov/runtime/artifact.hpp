@@ -15,7 +15,8 @@
 
 namespace boomgov {
 
-inline constexpr int kArtifactSchemaVersion = 1;
+// 2: the crane's bodies (boom, hook block, ballast arm) as constraint families (docs/formats.md).
+inline constexpr int kArtifactSchemaVersion = 2;
 
 // beta^T x <= d, x the crane state (paper eqs 8-13 and the polygon edges' half-planes).
 struct LinearConstraint {
@@ -30,6 +31,7 @@ struct LinearConstraint {
 // One convex polygon of a tangent embedding: the load is safe while the reference lies in the
 // union of its edges' outer half-planes.
 struct PolygonConstraint {
+  std::string family = "load";  // whose image: load (rope and load), boom, hook_block, ballast_arm
   std::vector<std::string> obstacles;
   int yaw_copy = 0;
   std::vector<Vector2> vertices;  // (theta3, theta4), counter-clockwise
@@ -46,6 +48,16 @@ struct ObstacleRecord {
   std::vector<ImageOutlineData> outline;  // the true joint-space image
   double image_area = 0.0, polygon_area = 0.0, max_excess = 0.0;
   bool dropped = false;
+};
+
+// One obstacle's image for one of the crane's bodies (a family other than the load's): only those
+// that are embedded (reached within the limits) are listed.
+struct BodyImageRecord {
+  std::string family;  // boom, hook_block, ballast_arm
+  std::string obstacle;
+  Box grown;           // the box grown by the body's radius and clearance (reflected for the ballast arm)
+  std::vector<ImageOutlineData> outline;
+  double image_area = 0.0, polygon_area = 0.0, max_excess = 0.0;
 };
 
 struct Artifact {
@@ -66,6 +78,9 @@ struct Artifact {
   std::vector<LinearConstraint> edges;        // polygon edges' half-planes
   std::vector<PolygonConstraint> polygons;
   std::vector<ObstacleRecord> obstacles;
+  CraneBodies bodies;
+  bool body_images = true;  // compiled with the body families (compiler.body_images)
+  std::vector<BodyImageRecord> body_images_list;
   std::vector<Scenario> scenarios;
 
   Controller controller() const {

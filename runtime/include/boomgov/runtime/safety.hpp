@@ -19,6 +19,19 @@ struct Box {
 // Signed distance from a point to a box: negative inside.
 double signed_distance(const Box& box, const Vector3& point);
 
+// The crane's rigid bodies as the compiler keeps them clear (docs/compiler.md s.1b): the boom, a
+// capsule from the pivot to the tip; an optional hook block, a ball at the tip; the ballast arm, a
+// capsule from the pivot to L1 behind it. Each grows by its radius plus its clearance [m].
+struct CraneBodies {
+  double boom_radius = 0.0, boom_clearance = 0.0;
+  bool hook_block = false;
+  double hook_radius = 0.0, hook_clearance = 0.0;
+  double ballast_radius = 0.0, ballast_clearance = 0.0;
+  double boom_growth() const { return boom_radius + boom_clearance; }
+  double hook_growth() const { return hook_radius + hook_clearance; }
+  double ballast_growth() const { return ballast_radius + ballast_clearance; }
+};
+
 struct SafetyLimits {
   double theta3_min = 0.0, theta3_max = 0.0;  // boom pitch [rad]
   double swing_limit = 0.0;                   // |theta1|, |theta2| <= swing_limit [rad]

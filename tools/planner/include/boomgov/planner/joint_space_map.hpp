@@ -62,6 +62,14 @@ class JointSpaceMap {
   std::vector<HalfPlane> half_planes_;
   std::vector<Polygon> polygons_;
   std::vector<Box> inflated_;  // for the true images
+  // The bodies' true images: the boom and ballast arm are segments of `length` from the pivot,
+  // the hook block a rope of length 0 at the tip (docs/compiler.md s.1b).
+  struct BodyBox {
+    Box grown;
+    double length = 0.0;
+    bool segment = true;
+  };
+  std::vector<BodyBox> body_boxes_;
   double boom_length_ = 0.0, rope_length_ = 0.0;
 };
 

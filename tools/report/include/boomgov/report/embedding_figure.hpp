@@ -27,7 +27,15 @@ struct EmbeddingFigureObstacle {
 
 struct EmbeddingFigurePiece {
   std::vector<std::string> obstacles;  // drawn in the colour of the first
+  std::string family = "load";         // load; boom, hook_block, ballast_arm drawn dashed
   std::vector<Vector2> vertices;       // (theta3, theta4) [rad], counter-clockwise
+};
+
+// An obstacle's image for one of the crane's bodies (boom, hook_block, ballast_arm): drawn dotted
+// in the obstacle's colour, apart from the load's image.
+struct EmbeddingFigureBodyImage {
+  std::string family, obstacle;
+  std::vector<std::vector<Vector2>> boundary;  // (theta3, theta4) [rad]
 };
 
 struct EmbeddingFigurePoint {
@@ -47,6 +55,7 @@ struct EmbeddingFigureData {
   std::optional<std::pair<double, double>> yaw_view, pitch_view;
   std::vector<EmbeddingFigureObstacle> obstacles;
   std::vector<EmbeddingFigurePiece> pieces;
+  std::vector<EmbeddingFigureBodyImage> body_images;
   std::vector<EmbeddingFigurePoint> points;  // the first is drawn as the start
 };
 

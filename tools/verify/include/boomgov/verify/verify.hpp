@@ -17,6 +17,12 @@ struct CraneGeometry {
   double boom_length = 0.0;  // L [m]
   double rope_length = 0.0;  // l [m]
   double load_radius = 0.0;  // [m]
+  // The crane's bodies, measured as they are (radius only; the clearance is the compiler's margin):
+  // the boom, the capsule from the pivot to the tip; the ballast arm, the capsule from the pivot to
+  // L1 behind it; a hook block, a ball at the tip (hook_radius 0: none) [m].
+  double boom_radius = 0.0;
+  double ballast_length = 0.0, ballast_radius = 0.0;
+  double hook_radius = 0.0;
 };
 
 // Forward kinematics of the physical crane (exact pendulum, docs/model.md): the boom tip
@@ -24,6 +30,15 @@ struct CraneGeometry {
 // below it, with e_r, e_t the radial and tangential directions of the yaw theta4.
 Vector3 tip_position(const CraneGeometry& crane, const Vector4& q);
 Vector3 load_point(const CraneGeometry& crane, const Vector4& q);
+// The ballast arm's end, L1 along -(sin theta3 e_r + cos theta3 e_z).
+Vector3 ballast_end(const CraneGeometry& crane, const Vector4& q);
+
+// A body's closest approach to one obstacle over the run.
+struct BodyClearance {
+  double value = std::numeric_limits<double>::infinity();  // min of distance minus radius [m]
+  double time = 0.0;
+  Vector3 at = Vector3::Zero();  // nearest point of the body's axis then
+};
 
 // One named obstacle; a scan's is many boxes (merged voxels).
 struct Obstacle {
@@ -47,13 +62,14 @@ struct Clearance {
   double rope = kNever;  // min over samples of the rope segment's signed distance [m]
   double rope_time = 0.0;
   Vector3 rope_at = Vector3::Zero();  // nearest point of the rope then
+  BodyClearance boom, ballast_arm, hook_block;  // hook_block only with a hook block
 };
 
 struct Intrusion {
   double time = 0.0;
   std::size_t row = 0;  // 0-based sample index
   std::string obstacle;
-  std::string part;     // "load" or "rope"
+  std::string part;     // "load", "rope", "boom", "ballast arm" or "hook block"
   Vector3 point = Vector3::Zero();
   double depth = 0.0;   // > 0 [m]
 };
