@@ -1,9 +1,10 @@
 # A neighbour's tower-crane mast stands beside our crane, taller than our boom's pivot. The load
-# hangs well clear of it on the direct swing from the start to the reference; the boom does not:
-# at pitch 80 deg it sweeps through the mast at 0.2 m above pivot height. The boom, its hook block
-# and the ballast arm are kept clear by their own joint-space images (docs/compiler.md s.1b).
-# With `compiler: {body_images: false}` only the load is kept clear and the boom strikes the mast
-# (tests/test_verify_cli.cpp, docs/verify.md).
+# hangs clear of it on the direct swing from the start to the reference; the boom does not: it
+# sweeps through the mast 0.5-0.9 m above pivot height. The boom, its hook block and the ballast
+# arm are kept clear by their own joint-space images (docs/compiler.md s.1b): the governor lowers
+# the boom's pitch along the mast's image and passes inside the mast's radius. Ungoverned, or
+# compiled with `compiler: {body_images: false}` (only the load kept clear), the boom strikes the
+# mast (tests/test_verify_cli.cpp, docs/verify.md).
 # Units: m, kg, s, N m; angles in rad unless written "N deg". Format: docs/formats.md.
 format: boomgov-site/1
 name: tower_mast
@@ -35,9 +36,9 @@ limits:
 ground_z: -2.2
 load_radius: 0.0
 
-boom:                # a 8 cm boom, 6 cm clearance; the hook block and the ballast arm their own
-  radius: 0.04
-  clearance: 0.06
+boom:                # a 10 cm boom, 10 cm clearance; the hook block (inside the boom's capsule end:
+  radius: 0.05       # no family of its own) and the ballast arm their own
+  clearance: 0.10
   hook_block: {radius: 0.06, clearance: 0.06}
   ballast_arm: {radius: 0.08, clearance: 0.05}
 
@@ -55,5 +56,5 @@ scenarios:
   - name: swing_past_the_mast
     initial_state: [0, 0, 85 deg, 90 deg, 0, 0, 0, 0]
     references:
-      - {target: [70 deg, -30 deg], at: 0}
+      - {target: [20 deg, -30 deg], at: 0}
     duration: 150

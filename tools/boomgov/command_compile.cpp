@@ -27,16 +27,16 @@ void print_report(const Artifact& a, const CompileReport& report) {
               a.obstacles.size(), a.polygons.size(), a.edges.size(), a.constraints.size());
   std::printf("  swing margin %.4f m horizontal, %.4f m rise; image columns %.3f deg\n", a.swing_margin_horizontal,
               a.swing_margin_vertical, report.column_width * kDeg);
-  std::printf("  obstacle        pieces  polygon/image area  max excess [deg]\n");
+  std::printf("  obstacle              pieces  polygon/image area  max excess [deg]\n");
   for (const ObstacleRecord& o : a.obstacles) {
     std::size_t pieces = 0;
     for (const PolygonConstraint& p : a.polygons)
       for (const std::string& n : p.obstacles) pieces += p.family == "load" && n == o.box.name;
     if (o.dropped) {
-      std::printf("  %-14s  no load image (out of the load's reach)\n", o.box.name.c_str());
+      std::printf("  %-20s  no load image (out of the load's reach)\n", o.box.name.c_str());
       continue;
     }
-    std::printf("  %-14s  %6zu  %18.3f  %16.3f\n", o.box.name.c_str(), pieces,
+    std::printf("  %-20s  %6zu  %18.3f  %16.3f\n", o.box.name.c_str(), pieces,
                 o.image_area > 0 ? o.polygon_area / o.image_area : 0.0, o.max_excess * kDeg);
   }
   // The bodies' images (docs/compiler.md s.1b), one row per obstacle a body reaches.
@@ -45,7 +45,7 @@ void print_report(const Artifact& a, const CompileReport& report) {
     for (const PolygonConstraint& p : a.polygons)
       for (const std::string& n : p.obstacles) pieces += p.family == b.family && n == b.obstacle;
     const std::string label = b.obstacle + " (" + b.family + ")";
-    std::printf("  %-14s  %6zu  %18.3f  %16.3f\n", label.c_str(), pieces, b.image_area > 0 ? b.polygon_area / b.image_area : 0.0,
+    std::printf("  %-20s  %6zu  %18.3f  %16.3f\n", label.c_str(), pieces, b.image_area > 0 ? b.polygon_area / b.image_area : 0.0,
                 b.max_excess * kDeg);
   }
   double lo = 1e9, hi = -1e9;
