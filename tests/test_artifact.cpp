@@ -5,8 +5,12 @@
 #include <Eigen/Eigenvalues>
 #include <cctype>
 #include <fstream>
+#include <functional>
+
+#include <nlohmann/json.hpp>
 
 #include "boomgov/runtime/artifact.hpp"
+#include "boomgov/runtime/content_hash.hpp"
 
 #include "paper_artifact.hpp"
 
@@ -38,12 +42,57 @@ TEST(Artifact, RoundTripKeepsEveryConstraintExactly) {
     EXPECT_EQ(a.polygons[i].edges, b.polygons[i].edges);
     EXPECT_EQ(a.polygons[i].vertices, b.polygons[i].vertices);
     EXPECT_EQ(a.polygons[i].obstacles, b.polygons[i].obstacles);
+    EXPECT_EQ(a.polygons[i].family, b.polygons[i].family);
   }
+  ASSERT_EQ(a.body_images_list.size(), b.body_images_list.size());
+  for (std::size_t i = 0; i < a.body_images_list.size(); ++i) {
+    EXPECT_EQ(a.body_images_list[i].family, b.body_images_list[i].family);
+    EXPECT_EQ(a.body_images_list[i].obstacle, b.body_images_list[i].obstacle);
+    EXPECT_EQ(a.body_images_list[i].grown.min, b.body_images_list[i].grown.min);
+  }
+  EXPECT_EQ(a.bodies.boom_radius, b.bodies.boom_radius);
+  EXPECT_EQ(a.body_images, b.body_images);
   EXPECT_EQ(a.gain, b.gain);
   EXPECT_EQ(a.site_hash, b.site_hash);
   EXPECT_EQ(a.scenarios.size(), b.scenarios.size());
   EXPECT_EQ(a.limits.boxes.size(), b.limits.boxes.size());
   EXPECT_EQ(serialize_artifact(a), serialize_artifact(b));
+}
+
+// The paper's site: the boom reaches the wall and the mason (1.30 m and 1.66 m from the pivot,
+// L = 2 m), so their boom images are embedded as a family of their own; the ballast arm
+// (L1 = 0.5 m) and the brick (2.14 m) are out of reach.
+TEST(Artifact, PaperSiteHasTheBoomFamily) {
+  const Artifact& a = paper_artifact();
+  std::size_t load = 0, boom = 0;
+  for (const PolygonConstraint& p : a.polygons) (p.family == "load" ? load : boom) += 1;
+  EXPECT_EQ(load, 56u);
+  EXPECT_GT(boom, 0u);
+  for (const PolygonConstraint& p : a.polygons) EXPECT_TRUE(p.family == "load" || p.family == "boom") << p.family;
+  std::vector<std::string> reached;
+  for (const BodyImageRecord& r : a.body_images_list) reached.push_back(r.family + " " + r.obstacle);
+  EXPECT_EQ(reached, (std::vector<std::string>{"boom wall", "boom mason"}));
+}
+
+// A re-sealed artifact (valid hash) with a wrong family or body field is refused by name.
+TEST(Artifact, BadBodyFieldsAreRefused) {
+  const nlohmann::json good = nlohmann::json::parse(serialize_artifact(paper_artifact()));
+  auto refused = [&](const std::function<void(nlohmann::json&)>& edit, const std::string& field) {
+    nlohmann::json j = good;
+    edit(j);
+    j.erase("payload_hash");
+    j["payload_hash"] = content_hash(j.dump());
+    Artifact out;
+    std::string error;
+    EXPECT_FALSE(parse_artifact(j.dump(), "a.json", out, error)) << field;
+    EXPECT_NE(error.find("a.json: " + field), std::string::npos) << error;
+  };
+  refused([](nlohmann::json& j) { j["polygons"][0]["family"] = "crane"; }, "polygons[0].family");
+  refused([](nlohmann::json& j) { j.erase("bodies"); }, "bodies");
+  refused([](nlohmann::json& j) { j["bodies"]["boom_radius"] = -0.1; }, "bodies.boom_radius");
+  refused([](nlohmann::json& j) { j["bodies"]["embedded"] = 1; }, "bodies.embedded");
+  refused([](nlohmann::json& j) { j["body_images"][0]["family"] = "load"; }, "body_images[0].family");
+  refused([](nlohmann::json& j) { j["body_images"][0].erase("grown"); }, "body_images[0].grown");
 }
 
 TEST(Artifact, TruncatedIsRefused) {

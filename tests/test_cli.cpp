@@ -141,6 +141,26 @@ TEST_F(Cli, ObstacleAtThePivotIsRefusedAndOneOutOfReachDropped) {
   EXPECT_FALSE(fs::exists(dir_ / "b.json"));
 }
 
+// The beam at pivot height: out of the load's reach, in the boom's. It is not dropped: the
+// warning says whose reach it is out of, and the boom's image of it is embedded.
+TEST_F(Cli, ObstacleOutOfTheLoadsReachIsKeptForTheBoom) {
+  std::string text = read(site_);
+  const std::string mason = "  - {name: mason, min: [1.30, -1.35, -2.20], max: [1.70, -0.95, -0.40]}";
+  text.replace(text.find(mason), mason.size(), mason + "\n  - {name: beam, min: [0.55, -0.5, 0.0], max: [0.95, 0.5, 0.5]}");
+  std::ofstream(site_) << text;
+  const Result r = boomgov("compile " + site_.string() + " -o " + (dir_ / "beam.json").string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("obstacles[3] (beam): out of the load's reach within the limits: embedded for the boom only"),
+            std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("dropped"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("beam (boom)"), std::string::npos) << r.output;
+  std::ofstream(site_) << text + "\ncompiler: {body_images: false}\n";
+  const Result off = boomgov("compile " + site_.string() + " -o " + (dir_ / "beam_off.json").string());
+  EXPECT_EQ(off.exit_code, 0) << off.output;
+  EXPECT_NE(off.output.find("(beam): out of the load's reach within the limits: dropped"), std::string::npos) << off.output;
+  EXPECT_NE(off.output.find("body_images: false"), std::string::npos) << off.output;
+}
+
 TEST_F(Cli, UnknownScenarioIsRefused) {
   const Result r = boomgov("run " + site_.string() + " --scenario nope -o " + (dir_ / "x").string());
   EXPECT_EQ(r.exit_code, 2);

@@ -121,6 +121,29 @@ TEST(SiteLoader, BadFieldsAreRefused) {
                  "simulation.plant_step", "must lie in");
 }
 
+TEST(SiteLoader, BoomBodies) {
+  const std::string site = paper_site_text();
+  const Site none = parse_site(site, "site.yaml");
+  EXPECT_EQ(none.bodies.boom_growth(), 0.0);  // the boom's axis is kept clear by default
+  EXPECT_FALSE(none.bodies.hook_block);
+  EXPECT_TRUE(none.compiler.body_images);
+  const Site with = parse_site(replace(site, "load_radius: 0.0", "load_radius: 0.0\nboom: {radius: 0.05, clearance: 0.1, hook_block: {radius: 0.12}}"), "site.yaml");
+  EXPECT_DOUBLE_EQ(with.bodies.boom_growth(), 0.15);
+  EXPECT_TRUE(with.bodies.hook_block);
+  EXPECT_DOUBLE_EQ(with.bodies.hook_growth(), 0.12);
+  EXPECT_DOUBLE_EQ(with.bodies.ballast_growth(), 0.15);  // the boom's unless given
+  const Site arm = parse_site(replace(site, "load_radius: 0.0", "load_radius: 0.0\nboom: {radius: 0.05, ballast_arm: {radius: 0.2}}"), "site.yaml");
+  EXPECT_DOUBLE_EQ(arm.bodies.ballast_growth(), 0.2);
+  const auto with_boom = [&](const std::string& boom) { return replace(site, "load_radius: 0.0", "load_radius: 0.0\nboom: " + boom); };
+  expect_refused(with_boom("{radius: -0.05}"), "boom.radius", "must not be negative");
+  expect_refused(with_boom("{radius: 0.05, girth: 1}"), "boom.girth", "unknown field");
+  expect_refused(with_boom("{hook_block: {clearance: 0.1}}"), "boom.hook_block.radius", "missing");
+  expect_refused(with_boom("{ballast_arm: {clearance: -1}}"), "boom.ballast_arm.clearance", "must not be negative");
+  expect_refused(with_boom("0.05"), "boom", "mapping");
+  expect_refused(replace(site, "governor_period: 0.01", "governor_period: 0.01\ncompiler: {body_images: sometimes}"),
+                 "compiler.body_images", "true or false");
+}
+
 TEST(SiteLoader, ErrorsNameTheLine) {
   try {
     parse_site(replace(paper_site_text(), "boom_mass: 2.5", "boom_mass: -1"), "site.yaml");
