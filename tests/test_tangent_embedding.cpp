@@ -375,8 +375,10 @@ TEST(TangentEmbedding, OutOfReachBoxIsDropped) {
 
 #ifdef BOOMGOV_SANITIZED
 constexpr long kBodySamples = 20000;
+constexpr int kBodySites = 3;
 #else
 constexpr long kBodySamples = 100000;
+constexpr int kBodySites = 8;
 #endif
 
 // The segment's slices are exact: just inside each end is in the image, just outside is not.
@@ -419,7 +421,7 @@ TEST(TangentEmbedding, SegmentSlicesAreExact) {
   EXPECT_GT(checked, 1000);
 }
 
-void expect_body_conservative(const char* title, const EmbeddingSite& site, unsigned seed, bool print) {
+CoverageCount expect_body_conservative(const char* title, const EmbeddingSite& site, unsigned seed, bool print) {
   const TangentEmbedding e = embed_obstacles(site.settings, site.inflated);
   SCOPED_TRACE(title);
   expect_well_formed(site, e);
@@ -431,16 +433,17 @@ void expect_body_conservative(const char* title, const EmbeddingSite& site, unsi
   }
   EXPECT_EQ(c.misses, 0);
   expect_tight(e, site.settings);
+  return c;
 }
 
 TEST(TangentEmbedding, BoomImagesOfTheTowerMastSiteAreConservative) {
   const EmbeddingSite mast = test::tower_mast_site();
-  // sites/tower_mast.yaml: boom 0.04 + 0.06 m, hook block 0.06 + 0.06 m, ballast arm 0.08 + 0.05 m.
-  const EmbeddingSite boom = test::body_site(mast, ImageBody::segment, 2.0, 0.0, 0.10, false);
+  // sites/tower_mast.yaml: boom 0.05 + 0.10 m, hook block 0.06 + 0.06 m, ballast arm 0.08 + 0.05 m.
+  const EmbeddingSite boom = test::body_site(mast, ImageBody::segment, 2.0, 0.0, 0.15, false);
   const TangentEmbedding e = embed_obstacles(boom.settings, boom.inflated);
   ASSERT_FALSE(e.images[0].dropped);
-  // The boom's image spans the pitches from where the segment clears the mast's top (atan2 of
-  // 1.0 m out, 1.9 m up: 27.8 deg) to where it no longer reaches it (2 sin theta3 = 1.0 m).
+  // The boom's image spans the pitches from where the segment clears the grown mast's top (atan2
+  // of 0.95 m out, 1.95 m up: 26.0 deg) to where it no longer reaches it (2 sin theta3 = 0.95 m).
   double lo = 1e9, hi = -1e9;
   for (const ConvexPiece& p : e.pieces)
     for (const Vector2& v : p.vertices) lo = std::min(lo, v.x()), hi = std::max(hi, v.x());
@@ -458,18 +461,26 @@ TEST(TangentEmbedding, BodyImagesOfRandomSitesAreConservative) {
   std::mt19937 engine(4242);
   std::uniform_int_distribution<int> count(1, 8);
   std::uniform_real_distribution<double> growth(0.0, 0.15);
-  for (int trial = 0; trial < 8; ++trial) {
+  CoverageCount total;
+  auto add = [&](const CoverageCount& c) {
+    total.random_inside += c.random_inside;
+    total.boundary_inside += c.boundary_inside;
+    total.misses += c.misses;
+  };
+  for (int trial = 0; trial < kBodySites; ++trial) {
     const EmbeddingSite base = test::random_site(engine, count(engine), trial % 3 == 0);
     const double g = growth(engine);
     const std::string t = "random site " + std::to_string(trial);
-    expect_body_conservative((t + ": boom").c_str(), test::body_site(base, ImageBody::segment, 2.0, 0.0, g, false),
-                             200 + trial, trial == 0);
-    expect_body_conservative((t + ": hook block").c_str(), test::body_site(base, ImageBody::rope, 2.0, 0.0, g + 0.05, false),
-                             300 + trial, false);
+    add(expect_body_conservative((t + ": boom").c_str(), test::body_site(base, ImageBody::segment, 2.0, 0.0, g, false),
+                                 200 + trial, trial == 0));
+    add(expect_body_conservative((t + ": hook block").c_str(),
+                                 test::body_site(base, ImageBody::rope, 2.0, 0.0, g + 0.05, false), 300 + trial, false));
     // A ballast arm as long as the boom, so that the reflected boxes are within its reach.
-    expect_body_conservative((t + ": ballast arm").c_str(), test::body_site(base, ImageBody::segment, 2.0, 0.0, g, true),
-                             400 + trial, trial == 0);
+    add(expect_body_conservative((t + ": ballast arm").c_str(), test::body_site(base, ImageBody::segment, 2.0, 0.0, g, true),
+                                 400 + trial, trial == 0));
   }
+  std::printf("%d random sites x (boom, hook block, ballast arm): %ld random and %ld boundary samples inside an image, "
+              "misses %ld\n", kBodySites, total.random_inside, total.boundary_inside, total.misses);
 }
 
 TEST(TangentEmbedding, RejectsBadSettings) {

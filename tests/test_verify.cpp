@@ -133,6 +133,44 @@ TEST(Verify, FindsTheIntrusionOfATrajectoryBuiltToEnterABox) {
   EXPECT_GT(rope.clearances[0].load, 0.3);
 }
 
+// The beam at pivot height (x 0.55-0.95 m, z 0-0.5 m): pitch 60 -> 120 deg at yaw 0 keeps
+// the load and the rope far beyond it (x >= 1.73 m) while the boom sweeps through it. Deepest
+// where the segment passes within 0.05 m of the beam's centre (x 0.75, z 0.25; theta3 in
+// [68.2, 75.1] deg): 0.20 m to the nearest faces (x), plus the boom's radius.
+TEST(Verify, FindsTheBoomInABoxTheLoadMisses) {
+  report::TrajectoryTable t;
+  for (int i = 0; i <= 6000; ++i) {
+    report::TrajectoryRow row;
+    row.time = 0.001 * i;
+    row.q = Vector4(0, 0, (60.0 + 0.01 * i) * kDeg, 0.0);
+    t.rows.push_back(row);
+  }
+  verify::Geometry beam;
+  beam.source = "beam";
+  beam.obstacles.push_back({"beam", {Box{"beam", Vector3(0.55, -0.5, 0.0), Vector3(0.95, 0.5, 0.5), 0.0}}});
+  verify::CraneGeometry crane{2.0, 1.0, 0.0};
+  crane.boom_radius = 0.05;
+  crane.ballast_length = 0.5;
+  crane.ballast_radius = 0.08;
+  crane.hook_radius = 0.1;
+  const verify::Report r = verify::verify_trajectory(t, "sweep", crane, beam);
+  ASSERT_FALSE(r.clear());
+  EXPECT_EQ(r.first_intrusion->part, "boom");
+  const verify::Clearance& c = r.clearances[0];
+  EXPECT_GT(c.load, 0.7);
+  EXPECT_GT(c.rope, 0.7);
+  EXPECT_NEAR(c.boom.value, -0.25, 1e-3);
+  EXPECT_GT(c.boom.time, (std::atan(2.5) / kDeg - 60.0) / 10.0 - 0.01);
+  EXPECT_LT(c.boom.time, (std::atan(3.75) / kDeg - 60.0) / 10.0 + 0.01);
+  EXPECT_NEAR(c.boom.at(0), 0.75, 0.01);
+  EXPECT_NEAR(c.ballast_arm.value, 0.55 - 0.08, 1e-6);  // behind the pivot: its nearest point is the pivot
+  EXPECT_GT(c.hook_block.value, 0.6);
+  const std::string line = verify::summary_line(r);
+  EXPECT_NE(line.find("the boom"), std::string::npos) << line;
+  EXPECT_NE(line.find("; boom -0.250 m"), std::string::npos) << line;
+  EXPECT_NE(verify::report_json(r).find("\"boom_clearance\""), std::string::npos);
+}
+
 TEST(Verify, GovernedPaperRunIsClearAndAgreesWithTheSimulator) {
   const Site site = load_site(kSites + "mason_wall.yaml");
   const SimulationResult run = governed_run(testing::paper_artifact());
