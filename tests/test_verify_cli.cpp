@@ -143,17 +143,21 @@ TEST(VerifyCliTowerMast, TheBoomIsKeptClearOnlyWithItsImages) {
                         Case{"ungoverned", mast, "none", 3}}) {
     SCOPED_TRACE(c.name);
     const fs::path out = dir / (c.governor + std::to_string(c.exit));
-    const Result run = boomgov("run " + c.site + " --governor " + c.governor + " -o " + out.string());
+    const Result run = boomgov("run " + c.site + " --scenario swing_past_the_mast --governor " + c.governor + " -o " + out.string());
     ASSERT_EQ(run.exit_code, 0) << run.output;
-    if (c.site != mast) EXPECT_NE(run.output.find("body_images: false"), std::string::npos) << run.output;
+    if (c.site != mast) {
+      EXPECT_NE(run.output.find("body_images: false"), std::string::npos) << run.output;
+    }
     const Result v = boomgov("verify " + (out / "trajectory.csv").string() + " --site " + mast);
     std::printf("%s: %s", c.name.c_str(), v.output.c_str());
     EXPECT_EQ(v.exit_code, c.exit) << v.output;
     EXPECT_NE(v.output.find("; boom "), std::string::npos) << "every run reports the boom: " << v.output;
     EXPECT_NE(v.output.find("ballast arm "), std::string::npos) << v.output;
     EXPECT_NE(v.output.find("hook block "), std::string::npos) << v.output;
-    if (c.exit == 3) EXPECT_NE(v.output.find("the boom "), std::string::npos) << "the boom, not the load, strikes: " << v.output;
-    if (c.exit == 3) EXPECT_NE(v.output.find("inside mast"), std::string::npos) << v.output;
+    if (c.exit == 3) {
+      EXPECT_NE(v.output.find("the boom "), std::string::npos) << "the boom, not the load, strikes: " << v.output;
+      EXPECT_NE(v.output.find("inside mast"), std::string::npos) << v.output;
+    }
   }
   fs::remove_all(dir);
 }
