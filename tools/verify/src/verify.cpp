@@ -159,9 +159,9 @@ Report verify_trajectory(const report::TrajectoryTable& trajectory, const std::s
   for (const Obstacle& o : geometry.obstacles) {
     solids.emplace_back();
     for (const Box& b : o.parts) solids.back().push_back(solid(b));
-    r.clearances.push_back(Clearance{o.name});
+    r.clearances.emplace_back().name = o.name;
   }
-  if (geometry.ground_z) r.clearances.push_back(Clearance{"ground"});
+  if (geometry.ground_z) r.clearances.emplace_back().name = "ground";
   std::vector<PartIndex> indices;
   for (const std::vector<Solid>& parts : solids) indices.emplace_back(parts);
   if (trajectory.has_recorded_load) r.max_recorded_deviation = 0.0;
