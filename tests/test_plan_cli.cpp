@@ -82,4 +82,15 @@ TEST_F(PlanCli, RunWithTheAssistedGovernor) {
   EXPECT_EQ(summary["violation_count"], 0);
 }
 
+// sites/tower_mast.yaml: the timing search also measures the boom (at the recorded samples):
+// without that it took a speed whose tracking error put the boom 0.148 m into the mast.
+TEST_F(PlanCli, ExecutedPlanKeepsTheBoomClear) {
+  const Result r = boomgov("plan " + site("tower_mast.yaml") + " --scenario swing_past_the_mast --planner rrtconnect --seed 1" +
+                           " --iterations 2000 --true-images -o " + dir_.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Result v = boomgov("verify " + (dir_ / "trajectory.csv").string() + " --site " + site("tower_mast.yaml"));
+  EXPECT_EQ(v.exit_code, 0) << v.output;
+  EXPECT_NE(v.output.find("; boom "), std::string::npos) << v.output;
+}
+
 }  // namespace

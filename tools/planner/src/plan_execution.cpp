@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "boomgov/runtime/planned_path_governors.hpp"
+#include "boomgov/verify/verify.hpp"
 
 namespace boomgov::planner {
 namespace {
@@ -14,7 +15,27 @@ std::vector<PlannedLeg> with_timing(std::vector<PlannedLeg> legs, const TimingLa
   return legs;
 }
 
-bool safe(const SimulationResult& r) { return r.violations.empty() && !r.plant_failed && !r.infeasible_start; }
+// The simulator's monitor checks the load; the crane's bodies (docs/compiler.md s.1b) are
+// measured on the recorded samples by verify's own geometry: the tracking error of a fast
+// execution can take the boom off the planned path into a box the load clears.
+bool bodies_clear(const Artifact& artifact, const SimulationResult& r) {
+  report::TrajectoryTable table;
+  for (const TrajectorySample& s : r.samples) table.rows.push_back({s.time, s.x.head<4>(), Vector3::Zero()});
+  verify::CraneGeometry crane{artifact.crane.boom_length, artifact.crane.rope_length, artifact.limits.load_radius};
+  crane.boom_radius = artifact.bodies.boom_radius;
+  crane.ballast_length = artifact.crane.ballast_length;
+  crane.ballast_radius = artifact.bodies.ballast_radius;
+  crane.hook_radius = artifact.bodies.hook_block ? artifact.bodies.hook_radius : 0.0;
+  verify::Geometry geometry;
+  for (const Box& b : artifact.limits.boxes) geometry.obstacles.push_back({b.name, {b}});
+  for (const verify::Clearance& c : verify::verify_trajectory(table, "", crane, geometry).clearances)
+    if (c.boom.value < 0.0 || c.ballast_arm.value < 0.0 || c.hook_block.value < 0.0) return false;
+  return true;
+}
+
+bool safe(const Artifact& artifact, const SimulationResult& r) {
+  return r.violations.empty() && !r.plant_failed && !r.infeasible_start && bodies_clear(artifact, r);
+}
 
 // The fastest safe speed of one profile. Safety is not monotone in the speed (a slow path
 // lingers where the inner loop is weak: beyond 90 deg pitch the fixed gain is unstable), so
@@ -27,7 +48,7 @@ TimingCandidate search_profile(const Artifact& artifact, const Controller& contr
     law.speed = speed;
     out = execute_plan(artifact, controller, plant, scenario, with_timing(legs, law));
     ++simulations;
-    return safe(out);
+    return safe(artifact, out);
   };
   TimingCandidate best;
   best.timing = law;
