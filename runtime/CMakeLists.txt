@@ -5,6 +5,7 @@ add_library(boomgov_runtime STATIC
   src/constraint_set.cpp
   src/crane_model.cpp
   src/disturbance.cpp
+  src/files.cpp
   src/explicit_reference_governor.cpp
   src/riccati.cpp
   src/lqr.cpp

@@ -46,4 +46,7 @@ endif()
 boomgov_add_test(disturbance)
 boomgov_add_test(campaign)
 target_link_libraries(boomgov_test_campaign PRIVATE boomgov::campaign)
-boomgov_add_test(output_directory)
+boomgov_add_test(output_directory ../runtime/src/files.cpp)
+# The writer's delay hook (BOOMGOV_TEST_WRITE_DELAY_MS) exists in this test's copy of files.cpp only.
+target_compile_definitions(boomgov_test_output_directory PRIVATE BOOMGOV_TEST_HOOKS)
+boomgov_add_test(cli_trust)

@@ -16,9 +16,9 @@
 
 #include "boomgov/report/plot.hpp"
 #include "boomgov/report/svg.hpp"
+#include "boomgov/runtime/files.hpp"
 
 namespace rep = boomgov::report;
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -166,13 +166,6 @@ std::vector<std::vector<rep::Point>> polylines(const std::string& svg) {
     out.push_back(std::move(line));
   }
   return out;
-}
-
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 rep::Series make_series(std::string label, std::vector<double> x, std::vector<double> y, std::string color,
@@ -601,54 +594,6 @@ TEST(Palette, TenColoursCycling) {
   EXPECT_EQ(rep::palette(0), "#1f77b4");
 }
 
-// ---- Files ------------------------------------------------------------------------
-TEST(WriteFile, AtomicAndNoTmpLeft) {
-  const fs::path dir = fs::temp_directory_path() / ("boomgov_svg_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const fs::path file = dir / "plot.svg";
-  std::string error = "stale";
-  ASSERT_TRUE(rep::write_file_atomically(file.string(), "first", error)) << error;
-  EXPECT_TRUE(error.empty());
-  ASSERT_TRUE(rep::write_file_atomically(file.string(), "second version", error)) << error;
-  EXPECT_EQ(read_all(file), "second version");
-  EXPECT_FALSE(fs::exists(file.string() + ".tmp"));
-  std::size_t entries = 0;
-  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
-  EXPECT_EQ(entries, 1u);
-
-  // A directory that does not exist.
-  const fs::path missing = dir / "no_such_dir" / "x.svg";
-  EXPECT_FALSE(rep::write_file_atomically(missing.string(), "x", error));
-  EXPECT_FALSE(error.empty());
-  EXPECT_NE(error.find("no_such_dir"), std::string::npos) << error;
-  EXPECT_FALSE(fs::exists(missing));
-  EXPECT_FALSE(fs::exists(missing.string() + ".tmp"));
-
-  // A "directory" that is a regular file.
-  const fs::path under_file = file / "x.svg";
-  EXPECT_FALSE(rep::write_file_atomically(under_file.string(), "x", error));
-  EXPECT_FALSE(error.empty());
-
-  // The target is a directory.
-  EXPECT_FALSE(rep::write_file_atomically(dir.string(), "x", error));
-  EXPECT_FALSE(error.empty());
-
-  // A read-only directory (meaningless for root, who may write anyway).
-  const fs::path ro = dir / "ro";
-  fs::create_directories(ro);
-  fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec, fs::perm_options::replace);
-  const bool can_write = std::ofstream(ro / "probe").good();
-  fs::remove(ro / "probe");
-  if (!can_write) {
-    EXPECT_FALSE(rep::write_file_atomically((ro / "x.svg").string(), "x", error));
-    EXPECT_NE(error.find("x.svg.tmp"), std::string::npos) << error;
-    EXPECT_FALSE(fs::exists(ro / "x.svg.tmp"));
-  }
-  fs::permissions(ro, fs::perms::owner_all, fs::perm_options::replace);
-  fs::remove_all(dir);
-}
-
 // ---- HTML ---------------------------------------------------------------------------
 TEST(Html, PageAndTable) {
   const std::string table = rep::html_table({"quantity", "value <unit>"},
@@ -748,8 +693,7 @@ TEST(Example, CraneFigure) {
   EXPECT_EQ(check_xml(svg), "");
   EXPECT_EQ(lower(svg).find("nan"), std::string::npos);
   std::string error;
-  ASSERT_TRUE(rep::write_file_atomically("/tmp/svg_example.svg", svg, error)) << error;
-  EXPECT_FALSE(fs::exists("/tmp/svg_example.svg.tmp"));
+  ASSERT_TRUE(boomgov::write_file_atomically("/tmp/svg_example.svg", svg, error)) << error;
   const rep::PanelLayout L = rep::layout_panel(js, 640, 334, 640, 300);
   EXPECT_NEAR(L.x_scale(), L.y_scale(), 1e-9 * L.x_scale());
 }

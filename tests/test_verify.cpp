@@ -138,6 +138,9 @@ TEST(Verify, GovernedPaperRunIsClearAndAgreesWithTheSimulator) {
   const SimulationResult run = governed_run(testing::paper_artifact());
   const verify::Report r = verify::verify_trajectory(table_of(run), "paper", crane_of(site), boxes_of(site));
   EXPECT_TRUE(r.clear()) << verify::summary_line(r);
+  // Recorded every 10 ms, the samples cover the motion between them too (issue 12, item 9).
+  EXPECT_TRUE(r.certified()) << verify::summary_line(r);
+  EXPECT_GT(r.min_between_clearance, 0.0);
   EXPECT_LT(r.max_recorded_deviation, 1e-6);  // the CSV's load_x/y/z, same kinematics
   ASSERT_EQ(r.clearances.size(), 4u);
   for (std::size_t i = 0; i < 3; ++i) {
@@ -147,6 +150,58 @@ TEST(Verify, GovernedPaperRunIsClearAndAgreesWithTheSimulator) {
     EXPECT_GT(r.clearances[i].rope, 0.0) << r.clearances[i].name;
   }
   std::printf("%s\n", verify::summary_line(r).c_str());
+}
+
+// The sweep bound holds: on random joint segments (each joint moving monotonically), no point
+// of the load or the rope moves farther from its start than the bound.
+TEST(Verify, SweepBoundCoversTheMotionBetweenSamples) {
+  const verify::CraneGeometry crane{2.0, 1.0, 0.0};
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> swing(-0.45, 0.45), pitch(0.1, 3.0), yaw(-7.0, 7.0), step(-0.2, 0.2), t(0.0, 1.0);
+  for (int i = 0; i < 20000; ++i) {
+    const Vector4 a(swing(random), swing(random), pitch(random), yaw(random));
+    const Vector4 b = a + Vector4(step(random), step(random), step(random), step(random));
+    const verify::Sweep s = verify::sweep_bound(crane, a, b);
+    // A monotone path: each joint at its own fraction of the way.
+    const Vector4 f(t(random), t(random), t(random), t(random));
+    const Vector4 q = a + f.cwiseProduct(b - a);
+    ASSERT_LE((verify::load_point(crane, q) - verify::load_point(crane, a)).norm(), s.load + 1e-12);
+    const double u = t(random);
+    const Vector3 rope_a = verify::tip_position(crane, a) + u * (verify::load_point(crane, a) - verify::tip_position(crane, a));
+    const Vector3 rope_q = verify::tip_position(crane, q) + u * (verify::load_point(crane, q) - verify::tip_position(crane, q));
+    ASSERT_LE((rope_q - rope_a).norm(), s.rope + 1e-12);
+  }
+}
+
+// Two samples 100 s apart at yaw +90 and -90 deg: both clear of the mason, the swing between
+// them through him. The old verify said clear; now it cannot vouch for the gap (exit 4).
+TEST(Verify, SamplesTooFarApartAreNotCertified) {
+  const Site site = load_site(kSites + "mason_wall.yaml");
+  report::TrajectoryTable table;
+  table.rows.push_back({0.0, Vector4(0, 0, 88 * kDeg, 90 * kDeg), Vector3::Zero()});
+  table.rows.push_back({100.0, Vector4(0, 0, 88 * kDeg, -90 * kDeg), Vector3::Zero()});
+  const verify::Report r = verify::verify_trajectory(table, "gap", crane_of(site), boxes_of(site));
+  EXPECT_TRUE(r.clear()) << verify::summary_line(r);  // the samples themselves are clear
+  EXPECT_FALSE(r.certified());
+  ASSERT_TRUE(r.first_gap);
+  EXPECT_EQ(r.first_gap->row, 0u);
+  EXPECT_GT(r.first_gap->sweep, 3.0 * std::numbers::pi);  // (L + l) pi
+  EXPECT_NE(verify::summary_line(r).find("NOT CERTIFIED"), std::string::npos) << verify::summary_line(r);
+}
+
+// A row whose angles put the load far from the load recorded beside them (theta4 = 1e308).
+TEST(Verify, AnglesThatContradictTheRecordedLoadAreNotCertified) {
+  const Site site = load_site(kSites + "mason_wall.yaml");
+  const SimulationResult run = governed_run(testing::paper_artifact());
+  report::TrajectoryTable table = table_of(run);
+  table.rows[table.rows.size() / 2].q(3) = 1e308;
+  const verify::Report r = verify::verify_trajectory(table, "edited", crane_of(site), boxes_of(site));
+  EXPECT_TRUE(r.recorded_mismatch());
+  EXPECT_GT(r.max_recorded_deviation, verify::kRecordedLoadTolerance);
+  EXPECT_FALSE(r.certified());
+  if (r.clear()) {  // an intrusion, when the edited row has one, is reported first
+    EXPECT_NE(verify::summary_line(r).find("contradicts itself"), std::string::npos) << verify::summary_line(r);
+  }
 }
 
 TEST(Verify, OctreeRouteAgreesWithTheBoxRouteWithinAVoxel) {

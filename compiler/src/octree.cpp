@@ -14,6 +14,7 @@
 #include <tuple>
 
 #include "boomgov/compiler/site_loader.hpp"
+#include "boomgov/runtime/files.hpp"
 
 namespace boomgov {
 namespace {
@@ -281,12 +282,9 @@ bool segment_hits(const Box& box, const Vector3& a, const Vector3& b, double eps
 OctreeFile read_octree_file(const std::string& path) {
   const std::string ext = path.size() >= 3 ? path.substr(path.size() - 3) : "";
   if (ext != ".bt" && ext != ".ot") fail(path, "octree file: must be an OctoMap .bt or .ot file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, "cannot open the octree file (missing or unreadable)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) fail(path, "cannot read the octree file");
-  OctreeFile file{path, text.str()};
+  std::string text, error;
+  if (!read_regular_file(path, "octree file", kMaxOctreeBytes, text, error)) throw InputError(error);
+  OctreeFile file{path, std::move(text)};
   const Header h = parse_header(file);
   if (h.binary != (ext == ".bt")) fail(path, std::string("header: a ") + (h.binary ? "binary" : "full") + " tree in a " + ext + " file");
   return file;

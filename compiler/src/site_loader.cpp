@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <numbers>
 #include <algorithm>
@@ -12,7 +13,9 @@
 #include <filesystem>
 
 #include "boomgov/compiler/octree.hpp"
+#include "boomgov/compiler/tangent_embedding.hpp"
 #include "boomgov/runtime/content_hash.hpp"
+#include "boomgov/runtime/files.hpp"
 
 namespace boomgov {
 namespace {
@@ -117,6 +120,22 @@ double nonnegative(Mapping& m, const std::string& key, Unit unit, double fallbac
   return v;
 }
 
+// A number in [lo, hi] (physical plausibility: a value outside breaks the model's numerics
+// further down, e.g. the LQR design, which should not be blamed for it).
+double within(Mapping& m, const std::string& key, Unit unit, double fallback, double lo, double hi, const char* unit_name,
+              bool required = false) {
+  if (required) m.required(key);
+  const double v = field_number(m, key, unit, fallback);
+  if (lo > 0.0 && !(v > 0.0)) fail(m.context(), m.get(key), m.field(key), "must be positive, got " + std::to_string(v));
+  if (lo == 0.0 && v < 0.0) fail(m.context(), m.get(key), m.field(key), "must not be negative, got " + std::to_string(v));
+  if (!(v >= lo && v <= hi)) {
+    char text[160];
+    std::snprintf(text, sizeof text, "must lie in [%g, %g] %s, got %g", lo, hi, unit_name, v);
+    fail(m.context(), m.get(key), m.field(key), text);
+  }
+  return v;
+}
+
 bool flag(const Context& ctx, const YAML::Node& node, const std::string& field) {
   const std::string text = node.IsScalar() ? node.Scalar() : "";
   if (text == "true") return true;
@@ -147,17 +166,18 @@ std::pair<double, double> range(Mapping& m, const std::string& key, Unit unit, s
 
 CraneParameters read_crane(Mapping m) {
   CraneParameters c;
-  c.boom_mass = positive(m, "boom_mass", Unit::plain, 0, true);
-  c.payload_mass = positive(m, "payload_mass", Unit::plain, 0, true);
-  c.ballast_mass = nonnegative(m, "ballast_mass", Unit::plain, c.ballast_mass);
-  c.boom_length = positive(m, "boom_length", Unit::length, 0, true);
-  c.rope_length = positive(m, "rope_length", Unit::length, 0, true);
-  c.ballast_length = nonnegative(m, "ballast_length", Unit::length, c.ballast_length);
-  c.gravity = positive(m, "gravity", Unit::plain, c.gravity);
-  c.inertia_x = nonnegative(m, "inertia_x", Unit::plain, c.inertia_x);
-  c.inertia_y = positive(m, "inertia_y", Unit::plain, c.inertia_y);
-  c.inertia_z = nonnegative(m, "inertia_z", Unit::plain, c.inertia_z);
-  c.ballast_inertia = nonnegative(m, "ballast_inertia", Unit::plain, c.ballast_inertia);
+  // Positive where the model divides by it; ranges wide enough for any boom crane.
+  c.boom_mass = within(m, "boom_mass", Unit::plain, 0, 1e-6, 1e7, "kg", true);
+  c.payload_mass = within(m, "payload_mass", Unit::plain, 0, 1e-6, 1e7, "kg", true);
+  c.ballast_mass = within(m, "ballast_mass", Unit::plain, c.ballast_mass, 0, 1e7, "kg");
+  c.boom_length = within(m, "boom_length", Unit::length, 0, 1e-3, 1e3, "m", true);
+  c.rope_length = within(m, "rope_length", Unit::length, 0, 1e-3, 1e3, "m", true);
+  c.ballast_length = within(m, "ballast_length", Unit::length, c.ballast_length, 0, 1e3, "m");
+  c.gravity = within(m, "gravity", Unit::plain, c.gravity, 0.1, 100, "m/s^2");
+  c.inertia_x = within(m, "inertia_x", Unit::plain, c.inertia_x, 0, 1e12, "kg m^2");
+  c.inertia_y = within(m, "inertia_y", Unit::plain, c.inertia_y, 1e-9, 1e12, "kg m^2");
+  c.inertia_z = within(m, "inertia_z", Unit::plain, c.inertia_z, 0, 1e12, "kg m^2");
+  c.ballast_inertia = within(m, "ballast_inertia", Unit::plain, c.ballast_inertia, 0, 1e12, "kg m^2");
   return c;
 }
 
@@ -271,6 +291,17 @@ CompilerSettings read_compiler(Mapping m) {
   c.decay_rate = nonnegative(m, "decay_rate", Unit::plain, c.decay_rate);
   c.q_max = positive(m, "q_max", Unit::plain, c.q_max);
   std::tie(c.yaw_span_min, c.yaw_span_max) = range(m, "yaw_span", Unit::angle, {c.yaw_span_min, c.yaw_span_max});
+  // Sizes: the embedding has (span / column width) columns of cells per obstacle.
+  constexpr double kMaxTurns = 4.0, kMaxColumns = 2e5;
+  if (std::max(-c.yaw_span_min, c.yaw_span_max) > kMaxTurns * 2.0 * std::numbers::pi)
+    fail(m.context(), m.get("yaw_span"), m.field("yaw_span"), "must lie within [-1440, 1440] deg (four turns each way)");
+  const double columns = (c.yaw_span_max - c.yaw_span_min) / embedding_column_width(c.tolerance);
+  if (!(columns <= kMaxColumns)) {
+    char text[200];
+    std::snprintf(text, sizeof text, "%g rad over a yaw span of %.4g rad asks for %.3g image columns (at most %.0f)", c.tolerance,
+                  c.yaw_span_max - c.yaw_span_min, columns, kMaxColumns);
+    fail(m.context(), m.get("tolerance"), m.field("tolerance"), text);
+  }
   return c;
 }
 
@@ -292,7 +323,7 @@ void read_simulation(Mapping m, SimulationSettings& s) {
   s.settle_hold = nonnegative(m, "settle_hold", Unit::plain, s.settle_hold);
 }
 
-Scenario read_scenario(const Context& ctx, const YAML::Node& node, const std::string& field) {
+Scenario read_scenario(const Context& ctx, const YAML::Node& node, const std::string& field, const SimulationSettings& simulation) {
   Mapping m(ctx, node, field, {"name", "initial_state", "duration", "references"});
   Scenario s;
   const YAML::Node name = m.required("name");
@@ -301,6 +332,8 @@ Scenario read_scenario(const Context& ctx, const YAML::Node& node, const std::st
   const auto x0 = numbers(ctx, m.required("initial_state"), m.field("initial_state"), Unit::angle, 8);
   for (int i = 0; i < 8; ++i) s.initial_state(i) = x0[static_cast<std::size_t>(i)];
   s.duration = positive(m, "duration", Unit::plain, 0, true);
+  if (const std::string too_long = simulation_size_problem(simulation, s.duration); !too_long.empty())
+    fail(ctx, m.get("duration"), m.field("duration"), m.get("duration").Scalar() + " s " + too_long);
   const YAML::Node refs = m.required("references");
   if (!refs.IsSequence() || refs.size() == 0) fail(ctx, refs, m.field("references"), "must be a non-empty list");
   double last_time = 0.0;
@@ -443,7 +476,7 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
     const YAML::Node scenarios = m.required("scenarios");
     if (!scenarios.IsSequence() || scenarios.size() == 0) fail(ctx, scenarios, "scenarios", "must be a non-empty list");
     for (std::size_t i = 0; i < scenarios.size(); ++i) {
-      site.scenarios.push_back(read_scenario(ctx, scenarios[i], "scenarios[" + std::to_string(i) + "]"));
+      site.scenarios.push_back(read_scenario(ctx, scenarios[i], "scenarios[" + std::to_string(i) + "]", site.simulation));
       for (std::size_t j = 0; j < i; ++j)
         if (site.scenarios[j].name == site.scenarios[i].name)
           fail(ctx, scenarios[i]["name"], "scenarios[" + std::to_string(i) + "].name", "duplicate name '" + site.scenarios[i].name + "'");
@@ -457,12 +490,9 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
 }
 
 Site load_site(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the site file (missing or unreadable)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": cannot read the site file");
-  return parse_site(text.str(), path);
+  std::string text, error;
+  if (!read_regular_file(path, "site file", kMaxSiteBytes, text, error)) throw InputError(error);
+  return parse_site(text, path);
 }
 
 }  // namespace boomgov

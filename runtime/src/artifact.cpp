@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "boomgov/runtime/content_hash.hpp"
+#include "boomgov/runtime/files.hpp"
 
 namespace boomgov {
 namespace {
@@ -390,14 +391,9 @@ bool parse_artifact(const std::string& text_in, const std::string& path, Artifac
 }
 
 bool load_artifact(const std::string& path, Artifact& out, std::string& error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = path + ": cannot open the artifact (missing or unreadable)";
-    return false;
-  }
-  std::ostringstream text_stream;
-  text_stream << in.rdbuf();
-  return parse_artifact(text_stream.str(), path, out, error);
+  std::string text;
+  if (!read_regular_file(path, "artifact", kMaxArtifactBytes, text, error)) return false;
+  return parse_artifact(text, path, out, error);
 }
 
 }  // namespace boomgov

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 namespace boomgov {
 
@@ -135,6 +136,19 @@ class ReferenceSchedule {
 };
 
 }  // namespace
+
+std::string simulation_size_problem(const SimulationSettings& settings, double duration) {
+  char text[160];
+  const double steps = duration / settings.plant_step;
+  const double samples = steps / std::max(1, settings.record_every);
+  if (!(steps <= kMaxPlantSteps))
+    std::snprintf(text, sizeof text, "asks for %.3g plant steps of %g s (at most %.3g)", steps, settings.plant_step, kMaxPlantSteps);
+  else if (!(samples <= kMaxTrajectorySamples))
+    std::snprintf(text, sizeof text, "asks for %.3g trajectory samples (at most %.3g)", samples, kMaxTrajectorySamples);
+  else
+    return "";
+  return text;
+}
 
 SimulationResult simulate(const CraneModel& plant, const Controller& controller,
                           const Scenario& scenario, const SafetyLimits& limits,

@@ -2,6 +2,10 @@
 // prediction, and the whole governed 120 s scenario with the plant at 1 kHz.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+#include <numbers>
+#include <random>
+
 #include "paper_run.hpp"
 
 namespace boomgov {
@@ -52,6 +56,66 @@ void BM_PaperScenarioGoverned(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PaperScenarioGoverned)->Unit(benchmark::kMillisecond);
+
+// The governor step against the size of the constraint set (the compile-time period check of
+// docs/performance.md): generated sites of N boxes (as bench_compiler's), states drawn over the
+// whole limits (seeded), the mean step and its largest.
+void BM_GovernorStepManyBoxes(benchmark::State& state) {
+  const Artifact& base = paper_artifact();
+  Site site = load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
+  site.obstacles.clear();
+  std::mt19937 rng(1234);
+  std::uniform_real_distribution<double> azimuth(-std::numbers::pi, std::numbers::pi), radius(0.8, 2.6), size(0.1, 0.6),
+      height(-2.2, 0.8), yaw(0.0, std::numbers::pi / 2);
+  for (int i = 0; i < state.range(0); ++i) {
+    const double az = azimuth(rng), r = radius(rng), sx = size(rng), sy = size(rng), sz = size(rng), z = height(rng);
+    Box b;
+    b.name = "box" + std::to_string(i);
+    b.min = Vector3(r * std::cos(az) - sx / 2, r * std::sin(az) - sy / 2, z);
+    b.max = Vector3(r * std::cos(az) + sx / 2, r * std::sin(az) + sy / 2, z + sz);
+    b.yaw = yaw(rng);
+    site.obstacles.push_back(b);
+  }
+  site.scenarios.resize(1);
+  site.scenarios[0].references.resize(1);
+  site.scenarios[0].initial_state = Vector8::Zero();
+  site.scenarios[0].initial_state(2) = base.limits.theta3_min;
+  site.scenarios[0].references[0].target = Vector2(base.limits.theta3_min, 0.0);
+  CompileReport report;
+  Artifact a;
+  try {
+    a = compile_site(site, report);
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  ExplicitReferenceGovernor erg(a, a.controller(), CraneModel{a.crane, a.design_kinematics});
+  std::uniform_real_distribution<double> pitch(a.limits.theta3_min, a.limits.theta3_max), slew(-std::numbers::pi, std::numbers::pi),
+      swing(-0.05, 0.05);
+  std::vector<Sample> samples(512);
+  for (Sample& s : samples) {
+    s.v = Vector2(pitch(rng), slew(rng));
+    s.r = Vector2(pitch(rng), slew(rng));
+    s.x = Vector8::Zero();
+    s.x(0) = swing(rng), s.x(1) = swing(rng), s.x(2) = s.v(0), s.x(3) = s.v(1);
+  }
+  std::size_t i = 0;
+  double worst = 0.0;
+  for (auto _ : state) {
+    const Sample& s = samples[i++ % samples.size()];
+    state.PauseTiming();
+    erg.reset(s.x, s.v);
+    state.ResumeTiming();
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(erg.step(s.x, s.r));
+    worst = std::max(worst, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  state.counters["half_planes"] = static_cast<double>(a.constraints.size() + a.edges.size());
+  state.counters["polygons"] = static_cast<double>(a.polygons.size());
+  state.counters["worst_us"] = worst * 1e6;
+  state.SetComplexityN(static_cast<benchmark::IterationCount>(a.constraints.size() + a.edges.size()));
+}
+BENCHMARK(BM_GovernorStepManyBoxes)->Arg(10)->Arg(100)->Arg(400)->Arg(1600)->Unit(benchmark::kMicrosecond)->Complexity();
 
 }  // namespace
 }  // namespace boomgov

@@ -43,7 +43,13 @@ LoadedInput load_input(const std::string& input, const std::string& site_overrid
 
 const Scenario& find_scenario(const Artifact& artifact, const std::string& name, const std::string& input) {
   const Scenario* scenario = artifact.find_scenario(name);
-  if (scenario != nullptr) return *scenario;
+  if (scenario != nullptr) {
+    // Its size before anything is allocated (an artifact's plant_step is not bounded on load).
+    if (const std::string too_big = simulation_size_problem(artifact.simulation, scenario->duration); !too_big.empty())
+      throw InputError(input + ": simulation.plant_step: " + std::to_string(artifact.simulation.plant_step) + " s over scenario '" +
+                       name + "' (" + std::to_string(scenario->duration) + " s) " + too_big);
+    return *scenario;
+  }
   std::string names;
   for (const Scenario& s : artifact.scenarios) names += (names.empty() ? "" : ", ") + s.name;
   throw InputError(input + ": scenarios: no scenario named '" + name + "' (have: " + names + ")");

@@ -23,6 +23,7 @@ struct CampaignOptions {
 
 void run(CampaignOptions options) {
   constexpr double deg = std::numbers::pi / 180.0;
+  check_outputs({}, {}, {{"-o", options.output}});
   campaign::CampaignSettings& s = options.settings;
   if (options.boxes.size() != 2 || options.boxes[0] < 0 || options.boxes[1] < options.boxes[0])
     throw InputError("--boxes: expected MIN MAX with 0 <= MIN <= MAX");
@@ -48,7 +49,7 @@ void run(CampaignOptions options) {
     if (!quiet) std::cerr << "\r  sites " << done << "/" << total << ", maneuvers with a violation: " << violations << std::flush;
   });
   if (!quiet) std::cerr << "\n";
-  write_files(options.output, {{"maneuvers.csv", campaign::campaign_csv(result)},
+  write_directory(options.output, {{"maneuvers.csv", campaign::campaign_csv(result)},
                                {"summary.json", campaign::campaign_json(result)}});
   std::cout << campaign::campaign_table(result);
   std::cout << "  wrote " << options.output << "/{maneuvers.csv, summary.json}\n";
@@ -60,7 +61,7 @@ void add_campaign_command(CLI::App& app) {
   auto o = std::make_shared<CampaignOptions>();
   campaign::CampaignSettings& s = o->settings;
   CLI::App* cmd = app.add_subcommand("campaign", "Randomised safety campaign: random sites and maneuvers, governed on the exact plant");
-  cmd->add_option("--seed", s.seed, "Seed of everything random")->capture_default_str();
+  cmd->add_option("--seed", s.seed, "Seed of everything random")->check(whole_number(UINT64_MAX))->capture_default_str();
   cmd->add_option("--sites", s.sites, "Random sites")->check(CLI::Range(1, 1000000))->capture_default_str();
   cmd->add_option("--first-site", s.first_site, "Index of the first site (replays one site of a larger campaign)")->check(CLI::Range(0, 100000000))->capture_default_str();
   cmd->add_option("--maneuvers-per-site", s.maneuvers_per_site, "Start/goal pairs per site")->check(CLI::Range(1, 10000))->capture_default_str();

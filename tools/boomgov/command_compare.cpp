@@ -30,6 +30,7 @@ struct CompareOptions {
 };
 
 void compare(const CompareOptions& options) {
+  check_outputs({options.input, options.site}, {}, {{"-o", options.output}});
   const LoadedInput loaded = load_input(options.input, options.site);
   const Artifact& artifact = loaded.artifact;
   for (const std::string& w : loaded.report.warnings) std::cerr << "boomgov: warning: " << w << "\n";
@@ -57,7 +58,7 @@ void compare(const CompareOptions& options) {
   std::fprintf(stderr, "\r%60s\r", "");
   char host[256] = "UNKNOWN";
   gethostname(host, sizeof host - 1);
-  write_files(options.output, {{"comparison.csv", planner::comparison_csv(comparison)},
+  write_directory(options.output, {{"comparison.csv", planner::comparison_csv(comparison)},
                                {"comparison.json", planner::comparison_json(comparison)},
                                {"paths.svg", planner::comparison_svg(artifact, scenario, comparison)},
                                {"benchmark.log", planner::ompl_benchmark_log(comparison, host)}});
@@ -76,7 +77,7 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("--planners", options->planners, "Planners to compare")
       ->check(CLI::IsMember({"rrtstar", "prmstar", "bitstar", "rrtconnect"}))->delimiter(',')->capture_default_str();
   cmd->add_option("--seeds", options->seeds, "Seeds per planner")->check(CLI::Range(1, 1000))->capture_default_str();
-  cmd->add_option("--first-seed", options->first_seed, "First seed")->capture_default_str();
+  cmd->add_option("--first-seed", options->first_seed, "First seed")->check(whole_number(UINT32_MAX))->capture_default_str();
   cmd->add_option("--iterations", options->iterations, "Planner iterations (PRM*: milestones)")
       ->check(CLI::Range(1, 10000000))->capture_default_str();
   cmd->add_option("--clearance", options->clearance_deg, "Planners keep this far from every constraint [deg]")

@@ -56,6 +56,9 @@ void print_report(const Artifact& a, const CompileReport& report) {
 
 void compile(const CompileOptions& options) {
   const Site site = load_site(options.site);
+  std::vector<OutputPath> outputs{{"-o", options.output}};
+  if (!options.svg.empty()) outputs.push_back({"--svg", options.svg});
+  check_outputs({options.site, site.scan ? site.scan->resolved_path : ""}, outputs);
   CompileReport report;
   const bool show_progress = !options.quiet && site.obstacles.size() >= 20;
   const Artifact artifact = compile_site(site, report, [&](const std::string& stage, std::size_t done, std::size_t total) {
@@ -65,7 +68,7 @@ void compile(const CompileOptions& options) {
   for (const std::string& w : report.warnings) std::cerr << "boomgov: warning: " << w << "\n";
   std::vector<std::pair<std::string, std::string>> files{{options.output, serialize_artifact(artifact)}};
   if (!options.svg.empty()) files.push_back({options.svg, report::render_embedding_svg(report::embedding_view(artifact))});
-  write_files("", files);
+  write_files(files);
   if (!options.quiet) print_report(artifact, report);
   std::cout << "  wrote " << options.output << (options.svg.empty() ? "" : " and " + options.svg) << "\n";
 }

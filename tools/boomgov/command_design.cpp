@@ -256,6 +256,7 @@ std::string plot_svg(const Site& site, const std::vector<SweepPoint>& sweep, dou
 }
 
 void design(const DesignOptions& options) {
+  check_outputs({options.site}, {}, {{"-o", options.output}});
   const Site site = load_site(options.site);
   const Controller controller = design_controller(site);  // throws InputError when the LQR fails
   const CraneModel& model = controller.model;
@@ -464,7 +465,7 @@ void design(const DesignOptions& options) {
     }
   }
 
-  write_files(options.output, {{"design.json", json_text}, {"closed_loop.svg", svg}});
+  write_directory(options.output, {{"design.json", json_text}, {"closed_loop.svg", svg}});
   out << "  wrote " << options.output << "/{design.json, closed_loop.svg}\n";
   std::cout << out.str();
 }

@@ -25,11 +25,9 @@ struct OctomapOptions {
 };
 
 std::string read_text(const std::string& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the " + what + " (missing or unreadable)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  std::string text, error;
+  if (!read_regular_file(path, what, kMaxPointCloudBytes, text, error)) throw InputError(error);
+  return text;
 }
 
 Vector3 vector3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
@@ -40,6 +38,9 @@ void octomap(const OctomapOptions& o) {
   if (!o.points_out.empty() && o.scan_from.empty()) throw InputError("octomap: --points-out: only with --scan-from");
   if (!o.origin.empty() && o.points.empty()) throw InputError("octomap: --origin: only with --points");
   if (!(o.resolution >= 0.005 && o.resolution <= 10.0)) throw InputError("octomap: --resolution: must lie in [0.005, 10] m");
+  std::vector<OutputPath> outputs{{"-o", o.output}};
+  if (!o.points_out.empty()) outputs.push_back({"--points-out", o.points_out});
+  check_outputs({o.site, o.points}, outputs);
   std::vector<std::pair<std::string, std::string>> files;
   std::string what;
   if (!o.points.empty()) {
@@ -69,7 +70,7 @@ void octomap(const OctomapOptions& o) {
       what = "synthetic scan, " + std::to_string(cloud.size()) + " points";
     }
   }
-  write_files("", files);
+  write_files(files);
   std::cout << "octomap: " << what << " at " << o.resolution << " m -> wrote " << o.output
             << (o.points_out.empty() ? "" : " and " + o.points_out) << "\n";
 }
@@ -88,7 +89,7 @@ void add_octomap_command(CLI::App& app) {
   cmd->add_option("--points-out", o->points_out, "Also write the synthetic scan's points (ascii xyz)");
   cmd->add_option("--spacing", o->spacing, "Synthetic scan: point spacing on the surfaces [m]")->capture_default_str();
   cmd->add_option("--noise", o->noise, "Synthetic scan: range noise, standard deviation [m]")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Synthetic scan: random seed")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Synthetic scan: random seed")->check(whole_number(UINT64_MAX))->capture_default_str();
   cmd->callback([o] {
     if (o->output.size() < 3 || o->output.substr(o->output.size() - 3) != ".bt")
       throw InputError(o->output + ": -o: the octree is written as a binary .bt file");

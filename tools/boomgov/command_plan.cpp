@@ -32,6 +32,7 @@ struct PlanOptions {
 };
 
 void plan(const PlanOptions& options) {
+  check_outputs({options.input, options.site}, {}, {{"-o", options.output}});
   const LoadedInput loaded = load_input(options.input, options.site);
   const Artifact& artifact = loaded.artifact;
   for (const std::string& w : loaded.report.warnings) std::cerr << "boomgov: warning: " << w << "\n";
@@ -71,7 +72,7 @@ void plan(const PlanOptions& options) {
   for (std::size_t i = 0; i < plan.legs.size(); ++i)
     paths.push_back({"planned path, leg " + std::to_string(i + 1), plan.legs[i].waypoints, "#1f9e89", "2 3"});
   const std::vector<std::string> figures{"joint_space.svg", "time_series.svg", "operational_space.svg"};
-  write_files(options.output,
+  write_directory(options.output,
               {{"trajectory.csv", report::trajectory_csv(result)},
                {"summary.json", report::summary_json(description, result)},
                {"plan.json", planner::plan_json(artifact.site_name, scenario.name, plan, executed)},
@@ -94,7 +95,7 @@ void add_plan_command(CLI::App& app) {
   cmd->add_option("--scenario", options->scenario, "Scenario name")->capture_default_str();
   cmd->add_option("--planner", options->planner, "OMPL planner")
       ->required()->check(CLI::IsMember({"rrtstar", "prmstar", "bitstar", "rrtconnect"}));
-  cmd->add_option("--seed", options->seed, "Random seed (OMPL, fixed per plan)")->capture_default_str();
+  cmd->add_option("--seed", options->seed, "Random seed (OMPL, fixed per plan)")->check(whole_number(UINT32_MAX))->capture_default_str();
   auto* iterations = cmd->add_option("--iterations", options->iterations, "Planner iterations (PRM*: roadmap milestones)")
                          ->check(CLI::Range(1, 10000000))->capture_default_str();
   cmd->add_option("--time", options->time_limit, "Also stop after this many seconds (not reproducible)")

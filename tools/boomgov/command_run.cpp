@@ -30,6 +30,7 @@ struct RunOptions {
 };
 
 void run(const RunOptions& options) {
+  check_outputs({options.input, options.site}, {}, {{"-o", options.output}});
   const LoadedInput loaded = load_input(options.input, options.site);
   const Artifact& artifact = loaded.artifact;
   for (const std::string& w : loaded.report.warnings) std::cerr << "boomgov: warning: " << w << "\n";
@@ -65,13 +66,17 @@ void run(const RunOptions& options) {
   ReferenceGovernor* governor = erg ? static_cast<ReferenceGovernor*>(&*erg) : assisted ? &*assisted : nullptr;
   const SimulationResult result = simulate(plant, controller, *scenario, artifact.limits, artifact.simulation, governor);
 
+  // Nothing was run, so nothing is written (no report of a run that did not happen).
+  if (result.infeasible_start)
+    throw InputError(options.input + ": scenarios (" + scenario->name + "): initial_state violates a constraint: nothing was run");
   report::RunDescription description{artifact.site_name, scenario->name, options.governor, options.plant, artifact.limits,
                                      scenario->duration, ""};
   if (options.gain_schedule) description.governor += " (gain scheduled)";
+  if (governor != nullptr) description.governor_period = artifact.erg.governor_period;
   if (erg) description.stalled_constraint = erg->describe(result.stalled_constraint);
   if (assisted) description.stalled_constraint = assisted->describe(result.stalled_constraint);
   const std::vector<std::string> figures{"joint_space.svg", "time_series.svg", "operational_space.svg"};
-  write_files(options.output, {{"trajectory.csv", report::trajectory_csv(result)},
+  write_directory(options.output, {{"trajectory.csv", report::trajectory_csv(result)},
                                {"summary.json", report::summary_json(description, result)},
                                {"joint_space.svg", report::joint_space_svg(artifact, *scenario, result,
                                                    description.site + " / " + description.scenario + " - joint space, governor " + description.governor, paths)},
@@ -80,8 +85,6 @@ void run(const RunOptions& options) {
                                {"report.html", report::report_html(description, result, figures)}});
   std::cout << report::terminal_table(description, result);
   std::cout << "  wrote " << options.output << "/{trajectory.csv, summary.json, *.svg, report.html}\n";
-  if (result.infeasible_start)
-    throw InputError(options.input + ": scenarios (" + scenario->name + "): initial_state violates a constraint: nothing was run");
 }
 
 }  // namespace
@@ -97,7 +100,7 @@ void add_run_command(CLI::App& app) {
       ->check(CLI::IsMember({"exact", "paper"}))->capture_default_str();
   cmd->add_option("--assist-planner", options->assist_planner, "Planner of the assisted governor's path")
       ->check(CLI::IsMember({"rrtstar", "prmstar", "bitstar", "rrtconnect"}))->capture_default_str();
-  cmd->add_option("--assist-seed", options->assist_seed, "Its seed")->capture_default_str();
+  cmd->add_option("--assist-seed", options->assist_seed, "Its seed")->check(whole_number(UINT32_MAX))->capture_default_str();
   cmd->add_flag("--gain-schedule", options->gain_schedule, "Recompute K by LQR at the applied reference (table over theta3)");
   cmd->add_option("-o,--output", options->output, "Output directory")->capture_default_str();
   cmd->callback([options] { run(*options); });

@@ -1,9 +1,8 @@
 // boomgov verify: replay a trajectory.csv against the original boxes or an octree's voxels.
-#include <fstream>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <memory>
-#include <sstream>
 
 #include "boomgov/compiler/octree.hpp"
 #include "boomgov/compiler/site_loader.hpp"
@@ -20,7 +19,7 @@ struct VerifyOptions {
   std::string site;
   std::string octomap;
   std::string output;
-  bool quiet = false;
+  bool output_given = false;
 };
 
 verify::Geometry site_geometry(const Site& site) {
@@ -50,13 +49,18 @@ verify::Geometry octree_geometry(const std::string& path, const Site& site) {
 }
 
 void run_verify(const VerifyOptions& o) {
-  std::ifstream in(o.trajectory, std::ios::binary);
-  if (!in) throw InputError(o.trajectory + ": cannot open the trajectory (missing or unreadable)");
-  std::ostringstream text;
-  text << in.rdbuf();
+  const bool to_file = o.output.size() > 5 && o.output.substr(o.output.size() - 5) == ".json";
+  const std::string report_path = to_file || o.output.empty() ? o.output : (std::filesystem::path(o.output) / "verify.json").string();
+  if (o.output_given) check_outputs({o.trajectory, o.site, o.octomap}, {{"-o", report_path}});
+  std::string text, error;
+  if (!read_regular_file(o.trajectory, "trajectory", kMaxTrajectoryBytes, text, error)) throw InputError(error);
+  // A trajectory.csv of a result set must be the one its manifest lists (not one of another run).
+  const std::string mixed = manifest_mismatch(std::filesystem::path(o.trajectory).parent_path().string(),
+                                              std::filesystem::path(o.trajectory).filename().string(), text);
+  if (!mixed.empty()) throw InputError(mixed);
   report::TrajectoryTable table;
   try {
-    table = report::parse_trajectory_csv(text.str(), o.trajectory);
+    table = report::parse_trajectory_csv(text, o.trajectory);
   } catch (const report::TrajectoryFormatError& e) {
     throw InputError(e.what());
   }
@@ -64,12 +68,10 @@ void run_verify(const VerifyOptions& o) {
   const verify::Geometry geometry = o.octomap.empty() ? site_geometry(site) : octree_geometry(o.octomap, site);
   const verify::CraneGeometry crane{site.crane.boom_length, site.crane.rope_length, site.load_radius};
   const verify::Report report = verify::verify_trajectory(table, o.trajectory, crane, geometry);
-  if (!o.output.empty()) {
-    const bool file = o.output.size() > 5 && o.output.substr(o.output.size() - 5) == ".json";
-    write_files(file ? "" : o.output, {{file ? o.output : "verify.json", verify::report_json(report)}});
-  }
+  if (o.output_given) write_files({{report_path, verify::report_json(report)}});
   std::cout << verify::summary_line(report) << "\n";
-  if (!report.clear()) throw ExitStatus{3};
+  if (!report.clear()) throw ExitStatus{kExitIntrusion};
+  if (!report.certified()) throw ExitStatus{kExitNotCertified};
 }
 
 }  // namespace
@@ -81,7 +83,10 @@ void add_verify_command(CLI::App& app) {
   cmd->add_option("--site", o->site, "Site file: its crane, load radius and ground; its boxes unless --octomap is given")->required();
   cmd->add_option("--octomap", o->octomap, "Measure against this octree's occupied voxels instead of the site's boxes (.bt/.ot)");
   cmd->add_option("-o,--output", o->output, "JSON report: a FILE.json, or a directory to write verify.json in");
-  cmd->callback([o] { run_verify(*o); });
+  cmd->callback([o, cmd] {
+    o->output_given = cmd->get_option("-o")->count() > 0;
+    run_verify(*o);
+  });
 }
 
 }  // namespace boomgov::cli

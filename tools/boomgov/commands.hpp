@@ -2,6 +2,10 @@
 // The boomgov subcommands: each registers its options on the CLI11 app and runs when chosen.
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
+#include <string>
+
+#include "exit_codes.hpp"
 
 namespace boomgov::cli {
 
@@ -13,10 +17,25 @@ void add_compare_command(CLI::App& app);
 void add_octomap_command(CLI::App& app);
 void add_verify_command(CLI::App& app);
 
-// Thrown by a command that finished but must end with this exit status (verify: 3 = intrusion).
+void add_campaign_command(CLI::App& app);
+
+// Thrown by a command that finished but must end with this exit status (exit_codes.hpp).
 struct ExitStatus {
   int code;
 };
-void add_campaign_command(CLI::App& app);
+
+// An option's check: a whole number in [0, max] written as decimal digits, so that "-1" (which
+// an unsigned conversion wraps) and "1e23" (which it saturates) are refused, not turned into a
+// seed. Empty when fine, else the problem (CLI11 validator convention).
+inline CLI::Validator whole_number(std::uint64_t max) {
+  return CLI::Validator(
+      [max](std::string& text) -> std::string {
+        const bool digits = !text.empty() && text.size() <= 20 && text.find_first_not_of("0123456789") == std::string::npos;
+        if (!digits || (text.size() == 20 && text > "18446744073709551615") || std::stoull(text) > max)
+          return "must be a whole number from 0 to " + std::to_string(max) + ", got '" + text + "'";
+        return "";
+      },
+      "UINT<=" + std::to_string(max));
+}
 
 }  // namespace boomgov::cli

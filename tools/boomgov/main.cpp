@@ -2,6 +2,8 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
+#include <new>
+#include <string>
 
 #include "boomgov/compiler/site_loader.hpp"
 #include "commands.hpp"
@@ -17,18 +19,34 @@ int main(int argc, char** argv) {
   boomgov::cli::add_octomap_command(app);
   boomgov::cli::add_verify_command(app);
   boomgov::cli::add_campaign_command(app);
+  using namespace boomgov::cli;
+  auto one_line = [](std::string text) {
+    for (char& c : text)
+      if (c == '\n') c = ' ';
+    while (!text.empty() && text.back() == ' ') text.pop_back();
+    return text;
+  };
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
-  } catch (const boomgov::cli::ExitStatus& status) {
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // Usage errors as every other error: one line, the bad-input status (exit_codes.hpp).
+    std::cerr << "boomgov: error: " << one_line(e.what()) << " (see 'boomgov --help')\n";
+    return kExitBadInput;
+  } catch (const ExitStatus& status) {
     return status.code;
   } catch (const boomgov::InputError& e) {
-    std::cerr << "boomgov: error: " << e.what() << "\n";
-    return 2;
+    std::cerr << "boomgov: error: " << one_line(e.what()) << "\n";
+    return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "boomgov: error: out of memory\n";
+    return kExitInternalError;
   } catch (const std::exception& e) {
-    std::cerr << "boomgov: error: " << e.what() << "\n";
-    return 1;
+    std::cerr << "boomgov: error: " << one_line(e.what()) << "\n";
+    return kExitInternalError;
   }
-  return 0;
+  return kExitOk;
 }

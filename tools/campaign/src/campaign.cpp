@@ -429,7 +429,11 @@ std::string campaign_json(const CampaignResult& result) {
   j["violation_rate"] = t.maneuvers > 0 ? static_cast<double>(t.with_violation) / t.maneuvers : 0.0;
   j["worst"] = {{"swing_rad", t.worst_swing}, {"pitch_rad", t.worst_pitch},
                 {"obstacle_m", t.worst_obstacle}, {"ground_m", t.worst_ground}};
-  j["time_to_goal_s"] = {{"mean", t.mean_time_to_goal}, {"median", t.median_time_to_goal}};
+  // No goal reached: no mean to state (null), rather than a mean of 0 s.
+  if (t.reached > 0)
+    j["time_to_goal_s"] = {{"mean", t.mean_time_to_goal}, {"median", t.median_time_to_goal}};
+  else
+    j["time_to_goal_s"] = {{"mean", nullptr}, {"median", nullptr}};
   if (s.tighten_force > 0.0 || s.tighten_noise > 0.0)
     j["tightening"] = {{"swing_rad", result.tightening.swing_angle}, {"load_radius_m", result.tightening.load_radius},
                        {"pitch_rad", result.tightening.pitch}, {"compared", t.compared}, {"mean_time_to_goal_s", t.mean_time_to_goal_both},
@@ -460,14 +464,18 @@ std::string campaign_table(const CampaignResult& result) {
   if (t.with_violation > 0)
     out << ", worst swing " << fixed(t.worst_swing / kDeg, 3) << " deg, pitch " << fixed(t.worst_pitch / kDeg, 3)
         << " deg, obstacle " << fixed(t.worst_obstacle * 1000.0, 1) << " mm, ground " << fixed(t.worst_ground * 1000.0, 1) << " mm";
-  out << "\n  time to goal: mean " << fixed(t.mean_time_to_goal, 2) << " s, median " << fixed(t.median_time_to_goal, 2) << " s\n";
+  if (t.reached > 0)
+    out << "\n  time to goal: mean " << fixed(t.mean_time_to_goal, 2) << " s, median " << fixed(t.median_time_to_goal, 2) << " s\n";
+  else
+    out << "\n  time to goal: no maneuver reached its goal\n";
   if (result.settings.tighten_force > 0.0 || result.settings.tighten_noise > 0.0)
     out << "  tightened by: swing " << fixed(result.tightening.swing_angle / kDeg, 3) << " deg, load radius +"
         << fixed(result.tightening.load_radius * 1000.0, 1) << " mm, pitch " << fixed(result.tightening.pitch / kDeg, 3)
         << " deg off each end\n"
-        << "  tightened vs untightened (" << t.compared << " reached both ways): mean time to goal "
-        << fixed(t.mean_time_to_goal_both, 2) << " s vs " << fixed(t.mean_time_to_goal_untightened, 2)
-        << " s; untightened maneuvers with a violation: " << t.untightened_with_violation << "\n";
+        << "  tightened vs untightened (" << t.compared << " reached both ways): "
+        << (t.compared > 0 ? "mean time to goal " + fixed(t.mean_time_to_goal_both, 2) + " s vs " + fixed(t.mean_time_to_goal_untightened, 2) + " s"
+                           : std::string("no mean time to compare"))
+        << "; untightened maneuvers with a violation: " << t.untightened_with_violation << "\n";
   return out.str();
 }
 

@@ -744,54 +744,6 @@ std::string render_svg(const Figure& figure) {
   return w.str();
 }
 
-bool write_file_atomically(const std::string& path, const std::string& content, std::string& error) {
-  namespace fs = std::filesystem;
-  error.clear();
-  if (path.empty()) {
-    error = "write_file_atomically: empty path";
-    return false;
-  }
-  const fs::path target(path);
-  std::error_code ec;
-  if (fs::is_directory(target, ec)) {
-    error = "cannot write '" + path + "': it is a directory";
-    return false;
-  }
-  const fs::path parent = target.parent_path();
-  if (!parent.empty() && !fs::is_directory(parent, ec)) {
-    error = "cannot write '" + path + "': directory '" + parent.string() + "' does not exist";
-    return false;
-  }
-  const std::string tmp = path + ".tmp";
-  {
-    errno = 0;
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      const int err = errno;
-      error = "cannot open '" + tmp + "' for writing" + (err ? std::string(": ") + std::strerror(err) : "");
-      return false;
-    }
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    const bool ok = static_cast<bool>(out);
-    out.close();
-    if (!ok || out.fail()) {
-      const int err = errno;
-      fs::remove(tmp, ec);
-      error = "cannot write '" + tmp + "'" + (err ? std::string(": ") + std::strerror(err) : "");
-      return false;
-    }
-  }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    error = "cannot rename '" + tmp + "' to '" + path + "': " + ec.message();
-    return false;
-  }
-  return true;
-}
-
 // ---- HTML ---------------------------------------------------------------------
 std::string html_page(const std::string& title,
                       const std::vector<std::pair<std::string, std::string>>& sections) {

@@ -95,9 +95,13 @@ std::string summary_json(const RunDescription& run, const SimulationResult& resu
   j["governor_holding_steps"] = result.governor_holding_steps;
   j["stalled_at"] = time_or_null(result.stalled_at);
   j["stalled_constraint"] = result.stalled_constraint;
-  j["governor_step"] = {{"count", steps.size()},
-                        {"median", median(steps)},
-                        {"max", steps.empty() ? 0.0 : *std::max_element(steps.begin(), steps.end())}};
+  const double worst = steps.empty() ? 0.0 : *std::max_element(steps.begin(), steps.end());
+  j["governor_step"] = {{"count", steps.size()}, {"median", median(steps)}, {"max", worst}};
+  if (run.governor_period > 0.0) {
+    j["governor_step"]["period"] = run.governor_period;
+    j["governor_step"]["max_over_period"] = worst / run.governor_period;
+    j["governor_step"]["overruns"] = std::count_if(steps.begin(), steps.end(), [&](double s) { return s > run.governor_period; });
+  }
   return j.dump(2) + "\n";
 }
 
@@ -263,9 +267,19 @@ std::string terminal_table(const RunDescription& run, const SimulationResult& re
   out << "\n";
   if (result.stalled_at >= 0.0)
     out << "  STALLED at t = " << fixed(result.stalled_at, 2) << " s (r not reached; safety margin then set by " << run.stalled_constraint << ")\n";
-  if (!result.governor_step_seconds.empty())
-    out << "  governor step: median " << fixed(median(result.governor_step_seconds) * 1e6, 2) << " us, max "
-        << fixed(*std::max_element(result.governor_step_seconds.begin(), result.governor_step_seconds.end()) * 1e6, 2) << " us\n";
+  const auto& steps = result.governor_step_seconds;
+  if (!steps.empty()) {
+    const double worst = *std::max_element(steps.begin(), steps.end());
+    out << "  governor step: median " << fixed(median(steps) * 1e6, 2) << " us, max " << fixed(worst * 1e6, 2) << " us";
+    if (run.governor_period > 0.0) {
+      out << " = " << fixed(100.0 * worst / run.governor_period, 1) << " % of its " << fixed(run.governor_period * 1e3, 1) << " ms period";
+      const auto overruns = std::count_if(steps.begin(), steps.end(), [&](double s) { return s > run.governor_period; });
+      if (overruns > 0)
+        out << "\n  WARNING: " << overruns << " of " << steps.size()
+            << " governor steps took longer than the period: on this machine the governor cannot keep its rate";
+    }
+    out << "\n";
+  }
   return out.str();
 }
 

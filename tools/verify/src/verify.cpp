@@ -142,6 +142,18 @@ Vector3 load_point(const CraneGeometry& crane, const Vector4& q) {
   return tip_position(crane, q) + crane.rope_length * (q(0) * radial + q(1) * tangential - hang * Vector3::UnitZ());
 }
 
+Sweep sweep_bound(const CraneGeometry& crane, const Vector4& a, const Vector4& b) {
+  const double L = crane.boom_length, l = crane.rope_length;
+  const Vector4 d = (b - a).cwiseAbs();
+  const double s1 = std::max(a(0) * a(0), b(0) * b(0)), s2 = std::max(a(1) * a(1), b(1) * b(1));
+  const double hang = 1.0 - s1 - s2 > 0.0 ? std::sqrt(1.0 - s1 - s2) : 0.0;
+  Sweep s;
+  s.load = L * d(2) + (L + l) * d(3) + (hang > 0.0 ? l / hang * (d(0) + d(1)) : kNever);
+  if (!std::isfinite(s.load)) s.load = kNever;
+  s.rope = std::max(s.load, L * (d(2) + d(3)));
+  return s;
+}
+
 Report verify_trajectory(const report::TrajectoryTable& trajectory, const std::string& trajectory_name,
                          const CraneGeometry& crane, const Geometry& geometry) {
   Report r;
@@ -161,9 +173,23 @@ Report verify_trajectory(const report::TrajectoryTable& trajectory, const std::s
   std::vector<PartIndex> indices;
   for (const std::vector<Solid>& parts : solids) indices.emplace_back(parts);
   if (trajectory.has_recorded_load) r.max_recorded_deviation = 0.0;
+  // Sweep bounds of the intervals; a sample's clearance is needed up to the larger of its two.
+  const std::size_t n = trajectory.rows.size();
+  std::vector<Sweep> sweeps(n > 0 ? n - 1 : 0);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    sweeps[i] = sweep_bound(crane, trajectory.rows[i].q, trajectory.rows[i + 1].q);
+    r.max_load_sweep = std::max(r.max_load_sweep, sweeps[i].load);
+  }
+  std::vector<double> sample_load(n), sample_rope(n);  // clearance to everything, capped at `need`
   Vector3 previous_load = Vector3::Zero();
   for (std::size_t i = 0; i < trajectory.rows.size(); ++i) {
     const report::TrajectoryRow& row = trajectory.rows[i];
+    double need = 0.0;
+    if (i > 0) need = std::max(need, sweeps[i - 1].rope);
+    if (i + 1 < n) need = std::max(need, sweeps[i].rope);
+    double& here_load = sample_load[i];
+    double& here_rope = sample_rope[i];
+    here_load = here_rope = need;
     const Vector3 tip = tip_position(crane, row.q), load = load_point(crane, row.q);
     if (i > 0) r.max_load_step = std::max(r.max_load_step, (load - previous_load).norm());
     previous_load = load;
@@ -178,21 +204,24 @@ Report verify_trajectory(const report::TrajectoryTable& trajectory, const std::s
     for (std::size_t o = 0; o < solids.size(); ++o) {
       Clearance& c = r.clearances[o];
       // Only parts that could intrude or lower this obstacle's minima matter.
-      const double reach = std::max(std::max(c.load, 0.0) + crane.load_radius, std::max(c.rope, 0.0));
+      const double reach = std::max({std::max(c.load, 0.0) + crane.load_radius, std::max(c.rope, 0.0), need + crane.load_radius});
       indices[o].near(seg_lo, seg_hi, reach, solids[o].size(), [&](std::size_t part) {
         const Solid& k = solids[o][part];
-        // Skip a part that can neither intrude nor lower this obstacle's minimum.
+        // Skip a part that can neither intrude, nor lower this obstacle's minimum, nor come
+        // within this sample's needed clearance.
         const double bound_load = extent_gap(k, load, load) - crane.load_radius;
-        if (bound_load < 0.0 || bound_load < c.load) {
+        if (bound_load < 0.0 || bound_load < c.load || bound_load < here_load) {
           const double d = distance(k, load) - crane.load_radius;
           if (d < c.load) c.load = d, c.load_time = row.time, c.load_at = load;
+          here_load = std::min(here_load, d);
           note(d, c.name, "load", load);
         }
         const double gap_rope = extent_gap(k, seg_lo, seg_hi);
-        if (gap_rope <= 0.0 || gap_rope < c.rope) {
+        if (gap_rope <= 0.0 || gap_rope < c.rope || gap_rope < here_rope) {
           Vector3 nearest;
           const double d = segment_distance(k, tip, load, nearest);
           if (d < c.rope) c.rope = d, c.rope_time = row.time, c.rope_at = nearest;
+          here_rope = std::min(here_rope, d);
           note(d, c.name, "rope", nearest);
         }
       });
@@ -202,10 +231,12 @@ Report verify_trajectory(const report::TrajectoryTable& trajectory, const std::s
       // The load is the rope's lowest point whenever it hangs below the tip; take both ends.
       const double d_load = load(2) - crane.load_radius - *geometry.ground_z;
       if (d_load < c.load) c.load = d_load, c.load_time = row.time, c.load_at = load;
+      here_load = std::min(here_load, d_load);
       note(d_load, "ground", "load", load);
       const Vector3 low = tip(2) < load(2) ? tip : load;
       const double d_rope = low(2) - *geometry.ground_z;
       if (d_rope < c.rope) c.rope = d_rope, c.rope_time = row.time, c.rope_at = low;
+      here_rope = std::min(here_rope, d_rope);
       note(d_rope, "ground", "rope", low);
     }
     if (worst < 0.0) {
@@ -213,8 +244,25 @@ Report verify_trajectory(const report::TrajectoryTable& trajectory, const std::s
       if (!r.first_intrusion) r.first_intrusion = here;
     }
   }
+  // Between samples: c >= (c_a + c_b - S) / 2 (verify.hpp, Sweep).
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    for (const bool rope : {false, true}) {
+      const double ca = rope ? sample_rope[i] : sample_load[i], cb = rope ? sample_rope[i + 1] : sample_load[i + 1];
+      const double s = rope ? sweeps[i].rope : sweeps[i].load;
+      if (ca < 0.0 || cb < 0.0) continue;  // an intrusion at a sample, reported as such
+      const double between = 0.5 * (ca + cb - s);
+      r.min_between_clearance = std::min(r.min_between_clearance, between);
+      if (between > 0.0) continue;
+      ++r.uncovered_intervals;
+      if (!r.first_gap)
+        r.first_gap = Gap{trajectory.rows[i].time, trajectory.rows[i + 1].time, i, rope ? "rope" : "load", s, ca, cb};
+      break;
+    }
+  }
   return r;
 }
+
+static nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::string report_json(const Report& r) {
   auto vec = [](const Vector3& p) { return nlohmann::json::array({p(0), p(1), p(2)}); };
@@ -229,6 +277,19 @@ std::string report_json(const Report& r) {
   j["max_load_step"] = r.max_load_step;
   j["max_recorded_load_deviation"] = r.max_recorded_deviation < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.max_recorded_deviation);
   j["intruding_samples"] = r.intruding_samples;
+  j["certified"] = r.certified();
+  j["max_load_sweep"] = finite_or_null(r.max_load_sweep);
+  j["min_clearance_between_samples"] = finite_or_null(r.min_between_clearance);
+  j["uncovered_intervals"] = r.uncovered_intervals;
+  j["recorded_load_mismatch"] = r.recorded_mismatch();
+  if (r.first_gap) {
+    const Gap& g = *r.first_gap;
+    j["first_uncovered_interval"] = {{"start", g.start}, {"end", g.end}, {"sample", g.row}, {"part", g.part},
+                                     {"sweep", finite_or_null(g.sweep)}, {"clearance_start", g.clearance_start},
+                                     {"clearance_end", g.clearance_end}};
+  } else {
+    j["first_uncovered_interval"] = nullptr;
+  }
   nlohmann::json list = nlohmann::json::array();
   for (const Clearance& c : r.clearances) {
     nlohmann::json e;
@@ -259,6 +320,16 @@ std::string summary_line(const Report& r) {
     const Intrusion& i = *r.first_intrusion;
     return head + "INTRUSION: first at t = " + fixed(i.time, 3) + " s, the " + i.part + " " + fixed(i.depth, 3) + " m inside " +
            i.obstacle + " at " + point(i.point) + " (" + std::to_string(r.intruding_samples) + " samples intrude)";
+  }
+  if (r.recorded_mismatch())
+    return head + "NOT CERTIFIED: the angles put the load " + fixed(r.max_recorded_deviation, 3) +
+           " m from the CSV's recorded load_x/y/z (tolerance " + fixed(kRecordedLoadTolerance, 3) + " m): the file contradicts itself";
+  if (r.first_gap) {
+    const Gap& g = *r.first_gap;
+    return head + "NOT CERTIFIED: the samples at t = " + fixed(g.start, 3) + " and " + fixed(g.end, 3) + " s are too far apart: the " +
+           g.part + " may sweep " + (std::isfinite(g.sweep) ? fixed(g.sweep, 3) + " m" : std::string("without bound")) +
+           " between them, more than their clearances " + fixed(g.clearance_start, 3) + " + " + fixed(g.clearance_end, 3) + " m cover (" +
+           std::to_string(r.uncovered_intervals) + " such intervals; record more often)";
   }
   const Clearance* nearest = nullptr;
   bool rope = false;

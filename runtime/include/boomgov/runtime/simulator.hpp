@@ -74,6 +74,14 @@ struct SimulationResult {
   double end_time = 0.0;
 };
 
+// The largest run the commands simulate (docs/robustness.md): bounds its memory (a trajectory
+// sample is about 200 bytes, and as much again as CSV text) and its time.
+inline constexpr double kMaxPlantSteps = 2e7;
+inline constexpr double kMaxTrajectorySamples = 1e6;
+// Empty when a run of `duration` [s] stays within both bounds; else what it asks for, e.g.
+// "asks for 1e+12 plant steps of 0.001 s (at most 2e+07)".
+std::string simulation_size_problem(const SimulationSettings& settings, double duration);
+
 SimulationResult simulate(const CraneModel& plant, const Controller& controller,
                           const Scenario& scenario, const SafetyLimits& limits,
                           const SimulationSettings& settings, ReferenceGovernor* governor);

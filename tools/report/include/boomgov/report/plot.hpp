@@ -99,10 +99,6 @@ struct Figure {
 // The whole figure as a standalone SVG document.
 std::string render_svg(const Figure& figure);
 
-// Writes atomically: to PATH.tmp then rename, so no partial file is ever
-// left; returns false and fills error on failure.
-bool write_file_atomically(const std::string& path, const std::string& content, std::string& error);
-
 // A default categorical palette (10 colours), palette(i) cycles.
 std::string palette(std::size_t index);
 

@@ -14,6 +14,7 @@ struct RunDescription {
   SafetyLimits limits;
   double duration = 0.0;
   std::string stalled_constraint;  // name of the constraint that stalled the governor, if it did
+  double governor_period = 0.0;    // the period its steps must fit in [s]; 0 when there is no governor
 };
 
 std::string trajectory_csv(const SimulationResult& result);

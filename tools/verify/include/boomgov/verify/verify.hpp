@@ -58,6 +58,33 @@ struct Intrusion {
   double depth = 0.0;   // > 0 [m]
 };
 
+// Between two samples the trajectory is not known. Assumed: each joint angle moves monotonically
+// from its value at one sample to its value at the next (true of any sampling fine enough that no
+// joint turns back within a sample period). Then every point of the load and the rope moves at
+// most a sweep bound S (docs/verify.md, "Between samples"):
+//   S_load = L |d theta3| + (L + l) |d theta4| + l / h_min (|d theta1| + |d theta2|),
+//   S_rope = max(S_load, L (|d theta3| + |d theta4|)),
+// h_min = sqrt(1 - max theta1^2 - max theta2^2) over the two samples. The clearance is
+// 1-Lipschitz in the point, so between samples a and b it is at least (c_a + c_b - S) / 2.
+struct Sweep {
+  double load = 0.0, rope = 0.0;  // [m]
+};
+Sweep sweep_bound(const CraneGeometry& crane, const Vector4& a, const Vector4& b);
+
+// An interval whose samples are clear but whose sweep their clearances cannot cover.
+struct Gap {
+  double start = 0.0, end = 0.0;  // [s]
+  std::size_t row = 0;            // 0-based index of its first sample
+  std::string part;               // "load" or "rope"
+  double sweep = 0.0;             // S [m]
+  double clearance_start = 0.0, clearance_end = 0.0;  // c_a, c_b [m]
+};
+
+// |own load - recorded load| above this contradicts the CSV's own angles [m]; it covers a
+// --plant paper run's small-swing kinematics up to the 0.5 rad swing limit (l s^4 / 8 = 7.8 mm
+// for l = 1 m).
+constexpr double kRecordedLoadTolerance = 0.01;
+
 struct Report {
   std::string trajectory;
   std::string geometry;
@@ -68,7 +95,14 @@ struct Report {
   std::vector<Clearance> clearances;  // per obstacle, then "ground" when there is one
   std::optional<Intrusion> first_intrusion;
   std::size_t intruding_samples = 0;
+  double max_load_sweep = 0.0;           // largest S_load between two samples [m]
+  double min_between_clearance = kNever; // lower bound of the clearance between samples [m]
+  std::optional<Gap> first_gap;
+  std::size_t uncovered_intervals = 0;
   bool clear() const { return !first_intrusion; }
+  bool recorded_mismatch() const { return max_recorded_deviation > kRecordedLoadTolerance; }
+  // Clear at the samples, between them, and consistent with its recorded load.
+  bool certified() const { return clear() && !first_gap && !recorded_mismatch(); }
 };
 
 Report verify_trajectory(const report::TrajectoryTable& trajectory, const std::string& trajectory_name,
