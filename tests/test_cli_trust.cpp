@@ -169,6 +169,18 @@ TEST_F(CliTrust, CampaignThatReachesNoGoalStatesNoMean) {
   EXPECT_NE(read(dir_ / "c" / "summary.json").find("\"mean\": null"), std::string::npos);
 }
 
+// Item 8 at compile time: a constraint set too large for the period (here the paper's 375
+// half-planes against a 20 us period: 3 x 375 x 20 ns = 22.5 us) is warned about.
+TEST_F(CliTrust, CompileWarnsWhenTheConstraintSetMayBreakThePeriod) {
+  const fs::path site = write_site("fast.yaml", edited("  governor_period: 0.01", "  governor_period: 2e-5\nsimulation:\n  plant_step: 1e-5\n  record_period: 1e-3"));
+  const Result r = boomgov("compile " + site.string() + " -q -o " + (dir_ / "a.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("boomgov: warning: " + site.string() + ": erg.governor_period: 375 half-planes"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("more than 25 % of the 0.02 ms period"), std::string::npos) << r.output;
+  const Result paper = boomgov("compile " + site_.string() + " -q -o " + (dir_ / "b.json").string());
+  EXPECT_EQ(paper.output.find("governor_period"), std::string::npos) << paper.output;
+}
+
 // Item 8: the worst governor step against the period, in the table and summary.json.
 TEST_F(CliTrust, RunReportsTheWorstGovernorStepAgainstThePeriod) {
   const Result r = boomgov("run " + site_.string() + " --scenario paper -o " + (dir_ / "run").string());

@@ -185,7 +185,7 @@ TEST(Verify, SamplesTooFarApartAreNotCertified) {
   EXPECT_FALSE(r.certified());
   ASSERT_TRUE(r.first_gap);
   EXPECT_EQ(r.first_gap->row, 0u);
-  EXPECT_GT(r.first_gap->sweep, 3.0 * std::numbers::pi);  // (L + l) pi
+  EXPECT_NEAR(r.first_gap->sweep, 3.0 * std::numbers::pi, 1e-9);  // (L + l) pi
   EXPECT_NE(verify::summary_line(r).find("NOT CERTIFIED"), std::string::npos) << verify::summary_line(r);
 }
 

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <array>
 #include <limits>
 #include <map>
@@ -242,6 +243,24 @@ Artifact compile_site(const Site& site, CompileReport& report, const CompileProg
                                   "].target: lies " + std::to_string(nearest / kDeg) + " deg from " + what +
                                   ", closer than erg.delta: the governor will stop short of it");
     }
+
+  // Period check (docs/performance.md, "Constraint set size and the governor period"): at worst
+  // a governor step evaluates every half-plane three times (the margin at v, at the candidate
+  // before and after the one-step prediction), 20 ns each on the reference machine.
+  {
+    const double half_planes = static_cast<double>(a.constraints.size() + a.edges.size());
+    const double worst = kGovernorEvaluationsPerStep * kSecondsPerHalfPlane * half_planes;
+    if (worst > kGovernorShareOfPeriod * site.erg.governor_period) {
+      char text[400];
+      std::snprintf(text, sizeof text,
+                    ": erg.governor_period: %.0f half-planes in %zu polygons can cost a governor step up to %.2f ms on the "
+                    "reference machine (3 x %.0f x 20 ns), more than %.0f %% of the %.3g ms period: lengthen the period, "
+                    "coarsen the site (compiler.tolerance, scan.max_boxes) and check the worst step 'boomgov run' reports",
+                    half_planes, a.polygons.size(), worst * 1e3, half_planes, kGovernorShareOfPeriod * 100.0,
+                    site.erg.governor_period * 1e3);
+      report.warnings.push_back(site.path + text);
+    }
+  }
 
   // 5. Lyapunov matrices at the design point.
   t = Clock::now();

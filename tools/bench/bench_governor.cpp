@@ -2,10 +2,10 @@
 // prediction, and the whole governed 120 s scenario with the plant at 1 kHz.
 #include <benchmark/benchmark.h>
 
-#include <chrono>
 #include <numbers>
 #include <random>
 
+#include "boomgov/runtime/constraint_set.hpp"
 #include "paper_run.hpp"
 
 namespace boomgov {
@@ -57,10 +57,11 @@ void BM_PaperScenarioGoverned(benchmark::State& state) {
 }
 BENCHMARK(BM_PaperScenarioGoverned)->Unit(benchmark::kMillisecond);
 
-// The governor step against the size of the constraint set (the compile-time period check of
-// docs/performance.md): generated sites of N boxes (as bench_compiler's), states drawn over the
-// whole limits (seeded), the mean step and its largest.
-void BM_GovernorStepManyBoxes(benchmark::State& state) {
+// The dynamic safety margin's worst case against the size of the constraint set (the
+// compile-time period check, docs/performance.md): generated sites of N boxes (as
+// bench_compiler's), states far from equilibrium so that the grid cannot skip any polygon
+// (every half-plane evaluated: what a governor step costs at worst, once per step).
+void BM_MarginEveryPolygon(benchmark::State& state) {
   const Artifact& base = paper_artifact();
   Site site = load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
   site.obstacles.clear();
@@ -89,33 +90,33 @@ void BM_GovernorStepManyBoxes(benchmark::State& state) {
     state.SkipWithError(e.what());
     return;
   }
-  ExplicitReferenceGovernor erg(a, a.controller(), CraneModel{a.crane, a.design_kinematics});
-  std::uniform_real_distribution<double> pitch(a.limits.theta3_min, a.limits.theta3_max), slew(-std::numbers::pi, std::numbers::pi),
-      swing(-0.05, 0.05);
-  std::vector<Sample> samples(512);
-  for (Sample& s : samples) {
-    s.v = Vector2(pitch(rng), slew(rng));
-    s.r = Vector2(pitch(rng), slew(rng));
-    s.x = Vector8::Zero();
-    s.x(0) = swing(rng), s.x(1) = swing(rng), s.x(2) = s.v(0), s.x(3) = s.v(1);
+  const ConstraintSet set(a);
+  std::uniform_real_distribution<double> pitch(a.limits.theta3_min, a.limits.theta3_max), slew(-std::numbers::pi, std::numbers::pi);
+  std::vector<std::pair<Vector8, Vector2>> samples(256);
+  std::size_t all = 0;
+  for (auto& [x, v] : samples) {
+    v = Vector2(pitch(rng), slew(rng));
+    x = Vector8::Zero();
+    x(2) = v(0), x(3) = v(1), x(6) = 2.0, x(7) = 2.0;  // fast: a large Lyapunov bound
+    int limiting = -1;
+    ConstraintSet::Evaluated evaluated;
+    set.margin(x, v, limiting, evaluated);
+    all += evaluated.all;
   }
   std::size_t i = 0;
-  double worst = 0.0;
   for (auto _ : state) {
-    const Sample& s = samples[i++ % samples.size()];
-    state.PauseTiming();
-    erg.reset(s.x, s.v);
-    state.ResumeTiming();
-    const auto t0 = std::chrono::steady_clock::now();
-    benchmark::DoNotOptimize(erg.step(s.x, s.r));
-    worst = std::max(worst, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    const auto& [x, v] = samples[i++ % samples.size()];
+    int limiting = -1;
+    ConstraintSet::Evaluated evaluated;
+    benchmark::DoNotOptimize(set.margin(x, v, limiting, evaluated));
   }
-  state.counters["half_planes"] = static_cast<double>(a.constraints.size() + a.edges.size());
-  state.counters["polygons"] = static_cast<double>(a.polygons.size());
-  state.counters["worst_us"] = worst * 1e6;
-  state.SetComplexityN(static_cast<benchmark::IterationCount>(a.constraints.size() + a.edges.size()));
+  const double half_planes = static_cast<double>(a.constraints.size() + a.edges.size());
+  state.counters["half_planes"] = half_planes;
+  state.counters["every_polygon_share"] = static_cast<double>(all) / static_cast<double>(samples.size());
+  state.counters["ns_per_half_plane"] = benchmark::Counter(half_planes, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.SetComplexityN(static_cast<benchmark::IterationCount>(half_planes));
 }
-BENCHMARK(BM_GovernorStepManyBoxes)->Arg(10)->Arg(100)->Arg(400)->Arg(1600)->Unit(benchmark::kMicrosecond)->Complexity();
+BENCHMARK(BM_MarginEveryPolygon)->Arg(10)->Arg(100)->Arg(400)->Arg(1600)->Unit(benchmark::kMicrosecond)->Complexity();
 
 }  // namespace
 }  // namespace boomgov

@@ -12,6 +12,13 @@
 
 namespace boomgov {
 
+// The compile-time period check (docs/performance.md): a governor step's worst cost on the
+// reference machine is kGovernorEvaluationsPerStep x kSecondsPerHalfPlane x half-planes
+// (BM_MarginEveryPolygon); compile warns when that exceeds this share of erg.governor_period.
+inline constexpr double kSecondsPerHalfPlane = 20e-9;
+inline constexpr double kGovernorEvaluationsPerStep = 3.0;
+inline constexpr double kGovernorShareOfPeriod = 0.25;
+
 struct CompileReport {
   std::vector<std::string> warnings;
   int max_det_solves = 0;
