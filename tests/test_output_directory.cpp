@@ -117,6 +117,11 @@ TEST_F(OutputDirectory, ASetReplacesTheOldSetWholeWithAManifest) {
   fs::create_directories(dir_ / "empty");
   write_directory((dir_ / "empty").string(), {{"summary.json", "s"}});
   EXPECT_EQ(read(dir_ / "empty" / "summary.json"), "s");
+  // A trailing slash names the same directory.
+  write_directory((dir_ / "slash").string() + "/", {{"summary.json", "s1"}});
+  write_directory((dir_ / "slash").string() + "/", {{"summary.json", "s2"}});
+  EXPECT_EQ(entries(dir_ / "slash"), (std::vector<std::string>{"manifest.json", "summary.json"}));
+  EXPECT_EQ(read(dir_ / "slash" / "summary.json"), "s2");
   // A file where the directory should be.
   std::ofstream(dir_ / "file") << "x";
   EXPECT_THROW(write_directory((dir_ / "file").string(), {{"summary.json", "s"}}), InputError);

@@ -188,7 +188,7 @@ bool read_regular_file(const std::string& path, const std::string& what, std::si
   bool ok = ::fstat(fd, &st) == 0;
   if (!ok) error = path + ": cannot read the " + what + ": " + reason(errno);
   else if (S_ISDIR(st.st_mode)) error = path + ": is a directory, not a " + what, ok = false;
-  else if (!S_ISREG(st.st_mode)) error = path + ": is not a regular file (a pipe, device or socket), not read as a " + what, ok = false;
+  else if (!S_ISREG(st.st_mode)) error = path + ": is not a regular file (a pipe, device or socket), not read as the " + what, ok = false;
   else if (static_cast<std::uintmax_t>(st.st_size) > max_bytes)
     error = path + ": the " + what + " holds " + size_text(static_cast<double>(st.st_size)) + ", more than the " +
             size_text(static_cast<double>(max_bytes)) + " a " + what + " may",
@@ -254,11 +254,13 @@ bool write_directory_atomically(const std::string& directory_text, const std::ve
     error = "'': not a directory name (an empty path)";
     return false;
   }
-  fs::path directory(directory_text);
+  std::string text = directory_text;
+  while (text.size() > 1 && text.back() == '/') text.pop_back();  // "run/" is "run"
+  fs::path directory(text);
   std::error_code ec;
   // A link to a directory: the set replaces the directory it points to, the link stays.
   if (fs::is_symlink(directory, ec) && fs::is_directory(directory, ec)) directory = fs::canonical(directory, ec);
-  if (directory.filename().empty() || directory.filename() == "." || directory.filename() == "..")
+  if (directory.filename() == "." || directory.filename() == "..")
     directory = fs::weakly_canonical(fs::absolute(directory, ec), ec);
   std::set<std::string> names{kManifestName};
   for (const auto& [name, content] : files) {

@@ -184,9 +184,11 @@ Report verify_trajectory(const report::TrajectoryTable& trajectory, const std::s
   Vector3 previous_load = Vector3::Zero();
   for (std::size_t i = 0; i < trajectory.rows.size(); ++i) {
     const report::TrajectoryRow& row = trajectory.rows[i];
-    double need = 0.0;
-    if (i > 0) need = std::max(need, sweeps[i - 1].rope);
-    if (i + 1 < n) need = std::max(need, sweeps[i].rope);
+    // Up to the larger sweep of its two intervals, plus 1 cm so that a crane at rest (S = 0)
+    // is covered by its positive clearance.
+    double need = kBetweenSamplesMargin;
+    if (i > 0) need = std::max(need, sweeps[i - 1].rope + kBetweenSamplesMargin);
+    if (i + 1 < n) need = std::max(need, sweeps[i].rope + kBetweenSamplesMargin);
     double& here_load = sample_load[i];
     double& here_rope = sample_rope[i];
     here_load = here_rope = need;

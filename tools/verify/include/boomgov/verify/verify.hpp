@@ -70,6 +70,9 @@ struct Sweep {
   double load = 0.0, rope = 0.0;  // [m]
 };
 Sweep sweep_bound(const CraneGeometry& crane, const Vector4& a, const Vector4& b);
+// Sample clearances are computed only up to what an interval needs: its sweep plus this [m].
+// The reported lower bound between samples is therefore a bound, not the minimum clearance.
+constexpr double kBetweenSamplesMargin = 0.01;
 
 // An interval whose samples are clear but whose sweep their clearances cannot cover.
 struct Gap {
@@ -96,7 +99,7 @@ struct Report {
   std::optional<Intrusion> first_intrusion;
   std::size_t intruding_samples = 0;
   double max_load_sweep = 0.0;           // largest S_load between two samples [m]
-  double min_between_clearance = kNever; // lower bound of the clearance between samples [m]
+  double min_between_clearance = kNever; // lower bound of the clearance between samples [m] (capped: kBetweenSamplesMargin)
   std::optional<Gap> first_gap;
   std::size_t uncovered_intervals = 0;
   bool clear() const { return !first_intrusion; }
