@@ -10,6 +10,7 @@
 #include "boomgov/runtime/content_hash.hpp"
 #include "boomgov/runtime/parameter_ranges.hpp"
 #include "boomgov/runtime/signature.hpp"
+#include "boomgov/runtime/files.hpp"
 
 namespace boomgov {
 namespace {
@@ -516,14 +517,9 @@ bool parse_artifact(const std::string& text_in, const std::string& path, Artifac
 }
 
 bool load_artifact(const std::string& path, Artifact& out, std::string& error, const PublicKey* trusted_key) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = path + ": cannot open the artifact (missing or unreadable)";
-    return false;
-  }
-  std::ostringstream text_stream;
-  text_stream << in.rdbuf();
-  return parse_artifact(text_stream.str(), path, out, error, trusted_key);
+  std::string text;
+  if (!read_regular_file(path, "artifact", kMaxArtifactBytes, text, error)) return false;
+  return parse_artifact(text, path, out, error, trusted_key);
 }
 
 }  // namespace boomgov

@@ -2,6 +2,10 @@
 // prediction, and the whole governed 120 s scenario with the plant at 1 kHz.
 #include <benchmark/benchmark.h>
 
+#include <numbers>
+#include <random>
+
+#include "boomgov/runtime/constraint_set.hpp"
 #include "paper_run.hpp"
 
 namespace boomgov {
@@ -67,6 +71,67 @@ void BM_PaperScenarioGoverned(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PaperScenarioGoverned)->Unit(benchmark::kMillisecond);
+
+// The dynamic safety margin's worst case against the size of the constraint set (the
+// compile-time period check, docs/performance.md): generated sites of N boxes (as
+// bench_compiler's), states far from equilibrium so that the grid cannot skip any polygon
+// (every half-plane evaluated: what a governor step costs at worst, once per step).
+void BM_MarginEveryPolygon(benchmark::State& state) {
+  const Artifact& base = paper_artifact();
+  Site site = load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
+  site.obstacles.clear();
+  std::mt19937 rng(1234);
+  std::uniform_real_distribution<double> azimuth(-std::numbers::pi, std::numbers::pi), radius(0.8, 2.6), size(0.1, 0.6),
+      height(-2.2, 0.8), yaw(0.0, std::numbers::pi / 2);
+  for (int i = 0; i < state.range(0); ++i) {
+    const double az = azimuth(rng), r = radius(rng), sx = size(rng), sy = size(rng), sz = size(rng), z = height(rng);
+    Box b;
+    b.name = "box" + std::to_string(i);
+    b.min = Vector3(r * std::cos(az) - sx / 2, r * std::sin(az) - sy / 2, z);
+    b.max = Vector3(r * std::cos(az) + sx / 2, r * std::sin(az) + sy / 2, z + sz);
+    b.yaw = yaw(rng);
+    site.obstacles.push_back(b);
+  }
+  site.scenarios.resize(1);
+  site.scenarios[0].references.resize(1);
+  site.scenarios[0].initial_state = Vector8::Zero();
+  site.scenarios[0].initial_state(2) = base.limits.theta3_min;
+  site.scenarios[0].references[0].target = Vector2(base.limits.theta3_min, 0.0);
+  CompileReport report;
+  Artifact a;
+  try {
+    a = compile_site(site, report);
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  const ConstraintSet set(a);
+  std::uniform_real_distribution<double> pitch(a.limits.theta3_min, a.limits.theta3_max), slew(-std::numbers::pi, std::numbers::pi);
+  std::vector<std::pair<Vector8, Vector2>> samples(256);
+  std::size_t all = 0;
+  for (auto& [x, v] : samples) {
+    v = Vector2(pitch(rng), slew(rng));
+    x = Vector8::Zero();
+    x(2) = v(0), x(3) = v(1), x(6) = 2.0, x(7) = 2.0;  // fast: a large Lyapunov bound
+    int limiting = -1;
+    ConstraintSet::Evaluated evaluated;
+    set.margin(x, v, limiting, evaluated);
+    all += evaluated.all;
+  }
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto& [x, v] = samples[i++ % samples.size()];
+    int limiting = -1;
+    ConstraintSet::Evaluated evaluated;
+    benchmark::DoNotOptimize(set.margin(x, v, limiting, evaluated));
+  }
+  const double half_planes = static_cast<double>(a.constraints.size() + a.edges.size());
+  state.counters["half_planes"] = half_planes;
+  state.counters["every_polygon_share"] = static_cast<double>(all) / static_cast<double>(samples.size());
+  state.counters["ns_per_half_plane"] = benchmark::Counter(half_planes, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.SetComplexityN(static_cast<benchmark::IterationCount>(half_planes));
+}
+BENCHMARK(BM_MarginEveryPolygon)->Arg(10)->Arg(100)->Arg(400)->Arg(1600)->Unit(benchmark::kMicrosecond)->Complexity();
 
 }  // namespace
 }  // namespace boomgov

@@ -13,6 +13,7 @@
 #include "boomgov/campaign/campaign_mpi.hpp"
 #endif
 #include "boomgov/compiler/site_loader.hpp"
+#include "boomgov/runtime/files.hpp"
 #include "commands.hpp"
 #include "output_directory.hpp"
 
@@ -43,13 +44,14 @@ void write_campaign(const std::string& output, const campaign::CampaignResult& r
   std::vector<std::pair<std::string, std::string>> files = {{"maneuvers.csv", campaign::campaign_csv(result)},
                                                             {"summary.json", campaign::campaign_json(result)}};
   if (with_shard) files.emplace_back("shard.json", campaign::shard_json(result));
-  write_files(output, files);
+  write_directory(output, files);
   std::cout << campaign::campaign_table(result);
   std::cout << "  wrote " << output << "/{maneuvers.csv, summary.json" << (with_shard ? ", shard.json" : "") << "}\n";
 }
 
 void run(CampaignOptions options) {
   constexpr double deg = std::numbers::pi / 180.0;
+  check_outputs({}, {}, {{"-o", options.output}});
   campaign::CampaignSettings& s = options.settings;
   if (options.boxes.size() != 2 || options.boxes[0] < 0 || options.boxes[1] < options.boxes[0])
     throw InputError("--boxes: expected MIN MAX with 0 <= MIN <= MAX");
@@ -93,21 +95,26 @@ void run(CampaignOptions options) {
   write_campaign(options.output, result, s.shard_count > 1);
 }
 
+// A shard of 10^6 maneuvers writes about 0.9 GB of shard.json.
+constexpr std::size_t kMaxShardBytes = 2048 * kMebibyte;
+
 struct MergeOptions {
   std::vector<std::string> directories;
   std::string output;
 };
 
 void merge(const MergeOptions& options) {
+  std::vector<std::string> inputs;
+  for (const std::string& directory : options.directories) inputs.push_back(directory + "/shard.json");
+  check_outputs(inputs, {}, {{"-o", options.output}});  // the merge may not replace a shard it reads
   std::vector<campaign::CampaignResult> shards;
   for (const std::string& directory : options.directories) {
     const std::string path = directory + "/shard.json";
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path + ": cannot read it (a directory written by boomgov campaign --shard K/N?)");
-    std::ostringstream text;
-    text << in.rdbuf();
+    std::string text, error;
+    if (!read_regular_file(path, "shard file", kMaxShardBytes, text, error))
+      throw InputError(error + " (a directory written by boomgov campaign --shard K/N?)");
     try {
-      shards.push_back(campaign::parse_shard_json(text.str()));
+      shards.push_back(campaign::parse_shard_json(text));
     } catch (const std::exception& e) {
       throw InputError(path + ": " + e.what());
     }
@@ -127,7 +134,7 @@ void add_campaign_command(CLI::App& app) {
   auto o = std::make_shared<CampaignOptions>();
   campaign::CampaignSettings& s = o->settings;
   CLI::App* cmd = app.add_subcommand("campaign", "Randomised safety campaign: random sites and maneuvers, governed on the exact plant");
-  cmd->add_option("--seed", s.seed, "Seed of everything random")->capture_default_str();
+  cmd->add_option("--seed", s.seed, "Seed of everything random")->check(whole_number(UINT64_MAX))->capture_default_str();
   cmd->add_option("--sites", s.sites, "Random sites")->check(CLI::Range(1, 1000000))->capture_default_str();
   cmd->add_option("--first-site", s.first_site, "Index of the first site (replays one site of a larger campaign)")->check(CLI::Range(0, 100000000))->capture_default_str();
   cmd->add_option("--maneuvers-per-site", s.maneuvers_per_site, "Start/goal pairs per site")->check(CLI::Range(1, 10000))->capture_default_str();

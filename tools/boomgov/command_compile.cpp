@@ -69,6 +69,9 @@ void compile(const CompileOptions& options) {
   std::string error;
   if (!options.sign.empty() && !read_secret_key(options.sign, key, error)) throw InputError(error);  // before the work
   const Site site = load_site(options.site);
+  std::vector<OutputPath> outputs{{"-o", options.output}};
+  if (!options.svg.empty()) outputs.push_back({"--svg", options.svg});
+  check_outputs({options.site, site.scan ? site.scan->resolved_path : ""}, outputs);
   CompileReport report;
   const bool show_progress = !options.quiet && site.obstacles.size() >= 20;
   const Artifact artifact = compile_site(site, report, [&](const std::string& stage, std::size_t done, std::size_t total) {
@@ -78,7 +81,7 @@ void compile(const CompileOptions& options) {
   for (const std::string& w : report.warnings) std::cerr << "boomgov: warning: " << w << "\n";
   std::vector<std::pair<std::string, std::string>> files{{options.output, serialize_artifact(artifact, options.sign.empty() ? nullptr : &key)}};
   if (!options.svg.empty()) files.push_back({options.svg, report::render_embedding_svg(report::embedding_view(artifact))});
-  write_files("", files);
+  write_files(files);
   if (!options.quiet) print_report(artifact, report);
   std::cout << "  wrote " << options.output << (options.sign.empty() ? "" : " (signed, ed25519)")
             << (options.svg.empty() ? "" : " and " + options.svg) << "\n";

@@ -15,6 +15,7 @@ struct RunDescription {
   double duration = 0.0;
   std::string stalled_constraint;  // name of the constraint that stalled the governor, if it did
   std::vector<std::string> warnings;  // what was not checked before the run (e.g. --allow-missing-site)
+  double governor_period = 0.0;    // the period its steps must fit in [s]; 0 when there is no governor
 };
 
 std::string trajectory_csv(const SimulationResult& result);
