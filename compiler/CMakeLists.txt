@@ -4,6 +4,7 @@ find_package(CGAL REQUIRED)
 find_package(octomap REQUIRED)
 add_library(boomgov_compiler STATIC
   src/compile_site.cpp
+  src/loop_certificate.cpp
   src/lyapunov_design.cpp
   src/maxdet_lmi.cpp
   src/site_loader.cpp

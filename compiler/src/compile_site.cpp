@@ -2,18 +2,21 @@
 
 #include <Eigen/Eigenvalues>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <array>
 #include <limits>
 #include <map>
 #include <numbers>
 
+#include "boomgov/compiler/loop_certificate.hpp"
 #include "boomgov/compiler/lyapunov_design.hpp"
 #include "boomgov/compiler/obstacle_image.hpp"
 #include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/compiler/site_setup.hpp"
 #include "boomgov/compiler/swing_margin.hpp"
 #include "boomgov/compiler/tangent_embedding.hpp"
+#include "boomgov/runtime/explicit_reference_governor.hpp"
 
 namespace boomgov {
 namespace {
@@ -86,6 +89,55 @@ void add_polygon(const ConvexPiece& piece, std::size_t piece_index, Artifact& a)
 Matrix8 closed_loop_at(const Controller& controller, double theta3) {
   const Linearization lin = linearize_at_equilibrium(controller.model, Vector2(theta3, 0.0));
   return lin.A - lin.B * controller.gain_at(theta3);
+}
+
+std::string number_text(double v, const char* format = "%.2f") {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, v);
+  return buffer;
+}
+
+// The certified pitch range of the inner loop (docs/erg.md, "Certified pitch range"): the
+// sampled loop must hold wherever the continuous one does, the range becomes the artifact's
+// certified_pitch, its ends below the site's limits become constraints on theta3, and every
+// scenario point must lie inside it.
+void certify_inner_loop(const Site& site, const Controller& controller, Artifact& a) {
+  const double period = control_period(site), margin = site.compiler.stability_margin;
+  const LoopCertificate loop = certify_loop(controller, site.limits.pitch_min, pitch_ceiling(site), period, margin);
+  const std::string gain = controller.schedule.empty() ? "fixed K" : "scheduled K";
+  if (loop.sampling_fails)
+    throw InputError(site.path + ": simulation.control_period: " + number_text(period, "%g") + " s is too long: the " +
+                     gain + " sampled at it decays at " + number_text(loop.sampling_worst_rate, "%.3g") +
+                     " 1/s at pitch " + number_text(loop.sampling_worst_theta3v / kDeg) +
+                     " deg, below compiler.stability_margin " + number_text(margin, "%g") + " 1/s");
+  if (loop.certified.empty())
+    throw InputError(site.path + ": controller: the inner loop (" + gain + ") decays at compiler.stability_margin " +
+                     number_text(margin, "%g") + " 1/s at no pitch inside limits.pitch");
+  std::string range;
+  for (const PitchInterval& i : loop.certified) {
+    a.certified_pitch.push_back({i.lo, i.hi});
+    range += (range.empty() ? "" : ", ") + number_text(i.lo / kDeg) + " .. " + number_text(i.hi / kDeg) + " deg";
+  }
+  a.stability_margin = margin;
+  if (loop.certified.front().lo > site.limits.pitch_min)
+    a.constraints.push_back(state_constraint("stability_min", "theta3 >= certified pitch", 2, -1.0, -loop.certified.front().lo));
+  if (loop.certified.back().hi < site.limits.pitch_max && loop.certified.back().hi < pitch_ceiling(site))
+    a.constraints.push_back(state_constraint("stability_max", "theta3 <= certified pitch", 2, 1.0, loop.certified.back().hi));
+  const std::string remedy = controller.schedule.empty() && site.controller.gain_schedule.has_value()
+                                 ? " (remove controller.gain_schedule.enabled: false to let the compiler schedule K)"
+                             : controller.schedule.empty() && site.controller.gain ? " (remove controller.gain to let the compiler schedule K)"
+                                                                                   : "";
+  for (std::size_t s = 0; s < site.scenarios.size(); ++s) {
+    const Scenario& sc = site.scenarios[s];
+    std::vector<std::pair<std::string, double>> points{{"initial_state", sc.initial_state(2)}};
+    for (std::size_t r = 0; r < sc.references.size(); ++r)
+      points.push_back({"references[" + std::to_string(r) + "].target", sc.references[r].target(0)});
+    for (const auto& [field, pitch] : points)
+      if (!loop.contains(pitch))
+        throw InputError(site.path + ": scenarios[" + std::to_string(s) + "]." + field + ": pitch " + number_text(pitch / kDeg) +
+                         " deg lies where the inner loop is not certified stable (" + gain + " certified on " + range +
+                         " at compiler.stability_margin " + number_text(margin, "%g") + " 1/s)" + remedy);
+  }
 }
 
 }  // namespace
@@ -195,19 +247,9 @@ Artifact compile_site(const Site& site, CompileReport& report, const CompileProg
     }
   }
 
-  // A reference where the inner loop is unstable cannot be held: the swing grows however slowly
-  // v moves (with a gain designed below 90 deg, every theta3v beyond 90 deg; docs/model.md).
-  for (std::size_t s = 0; s < site.scenarios.size(); ++s)
-    for (std::size_t r = 0; r < site.scenarios[s].references.size(); ++r) {
-      const double pitch = site.scenarios[s].references[r].target(0);
-      if (Eigen::EigenSolver<Matrix8>(closed_loop_at(controller, pitch)).eigenvalues().real().maxCoeff() >= 0.0)
-        report.warnings.push_back(site.path + ": scenarios[" + std::to_string(s) + "].references[" + std::to_string(r) +
-                                  "].target: the closed loop is unstable at pitch " + std::to_string(pitch / kDeg) +
-                                  " deg with this gain: holding it lets the swing grow (enable controller.gain_schedule)");
-    }
-
   // 4. Half-planes.
   a.constraints = linear_constraints(site);
+  certify_inner_loop(site, controller, a);
   for (std::size_t p = 0; p < embedding.pieces.size(); ++p) add_polygon(embedding.pieces[p], p, a);
   for (const LinearConstraint& c : a.constraints)
     if (c.kind == "ground")
@@ -313,6 +355,22 @@ Artifact compile_site(const Site& site, CompileReport& report, const CompileProg
   for (LinearConstraint& c : a.constraints) certify(c);
   for (LinearConstraint& c : a.edges) certify(c);
   report.seconds_certify = seconds_since(t);
+
+  // Every start must pass the governor's own check (swing, rates, every constraint, a
+  // non-negative margin, a certified pitch): else `boomgov run` would refuse it.
+  const CraneModel design_model{a.crane, a.design_kinematics};
+  ExplicitReferenceGovernor governor(a, a.controller(), design_model);
+  for (std::size_t s = 0; s < site.scenarios.size(); ++s) {
+    const Vector8& x0 = site.scenarios[s].initial_state;
+    const std::string where = site.path + ": scenarios[" + std::to_string(s) + "].initial_state: ";
+    if (!(x0(0) * x0(0) + x0(1) * x0(1) < 1.0))
+      throw InputError(where + "theta1, theta2 lie outside the pendulum's domain (theta1^2 + theta2^2 < 1)");
+    const GovernorOutput out = governor.reset(x0, Vector2(x0(2), x0(3)));
+    if (out.status == GovernorStatus::infeasible_start)
+      throw InputError(where + "the governor refuses this start: " +
+                       (out.limiting_constraint >= 0 ? governor.describe(out.limiting_constraint) + " (safety margin " + number_text(out.safety_margin, "%.3g") + ")"
+                                          : std::string("it violates a constraint")));
+  }
   report.seconds_total = seconds_since(start);
   return a;
 }

@@ -208,7 +208,7 @@ ControllerDesign read_controller(Mapping m) {
       d.schedule_points = static_cast<int>(points);
     }
     d.schedule_exclusion = nonnegative(s, "exclusion", Unit::angle, d.schedule_exclusion);
-    if (d.gain_schedule && d.gain)
+    if (d.gain_schedule.value_or(false) && d.gain)
       fail(m.context(), m.get("gain"), m.field("gain"), "a fixed gain and gain_schedule.enabled exclude each other");
   }
   return d;
@@ -270,6 +270,7 @@ CompilerSettings read_compiler(Mapping m) {
   c.tolerance = positive(m, "tolerance", Unit::angle, c.tolerance);
   c.decay_rate = nonnegative(m, "decay_rate", Unit::plain, c.decay_rate);
   c.q_max = positive(m, "q_max", Unit::plain, c.q_max);
+  c.stability_margin = positive(m, "stability_margin", Unit::plain, c.stability_margin);
   std::tie(c.yaw_span_min, c.yaw_span_max) = range(m, "yaw_span", Unit::angle, {c.yaw_span_min, c.yaw_span_max});
   return c;
 }
@@ -315,7 +316,8 @@ Scenario read_scenario(const Context& ctx, const YAML::Node& node, const std::st
     if (timed) {
       c.trigger = ReferenceTrigger::at_time;
       c.time = nonnegative(r, "at", Unit::plain, 0);
-      if (c.time < last_time) fail(ctx, r.get("at"), r.field("at"), "reference times must not decrease");
+      // Two references at one time: the first would be dropped one plant step later.
+      if (i > 0 && c.time <= last_time) fail(ctx, r.get("at"), r.field("at"), "reference times must strictly increase");
       if (c.time > s.duration) fail(ctx, r.get("at"), r.field("at"), "lies after the scenario's duration");
       last_time = c.time;
     } else {
@@ -430,7 +432,7 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
       site.content_hash = content_hash(yaml_text + std::string(1, '\0') + file.bytes);
     }
     if (m.has("erg")) site.erg = read_erg(Mapping(ctx, m.get("erg"), "erg", {"k", "eta", "zeta", "delta", "governor_period", "stall_time", "stall_tolerance"}));
-    if (m.has("compiler")) site.compiler = read_compiler(Mapping(ctx, m.get("compiler"), "compiler", {"tolerance", "decay_rate", "q_max", "yaw_span"}));
+    if (m.has("compiler")) site.compiler = read_compiler(Mapping(ctx, m.get("compiler"), "compiler", {"tolerance", "decay_rate", "q_max", "stability_margin", "yaw_span"}));
     if (m.has("simulation")) read_simulation(Mapping(ctx, m.get("simulation"), "simulation", {"plant_step", "control_period", "record_period", "reach_tolerance", "settle_swing", "settle_hold"}), site.simulation);
     {
       const double ratio = site.erg.governor_period / site.simulation.plant_step;

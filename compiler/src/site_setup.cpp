@@ -1,5 +1,9 @@
 #include "boomgov/compiler/site_setup.hpp"
 
+#include <algorithm>
+#include <cmath>
+
+#include "boomgov/compiler/loop_certificate.hpp"
 #include "boomgov/compiler/site_loader.hpp"
 
 namespace boomgov {
@@ -16,13 +20,32 @@ Controller design_controller(const Site& site) {
     if (!design.ok) throw InputError(site.path + ": controller: LQR design failed at design_pitch: " + design.message);
     c.gain = design.K;
   }
-  if (site.controller.gain_schedule) {
+  // Unless the site chooses, K is scheduled when the fixed K leaves part of the pitch range
+  // uncertified (beyond 90 deg for a K designed below it, docs/model.md section 11).
+  const bool schedule = site.controller.gain_schedule.value_or(
+      !site.controller.gain && !covers(certify_loop(c, site.limits.pitch_min, pitch_ceiling(site), control_period(site),
+                                                    site.compiler.stability_margin),
+                                       site.limits.pitch_min, pitch_ceiling(site)));
+  if (schedule) {
     std::string error;
     if (!design_gain_schedule(c.model, site.controller.weights, site.limits.pitch_min, site.limits.pitch_max,
                               site.controller.schedule_points, site.controller.schedule_exclusion, c.schedule, error))
       throw InputError(site.path + ": controller.gain_schedule: " + error);
   }
   return c;
+}
+
+double pitch_ceiling(const Site& site) {
+  if (!site.ground_z) return site.limits.pitch_max;
+  const double c = (*site.ground_z + site.crane.rope_length + site.load_radius) / site.crane.boom_length;
+  return c > -1.0 && c < 1.0 ? std::min(site.limits.pitch_max, std::acos(c)) : site.limits.pitch_max;
+}
+
+double control_period(const Site& site) { return site.simulation.plant_step * site.simulation.control_every; }
+
+bool covers(const LoopCertificate& certificate, double lo, double hi) {
+  return certificate.certified.size() == 1 && certificate.certified.front().lo <= lo &&
+         certificate.certified.front().hi >= hi;
 }
 
 SafetyLimits safety_limits(const Site& site) {

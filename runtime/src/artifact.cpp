@@ -170,6 +170,10 @@ json to_json(const Artifact& a) {
   for (std::size_t i = 0; i < a.gain_schedule.theta3.size(); ++i)
     schedule.push_back({{"theta3", a.gain_schedule.theta3[i]}, {"K", matrix_json<2, 8>(a.gain_schedule.gains[i])}});
   j["controller"] = {{"design_pitch", a.design_pitch}, {"K", matrix_json<2, 8>(a.gain)}, {"gain_schedule", schedule}};
+  json certified = json::array();
+  for (const auto& [lo, hi] : a.certified_pitch) certified.push_back({lo, hi});
+  j["controller"]["certified_pitch"] = certified;
+  j["controller"]["stability_margin"] = a.stability_margin;
   const ErgParameters& e = a.erg;
   j["erg"] = {{"k", e.k}, {"eta", e.eta}, {"zeta", e.zeta}, {"delta", e.delta}, {"governor_period", e.governor_period},
               {"stall_time", e.stall_time}, {"stall_tolerance", e.stall_tolerance}};
@@ -242,6 +246,18 @@ Artifact from_json(const json& j) {
     a.gain_schedule.gains.push_back(matrix<2, 8>(at(schedule[i], "K", sp), sp + ".K"));
     if (i > 0 && !(a.gain_schedule.theta3[i] > a.gain_schedule.theta3[i - 1])) throw ReadError{sp, "theta3 must increase"};
   }
+  const json& certified = array(ctl, "certified_pitch", "controller");
+  if (certified.empty()) throw ReadError{"controller.certified_pitch", "must list at least one pitch interval"};
+  for (std::size_t i = 0; i < certified.size(); ++i) {
+    const std::string cp = "controller.certified_pitch[" + std::to_string(i) + "]";
+    if (!certified[i].is_array() || certified[i].size() != 2 || !certified[i][0].is_number() || !certified[i][1].is_number())
+      throw ReadError{cp, "must be [lo, hi] in rad"};
+    const double lo = certified[i][0].get<double>(), hi = certified[i][1].get<double>();
+    if (!(lo <= hi) || (i > 0 && !(lo > a.certified_pitch.back()[1])))
+      throw ReadError{cp, "intervals must be increasing and disjoint"};
+    a.certified_pitch.push_back({lo, hi});
+  }
+  a.stability_margin = number(ctl, "stability_margin", "controller");
   const json& e = at(j, "erg", "");
   a.erg.k = number(e, "k", "erg");
   a.erg.eta = number(e, "eta", "erg");

@@ -8,6 +8,7 @@ namespace boomgov {
 ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact, const Controller& controller,
                                                      const CraneModel& prediction_model)
     : constraints_(artifact),
+      certified_pitch_(artifact.certified_pitch),
       controller_(controller),
       prediction_model_(prediction_model),
       erg_(artifact.erg),
@@ -25,6 +26,22 @@ ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact, c
 std::string ExplicitReferenceGovernor::describe(int limiting) const {
   if (limiting < 0 || limiting >= static_cast<int>(names_.size())) return "none";
   return names_[static_cast<std::size_t>(limiting)];
+}
+
+bool ExplicitReferenceGovernor::certified(double theta3v) const noexcept {
+  if (certified_pitch_.empty()) return true;
+  for (const auto& [lo, hi] : certified_pitch_)
+    if (theta3v >= lo && theta3v <= hi) return true;
+  return false;
+}
+
+Vector2 ExplicitReferenceGovernor::across_gap(const Vector2& from, const Vector2& candidate) const noexcept {
+  Vector2 out = candidate;
+  for (std::size_t i = 0; i + 1 < certified_pitch_.size(); ++i) {
+    const double gap_lo = certified_pitch_[i][1], gap_hi = certified_pitch_[i + 1][0];
+    if (candidate(0) > gap_lo && candidate(0) < gap_hi) out(0) = candidate(0) > from(0) ? gap_hi : gap_lo;
+  }
+  return out;
 }
 
 double ExplicitReferenceGovernor::safety_margin(const Vector8& x, const Vector2& v, int& limiting) noexcept {
@@ -80,7 +97,7 @@ GovernorOutput ExplicitReferenceGovernor::reset(const Vector8& x0, const Vector2
   int limiting = -1;
   const bool finite = x0.allFinite() && v0.allFinite();
   const double margin = finite ? safety_margin(x0, v0, limiting) : -1.0;
-  infeasible_ = !finite || !constraints_.admissible(x0) || margin < 0.0;
+  infeasible_ = !finite || !constraints_.admissible(x0) || margin < 0.0 || !certified(v0(0));
   return {applied_, infeasible_ ? GovernorStatus::infeasible_start : GovernorStatus::ok, margin, limiting};
 }
 
@@ -93,7 +110,7 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
   const Vector2 before = applied_;
   const double remaining = (requested - applied_).norm();
   GovernorStatus status = GovernorStatus::ok;
-  if (remaining > 0.0 && remaining <= erg_.eta && one_step_safe(x, requested)) {
+  if (remaining > 0.0 && remaining <= erg_.eta && certified(requested(0)) && one_step_safe(x, requested)) {
     // Inside the eta-ball the attraction shrinks linearly while a nearby constraint's repulsion
     // does not, so the field's equilibrium lies short of r; apply r itself once it passes the
     // one-step check (docs/erg.md).
@@ -103,8 +120,8 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
     // never overshoots r: with eta = 1e-3 and Ts = 0.01 s a plain step would oscillate around r.
     Vector2 increment = erg_.governor_period * std::max(margin, 0.0) * field;
     if (increment.norm() > remaining) increment *= remaining / increment.norm();
-    const Vector2 candidate = applied_ + increment;
-    if (increment.squaredNorm() > 0.0 && one_step_safe(x, candidate)) applied_ = candidate;
+    const Vector2 candidate = across_gap(applied_, applied_ + increment);
+    if (increment.squaredNorm() > 0.0 && certified(candidate(0)) && one_step_safe(x, candidate)) applied_ = candidate;
     else status = GovernorStatus::holding;
   }
   if (remaining > erg_.stall_tolerance && (applied_ - before).norm() <= erg_.stall_tolerance)

@@ -16,6 +16,7 @@ struct CampaignOptions {
   campaign::CampaignSettings settings;
   std::vector<int> boxes{1, 8};
   std::vector<double> mass_scale{1.0, 1.0}, rope_scale{1.0, 1.0};
+  std::vector<double> pitch_deg;  // empty: the site's whole pitch range
   double noise_angle_deg = 0.0, noise_rate_deg = 0.0, tighten_noise_deg = 0.0;
   std::string output = "out/campaign";
   bool quiet = false;
@@ -30,6 +31,12 @@ void run(CampaignOptions options) {
     throw InputError("--mass-scale: expected LO HI with 0 < LO <= HI");
   if (options.rope_scale.size() != 2 || options.rope_scale[0] <= 0.0 || options.rope_scale[1] < options.rope_scale[0])
     throw InputError("--rope-scale: expected LO HI with 0 < LO <= HI");
+  if (!options.pitch_deg.empty()) {
+    if (options.pitch_deg.size() != 2 || !(options.pitch_deg[0] < options.pitch_deg[1]) || options.pitch_deg[0] < 0.0 ||
+        options.pitch_deg[1] > 180.0)
+      throw InputError("--pitch: expected LO HI [deg] with 0 <= LO < HI <= 180");
+    s.pitch_min = options.pitch_deg[0] * deg, s.pitch_max = options.pitch_deg[1] * deg;
+  }
   s.min_boxes = options.boxes[0], s.max_boxes = options.boxes[1];
   s.mass_scale_min = options.mass_scale[0], s.mass_scale_max = options.mass_scale[1];
   s.rope_scale_min = options.rope_scale[0], s.rope_scale_max = options.rope_scale[1];
@@ -66,6 +73,7 @@ void add_campaign_command(CLI::App& app) {
   cmd->add_option("--maneuvers-per-site", s.maneuvers_per_site, "Start/goal pairs per site")->check(CLI::Range(1, 10000))->capture_default_str();
   cmd->add_option("--threads", s.threads, "Worker threads (0: one per core)")->check(CLI::Range(0, 1024))->capture_default_str();
   cmd->add_option("--boxes", o->boxes, "Boxes per site: MIN MAX")->expected(2)->capture_default_str();
+  cmd->add_option("--pitch", o->pitch_deg, "Draw start and goal pitch in LO HI only [deg] (default: the site's whole range, up to the ground)")->expected(2);
   cmd->add_option("--duration", s.duration, "Longest maneuver [s] (a run ends once the goal is reached)")->check(CLI::Range(1.0, 1e4))->capture_default_str();
   cmd->add_option("--mass-scale", o->mass_scale, "Plant payload mass / compiled one, uniform in LO HI")->expected(2)->capture_default_str();
   cmd->add_option("--rope-scale", o->rope_scale, "Plant rope length / compiled one, uniform in LO HI")->expected(2)->capture_default_str();

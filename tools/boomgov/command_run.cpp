@@ -82,6 +82,17 @@ void run(const RunOptions& options) {
   std::cout << "  wrote " << options.output << "/{trajectory.csv, summary.json, *.svg, report.html}\n";
   if (result.infeasible_start)
     throw InputError(options.input + ": scenarios (" + scenario->name + "): initial_state violates a constraint: nothing was run");
+  // Exit codes (main.cpp, README): 4 the plant failed, 3 a limit was broken.
+  if (result.plant_failed) {
+    std::cerr << "boomgov: error: " << options.input << ": scenarios (" << scenario->name << "): " << result.failure << "\n";
+    throw ExitStatus{4};
+  }
+  if (!result.violations.empty()) {
+    std::cerr << "boomgov: " << options.input << ": scenarios (" << scenario->name << "): " << result.violations.size()
+              << " limit violation interval(s), first " << result.violations.front().kind << " at t = "
+              << result.violations.front().start << " s\n";
+    throw ExitStatus{3};
+  }
 }
 
 }  // namespace

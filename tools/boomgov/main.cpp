@@ -9,6 +9,10 @@
 int main(int argc, char** argv) {
   CLI::App app{"boomgov - constraint control of a boom crane (Explicit Reference Governor over an LQR)"};
   app.require_subcommand(1);
+  app.footer(
+      "Exit codes: 0 done; 1 internal error; 2 bad input (one line names the file and field; for run also a\n"
+      "start the governor refuses); 3 a limit was broken (run: a violation on the plant; verify: an intrusion\n"
+      "into the geometry); 4 run: the plant left the model's domain (the simulation failed).");
   boomgov::cli::add_compile_command(app);
   boomgov::cli::add_run_command(app);
   boomgov::cli::add_design_command(app);

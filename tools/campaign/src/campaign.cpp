@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "boomgov/compiler/compile_site.hpp"
+#include "boomgov/compiler/loop_certificate.hpp"
 #include "boomgov/compiler/site_setup.hpp"
 #include "boomgov/compiler/swing_margin.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
@@ -64,7 +65,8 @@ struct Pair {
 // Feasible pairs: the start at rest satisfies every constraint with a positive safety margin
 // (the governor accepts it), the goal lies farther than erg.delta from every constraint (else
 // the navigation field stops short of it, docs/erg.md) and the true load at both is clear of
-// every box; pitch within the range where the fixed-gain inner loop is stable.
+// every box; both at pitches where the inner loop is certified stable (the governor applies no
+// other), drawn over the site's whole pitch range up to the ground.
 std::vector<Pair> sample_pairs(const CampaignSettings& s, const Artifact& artifact, ExplicitReferenceGovernor& erg,
                                SplitMix64& random) {
   std::vector<Pair> pairs;
@@ -77,9 +79,14 @@ std::vector<Pair> sample_pairs(const CampaignSettings& s, const Artifact& artifa
   };
   // Two draws in sequence (yaw first): as arguments of one call their order would be the
   // compiler's choice, and gcc and clang differ.
+  double pitch_lo = std::max(s.pitch_min, artifact.limits.theta3_min);
+  double pitch_hi = std::min(s.pitch_max, artifact.limits.theta3_max);
+  for (const LinearConstraint& c : artifact.constraints)
+    if (c.kind == "ground") pitch_hi = std::min(pitch_hi, c.d);
+  if (!(pitch_hi > pitch_lo)) return pairs;
   auto draw = [&] {
     const double yaw = random.uniform(-std::numbers::pi, std::numbers::pi);
-    const double pitch = random.uniform(s.pitch_min, s.pitch_max);
+    const double pitch = random.uniform(pitch_lo, pitch_hi);
     return Vector2(pitch, yaw);
   };
   const int tries = 200 * s.maneuvers_per_site;
@@ -87,6 +94,7 @@ std::vector<Pair> sample_pairs(const CampaignSettings& s, const Artifact& artifa
     const Vector2 start = draw(), goal = draw();
     if (std::abs(goal(0) - start(0)) < 10 * kDeg && std::abs(wrap(goal(1) - start(1))) < 10 * kDeg) continue;
     if (!clear_of_boxes(start) || !clear_of_boxes(goal)) continue;
+    if (!erg.certified(start(0)) || !erg.certified(goal(0))) continue;
     if (reference_clearance(artifact, goal) < 1.2 * artifact.erg.delta) continue;
     if (reference_clearance(artifact, start) <= 0.0) continue;
     int limiting = -1;
@@ -253,9 +261,9 @@ Tightening tighten_for(const Site& site, double force_bound, double noise_angle_
   for (int k = 0; k <= 40; ++k) {
     const double offset = band * (k % 21) / 20.0;
     const double pitch = k <= 20 ? site.limits.pitch_min + offset : site.limits.pitch_max - offset;
+    if (continuous_decay_rate(controller, pitch) <= 0.0) continue;
     const Linearization lin = linearize_at_equilibrium(controller.model, Vector2(pitch, 0.0));
     const Matrix8 closed = lin.A - lin.B * controller.gain_at(pitch);
-    if (Eigen::EigenSolver<Matrix8>(closed).eigenvalues().real().maxCoeff() >= 0.0) continue;
     const Vector4 q(0.0, 0.0, pitch, 0.0);
     const Matrix4 M = mass_matrix(controller.model, q);
     const Matrix34 J = load_jacobian(controller.model, q);

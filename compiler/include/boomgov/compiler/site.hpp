@@ -20,7 +20,9 @@ struct ControllerDesign {
   double design_pitch = 1.0471975511965976;  // theta3v of the LQR design point [rad] (pi/3)
   LqrWeights weights;
   std::optional<Matrix28> gain;              // a given K instead of the LQR design
-  bool gain_schedule = false;
+  // Gain scheduling: true / false when the site says so; unset, the compiler schedules K
+  // wherever the fixed K does not certify the pitch range (docs/erg.md, "Certified pitch range").
+  std::optional<bool> gain_schedule;
   int schedule_points = 57;                  // grid over the pitch range
   double schedule_exclusion = 0.0349065850398866;  // no design within this of pi/2 [rad] (2 deg)
 };
@@ -37,6 +39,7 @@ struct CompilerSettings {
   double tolerance = 0.008726646259971648;  // 0.5 deg: how far a polygon edge may stand outside its image [rad]
   double decay_rate = 0.0;                  // alpha of the Lyapunov LMI; 0 = a fraction of the slowest mode
   double q_max = 100.0;                     // Q = P^-1 <= q_max I (normalised directions), docs/compiler.md
+  double stability_margin = 0.02;           // decay rate the inner loop must keep at every applied pitch [1/s]
   double yaw_span_min = -6.283185307179586; // yaw range the obstacle images must cover [rad]
   double yaw_span_max = 6.283185307179586;
 };

@@ -57,6 +57,11 @@ struct Artifact {
   double design_pitch = 0.0;
   Matrix28 gain = Matrix28::Zero();
   GainSchedule gain_schedule;
+  // Applied pitches [rad] where the inner loop, with this gain at the control period, is
+  // certified stable (compiler/.../loop_certificate.hpp): closed, increasing, disjoint. The
+  // governor never applies a v outside them (docs/erg.md, "Certified pitch range").
+  std::vector<std::array<double, 2>> certified_pitch;
+  double stability_margin = 0.0;  // the decay rate certified [1/s]
   ErgParameters erg;
   SimulationSettings simulation;
   SafetyLimits limits;  // what a run is checked against (original boxes)

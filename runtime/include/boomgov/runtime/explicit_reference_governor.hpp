@@ -3,6 +3,7 @@
 // check of its ref [19] (docs/erg.md gives every equation as implemented and what changed).
 // Built once from a compiled artifact; step() neither allocates nor throws.
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -28,15 +29,22 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   Vector2 navigation_field(const Vector2& requested, const Vector2& v) const noexcept;
   // Name of a constraint index as returned by safety_margin().
   std::string describe(int limiting) const;
+  // Whether the inner loop is certified stable at applied pitch theta3v (the artifact's
+  // certified_pitch; an artifact built in code without it restricts nothing).
+  bool certified(double theta3v) const noexcept;
 
  private:
   bool predict(Vector8& x, const Vector2& v) const noexcept;
   // The one-step check: Delta(x, v) >= 0 now and at the state predicted one period ahead.
   bool one_step_safe(const Vector8& x, const Vector2& v) noexcept;
+  // A candidate in a gap between two certified intervals moves to the gap's far end in the
+  // direction of travel, so that v crosses the gap in one step and is never applied inside it.
+  Vector2 across_gap(const Vector2& from, const Vector2& candidate) const noexcept;
 
   ConstraintSet constraints_;
   ConstraintSet::Evaluated evaluated_;
   std::vector<std::string> names_;
+  std::vector<std::array<double, 2>> certified_pitch_;
   Controller controller_;
   CraneModel prediction_model_;
   ErgParameters erg_;

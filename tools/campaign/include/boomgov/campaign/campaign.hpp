@@ -22,7 +22,9 @@ struct CampaignSettings {
   int threads = 0;                 // 0: one per core
   int min_boxes = 1, max_boxes = 8;
   double duration = 60.0;          // per maneuver at most [s]; a run ends once the goal is reached
-  double pitch_min = 0.2617993877991494, pitch_max = 1.4835298641951802;  // starts and goals: 15..85 deg
+  // Starts and goals are drawn over the site's whole pitch range (limits.pitch, up to where the
+  // load at rest reaches the ground), narrowed to [pitch_min, pitch_max] [rad] (--pitch LO HI).
+  double pitch_min = 0.0, pitch_max = 3.141592653589793;
   // Model mismatch: the plant's payload mass and rope length are the artifact's times a factor
   // drawn uniformly from [min, max] per maneuver.
   double mass_scale_min = 1.0, mass_scale_max = 1.0;

@@ -1,0 +1,123 @@
+// Where the inner loop is not certified stable the governor does not go (docs/erg.md, "Certified
+// pitch range"), as a user meets it: the two maneuvers of issue 11 that broke the swing limit by
+// up to 43 deg now run clean and replay clean in `boomgov verify`; a slow control period, a start
+// the governor refuses, a start beyond the pendulum's domain and two references at one time are
+// refused at compile time with one line; `boomgov run` exits 3 on a broken limit, 4 on a failed plant.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include "cli_runner.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using boomgov::testing::boomgov;
+using boomgov::testing::read;
+using boomgov::testing::Result;
+
+class InnerLoopCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("boomgov_inner_loop_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    paper_ = read(fs::path(BOOMGOV_SOURCE_DIR) / "sites/mason_wall.yaml");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // The paper's site with its text edited: `from` must occur in it.
+  fs::path site(const std::string& from, const std::string& to) {
+    std::string text = paper_;
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    const fs::path p = dir_ / "site.yaml";
+    std::ofstream(p) << text;
+    return p;
+  }
+  fs::path scenario(const std::string& body) {
+    return site(paper_.substr(paper_.find("  - name: paper")), "  - name: case\n" + body);
+  }
+  // Compiled, governed and replayed: exit 0 from run (no violation, the plant in its domain)
+  // and from verify (no intrusion into the real boxes), and the goal reached.
+  void expect_clean(const fs::path& s) {
+    const Result r = boomgov("run " + s.string() + " --scenario case -o " + (dir_ / "run").string());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const std::string summary = read(dir_ / "run" / "summary.json");
+    EXPECT_NE(summary.find("\"violations\": []"), std::string::npos) << summary;
+    EXPECT_EQ(summary.find("\"reached\": false"), std::string::npos) << summary;
+    const Result v = boomgov("verify " + (dir_ / "run" / "trajectory.csv").string() + " --site " + s.string());
+    EXPECT_EQ(v.exit_code, 0) << v.output;
+  }
+  void expect_refused(const fs::path& s, const std::string& field) {
+    const Result r = boomgov("compile " + s.string() + " -o " + (dir_ / "a.json").string());
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_NE(r.output.find(field), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "a.json"));
+  }
+  fs::path dir_;
+  std::string paper_;
+};
+
+// Issue 11: from the paper's start with only its second reference, v stalled at 95.9 deg and the
+// swing reached 28.4 deg against the 5 deg limit.
+TEST_F(InnerLoopCli, PaperStartWithOnlyReferenceTwoRunsClean) {
+  expect_clean(scenario("    initial_state: [0, 0, 105 deg, 90 deg, 0, 0, 0, 0]\n"
+                        "    references:\n      - {target: [88 deg, -58 deg], at: 0}\n    duration: 60\n"));
+}
+
+// Issue 11: from 123 deg to 29.5 deg the swing reached 43 deg from t = 1.6 s.
+TEST_F(InnerLoopCli, FromBeyondNinetyDegreesToAHighGoalRunsClean) {
+  expect_clean(scenario("    initial_state: [0, 0, 123 deg, 90 deg, 0, 0, 0, 0]\n"
+                        "    references:\n      - {target: [29.5 deg, 90 deg], at: 0}\n    duration: 60\n"));
+}
+
+TEST_F(InnerLoopCli, SlowControlPeriodIsRefused) {
+  expect_refused(site("ground_z: -2.2", "ground_z: -2.2\nsimulation: {control_period: 0.03}"), "simulation.control_period");
+}
+
+TEST_F(InnerLoopCli, FixedGainWithThePapersStartIsRefused) {
+  // The paper's K is unstable at 105 deg (docs/model.md): asked for explicitly, it cannot start there.
+  expect_refused(site("    input: [1, 1]\n", "    input: [1, 1]\n  gain_schedule: {enabled: false}\n"),
+                 "scenarios[0].initial_state");
+}
+
+TEST_F(InnerLoopCli, StartOutsideThePendulumsDomainIsRefused) {
+  expect_refused(site("[0, 0, 105 deg, 90 deg", "[1.2, 0, 105 deg, 90 deg"), "scenarios[0].initial_state");
+}
+
+TEST_F(InnerLoopCli, StartWithTooMuchSwingRateIsRefused) {
+  expect_refused(site("105 deg, 90 deg, 0, 0, 0, 0]", "105 deg, 90 deg, 3, 0, 0, 0]"), "scenarios[0].initial_state");
+}
+
+TEST_F(InnerLoopCli, TwoReferencesAtOneTimeAreRefused) {
+  expect_refused(site("at: 60}", "at: 0}"), "scenarios[0].references[1].at");
+}
+
+TEST_F(InnerLoopCli, RunExitsThreeOnABrokenLimitAndFourOnAFailedPlant) {
+  const fs::path s = site("duration: 120", "duration: 10");
+  const Result none = boomgov("run " + s.string() + " --governor none -o " + (dir_ / "none").string());
+  EXPECT_EQ(none.exit_code, 3) << none.output;
+  EXPECT_NE(none.output.find("violation"), std::string::npos) << none.output;
+  // A hand-edited artifact at a 100 ms control period (the compiler refuses it): the loop diverges.
+  const Result c = boomgov("compile " + s.string() + " -o " + (dir_ / "a.json").string());
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  std::string artifact = read(dir_ / "a.json");
+  const std::size_t at = artifact.find("\"control_every\": 1");
+  ASSERT_NE(at, std::string::npos);
+  artifact.replace(at, 18, "\"control_every\": 100");
+  std::ofstream(dir_ / "b.json") << artifact;
+  const Result failed = boomgov("run " + (dir_ / "b.json").string() + " --governor none -o " + (dir_ / "failed").string());
+  EXPECT_EQ(failed.exit_code, 4) << failed.output;
+  EXPECT_NE(failed.output.find("domain"), std::string::npos) << failed.output;
+}
+
+}  // namespace
