@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "boomgov/runtime/artifact.hpp"
 #include "cli_runner.hpp"
 
 namespace {
@@ -46,16 +47,18 @@ class InnerLoopCli : public ::testing::Test {
     return site(paper_.substr(paper_.find("  - name: paper")), "  - name: case\n" + body);
   }
   // Compiled, governed and replayed: exit 0 from run (no violation, the plant in its domain)
-  // and from verify (no intrusion into the real boxes), and the goal reached.
-  void expect_clean(const fs::path& s) {
-    const Result r = boomgov("run " + s.string() + " --scenario case -o " + (dir_ / "run").string());
+  // and from verify (no intrusion into the real boxes); returns the summary.
+  std::string expect_clean(const fs::path& s, const std::string& governor) {
+    const fs::path out = dir_ / governor;
+    const Result r = boomgov("run " + s.string() + " --scenario case --governor " + governor + " -o " + out.string());
     EXPECT_EQ(r.exit_code, 0) << r.output;
-    const std::string summary = read(dir_ / "run" / "summary.json");
+    const std::string summary = read(out / "summary.json");
     EXPECT_NE(summary.find("\"violations\": []"), std::string::npos) << summary;
-    EXPECT_EQ(summary.find("\"reached\": false"), std::string::npos) << summary;
-    const Result v = boomgov("verify " + (dir_ / "run" / "trajectory.csv").string() + " --site " + s.string());
+    const Result v = boomgov("verify " + (out / "trajectory.csv").string() + " --site " + s.string());
     EXPECT_EQ(v.exit_code, 0) << v.output;
+    return summary;
   }
+  static bool reached(const std::string& summary) { return summary.find("\"reached\": false") == std::string::npos; }
   void expect_refused(const fs::path& s, const std::string& field) {
     const Result r = boomgov("compile " + s.string() + " -o " + (dir_ / "a.json").string());
     EXPECT_EQ(r.exit_code, 2) << r.output;
@@ -68,16 +71,22 @@ class InnerLoopCli : public ::testing::Test {
 };
 
 // Issue 11: from the paper's start with only its second reference, v stalled at 95.9 deg and the
-// swing reached 28.4 deg against the 5 deg limit.
+// swing reached 28.4 deg against the 5 deg limit. Now the plain governor crosses 90 deg and
+// stops where the navigation field balances between the wall's and the mason's images (86.9,
+// -19.2 deg: the field's local minimum, docs/erg.md), with no violation; the assisted governor
+// goes round and reaches it.
 TEST_F(InnerLoopCli, PaperStartWithOnlyReferenceTwoRunsClean) {
-  expect_clean(scenario("    initial_state: [0, 0, 105 deg, 90 deg, 0, 0, 0, 0]\n"
-                        "    references:\n      - {target: [88 deg, -58 deg], at: 0}\n    duration: 60\n"));
+  const fs::path s = scenario("    initial_state: [0, 0, 105 deg, 90 deg, 0, 0, 0, 0]\n"
+                              "    references:\n      - {target: [88 deg, -58 deg], at: 0}\n    duration: 60\n");
+  expect_clean(s, "erg");
+  EXPECT_TRUE(reached(expect_clean(s, "assisted")));
 }
 
 // Issue 11: from 123 deg to 29.5 deg the swing reached 43 deg from t = 1.6 s.
 TEST_F(InnerLoopCli, FromBeyondNinetyDegreesToAHighGoalRunsClean) {
-  expect_clean(scenario("    initial_state: [0, 0, 123 deg, 90 deg, 0, 0, 0, 0]\n"
-                        "    references:\n      - {target: [29.5 deg, 90 deg], at: 0}\n    duration: 60\n"));
+  const fs::path s = scenario("    initial_state: [0, 0, 123 deg, 90 deg, 0, 0, 0, 0]\n"
+                              "    references:\n      - {target: [29.5 deg, 90 deg], at: 0}\n    duration: 60\n");
+  EXPECT_TRUE(reached(expect_clean(s, "erg")));
 }
 
 TEST_F(InnerLoopCli, SlowControlPeriodIsRefused) {
@@ -103,18 +112,20 @@ TEST_F(InnerLoopCli, TwoReferencesAtOneTimeAreRefused) {
 }
 
 TEST_F(InnerLoopCli, RunExitsThreeOnABrokenLimitAndFourOnAFailedPlant) {
-  const fs::path s = site("duration: 120", "duration: 10");
+  const fs::path s = site("name: mason_wall", "name: mason_wall");
   const Result none = boomgov("run " + s.string() + " --governor none -o " + (dir_ / "none").string());
   EXPECT_EQ(none.exit_code, 3) << none.output;
   EXPECT_NE(none.output.find("violation"), std::string::npos) << none.output;
-  // A hand-edited artifact at a 100 ms control period (the compiler refuses it): the loop diverges.
+  // An artifact at a 100 ms control period, written by the library (the compiler refuses that
+  // period): the ungoverned loop diverges and the plant leaves the pendulum's domain.
   const Result c = boomgov("compile " + s.string() + " -o " + (dir_ / "a.json").string());
   ASSERT_EQ(c.exit_code, 0) << c.output;
-  std::string artifact = read(dir_ / "a.json");
-  const std::size_t at = artifact.find("\"control_every\": 1");
-  ASSERT_NE(at, std::string::npos);
-  artifact.replace(at, 18, "\"control_every\": 100");
-  std::ofstream(dir_ / "b.json") << artifact;
+  boomgov::Artifact artifact;
+  std::string error;
+  ASSERT_TRUE(boomgov::load_artifact((dir_ / "a.json").string(), artifact, error)) << error;
+  artifact.simulation.control_every = 100;
+  artifact.simulation.governor_every = 100;
+  std::ofstream(dir_ / "b.json") << boomgov::serialize_artifact(artifact);
   const Result failed = boomgov("run " + (dir_ / "b.json").string() + " --governor none -o " + (dir_ / "failed").string());
   EXPECT_EQ(failed.exit_code, 4) << failed.output;
   EXPECT_NE(failed.output.find("domain"), std::string::npos) << failed.output;

@@ -20,14 +20,11 @@ Loop loop_at(const Controller& controller, double theta3v) {
   return {lin.A, lin.B, controller.gain_at(theta3v)};
 }
 
-// Closed intervals of [lo, hi] where ok() holds: grid scan, then bisection of each change to
-// 1e-7 rad, keeping the side where ok() holds (so the ends are certified points themselves).
-std::vector<PitchInterval> intervals_where(double lo, double hi, double step, const std::function<bool(double)>& ok) {
-  std::vector<double> grid;
-  const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / step)));
-  for (int i = 0; i <= n; ++i) grid.push_back(i == n ? hi : lo + (hi - lo) * i / n);
-  std::vector<bool> good;
-  for (const double t : grid) good.push_back(ok(t));
+// Closed intervals of [lo, hi] where ok(t) holds, given ok on the grid: each change between two
+// grid points is bisected to 1e-7 rad, keeping the side where ok holds (so the ends are
+// certified points themselves).
+std::vector<PitchInterval> intervals_where(const std::vector<double>& grid, const std::vector<char>& good,
+                                           const std::function<bool(double)>& ok) {
   auto boundary = [&](double inside, double outside) {
     while (std::abs(outside - inside) > 1e-7) {
       const double mid = 0.5 * (inside + outside);
@@ -76,24 +73,28 @@ LoopCertificate certify_loop(const Controller& controller, double lo, double hi,
                              double step) {
   LoopCertificate c;
   c.margin = margin;
-  c.continuous = intervals_where(lo, hi, step, [&](double t) { return continuous_decay_rate(controller, t) >= margin; });
-  c.certified = intervals_where(lo, hi, step, [&](double t) {
-    return continuous_decay_rate(controller, t) >= margin && sampled_decay_rate(controller, t, control_period) >= margin;
-  });
-  // Where the continuous loop holds and the sampled one does not, the control period is at fault.
   c.sampling_worst_rate = margin;
-  for (const PitchInterval& i : c.continuous) {
-    const int n = std::max(1, static_cast<int>(std::ceil((i.hi - i.lo) / step)));
-    for (int k = 0; k <= n; ++k) {
-      const double t = i.lo + (i.hi - i.lo) * k / n;
-      const double rate = sampled_decay_rate(controller, t, control_period);
-      if (rate < c.sampling_worst_rate) {
-        c.sampling_fails = true;
-        c.sampling_worst_rate = rate;
-        c.sampling_worst_theta3v = t;
-      }
+  if (!(hi >= lo)) return c;
+  std::vector<double> grid;
+  const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / step)));
+  for (int i = 0; i <= n; ++i) grid.push_back(i == n ? hi : lo + (hi - lo) * i / n);
+  std::vector<char> continuous_ok, both_ok;
+  for (const double t : grid) {
+    const bool continuous = continuous_decay_rate(controller, t) >= margin;
+    const double sampled = sampled_decay_rate(controller, t, control_period);
+    continuous_ok.push_back(continuous);
+    both_ok.push_back(continuous && sampled >= margin);
+    // Where the continuous loop holds and the sampled one does not, the control period is at fault.
+    if (continuous && sampled < c.sampling_worst_rate) {
+      c.sampling_fails = true;
+      c.sampling_worst_rate = sampled;
+      c.sampling_worst_theta3v = t;
     }
   }
+  c.continuous = intervals_where(grid, continuous_ok, [&](double t) { return continuous_decay_rate(controller, t) >= margin; });
+  c.certified = intervals_where(grid, both_ok, [&](double t) {
+    return continuous_decay_rate(controller, t) >= margin && sampled_decay_rate(controller, t, control_period) >= margin;
+  });
   return c;
 }
 
