@@ -41,6 +41,31 @@ TEST(Campaign, BoundedRandomCampaignHasNoViolation) {
   EXPECT_EQ(j["maneuvers"], t.maneuvers);
   EXPECT_EQ(j["maneuvers_with_violation"], 0);
   EXPECT_EQ(j["stalls"].size(), static_cast<std::size_t>(t.stalled));
+  // Starts and goals cover the site's whole pitch range, beyond 90 deg included (issue 11).
+  int beyond = 0;
+  for (const ManeuverRecord& m : r.maneuvers) {
+    beyond += m.start_pitch > 90 * kDeg || m.goal_pitch > 90 * kDeg;
+    if (m.stalled) {
+      EXPECT_FALSE(m.stall_reason.empty());
+    }
+  }
+  EXPECT_GE(beyond, t.maneuvers / 5) << campaign_table(r);
+}
+
+TEST(Campaign, PitchOptionNarrowsTheDraw) {
+  CampaignSettings s;
+  s.seed = 3;
+  s.sites = 2;
+  s.maneuvers_per_site = 4;
+  s.duration = 5.0;
+  s.pitch_min = 95 * kDeg, s.pitch_max = 120 * kDeg;
+  const CampaignResult r = run_campaign(s);
+  ASSERT_FALSE(r.maneuvers.empty());
+  for (const ManeuverRecord& m : r.maneuvers)
+    for (const double pitch : {m.start_pitch, m.goal_pitch}) {
+      EXPECT_GE(pitch, s.pitch_min);
+      EXPECT_LE(pitch, s.pitch_max);
+    }
 }
 
 TEST(Campaign, RepeatsForASeedWhateverTheThreadCount) {

@@ -56,6 +56,13 @@ void expect_safe_and_reached(const SimulationResult& r) {
   for (const TrajectorySample& s : r.samples)
     for (const PolygonConstraint& p : a.polygons)
       ASSERT_FALSE(inside_polygon(a, p, s.applied)) << "v inside a polygon at t = " << s.time;
+  // Every applied pitch lies where the inner loop is certified (docs/erg.md): never in the gap
+  // around 90 deg, which v crosses from 105 deg towards reference 1.
+  for (const TrajectorySample& s : r.samples) {
+    bool certified = false;
+    for (const auto& [lo, hi] : a.certified_pitch) certified |= s.applied(0) >= lo && s.applied(0) <= hi;
+    ASSERT_TRUE(certified) << "applied pitch " << s.applied(0) << " rad not certified at t = " << s.time;
+  }
 }
 
 TEST(PaperScenario, GovernedOnTheExactPlantIsSafeAndReachesBothReferences) {
@@ -70,6 +77,18 @@ TEST(PaperScenario, GovernedOnTheExactPlantIsSafeAndReachesBothReferences) {
 TEST(PaperScenario, GovernedOnThePapersSmallSwingPlant) { expect_safe_and_reached(run(PlantModel::paper, true, false)); }
 
 TEST(PaperScenario, GovernedWithGainScheduling) { expect_safe_and_reached(run(PlantModel::exact, true, true)); }
+
+// The paper's range reaches past 90 deg, where its fixed K is unstable: the compiler schedules K
+// by default and certifies everything but a gap around 90 deg, with the start at 105 deg inside.
+TEST(PaperScenario, DefaultGainIsScheduledAndCertifiesTheStart) {
+  const Artifact& a = paper_artifact();
+  EXPECT_FALSE(a.gain_schedule.empty());
+  ASSERT_EQ(a.certified_pitch.size(), 2u);
+  const double deg = 3.14159265358979 / 180;
+  EXPECT_LT(a.certified_pitch[0][1], 90 * deg);
+  EXPECT_GT(a.certified_pitch[1][0], 90 * deg);
+  EXPECT_LE(a.certified_pitch[1][0], 105 * deg);
+}
 
 TEST(PaperScenario, UngovernedBreaksTheSwingLimit) {
   const SimulationResult r = run(PlantModel::exact, false, false);

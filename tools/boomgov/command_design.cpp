@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "boomgov/compiler/loop_certificate.hpp"
 #include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/compiler/site_setup.hpp"
 #include "boomgov/report/plot.hpp"
@@ -363,6 +364,15 @@ void design(const DesignOptions& options) {
                            {"fine_worst_max_real_part", table_fine->worst_max_real}};
   }
 
+  // What the compiler certifies for the site's own inner loop (loop_certificate.hpp).
+  const LoopCertificate certificate = certify_loop(controller, site.limits.pitch_min, pitch_ceiling(site),
+                                                   control_period(site), site.compiler.stability_margin);
+  std::vector<std::pair<double, double>> certified;
+  for (const PitchInterval& i : certificate.certified) certified.emplace_back(i.lo, i.hi);
+  j["compiler_gain"] = controller.schedule.empty() ? "fixed" : "scheduled";
+  j["certified_pitch"] = ranges_json(certified);
+  j["stability_margin"] = site.compiler.stability_margin;
+
   const std::string svg = plot_svg(site, sweep, design_pitch);
   const std::string json_text = j.dump(2) + "\n";
 
@@ -451,6 +461,14 @@ void design(const DesignOptions& options) {
     out << "  schedule table: " << table_error << "\n";
   }
 
+  // What the compiler certifies for the site's own inner loop (the gain it will use, sampled at
+  // the control period): the one test the governor relies on (docs/erg.md).
+  out << "  the compiler's gain (" << (controller.schedule.empty() ? "fixed K" : "scheduled K") << ", sampled every "
+      << fmt("%g", control_period(site)) << " s) is certified to decay at >= " << fmt("%g", site.compiler.stability_margin)
+      << " 1/s for theta3v in " << ranges_text(certified) << " (up to " << degrees(pitch_ceiling(site)) << " deg, the ground)\n";
+  if (certificate.sampling_fails)
+    out << "    the sampled loop fails at " << fmt("%.2f", certificate.sampling_worst_theta3v / kDeg) << " deg (rate "
+        << fmt("%.3g", certificate.sampling_worst_rate) << " 1/s): simulation.control_period is too long\n";
   // The pitches the site's scenarios start at and ask for.
   for (const Scenario& s : site.scenarios) {
     std::vector<std::pair<std::string, double>> pitches{{"start", s.initial_state(2)}};

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -25,6 +26,8 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
+std::string fixed(double v, int digits);
+
 // Independent streams from one seed: SplitMix64 of a combination of seed and index.
 std::uint64_t mix(std::uint64_t seed, std::uint64_t index) {
   SplitMix64 g(seed ^ (0xD1B54A32D192ED03ull * (index + 1)));
@@ -32,23 +35,50 @@ std::uint64_t mix(std::uint64_t seed, std::uint64_t index) {
 }
 
 // Distance in v = (theta3, theta4) from v to the nearest constraint: the quantity the compiler
-// compares with erg.delta (compile_site.cpp), positive inside the admissible set.
-double reference_clearance(const Artifact& a, const Vector2& v) {
+// compares with erg.delta (compile_site.cpp), positive inside the admissible set. `which` gets
+// its index as the governor numbers them (stand-alone i, polygon n + j).
+double reference_clearance(const Artifact& a, const Vector2& v, int* which = nullptr) {
   double nearest = std::numeric_limits<double>::infinity();
-  for (const LinearConstraint& c : a.constraints) {
+  for (std::size_t i = 0; i < a.constraints.size(); ++i) {
+    const LinearConstraint& c = a.constraints[i];
     const Vector2 beta_v(c.beta(2), c.beta(3));
     if (beta_v.norm() == 0.0) continue;
-    nearest = std::min(nearest, (c.d - beta_v.dot(v)) / beta_v.norm());
+    const double distance = (c.d - beta_v.dot(v)) / beta_v.norm();
+    if (distance < nearest && which) *which = static_cast<int>(i);
+    nearest = std::min(nearest, distance);
   }
-  for (const PolygonConstraint& p : a.polygons) {
+  for (std::size_t j = 0; j < a.polygons.size(); ++j) {
     double distance = -std::numeric_limits<double>::infinity();
-    for (const int e : p.edges) {
+    for (const int e : a.polygons[j].edges) {
       const LinearConstraint& c = a.edges[static_cast<std::size_t>(e)];
       distance = std::max(distance, c.d - c.beta(2) * v(0) - c.beta(3) * v(1));
     }
+    if (distance < nearest && which) *which = static_cast<int>(a.constraints.size() + j);
     nearest = std::min(nearest, distance);
   }
   return nearest;
+}
+
+// Why a stalled run stopped, from the samples of its last stall_time before the stall.
+std::string stall_reason(const Artifact& a, const ExplicitReferenceGovernor& erg, const SimulationResult& r) {
+  int holding = 0, samples = 0;
+  Vector2 v = Vector2::Zero(), goal = Vector2::Zero();
+  for (const TrajectorySample& s : r.samples)
+    if (s.time <= r.stalled_at + 1e-9 && s.time >= r.stalled_at - a.erg.stall_time) {
+      ++samples;
+      holding += s.status == GovernorStatus::holding;
+      v = s.applied, goal = s.requested;
+    }
+  for (std::size_t i = 0; i + 1 < a.certified_pitch.size(); ++i) {
+    const double lo = a.certified_pitch[i][1], hi = a.certified_pitch[i + 1][0];
+    if ((std::abs(v(0) - lo) < 1e-6 && goal(0) > hi) || (std::abs(v(0) - hi) < 1e-6 && goal(0) < lo))
+      return "gap crossing (" + fixed(lo / kDeg, 2) + " .. " + fixed(hi / kDeg, 2) + " deg)";
+  }
+  int nearest = -1;
+  const double distance = reference_clearance(a, v, &nearest);
+  const std::string near = erg.describe(nearest) + " at " + fixed(distance / kDeg, 2) + " deg";
+  if (2 * holding > samples) return "one-step check (nearest: " + near + ")";
+  return "field at rest (nearest: " + near + ")";
 }
 
 double wrap(double angle) { return std::remainder(angle, 2.0 * std::numbers::pi); }
@@ -104,16 +134,21 @@ std::vector<Pair> sample_pairs(const CampaignSettings& s, const Artifact& artifa
   return pairs;
 }
 
+struct StallNames {
+  std::string constraint, reason;
+};
+
 SimulationResult run_one(const Artifact& artifact, const CraneModel& plant, const Scenario& scenario,
-                         const SimulationSettings& settings, const PlantConditions& conditions, std::string& stalled_name) {
+                         const SimulationSettings& settings, const PlantConditions& conditions, StallNames& stalled_name) {
   const Controller controller = artifact.controller();
   ExplicitReferenceGovernor erg(artifact, controller, CraneModel{artifact.crane, artifact.design_kinematics});
   SimulationResult r = simulate(plant, controller, scenario, artifact.limits, settings, &erg, conditions);
-  stalled_name = r.stalled_at >= 0.0 ? erg.describe(r.stalled_constraint) : "";
+  stalled_name = {};
+  if (r.stalled_at >= 0.0) stalled_name = {erg.describe(r.stalled_constraint), stall_reason(artifact, erg, r)};
   return r;
 }
 
-void fill(ManeuverRecord& m, const SimulationResult& r, const std::string& stalled_name) {
+void fill(ManeuverRecord& m, const SimulationResult& r, const StallNames& stalled_name) {
   m.ran = !r.infeasible_start;
   m.plant_failed = r.plant_failed;
   if (!r.references.empty()) {
@@ -124,7 +159,8 @@ void fill(ManeuverRecord& m, const SimulationResult& r, const std::string& stall
   m.stalled = r.stalled_at >= 0.0;
   if (m.stalled) {
     m.stalled_at = r.stalled_at;
-    m.stalled_constraint = stalled_name;
+    m.stalled_constraint = stalled_name.constraint;
+    m.stall_reason = stalled_name.reason;
     for (const TrajectorySample& sample : r.samples)
       if (sample.time <= r.stalled_at + 1e-9) m.stalled_pitch = sample.applied(0), m.stalled_yaw = sample.applied(1);
   }
@@ -199,7 +235,7 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
       // A steady wind holds the load deflected by atan(F / (m g)): "settled" allows for it.
       const double deflection = std::atan((s.wind + s.gust) / (p.payload_mass * p.gravity));
       settings.settle_swing = std::max(settings.settle_swing, 1.5 * deflection + 2.0 * s.noise_angle);
-      std::string stalled_name;
+      StallNames stalled_name;
       fill(m, run_one(governed, plant, scenario, settings, conditions, stalled_name), stalled_name);
       if (tighten) {
         ManeuverRecord u;
@@ -395,7 +431,7 @@ std::string campaign_csv(const CampaignResult& result) {
          "wind_n,gust_n,wind_direction_rad,ran,reached,time_to_goal_s,time_to_settled_s,stalled,stalled_at_s,"
          "stalled_pitch_rad,stalled_yaw_rad,stalled_constraint,plant_failed,violations,violation_kinds,"
          "worst_swing_rad,worst_pitch_rad,worst_obstacle_m,worst_ground_m,min_clearance_m,peak_swing_rad,"
-         "reached_untightened,time_to_goal_untightened_s,violations_untightened\n";
+         "reached_untightened,time_to_goal_untightened_s,violations_untightened,stall_reason\n";
   for (const ManeuverRecord& m : result.maneuvers) {
     out << m.site << ',' << m.maneuver << ',' << m.boxes << ',' << m.seed << ',' << fixed(m.start_pitch, 5) << ','
         << fixed(m.start_yaw, 5) << ',' << fixed(m.goal_pitch, 5) << ',' << fixed(m.goal_yaw, 5) << ','
@@ -406,7 +442,8 @@ std::string campaign_csv(const CampaignResult& result) {
         << m.plant_failed << ',' << m.violations << ',' << m.violation_kinds << ',' << fixed(m.worst_swing, 7) << ','
         << fixed(m.worst_pitch, 7) << ',' << fixed(m.worst_obstacle, 6) << ',' << fixed(m.worst_ground, 6) << ','
         << fixed(m.min_clearance > 1e299 ? -1.0 : m.min_clearance, 5) << ',' << fixed(m.peak_swing, 6) << ','
-        << m.reached_untightened << ',' << fixed(m.time_to_goal_untightened, 3) << ',' << m.violations_untightened << '\n';
+        << m.reached_untightened << ',' << fixed(m.time_to_goal_untightened, 3) << ',' << m.violations_untightened << ','
+        << csv_field(m.stall_reason) << '\n';
   }
   return out.str();
 }
@@ -447,7 +484,8 @@ std::string campaign_json(const CampaignResult& result) {
   for (const ManeuverRecord& m : result.maneuvers) {
     if (m.stalled)
       stalls.push_back({{"site", m.site}, {"maneuver", m.maneuver}, {"at_s", m.stalled_at},
-                        {"applied_rad", {m.stalled_pitch, m.stalled_yaw}}, {"constraint", m.stalled_constraint}});
+                        {"applied_rad", {m.stalled_pitch, m.stalled_yaw}}, {"constraint", m.stalled_constraint},
+                        {"reason", m.stall_reason}});
     if (m.violations > 0)
       violating.push_back({{"site", m.site}, {"maneuver", m.maneuver}, {"kinds", m.violation_kinds},
                            {"worst_swing_rad", m.worst_swing}, {"worst_obstacle_m", m.worst_obstacle}});
@@ -468,6 +506,13 @@ std::string campaign_table(const CampaignResult& result) {
   if (t.with_violation > 0)
     out << ", worst swing " << fixed(t.worst_swing / kDeg, 3) << " deg, pitch " << fixed(t.worst_pitch / kDeg, 3)
         << " deg, obstacle " << fixed(t.worst_obstacle * 1000.0, 1) << " mm, ground " << fixed(t.worst_ground * 1000.0, 1) << " mm";
+  std::map<std::string, int> reasons;  // stalls by the kind of reason (the text before " (")
+  for (const ManeuverRecord& m : result.maneuvers)
+    if (m.stalled) ++reasons[m.stall_reason.substr(0, m.stall_reason.find(" ("))];
+  if (!reasons.empty()) {
+    out << "\n  stalls:";
+    for (const auto& [reason, count] : reasons) out << " " << count << " " << reason << ";";
+  }
   out << "\n  time to goal: mean " << fixed(t.mean_time_to_goal, 2) << " s, median " << fixed(t.median_time_to_goal, 2) << " s\n";
   if (result.settings.tighten_force > 0.0 || result.settings.tighten_noise > 0.0)
     out << "  tightened by: swing " << fixed(result.tightening.swing_angle / kDeg, 3) << " deg, load radius +"

@@ -65,7 +65,11 @@ struct ManeuverRecord {
   double time_to_settled = -1;
   bool stalled = false;
   double stalled_at = -1, stalled_pitch = 0, stalled_yaw = 0;  // applied reference then [rad]
-  std::string stalled_constraint;
+  std::string stalled_constraint;  // the constraint limiting the safety margin then
+  // Why v stopped: "one-step check" (the candidate kept failing it), "gap crossing" (the jump
+  // across an uncertified pitch gap kept failing it) or "field at rest" (the navigation field's
+  // attraction balanced by a constraint's repulsion), with the constraint nearest to v.
+  std::string stall_reason;
   bool plant_failed = false;
   int violations = 0;
   std::string violation_kinds;                 // "swing_radial;obstacle", ...
