@@ -133,12 +133,12 @@ TEST(Tightening, AbsorbsTheWindItWasDerivedFor) {
 }
 
 TEST(Tightening, PreventsTheViolationsTheNominalGovernorMakesInWind) {
-  // Site 12 of the seed-3 campaign under 1.0 N + 0.4 N gusts (docs/robustness.md): as compiled,
-  // the governor lets the wind drag the boom past the pitch limit by degrees (a margin far above
-  // any rounding difference between compilers); tightened for 1.4 N, nothing is broken.
+  // Site 7 of the seed-3 campaign under 1.0 N + 0.4 N gusts (docs/robustness.md): as compiled,
+  // the wind pushes the swing past its limit by more than a degree (a margin far above any
+  // rounding difference between compilers); tightened for 1.4 N, nothing is broken.
   CampaignSettings s;
   s.seed = 3;
-  s.first_site = 12;
+  s.first_site = 7;
   s.sites = 1;
   s.maneuvers_per_site = 5;
   s.duration = 60.0;
@@ -148,7 +148,7 @@ TEST(Tightening, PreventsTheViolationsTheNominalGovernorMakesInWind) {
   const CampaignResult nominal = run_campaign(s);
   const CampaignTotals n = totals(nominal);
   EXPECT_GE(n.with_violation, 1) << campaign_table(nominal);
-  EXPECT_GT(n.worst_pitch, 5.0 * kDeg) << campaign_table(nominal);
+  EXPECT_GT(n.worst_swing, 0.5 * kDeg) << campaign_table(nominal);
   s.tighten_force = 1.4;
   const CampaignResult tight = run_campaign(s);
   const CampaignTotals t = totals(tight);

@@ -90,7 +90,13 @@ TEST_F(InnerLoopCli, FromBeyondNinetyDegreesToAHighGoalRunsClean) {
 }
 
 TEST_F(InnerLoopCli, SlowControlPeriodIsRefused) {
-  expect_refused(site("ground_z: -2.2", "ground_z: -2.2\nsimulation: {control_period: 0.03}"), "simulation.control_period");
+  // The governor period must be a multiple of the control period: 30 ms both, so that the
+  // sampled loop's check is what refuses it (issue 11: 54-57 deg of swing, the plant lost).
+  std::string text = paper_;
+  text.replace(text.find("governor_period: 0.01"), 21, "governor_period: 0.03");
+  paper_ = text;
+  expect_refused(site("ground_z: -2.2", "ground_z: -2.2\nsimulation: {control_period: 0.03}"),
+                 "simulation.control_period: 0.03 s is too long");
 }
 
 TEST_F(InnerLoopCli, FixedGainWithThePapersStartIsRefused) {
