@@ -111,6 +111,8 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--assist-seed", options->assist_seed, "Its seed")->capture_default_str();
   cmd->add_flag("--gain-schedule", options->gain_schedule, "Recompute K by LQR at the applied reference (table over theta3)");
   cmd->add_option("-o,--output", options->output, "Output directory")->capture_default_str();
+  cmd->footer("Exit codes: 0 the run broke no limit; 2 bad input, or a start the governor refuses (nothing run);\n"
+              "3 a limit was broken on the plant (files written); 4 the plant left the model's domain (files written).");
   cmd->callback([options] { run(*options); });
 }
 
