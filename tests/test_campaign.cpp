@@ -41,6 +41,31 @@ TEST(Campaign, BoundedRandomCampaignHasNoViolation) {
   EXPECT_EQ(j["maneuvers"], t.maneuvers);
   EXPECT_EQ(j["maneuvers_with_violation"], 0);
   EXPECT_EQ(j["stalls"].size(), static_cast<std::size_t>(t.stalled));
+  // Starts and goals cover the site's whole pitch range, beyond 90 deg included (issue 11).
+  int beyond = 0;
+  for (const ManeuverRecord& m : r.maneuvers) {
+    beyond += m.start_pitch > 90 * kDeg || m.goal_pitch > 90 * kDeg;
+    if (m.stalled) {
+      EXPECT_FALSE(m.stall_reason.empty());
+    }
+  }
+  EXPECT_GE(beyond, t.maneuvers / 5) << campaign_table(r);
+}
+
+TEST(Campaign, PitchOptionNarrowsTheDraw) {
+  CampaignSettings s;
+  s.seed = 3;
+  s.sites = 2;
+  s.maneuvers_per_site = 4;
+  s.duration = 5.0;
+  s.pitch_min = 95 * kDeg, s.pitch_max = 120 * kDeg;
+  const CampaignResult r = run_campaign(s);
+  ASSERT_FALSE(r.maneuvers.empty());
+  for (const ManeuverRecord& m : r.maneuvers)
+    for (const double pitch : {m.start_pitch, m.goal_pitch}) {
+      EXPECT_GE(pitch, s.pitch_min);
+      EXPECT_LE(pitch, s.pitch_max);
+    }
 }
 
 TEST(Campaign, RepeatsForASeedWhateverTheThreadCount) {
@@ -108,12 +133,12 @@ TEST(Tightening, AbsorbsTheWindItWasDerivedFor) {
 }
 
 TEST(Tightening, PreventsTheViolationsTheNominalGovernorMakesInWind) {
-  // Site 12 of the seed-3 campaign under 1.0 N + 0.4 N gusts (docs/robustness.md): as compiled,
-  // the governor lets the wind drag the boom past the pitch limit by degrees (a margin far above
-  // any rounding difference between compilers); tightened for 1.4 N, nothing is broken.
+  // Site 7 of the seed-3 campaign under 1.0 N + 0.4 N gusts (docs/robustness.md): as compiled,
+  // the wind pushes the swing past its limit by more than a degree (a margin far above any
+  // rounding difference between compilers); tightened for 1.4 N, nothing is broken.
   CampaignSettings s;
   s.seed = 3;
-  s.first_site = 12;
+  s.first_site = 7;
   s.sites = 1;
   s.maneuvers_per_site = 5;
   s.duration = 60.0;
@@ -123,7 +148,7 @@ TEST(Tightening, PreventsTheViolationsTheNominalGovernorMakesInWind) {
   const CampaignResult nominal = run_campaign(s);
   const CampaignTotals n = totals(nominal);
   EXPECT_GE(n.with_violation, 1) << campaign_table(nominal);
-  EXPECT_GT(n.worst_pitch, 5.0 * kDeg) << campaign_table(nominal);
+  EXPECT_GT(n.worst_swing, 0.5 * kDeg) << campaign_table(nominal);
   s.tighten_force = 1.4;
   const CampaignResult tight = run_campaign(s);
   const CampaignTotals t = totals(tight);

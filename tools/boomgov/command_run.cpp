@@ -85,6 +85,17 @@ void run(const RunOptions& options) {
                                {"report.html", report::report_html(description, result, figures)}});
   std::cout << report::terminal_table(description, result);
   std::cout << "  wrote " << options.output << "/{trajectory.csv, summary.json, *.svg, report.html}\n";
+  // Exit codes (exit_codes.hpp): the plant failed, or a limit was broken.
+  if (result.plant_failed) {
+    std::cerr << "boomgov: error: " << options.input << ": scenarios (" << scenario->name << "): " << result.failure << "\n";
+    throw ExitStatus{kExitPlantFailed};
+  }
+  if (!result.violations.empty()) {
+    std::cerr << "boomgov: " << options.input << ": scenarios (" << scenario->name << "): " << result.violations.size()
+              << " limit violation interval(s), first " << result.violations.front().kind << " at t = "
+              << result.violations.front().start << " s\n";
+    throw ExitStatus{kExitLimitBroken};
+  }
 }
 
 }  // namespace
@@ -103,6 +114,8 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--assist-seed", options->assist_seed, "Its seed")->check(whole_number(UINT32_MAX))->capture_default_str();
   cmd->add_flag("--gain-schedule", options->gain_schedule, "Recompute K by LQR at the applied reference (table over theta3)");
   cmd->add_option("-o,--output", options->output, "Output directory")->capture_default_str();
+  cmd->footer("Exit codes: 0 the run broke no limit; 2 bad input, or a start the governor refuses (nothing run);\n"
+              "3 a limit was broken on the plant (files written); 4 the plant left the model's domain (files written).");
   cmd->callback([options] { run(*options); });
 }
 

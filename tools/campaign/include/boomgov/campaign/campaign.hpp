@@ -25,7 +25,9 @@ struct CampaignSettings {
   int shard_index = 0, shard_count = 1;
   int min_boxes = 1, max_boxes = 8;
   double duration = 60.0;          // per maneuver at most [s]; a run ends once the goal is reached
-  double pitch_min = 0.2617993877991494, pitch_max = 1.4835298641951802;  // starts and goals: 15..85 deg
+  // Starts and goals are drawn over the site's whole pitch range (limits.pitch, up to where the
+  // load at rest reaches the ground), narrowed to [pitch_min, pitch_max] [rad] (--pitch LO HI).
+  double pitch_min = 0.0, pitch_max = 3.141592653589793;
   // Model mismatch: the plant's payload mass and rope length are the artifact's times a factor
   // drawn uniformly from [min, max] per maneuver.
   double mass_scale_min = 1.0, mass_scale_max = 1.0;
@@ -66,7 +68,11 @@ struct ManeuverRecord {
   double time_to_settled = -1;
   bool stalled = false;
   double stalled_at = -1, stalled_pitch = 0, stalled_yaw = 0;  // applied reference then [rad]
-  std::string stalled_constraint;
+  std::string stalled_constraint;  // the constraint limiting the safety margin then
+  // Why v stopped: "one-step check" (the candidate kept failing it), "gap crossing" (the jump
+  // across an uncertified pitch gap kept failing it) or "field at rest" (the navigation field's
+  // attraction balanced by a constraint's repulsion), with the constraint nearest to v.
+  std::string stall_reason;
   bool plant_failed = false;
   int violations = 0;
   std::string violation_kinds;                 // "swing_radial;obstacle", ...
