@@ -75,6 +75,23 @@ TEST_F(TrustCli, StaleArtifactIsRefusedFromAnotherDirectory) {
   EXPECT_FALSE(fs::exists(dir_ / "r2"));
 }
 
+// Red team: `current.yaml -> v1.yaml`, compiled, then repointed to an edited v2.yaml: stale (the
+// artifact names the link, not what it pointed to).
+TEST_F(TrustCli, ARepointedSiteLinkIsStale) {
+  fs::rename(dir_ / "sites/site.yaml", dir_ / "sites/v1.yaml");
+  std::string site = read(dir_ / "sites/v1.yaml");
+  const std::string wall = "max: [1.20,  2.40, -1.20]";
+  site.replace(site.find(wall), wall.size(), "max: [1.20,  2.40, -0.90]");
+  write(dir_ / "sites/v2.yaml", site);
+  fs::create_symlink("v1.yaml", dir_ / "sites/current.yaml");
+  ASSERT_EQ(boomgov_in(dir_, "compile sites/current.yaml -o a.json -q").exit_code, 0);
+  fs::remove(dir_ / "sites/current.yaml");
+  fs::create_symlink("v2.yaml", dir_ / "sites/current.yaml");
+  const Result r = boomgov_in("/", "run " + (dir_ / "a.json").string() + " --scenario short -o " + (dir_ / "r").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("stale artifact"), std::string::npos) << r.output;
+}
+
 TEST_F(TrustCli, MissingSiteIsRefusedUnlessAllowedAndThenReported) {
   ASSERT_EQ(boomgov_in(dir_, "compile sites/site.yaml -o a.json -q").exit_code, 0);
   fs::rename(dir_ / "sites/site.yaml", dir_ / "sites/moved.yaml");

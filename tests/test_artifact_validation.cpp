@@ -97,6 +97,19 @@ TEST(ArtifactValidation, NegatedLyapunovMatricesAreRefused) {
   EXPECT_REFUSED(reseal(k), "constraints[0].P: must be normalised");
 }
 
+// Issue 12's red team: K negated (fixed and scheduled), re-sealed, was accepted and the plant
+// left its domain 0.14 s into the run. The gain must stabilise its certified pitch range.
+TEST(ArtifactValidation, ADestabilisingGainIsRefused) {
+  json j = paper_json();
+  auto negate = [](json& K) {
+    for (json& row : K)
+      for (json& v : row) v = -v.get<double>();
+  };
+  negate(j["controller"]["K"]);
+  for (json& node : j["controller"]["gain_schedule"]) negate(node["K"]);
+  EXPECT_REFUSED(reseal(j), "edited.json: controller.certified_pitch[0]: the gain does not stabilise the loop at pitch");
+}
+
 TEST(ArtifactValidation, NumbersOutsideTheSiteRangesAreRefused) {
   auto edited = [](const char* section, const char* key, double value) {
     json j = paper_json();

@@ -100,7 +100,9 @@ TEST_F(CliTrust, InfeasibleStartWritesNothing) {
   const fs::path site = write_site("fast.yaml", edited("[0, 0, 105 deg, 90 deg, 0, 0, 0, 0]", "[0, 0, 105 deg, 90 deg, 0, 0, 0, 0.3]"));
   const Result r = boomgov("run " + site.string() + " -o " + (dir_ / "run").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("nothing was run"), std::string::npos) << r.output;
+  // Refused before anything runs: since issue 11 the compiler puts every start through the
+  // governor's own admissibility check.
+  EXPECT_NE(r.output.find("the governor refuses this start"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "run"));
 }
 
@@ -169,13 +171,13 @@ TEST_F(CliTrust, CampaignThatReachesNoGoalStatesNoMean) {
   EXPECT_NE(read(dir_ / "c" / "summary.json").find("\"mean\": null"), std::string::npos);
 }
 
-// Item 8 at compile time: a constraint set too large for the period (here the paper's 375
-// half-planes against a 20 us period: 3 x 375 x 20 ns = 22.5 us) is warned about.
+// Item 8 at compile time: a constraint set too large for the period (here the paper's half-planes,
+// load and boom families, against a 20 us period: 3 x 558 x 20 ns = 33 us) is warned about.
 TEST_F(CliTrust, CompileWarnsWhenTheConstraintSetMayBreakThePeriod) {
   const fs::path site = write_site("fast.yaml", edited("  governor_period: 0.01", "  governor_period: 2e-5\nsimulation:\n  plant_step: 1e-5\n  record_period: 1e-3"));
   const Result r = boomgov("compile " + site.string() + " -q -o " + (dir_ / "a.json").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("boomgov: warning: " + site.string() + ": erg.governor_period: 375 half-planes"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("boomgov: warning: " + site.string() + ": erg.governor_period: 558 half-planes"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("more than 25 % of the 0.02 ms period"), std::string::npos) << r.output;
   const Result paper = boomgov("compile " + site_.string() + " -q -o " + (dir_ / "b.json").string());
   EXPECT_EQ(paper.output.find("governor_period"), std::string::npos) << paper.output;

@@ -117,6 +117,19 @@ TEST_F(InnerLoopCli, TwoReferencesAtOneTimeAreRefused) {
   expect_refused(site("at: 60}", "at: 0}"), "scenarios[0].references[1].at");
 }
 
+// Issue 11's red team: with an 8 kg payload (compiled for it) a slew from 47 to 99 deg crossed
+// the gap at 90 deg while the boom lagged 23 deg behind v, and the loop diverged (57 deg of swing,
+// the plant out of its domain). v now crosses only from rest at the gap's edge.
+TEST_F(InnerLoopCli, HeavyPayloadCrossesTheGapFromRest) {
+  paper_.replace(paper_.find("payload_mass: 3.5"), 17, "payload_mass: 8");
+  const std::string summary = expect_clean(scenario(R"(    initial_state: [0, 0, 47 deg, 90 deg, 0, 0, 0, 0]
+    references:
+      - {target: [99 deg, 90 deg], at: 0}
+    duration: 40
+)"), "erg");
+  EXPECT_NE(summary.find("\"reached\": true"), std::string::npos) << summary;
+}
+
 TEST_F(InnerLoopCli, RunExitsThreeOnABrokenLimitAndFourOnAFailedPlant) {
   const fs::path s = site("name: mason_wall", "name: mason_wall");
   const Result none = boomgov("run " + s.string() + " --governor none -o " + (dir_ / "none").string());
@@ -131,6 +144,7 @@ TEST_F(InnerLoopCli, RunExitsThreeOnABrokenLimitAndFourOnAFailedPlant) {
   ASSERT_TRUE(boomgov::load_artifact((dir_ / "a.json").string(), artifact, error)) << error;
   artifact.simulation.control_every = 100;
   artifact.simulation.governor_every = 100;
+  artifact.erg.governor_period = 100 * artifact.simulation.plant_step;  // the two are checked to agree on load
   std::ofstream(dir_ / "b.json") << boomgov::serialize_artifact(artifact);
   const Result failed = boomgov("run " + (dir_ / "b.json").string() + " --governor none -o " + (dir_ / "failed").string());
   EXPECT_EQ(failed.exit_code, 4) << failed.output;

@@ -216,7 +216,8 @@ TEST_F(OutputDirectory, TwoConcurrentRunsLeaveOneWholeSet) {
   FILE* pb = ::popen(b.c_str(), "r");
   ASSERT_TRUE(pa && pb);
   EXPECT_EQ(::pclose(pa), 0);
-  EXPECT_EQ(::pclose(pb), 0);
+  const int ungoverned = ::pclose(pb);  // breaks the swing limit: exit 3, the set written all the same
+  EXPECT_TRUE(WIFEXITED(ungoverned) && WEXITSTATUS(ungoverned) == 3) << ungoverned;
   for (const char* name : {"trajectory.csv", "summary.json", "report.html", "joint_space.svg"})
     EXPECT_EQ(manifest_mismatch(run.string(), name, read(run / name)), "") << name;
   EXPECT_EQ(entries(dir_), std::vector<std::string>{"run"});

@@ -144,7 +144,8 @@ TEST(VerifyCliTowerMast, TheBoomIsKeptClearOnlyWithItsImages) {
     SCOPED_TRACE(c.name);
     const fs::path out = dir / (c.governor + std::to_string(c.exit));
     const Result run = boomgov("run " + c.site + " --scenario swing_past_the_mast --governor " + c.governor + " -o " + out.string());
-    ASSERT_EQ(run.exit_code, 0) << run.output;
+    // The ungoverned run breaks the swing limit too: boomgov run's exit 3 (the report is written).
+    ASSERT_EQ(run.exit_code, c.governor == "none" ? 3 : 0) << run.output;
     if (c.site != mast) {
       EXPECT_NE(run.output.find("body_images: false"), std::string::npos) << run.output;
     }

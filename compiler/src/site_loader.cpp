@@ -293,6 +293,11 @@ CompilerSettings read_compiler(Mapping m) {
   c.decay_rate = nonnegative(m, "decay_rate", Unit::plain, c.decay_rate);
   c.q_max = positive(m, "q_max", Unit::plain, c.q_max);
   c.stability_margin = positive(m, "stability_margin", Unit::plain, c.stability_margin);
+  // The certificate is evaluated on a 0.05 deg grid (loop_certificate.cpp): a margin this small
+  // narrows the gap at 90 deg, where no gain can damp the radial swing, below the grid, and 90 deg
+  // itself would pass as certified.
+  if (c.stability_margin < 0.005)
+    fail(m.context(), m.get("stability_margin"), m.field("stability_margin"), "must be at least 0.005 1/s");
   std::tie(c.yaw_span_min, c.yaw_span_max) = range(m, "yaw_span", Unit::angle, {c.yaw_span_min, c.yaw_span_max});
   if (m.has("body_images")) {
     const YAML::Node v = m.get("body_images");
@@ -526,9 +531,11 @@ Site load_site(const std::string& path) {
   if (!read_regular_file(path, "site file", kMaxSiteBytes, text, error)) throw InputError(error);
   Site site = parse_site(text, path);
   // An artifact names its site by this path, so that the stale check finds the site from any
-  // working directory (a relative path would name another file, or none, elsewhere).
+  // working directory (a relative path would name another file, or none, elsewhere). Absolute
+  // but with its symlinks kept: `current.yaml -> v2.yaml` repointed after compiling must read as
+  // stale, which the resolved v1.yaml would hide.
   std::error_code ec;
-  site.canonical_path = std::filesystem::canonical(path, ec).string();
+  site.canonical_path = std::filesystem::absolute(path, ec).lexically_normal().string();
   return site;
 }
 

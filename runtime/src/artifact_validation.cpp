@@ -1,6 +1,8 @@
 #include "artifact_validation.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <initializer_list>
@@ -95,6 +97,28 @@ void check_controller(const Artifact& a) {
   for (std::size_t i = 0; i < a.gain_schedule.theta3.size(); ++i)
     if (!within(a.gain_schedule.theta3[i], l.theta3_min, l.theta3_max))
       refuse(indexed("controller.gain_schedule", i) + ".theta3", "must lie inside the pitch limits");
+  // The certified pitch range (docs/erg.md): increasing, disjoint intervals inside the limits,
+  // over which the artifact's own gain does stabilise the linearised loop. Checked on a grid of
+  // each interval: a gain edited into a destabilising one (K negated, scaled down) is refused.
+  nonnegative(a.stability_margin, "controller.stability_margin");
+  double previous = -std::numeric_limits<double>::infinity();
+  const Controller controller = a.controller();
+  for (std::size_t i = 0; i < a.certified_pitch.size(); ++i) {
+    const auto [lo, hi] = a.certified_pitch[i];
+    const std::string field = indexed("controller.certified_pitch", i);
+    if (!(lo <= hi) || !(lo > previous) || !within(lo, l.theta3_min, l.theta3_max) || !within(hi, l.theta3_min, l.theta3_max))
+      refuse(field, "must be increasing, disjoint intervals inside the pitch limits");
+    previous = hi;
+    constexpr int kPoints = 16;
+    for (int k = 0; k <= kPoints; ++k) {
+      const double pitch = lo + (hi - lo) * k / kPoints;
+      const Linearization lin = linearize_at_equilibrium(controller.model, Vector2(pitch, 0.0));
+      const double rate = Eigen::EigenSolver<Matrix8>(lin.A - lin.B * controller.gain_at(pitch), false).eigenvalues().real().maxCoeff();
+      if (!(rate < 0.0))
+        refuse(field, "the gain does not stabilise the loop at pitch " + number_text(pitch) + " rad (largest real part of an eigenvalue " +
+                          number_text(rate) + " 1/s)");
+    }
+  }
   positive(a.decay_rate, "lyapunov.decay_rate");
   positive(a.q_max, "lyapunov.q_max");
   positive(a.swing_margin_horizontal, "swing_margin.horizontal");
@@ -187,9 +211,15 @@ void check_polygons(const Artifact& a, const std::set<std::string>& kept_obstacl
     const std::size_t n = poly.vertices.size();
     if (n < 3 || poly.edges.size() != n) refuse(field + ".vertices", "a polygon needs n >= 3 vertices and as many edges");
     if (poly.obstacles.empty()) refuse(field + ".obstacles", "must name the obstacles it embeds");
+    if (poly.family != "load" && poly.family != "boom" && poly.family != "hook_block" && poly.family != "ballast_arm")
+      refuse(field + ".family", "must be load, boom, hook_block or ballast_arm");
     for (const std::string& name : poly.obstacles) {
-      if (kept_obstacles.count(name) == 0) refuse(field + ".obstacles", "'" + name + "' is not an obstacle of this artifact within reach");
-      covered.insert(name);
+      // A body's polygon may embed an obstacle out of the load's reach (dropped for the load only).
+      const bool known = poly.family == "load" ? kept_obstacles.count(name) > 0
+                                               : std::any_of(a.limits.boxes.begin(), a.limits.boxes.end(),
+                                                             [&](const Box& b) { return b.name == name; });
+      if (!known) refuse(field + ".obstacles", "'" + name + "' is not an obstacle of this artifact within reach");
+      if (poly.family == "load") covered.insert(name);
     }
     double turning = 0.0;
     for (std::size_t i = 0; i < n; ++i) {

@@ -35,11 +35,32 @@ bool ExplicitReferenceGovernor::certified(double theta3v) const noexcept {
   return false;
 }
 
-Vector2 ExplicitReferenceGovernor::across_gap(const Vector2& from, const Vector2& candidate) const noexcept {
+namespace {
+
+// The crane is at rest at applied pitch v3, to within what a crossing of the gap may start from.
+// Nothing certifies the jump (the Lyapunov sets are designed at one pitch): the one-step check
+// sees 10 ms ahead only, and a jump taken while the boom lags degrees behind v hands a state far
+// from the new v to a gain scheduled for the other side of 90 deg, where the pitch/swing coupling
+// has the other sign (issue 11's red team: an 8 kg payload jumping with the boom 23 deg behind
+// diverged). So the jump is taken only from rest at the gap's edge.
+bool crossing_settled(const Vector8& x, double v3) noexcept {
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  constexpr double kPitch = 0.5 * kDeg, kSwing = 1.0 * kDeg, kRate = 1.0 * kDeg;  // [rad], [rad/s]
+  return std::abs(x(2) - v3) <= kPitch && std::abs(x(0)) <= kSwing && std::abs(x(1)) <= kSwing &&
+         std::abs(x(4)) <= 2.0 * kRate && std::abs(x(5)) <= 2.0 * kRate && std::abs(x(6)) <= kRate;
+}
+
+}  // namespace
+
+Vector2 ExplicitReferenceGovernor::across_gap(const Vector8& x, const Vector2& from, const Vector2& candidate) const noexcept {
   Vector2 out = candidate;
   for (std::size_t i = 0; i + 1 < certified_pitch_.size(); ++i) {
     const double gap_lo = certified_pitch_[i][1], gap_hi = certified_pitch_[i + 1][0];
-    if (candidate(0) > gap_lo && candidate(0) < gap_hi) out(0) = candidate(0) > from(0) ? gap_hi : gap_lo;
+    if (candidate(0) <= gap_lo || candidate(0) >= gap_hi) continue;
+    const bool upward = candidate(0) > from(0);
+    const double near = upward ? gap_lo : gap_hi, far = upward ? gap_hi : gap_lo;
+    // From rest at the near edge: across. Otherwise: up to the near edge, and wait there.
+    out(0) = (from(0) == near && crossing_settled(x, near)) ? far : near;
   }
   return out;
 }
@@ -110,6 +131,7 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
   const Vector2 before = applied_;
   const double remaining = (requested - applied_).norm();
   GovernorStatus status = GovernorStatus::ok;
+  bool waiting_at_gap = false;
   if (remaining > 0.0 && remaining <= erg_.eta && certified(requested(0)) && one_step_safe(x, requested)) {
     // Inside the eta-ball the attraction shrinks linearly while a nearby constraint's repulsion
     // does not, so the field's equilibrium lies short of r; apply r itself once it passes the
@@ -120,11 +142,14 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
     // never overshoots r: with eta = 1e-3 and Ts = 0.01 s a plain step would oscillate around r.
     Vector2 increment = erg_.governor_period * std::max(margin, 0.0) * field;
     if (increment.norm() > remaining) increment *= remaining / increment.norm();
-    const Vector2 candidate = across_gap(applied_, applied_ + increment);
+    const Vector2 candidate = across_gap(x, applied_, applied_ + increment);
+    // Waiting at a gap's edge for the crane to settle is a hold, not a stall: it ends by itself.
+    waiting_at_gap = candidate(0) != applied_(0) + increment(0) && candidate(0) == applied_(0);
     if (increment.squaredNorm() > 0.0 && certified(candidate(0)) && one_step_safe(x, candidate)) applied_ = candidate;
     else status = GovernorStatus::holding;
+    if (waiting_at_gap && (applied_ - before).norm() <= erg_.stall_tolerance) status = GovernorStatus::holding;
   }
-  if (remaining > erg_.stall_tolerance && (applied_ - before).norm() <= erg_.stall_tolerance)
+  if (!waiting_at_gap && remaining > erg_.stall_tolerance && (applied_ - before).norm() <= erg_.stall_tolerance)
     still_time_ += erg_.governor_period;
   else
     still_time_ = 0.0;

@@ -1,5 +1,7 @@
 #include "boomgov/runtime/signature.hpp"
 
+#include "boomgov/runtime/files.hpp"
+
 #include <sodium.h>
 
 #include <fstream>
@@ -18,16 +20,10 @@ constexpr const char* kSecretTag = "boomgov-ed25519-secret";
 bool sodium_ready() { return sodium_init() >= 0; }
 
 bool read_key(const std::string& path, const char* tag, unsigned char* bytes, std::size_t size, std::string& error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = path + ": cannot open the key file (missing or unreadable)";
-    return false;
-  }
-  // A key file is one short line: read a bounded prefix, so that /dev/zero or a huge file is
-  // refused rather than read whole.
-  std::string head(512, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
+  // A key file is one short line: the bounded, non-blocking reader refuses a FIFO, a device or
+  // a large file at once.
+  std::string head;
+  if (!read_regular_file(path, "key file", 512, head, error)) return false;
   std::istringstream words(head);
   std::string word, hex, rest;
   words >> word >> hex >> rest;  // nothing may follow

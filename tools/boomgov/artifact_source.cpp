@@ -1,5 +1,7 @@
 #include "artifact_source.hpp"
 
+#include "boomgov/runtime/files.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -19,9 +21,11 @@ bool same_file(const std::string& a, const std::string& b) {
 void check_against_site(const std::string& input, const InputOptions& options, LoadedInput& loaded) {
   const Artifact& artifact = loaded.artifact;
   const std::string site_path = options.site.empty() ? artifact.site_path : options.site;
-  std::ifstream in(site_path, std::ios::binary);
-  if (!in) {
-    if (!options.site.empty()) throw InputError(options.site + ": cannot open the site file");
+  // The one bounded, non-blocking reader: a site.path edited to a FIFO or /dev/zero is refused
+  // at once instead of waited on or read without end.
+  std::string site_text, read_error;
+  if (!read_regular_file(site_path, "site file", kMaxSiteBytes, site_text, read_error)) {
+    if (!options.site.empty()) throw InputError(read_error);
     if (!options.allow_missing_site)
       throw InputError(input + ": site.path: cannot read " + site_path +
                        ", the site it was compiled from, so it cannot be checked for staleness: pass --site FILE, or "
@@ -29,9 +33,7 @@ void check_against_site(const std::string& input, const InputOptions& options, L
     loaded.warnings.push_back("site file " + site_path + " not read (--allow-missing-site): the artifact was not checked against its site");
     return;
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (content_hash(text.str()) == artifact.site_hash) return;  // a site without a scan: its hash is its bytes
+  if (content_hash(site_text) == artifact.site_hash) return;  // a site without a scan: its hash is its bytes
   // A scanned site's hash covers its octree too (site_loader.cpp): whether the site has a scan
   // is known once it is parsed.
   if (load_site(site_path).content_hash == artifact.site_hash) return;

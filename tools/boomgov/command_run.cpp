@@ -36,13 +36,12 @@ void run(const RunOptions& options) {
   for (const std::string& w : loaded.report.warnings) std::cerr << "boomgov: warning: " << w << "\n";
   const Scenario* scenario = &find_scenario(artifact, options.scenario, options.input);
   Controller controller = artifact.controller();
-  if (options.gain_schedule && controller.schedule.empty()) {
-    std::string error;
-    const ControllerDesign defaults;  // the schedule's default grid (docs/formats.md: controller.gain_schedule)
-    if (!design_gain_schedule(controller.model, defaults.weights, artifact.limits.theta3_min, artifact.limits.theta3_max,
-                              defaults.schedule_points, defaults.schedule_exclusion, controller.schedule, error))
-      throw InputError(options.input + ": controller.gain_schedule: " + error);
-  }
+  // The gain is the compiler's choice: a schedule made here would run a loop whose certified
+  // pitch range and sampled stability nobody checked (issue 11's red team: a fixed-K artifact at
+  // 26 ms run with --gain-schedule diverged). So the flag only asserts that there is a schedule.
+  if (options.gain_schedule && controller.schedule.empty())
+    throw InputError(options.input + ": --gain-schedule: the artifact has a fixed K; compile the site with a schedule "
+                     "(controller.gain_schedule, the default wherever the fixed K does not certify the pitch range)");
   const PlantModel plant_kinematics = options.plant == "paper" ? PlantModel::paper : PlantModel::exact;
   const CraneModel plant{artifact.crane, plant_kinematics};
   const CraneModel prediction{artifact.crane, artifact.design_kinematics};
@@ -112,7 +111,7 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--assist-planner", options->assist_planner, "Planner of the assisted governor's path")
       ->check(CLI::IsMember({"rrtstar", "prmstar", "bitstar", "rrtconnect"}))->capture_default_str();
   cmd->add_option("--assist-seed", options->assist_seed, "Its seed")->check(whole_number(UINT32_MAX))->capture_default_str();
-  cmd->add_flag("--gain-schedule", options->gain_schedule, "Recompute K by LQR at the applied reference (table over theta3)");
+  cmd->add_flag("--gain-schedule", options->gain_schedule, "Require the artifact's gain schedule (K by LQR over theta3, chosen at compile time)");
   cmd->add_option("-o,--output", options->output, "Output directory")->capture_default_str();
   cmd->footer("Exit codes: 0 the run broke no limit; 2 bad input, or a start the governor refuses (nothing run);\n"
               "3 a limit was broken on the plant (files written); 4 the plant left the model's domain (files written).");

@@ -38,8 +38,10 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   // The one-step check: Delta(x, v) >= 0 now and at the state predicted one period ahead.
   bool one_step_safe(const Vector8& x, const Vector2& v) noexcept;
   // A candidate in a gap between two certified intervals moves to the gap's far end in the
-  // direction of travel, so that v crosses the gap in one step and is never applied inside it.
-  Vector2 across_gap(const Vector2& from, const Vector2& candidate) const noexcept;
+  // direction of travel, so that v crosses the gap in one step and is never applied inside it;
+  // but only from rest: until the crane x has settled at the near end (crossing_settled), the
+  // candidate stops there instead.
+  Vector2 across_gap(const Vector8& x, const Vector2& from, const Vector2& candidate) const noexcept;
 
   ConstraintSet constraints_;
   ConstraintSet::Evaluated evaluated_;
