@@ -56,8 +56,11 @@ Vector2 ExplicitReferenceGovernor::across_gap(const Vector8& x, const Vector2& f
   Vector2 out = candidate;
   for (std::size_t i = 0; i + 1 < certified_pitch_.size(); ++i) {
     const double gap_lo = certified_pitch_[i][1], gap_hi = certified_pitch_[i + 1][0];
-    if (candidate(0) <= gap_lo || candidate(0) >= gap_hi) continue;
+    // Into the gap, or over it in one step (a large margin can leap a 2 deg gap): either way a
+    // crossing.
     const bool upward = candidate(0) > from(0);
+    const bool crosses = upward ? (from(0) <= gap_lo && candidate(0) > gap_lo) : (from(0) >= gap_hi && candidate(0) < gap_hi);
+    if (!crosses) continue;
     const double near = upward ? gap_lo : gap_hi, far = upward ? gap_hi : gap_lo;
     // From rest at the near edge: across. Otherwise: up to the near edge, and wait there.
     out(0) = (from(0) == near && crossing_settled(x, near)) ? far : near;

@@ -37,7 +37,7 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   bool predict(Vector8& x, const Vector2& v) const noexcept;
   // The one-step check: Delta(x, v) >= 0 now and at the state predicted one period ahead.
   bool one_step_safe(const Vector8& x, const Vector2& v) noexcept;
-  // A candidate in a gap between two certified intervals moves to the gap's far end in the
+  // A candidate in a gap between two certified intervals, or beyond it, moves to the gap's far end in the
   // direction of travel, so that v crosses the gap in one step and is never applied inside it;
   // but only from rest: until the crane x has settled at the near end (crossing_settled), the
   // candidate stops there instead.
