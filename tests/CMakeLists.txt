@@ -57,7 +57,9 @@ target_compile_definitions(boomgov_test_output_directory PRIVATE BOOMGOV_TEST_HO
 boomgov_add_test(cli_trust)
 boomgov_add_test(campaign_shards)
 target_link_libraries(boomgov_test_campaign_shards PRIVATE boomgov::campaign)
-if(TARGET boomgov_campaign_mpi)
+# The MPI run in the Release suite only: under ASan the ranks trip over OpenMPI's own memory use,
+# and the ranks' code is the sanitized campaign the other tests run anyway.
+if(TARGET boomgov_campaign_mpi AND NOT BOOMGOV_SANITIZE)
   find_program(BOOMGOV_MPIEXEC NAMES mpirun mpiexec)
   if(BOOMGOV_MPIEXEC)
     target_compile_definitions(boomgov_test_campaign_shards PRIVATE BOOMGOV_MPIRUN="${BOOMGOV_MPIEXEC}")

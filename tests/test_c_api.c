@@ -111,7 +111,8 @@ int main(int argc, char** argv) {
 
   CHECK(strcmp(boomgov_status_string(BOOMGOV_HOLDING), "holding") == 0);
   CHECK(strcmp(boomgov_status_string(BOOMGOV_NOT_RESET), "not_reset") == 0);
-  CHECK(strcmp(boomgov_status_string((boomgov_status)42), "unknown") == 0);
+  CHECK(strcmp(boomgov_status_string(42), "unknown") == 0);
+  CHECK(strcmp(boomgov_status_string(-1), "unknown") == 0);
   CHECK(strlen(boomgov_version()) > 0);
   boomgov_governor_free(g);
   if (failures) fprintf(stderr, "%d checks failed\n", failures);

@@ -167,7 +167,8 @@ const char* boomgov_governor_limiting(const boomgov_governor* g) {
   return g->names[static_cast<std::size_t>(g->limiting)].c_str();
 }
 
-const char* boomgov_status_string(boomgov_status status) {
+// An int, not the enum: a value outside the enum's range would be undefined behaviour in C++.
+const char* boomgov_status_string(int status) {
   if (status == BOOMGOV_NOT_RESET) return "not_reset";
   if (status < BOOMGOV_OK || status > BOOMGOV_INVALID_INPUT) return "unknown";
   return boomgov::to_string(static_cast<boomgov::GovernorStatus>(status));

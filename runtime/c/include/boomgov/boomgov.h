@@ -73,7 +73,8 @@ int boomgov_governor_limits(const boomgov_governor* governor, boomgov_limits* li
 /* The constraint that set the last margin ("wall (polygon 3)", "swing_radial_max", ...) or "". */
 const char* boomgov_governor_limiting(const boomgov_governor* governor);
 
-const char* boomgov_status_string(boomgov_status status); /* "ok", "holding", ... */
+/* "ok", "holding", ...; "unknown" for any other int (a status read back from a PLC register). */
+const char* boomgov_status_string(int status);
 const char* boomgov_version(void);
 
 #ifdef __cplusplus
