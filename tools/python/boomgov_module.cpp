@@ -14,6 +14,7 @@
 #include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/runtime/artifact.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "boomgov/runtime/files.hpp"
 #include "boomgov/runtime/signature.hpp"
 #include "boomgov/runtime/simulator.hpp"
 
@@ -46,12 +47,10 @@ std::shared_ptr<PyArtifact> load_file(const std::string& path, const std::option
   return out;
 }
 
+// The project's one atomic writer (runtime/.../files.hpp), as `boomgov compile` writes.
 void save_file(const PyArtifact& a, const std::string& path) {
-  const std::string text = serialize_artifact(a.artifact);
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw InputError(path + ": cannot write the file");
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !ok) throw InputError(path + ": cannot write the file");
+  std::string error;
+  if (!write_file_atomically(path, serialize_artifact(a.artifact), error)) throw InputError(error);
 }
 
 // The governor with the artifact it was built from kept alive beside it.
