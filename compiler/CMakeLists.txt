@@ -2,11 +2,21 @@
 find_package(yaml-cpp REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(octomap REQUIRED)
-add_library(boomgov_compiler STATIC
-  src/compile_site.cpp
+# boomgov::design: the offline control design (Riccati, LQR and its schedule, the loop
+# certificate, the Lyapunov LMI), Eigen only: its tests and `boomgov design` wait for no CGAL.
+add_library(boomgov_design STATIC
+  src/lqr.cpp
   src/loop_certificate.cpp
   src/lyapunov_design.cpp
   src/maxdet_lmi.cpp
+  src/riccati.cpp
+)
+add_library(boomgov::design ALIAS boomgov_design)
+target_include_directories(boomgov_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(boomgov_design PUBLIC boomgov::runtime PRIVATE boomgov_warnings)
+
+add_library(boomgov_compiler STATIC
+  src/compile_site.cpp
   src/site_loader.cpp
   src/site_setup.cpp
   src/swing_margin.cpp
@@ -21,7 +31,7 @@ add_library(boomgov_compiler STATIC
 )
 add_library(boomgov::compiler ALIAS boomgov_compiler)
 target_include_directories(boomgov_compiler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(boomgov_compiler PUBLIC boomgov::runtime PRIVATE yaml-cpp CGAL::CGAL boomgov_warnings)
+target_link_libraries(boomgov_compiler PUBLIC boomgov::design boomgov::simulation PRIVATE yaml-cpp CGAL::CGAL boomgov_warnings)
 # OctoMap only behind compiler/include/boomgov/compiler/octree.hpp (plain types).
 target_include_directories(boomgov_compiler SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(boomgov_compiler PRIVATE ${OCTOMAP_LIBRARIES})

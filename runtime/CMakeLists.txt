@@ -3,19 +3,19 @@
 # where the artifact is loaded: on the crane); no CGAL, OMPL, OctoMap, yaml-cpp.
 add_library(boomgov_runtime STATIC
   src/artifact.cpp
+  src/artifact_fields.cpp
   src/artifact_validation.cpp
   src/constraint_set.cpp
   src/crane_model.cpp
-  src/disturbance.cpp
-  src/files.cpp
   src/explicit_reference_governor.cpp
-  src/riccati.cpp
-  src/lqr.cpp
+  src/files.cpp
+  src/gain_schedule.cpp
+  src/integrator.cpp
   src/planned_path_governors.cpp
+  src/reference_governor.cpp
   src/reference_path.cpp
   src/safety.cpp
   src/signature.cpp
-  src/simulator.cpp
 )
 add_library(boomgov::runtime ALIAS boomgov_runtime)
 target_include_directories(boomgov_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -24,3 +24,4 @@ pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 target_link_libraries(boomgov_runtime PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::SODIUM boomgov_warnings)
 add_subdirectory(c)          # boomgov::c, the C API
+add_subdirectory(simulation) # boomgov::simulation, the nonlinear crane simulated under the runtime

@@ -8,12 +8,13 @@
 
 namespace boomgov::testing {
 
-inline const Artifact& paper_artifact() {
-  static const Artifact artifact = [] {
+inline const CompiledSite& paper_site() {
+  static const CompiledSite site = [] {
     CompileReport report;
     return compile_site(load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml"), report);
   }();
-  return artifact;
+  return site;
 }
+inline const Artifact& paper_artifact() { return paper_site().artifact; }
 
 }  // namespace boomgov::testing

@@ -11,6 +11,7 @@
 
 #include "boomgov/runtime/artifact.hpp"
 #include "boomgov/runtime/content_hash.hpp"
+#include "boomgov/simulation/compiled_site.hpp"
 
 #include "paper_artifact.hpp"
 
@@ -29,10 +30,12 @@ void expect_same(const LinearConstraint& a, const LinearConstraint& b) {
 }
 
 TEST(Artifact, RoundTripKeepsEveryConstraintExactly) {
-  const Artifact& a = paper_artifact();
-  Artifact b;
+  const CompiledSite& site = testing::paper_site();
+  const Artifact& a = site.artifact;
+  CompiledSite parsed;
   std::string error;
-  ASSERT_TRUE(parse_artifact(serialize_artifact(a), "a.json", b, error)) << error;
+  ASSERT_TRUE(parse_compiled_site(serialize_compiled_site(site), "a.json", parsed, error)) << error;
+  const Artifact& b = parsed.artifact;
   ASSERT_EQ(a.constraints.size(), b.constraints.size());
   for (std::size_t i = 0; i < a.constraints.size(); ++i) expect_same(a.constraints[i], b.constraints[i]);
   ASSERT_EQ(a.edges.size(), b.edges.size());
@@ -54,9 +57,11 @@ TEST(Artifact, RoundTripKeepsEveryConstraintExactly) {
   EXPECT_EQ(a.body_images, b.body_images);
   EXPECT_EQ(a.gain, b.gain);
   EXPECT_EQ(a.site_hash, b.site_hash);
-  EXPECT_EQ(a.scenarios.size(), b.scenarios.size());
+  EXPECT_EQ(site.scenarios.size(), parsed.scenarios.size());
+  EXPECT_EQ(site.simulation.record_every, parsed.simulation.record_every);
+  EXPECT_EQ(a.timing.governor_every, b.timing.governor_every);
   EXPECT_EQ(a.limits.boxes.size(), b.limits.boxes.size());
-  EXPECT_EQ(serialize_artifact(a), serialize_artifact(b));
+  EXPECT_EQ(serialize_compiled_site(site), serialize_compiled_site(parsed));
 }
 
 // The paper's site: the boom reaches the wall and the mason (1.30 m and 1.66 m from the pivot,
@@ -76,7 +81,7 @@ TEST(Artifact, PaperSiteHasTheBoomFamily) {
 
 // A re-sealed artifact (valid hash) with a wrong family or body field is refused by name.
 TEST(Artifact, BadBodyFieldsAreRefused) {
-  const nlohmann::json good = nlohmann::json::parse(serialize_artifact(paper_artifact()));
+  const nlohmann::json good = nlohmann::json::parse(serialize_compiled_site(testing::paper_site()));
   auto refused = [&](const std::function<void(nlohmann::json&)>& edit, const std::string& field) {
     nlohmann::json j = good;
     edit(j);
@@ -96,7 +101,7 @@ TEST(Artifact, BadBodyFieldsAreRefused) {
 }
 
 TEST(Artifact, TruncatedIsRefused) {
-  const std::string text = serialize_artifact(paper_artifact());
+  const std::string text = serialize_compiled_site(testing::paper_site());
   Artifact out;
   std::string error;
   EXPECT_FALSE(parse_artifact(text.substr(0, text.size() / 2), "a.json", out, error));
@@ -113,11 +118,11 @@ TEST(Artifact, DeeplyNestedJsonIsRefusedNotAStackOverflow) {
   EXPECT_FALSE(parse_artifact(text, "deep.json", out, error));
   EXPECT_NE(error.find("deep.json: not a valid artifact: nested deeper than"), std::string::npos) << error;
   // A real artifact is well inside the limit.
-  EXPECT_TRUE(parse_artifact(serialize_artifact(paper_artifact()), "a.json", out, error)) << error;
+  EXPECT_TRUE(parse_artifact(serialize_compiled_site(testing::paper_site()), "a.json", out, error)) << error;
 }
 
 TEST(Artifact, CorruptNumberIsRefused) {
-  std::string text = serialize_artifact(paper_artifact());
+  std::string text = serialize_compiled_site(testing::paper_site());
   auto at = text.find("\"d\": ");
   ASSERT_NE(at, std::string::npos);
   while (!std::isdigit(static_cast<unsigned char>(text[at]))) ++at;
@@ -129,7 +134,7 @@ TEST(Artifact, CorruptNumberIsRefused) {
 }
 
 TEST(Artifact, NewerSchemaIsRefused) {
-  std::string text = serialize_artifact(paper_artifact());
+  std::string text = serialize_compiled_site(testing::paper_site());
   const auto at = text.find("\"schema_version\": 2");
   ASSERT_NE(at, std::string::npos);
   text.replace(at, 19, "\"schema_version\": 3");

@@ -11,6 +11,7 @@
 #include "boomgov/compiler/compile_site.hpp"
 #include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/runtime/artifact.hpp"
+#include "boomgov/simulation/compiled_site.hpp"
 #include "boomgov/runtime/content_hash.hpp"
 #include "boomgov/runtime/signature.hpp"
 
@@ -22,7 +23,7 @@ namespace {
 using nlohmann::json;
 using testing::paper_artifact;
 
-json paper_json() { return json::parse(serialize_artifact(paper_artifact())); }
+json paper_json() { return json::parse(serialize_compiled_site(testing::paper_site())); }
 
 // What an attacker's ten lines do: edit, then recompute the FNV hash over the payload.
 std::string reseal(json j) {
@@ -34,9 +35,9 @@ std::string reseal(json j) {
 
 // The refusal for a re-sealed edit: one line, naming the file and `field`.
 std::string refusal(const std::string& text, const PublicKey* key = nullptr) {
-  Artifact out;
+  CompiledSite out;
   std::string error;
-  if (parse_artifact(text, "edited.json", out, error, key)) return "accepted";
+  if (parse_compiled_site(text, "edited.json", out, error, key)) return "accepted";
   EXPECT_EQ(error.find('\n'), std::string::npos) << error;
   EXPECT_EQ(error.rfind("edited.json: ", 0), 0u) << error;
   return error;
@@ -69,16 +70,16 @@ TEST(ArtifactValidation, EveryCompiledSiteIsAccepted) {
   int compiled = 0;
   for (const Site& site : sites) {
     CompileReport report;
-    Artifact artifact;
+    CompiledSite artifact;
     try {
       artifact = compile_site(site, report);
     } catch (const InputError&) {
       continue;  // a random site the compiler refuses has no artifact to load
     }
     ++compiled;
-    Artifact out;
+    CompiledSite out;
     std::string error;
-    EXPECT_TRUE(parse_artifact(serialize_artifact(artifact), site.name + ".json", out, error)) << error;
+    EXPECT_TRUE(parse_compiled_site(serialize_compiled_site(artifact), site.name + ".json", out, error)) << error;
   }
   EXPECT_GE(compiled, 4 + random_sites / 2);
 }
@@ -201,7 +202,7 @@ TEST(ArtifactValidation, SignedArtifactsLoadOnlyWithTheirKey) {
   KeyPair key, other;
   std::string error;
   ASSERT_TRUE(generate_key_pair(key, error) && generate_key_pair(other, error)) << error;
-  const std::string signed_text = serialize_artifact(paper_artifact(), &key.secret_key);
+  const std::string signed_text = serialize_compiled_site(testing::paper_site(), &key.secret_key);
   Artifact out;
   EXPECT_TRUE(parse_artifact(signed_text, "a.json", out, error, &key.public_key)) << error;
   EXPECT_TRUE(parse_artifact(signed_text, "a.json", out, error)) << error;  // no key given: the hash and the validation only
@@ -209,9 +210,9 @@ TEST(ArtifactValidation, SignedArtifactsLoadOnlyWithTheirKey) {
   // same but for the signature block.
   json unsigned_json = json::parse(signed_text);
   unsigned_json.erase("signature");
-  EXPECT_EQ(unsigned_json.dump(1) + "\n", serialize_artifact(paper_artifact()));
+  EXPECT_EQ(unsigned_json.dump(1) + "\n", serialize_compiled_site(testing::paper_site()));
 
-  EXPECT_NE(refusal(serialize_artifact(paper_artifact()), &key.public_key).find("edited.json: signature: missing: the artifact is unsigned"),
+  EXPECT_NE(refusal(serialize_compiled_site(testing::paper_site()), &key.public_key).find("edited.json: signature: missing: the artifact is unsigned"),
             std::string::npos);
   EXPECT_NE(refusal(signed_text, &other.public_key).find("edited.json: signature: made with key"), std::string::npos);
   // One bit of the signature flipped.

@@ -9,8 +9,9 @@
 #include <random>
 
 #include "boomgov/runtime/crane_model.hpp"
-#include "boomgov/runtime/lqr.hpp"
-#include "boomgov/runtime/simulator.hpp"
+#include "boomgov/compiler/lqr.hpp"
+#include "boomgov/runtime/integrator.hpp"
+#include "boomgov/simulation/simulator.hpp"
 
 namespace boomgov {
 namespace {

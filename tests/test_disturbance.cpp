@@ -1,5 +1,5 @@
 // Wind on the payload, measurement noise and model mismatch in the simulated plant
-// (runtime/include/boomgov/runtime/disturbance.hpp, docs/robustness.md).
+// (runtime/include/boomgov/simulation/disturbance.hpp, docs/robustness.md).
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "boomgov/runtime/explicit_reference_governor.hpp"
-#include "boomgov/runtime/simulator.hpp"
+#include "boomgov/simulation/simulator.hpp"
 #include "paper_artifact.hpp"
 
 namespace boomgov {
@@ -50,14 +50,15 @@ TEST(Wind, IsTheGeneralisedForceOfAForceOnThePayload) {
 
 TEST(Wind, SteadyWindDeflectsTheLoadByAtanFOverMg) {
   // Boom held at rest, wind blowing radially outwards: the load hangs at atan(F / (m g)).
-  const Artifact& a = testing::paper_artifact();
+  const CompiledSite& site = testing::paper_site();
+  const Artifact& a = site.artifact;
   const Controller controller = a.controller();
   const CraneModel plant{a.crane, PlantModel::exact};
   const Vector2 v(1.0, 0.4);
   Scenario hold{"hold", equilibrium_state(v), {{v, ReferenceTrigger::at_time, 0.0}}, 60.0};
   PlantConditions conditions;
   conditions.wind = {1.0, 0.0, 0.4, 1};
-  const SimulationResult r = simulate(plant, controller, hold, a.limits, a.simulation, nullptr, conditions);
+  const SimulationResult r = simulate(plant, controller, hold, a.limits, site.simulation, nullptr, conditions);
   ASSERT_FALSE(r.plant_failed);
   const Vector8& x = r.samples.back().x;
   const double angle = std::asin(x(0)), expected = std::atan(1.0 / (a.crane.payload_mass * a.crane.gravity));
@@ -92,14 +93,15 @@ TEST(Noise, IsBoundedSeededAndOffByDefault) {
 
 // The paper scenario, governed, first 20 s.
 SimulationResult paper_run(const PlantConditions* conditions, const CraneParameters* plant_parameters = nullptr) {
-  const Artifact& a = testing::paper_artifact();
+  const CompiledSite& site = testing::paper_site();
+  const Artifact& a = site.artifact;
   const Controller controller = a.controller();
-  ExplicitReferenceGovernor erg(a, controller, CraneModel{a.crane, a.design_kinematics});
-  Scenario s = *a.find_scenario("paper");
+  ExplicitReferenceGovernor erg(a);
+  Scenario s = *site.find_scenario("paper");
   s.duration = 20.0;
   const CraneModel plant{plant_parameters ? *plant_parameters : a.crane, PlantModel::exact};
-  return conditions ? simulate(plant, controller, s, a.limits, a.simulation, &erg, *conditions)
-                    : simulate(plant, controller, s, a.limits, a.simulation, &erg);
+  return conditions ? simulate(plant, controller, s, a.limits, site.simulation, &erg, *conditions)
+                    : simulate(plant, controller, s, a.limits, site.simulation, &erg);
 }
 
 TEST(PlantConditions, NoneLeavesASimulationBitForBitAsItWas) {

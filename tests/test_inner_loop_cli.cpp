@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "boomgov/runtime/artifact.hpp"
+#include "boomgov/simulation/compiled_site.hpp"
 #include "cli_runner.hpp"
 
 namespace {
@@ -139,13 +139,12 @@ TEST_F(InnerLoopCli, RunExitsThreeOnABrokenLimitAndFourOnAFailedPlant) {
   // period): the ungoverned loop diverges and the plant leaves the pendulum's domain.
   const Result c = boomgov("compile " + s.string() + " -o " + (dir_ / "a.json").string());
   ASSERT_EQ(c.exit_code, 0) << c.output;
-  boomgov::Artifact artifact;
+  boomgov::CompiledSite compiled;
   std::string error;
-  ASSERT_TRUE(boomgov::load_artifact((dir_ / "a.json").string(), artifact, error)) << error;
-  artifact.simulation.control_every = 100;
-  artifact.simulation.governor_every = 100;
-  artifact.erg.governor_period = 100 * artifact.simulation.plant_step;  // the two are checked to agree on load
-  std::ofstream(dir_ / "b.json") << boomgov::serialize_artifact(artifact);
+  ASSERT_TRUE(boomgov::load_compiled_site((dir_ / "a.json").string(), compiled, error)) << error;
+  compiled.artifact.timing.control_every = 100;
+  compiled.artifact.timing.governor_every = 100;  // erg.governor_period is written from it
+  std::ofstream(dir_ / "b.json") << boomgov::serialize_compiled_site(compiled);
   const Result failed = boomgov("run " + (dir_ / "b.json").string() + " --governor none -o " + (dir_ / "failed").string());
   EXPECT_EQ(failed.exit_code, 4) << failed.output;
   EXPECT_NE(failed.output.find("domain"), std::string::npos) << failed.output;

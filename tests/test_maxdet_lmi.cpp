@@ -14,7 +14,7 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
-#include "boomgov/runtime/riccati.hpp"
+#include "boomgov/compiler/riccati.hpp"
 
 namespace boomgov {
 namespace {

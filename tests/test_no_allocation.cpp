@@ -5,6 +5,7 @@
 
 #include "allocation_counter.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "boomgov/runtime/integrator.hpp"
 #include "paper_artifact.hpp"
 
 namespace boomgov {
@@ -43,8 +44,8 @@ TEST(NoAllocation, PlantStepWithWindAndNoise) {
 TEST(NoAllocation, GovernorStep) {
   const Artifact& artifact = testing::paper_artifact();
   const Controller controller = artifact.controller();
-  ExplicitReferenceGovernor erg(artifact, controller, CraneModel{artifact.crane, artifact.design_kinematics});
-  const Scenario& scenario = *artifact.find_scenario("paper");
+  ExplicitReferenceGovernor erg(artifact);
+  const Scenario& scenario = *testing::paper_site().find_scenario("paper");
   Vector8 x = scenario.initial_state;
   erg.reset(x, Vector2(x(2), x(3)));
   const CraneModel plant{artifact.crane, PlantModel::exact};

@@ -23,16 +23,17 @@ bool inside_polygon(const Artifact& a, const PolygonConstraint& p, const Vector2
 }
 
 SimulationResult run(PlantModel plant, bool governed, bool gain_schedule) {
-  const Artifact& a = paper_artifact();
-  Controller controller = a.controller();
+  const CompiledSite& site = testing::paper_site();
+  Artifact a = site.artifact;
   if (gain_schedule) {
     std::string error;
-    EXPECT_TRUE(design_gain_schedule(controller.model, LqrWeights{}, a.limits.theta3_min, a.limits.theta3_max, 57,
-                                     2.0 * 3.14159265358979 / 180, controller.schedule, error))
+    EXPECT_TRUE(design_gain_schedule(a.design_model(), LqrWeights{}, a.limits.theta3_min, a.limits.theta3_max, 57,
+                                     2.0 * 3.14159265358979 / 180, a.gain_schedule, error))
         << error;
   }
-  ExplicitReferenceGovernor erg(a, controller, CraneModel{a.crane, a.design_kinematics});
-  return simulate(CraneModel{a.crane, plant}, controller, *a.find_scenario("paper"), a.limits, a.simulation,
+  const Controller controller = a.controller();
+  ExplicitReferenceGovernor erg(a);  // the governor predicts with the loop's own gain
+  return simulate(CraneModel{a.crane, plant}, controller, *site.find_scenario("paper"), a.limits, site.simulation,
                   governed ? &erg : nullptr);
 }
 
@@ -52,7 +53,7 @@ void expect_safe_and_reached(const SimulationResult& r) {
     EXPECT_TRUE(o.reached) << "reference (" << o.target.transpose() << ") not reached and settled";
     EXPECT_GE(o.time_to_within, 0.0);
   }
-  ASSERT_EQ(a.simulation.record_every, a.simulation.governor_every);  // every applied v is sampled
+  ASSERT_EQ(testing::paper_site().simulation.record_every, a.timing.governor_every);  // every applied v is sampled
   for (const TrajectorySample& s : r.samples)
     for (const PolygonConstraint& p : a.polygons)
       ASSERT_FALSE(inside_polygon(a, p, s.applied)) << "v inside a polygon at t = " << s.time;

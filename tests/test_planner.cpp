@@ -22,8 +22,8 @@
 namespace boomgov::planner {
 namespace {
 
-const Artifact& screen_wall() {
-  static const Artifact artifact = [] {
+const CompiledSite& screen_wall() {
+  static const CompiledSite artifact = [] {
     CompileReport report;
     return compile_site(load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/screen_wall.yaml"), report);
   }();
@@ -40,7 +40,8 @@ ExecutionSearch quick_search() {
 }
 
 TEST(JointSpaceMap, AgreesWithTheRuntimeConstraintsAtRest) {
-  const Artifact& artifact = testing::paper_artifact();
+  const CompiledSite& site = testing::paper_site();
+  const Artifact& artifact = site.artifact;
   const JointSpaceMap map(artifact, {});
   const ConstraintSet constraints(artifact);
   std::mt19937 rng(7);
@@ -62,7 +63,7 @@ TEST(JointSpaceMap, AgreesWithTheRuntimeConstraintsAtRest) {
 class SegmentCheck : public ::testing::TestWithParam<int> {};
 
 TEST_P(SegmentCheck, IsExactAgainstDenseSampling) {
-  const JointSpaceMap map(GetParam() == 0 ? testing::paper_artifact() : screen_wall(), {});
+  const JointSpaceMap map(GetParam() == 0 ? testing::paper_artifact() : screen_wall().artifact, {});
   std::mt19937 rng(11);
   const JointSpaceBounds& b = map.bounds();
   std::uniform_real_distribution<double> pitch(b.theta3_min, b.theta3_max), yaw(-M_PI, M_PI), step(-1.0, 1.0);
@@ -120,7 +121,8 @@ TEST(JointSpaceMap, ClearanceKeepsADiscFree) {
 TEST(JointSpaceMap, TrueImagesAreInsideThePolygonsSoTheOptionOnlyCrossChecks) {
   // The embedding is conservative (tests/test_tangent_embedding.cpp): refusing the exact images
   // as well refuses nothing more, and a plan made with the option stays outside them.
-  const Artifact& artifact = testing::paper_artifact();
+  const CompiledSite& site = testing::paper_site();
+  const Artifact& artifact = site.artifact;
   JointSpaceOptions exact;
   exact.true_images = true;
   const JointSpaceMap with(artifact, exact), without(artifact, {});
@@ -134,7 +136,7 @@ TEST(JointSpaceMap, TrueImagesAreInsideThePolygonsSoTheOptionOnlyCrossChecks) {
   PlanRequest request;
   request.planner = PlannerKind::bitstar;
   request.map = exact;
-  const ScenarioPlan plan = plan_scenario(artifact, artifact.scenarios.front(), request);
+  const ScenarioPlan plan = plan_scenario(artifact, site.scenarios.front(), request);
   ASSERT_TRUE(plan.solved) << plan.error;
   for (const LegPlan& leg : plan.legs)
     for (std::size_t i = 0; i + 1 < leg.waypoints.size(); ++i)
@@ -146,8 +148,9 @@ TEST(JointSpaceMap, TrueImagesAreInsideThePolygonsSoTheOptionOnlyCrossChecks) {
 }
 
 TEST(Planner, EveryPlannerFindsTheSamePaperPlanTwice) {
-  const Artifact& artifact = testing::paper_artifact();
-  const Scenario& scenario = artifact.scenarios.front();
+  const CompiledSite& site = testing::paper_site();
+  const Artifact& artifact = site.artifact;
+  const Scenario& scenario = site.scenarios.front();
   const JointSpaceMap map(artifact, {});
   for (PlannerKind kind : all_planners()) {
     PlanRequest request;
@@ -173,11 +176,12 @@ TEST(Planner, EveryPlannerFindsTheSamePaperPlanTwice) {
 }
 
 TEST(Planner, ClearanceIsKeptAlongThePath) {
-  const Artifact& artifact = testing::paper_artifact();
+  const CompiledSite& site = testing::paper_site();
+  const Artifact& artifact = site.artifact;
   PlanRequest request;
   request.planner = PlannerKind::rrtconnect;
   request.map.clearance = 0.05;
-  const ScenarioPlan plan = plan_scenario(artifact, artifact.scenarios.front(), request);
+  const ScenarioPlan plan = plan_scenario(artifact, site.scenarios.front(), request);
   ASSERT_TRUE(plan.solved) << plan.error;
   const JointSpaceMap plain(artifact, {});
   for (const LegPlan& leg : plan.legs)
@@ -187,8 +191,9 @@ TEST(Planner, ClearanceIsKeptAlongThePath) {
 }
 
 TEST(Planner, UnreachableGoalIsReportedNotFaked) {
-  const Artifact& artifact = testing::paper_artifact();
-  Scenario scenario = artifact.scenarios.front();
+  const CompiledSite& site = testing::paper_site();
+  const Artifact& artifact = site.artifact;
+  Scenario scenario = site.scenarios.front();
   scenario.references.resize(1);
   scenario.references[0].target = Vector2(0.85, 0.5 * (artifact.obstacles[0].box.min(1) + artifact.obstacles[0].box.max(1)));
   const JointSpaceMap map(artifact, {});
@@ -203,11 +208,12 @@ TEST(Planner, UnreachableGoalIsReportedNotFaked) {
 }
 
 TEST(PlanExecution, FastestSafeTimingKeepsTheSwingInsideItsLimit) {
-  const Artifact& artifact = testing::paper_artifact();
-  const Scenario& scenario = artifact.scenarios.front();
+  const CompiledSite& site = testing::paper_site();
+  const Artifact& artifact = site.artifact;
+  const Scenario& scenario = site.scenarios.front();
   const ScenarioPlan plan = plan_scenario(artifact, scenario, {});
   ASSERT_TRUE(plan.solved);
-  const ExecutedPlan executed = execute_fastest(artifact, artifact.controller(), CraneModel{artifact.crane, PlantModel::exact},
+  const ExecutedPlan executed = execute_fastest(site, artifact.controller(), CraneModel{artifact.crane, PlantModel::exact},
                                                 scenario, plan, quick_search());
   ASSERT_TRUE(executed.safe);
   EXPECT_TRUE(executed.result.violations.empty());
@@ -221,7 +227,7 @@ TEST(PlanExecution, FastestSafeTimingKeepsTheSwingInsideItsLimit) {
     faster.speed *= 2.5;
     std::vector<PlannedLeg> legs = executed.legs;
     for (PlannedLeg& l : legs) l.timing = faster;
-    const SimulationResult r = execute_plan(artifact, artifact.controller(), CraneModel{artifact.crane, PlantModel::exact}, scenario, legs);
+    const SimulationResult r = execute_plan(site, artifact.controller(), CraneModel{artifact.crane, PlantModel::exact}, scenario, legs);
     EXPECT_FALSE(r.violations.empty());
   }
 }
@@ -308,8 +314,9 @@ TEST(PaperComparison, ColumnsSafetyAndOmplsOwnParser) {
   settings.seeds = 2;
   settings.iterations = 1500;
   settings.search = quick_search();
-  const Artifact& artifact = testing::paper_artifact();
-  const Comparison comparison = run_comparison(artifact, artifact.scenarios.front(), 0.03, settings);
+  const CompiledSite& site = testing::paper_site();
+  const Artifact& artifact = site.artifact;
+  const Comparison comparison = run_comparison(site, site.scenarios.front(), 0.03, settings);
   {
     SCOPED_TRACE("every method has every column");
     every_method_has_every_column(comparison);
@@ -325,12 +332,13 @@ TEST(PaperComparison, ColumnsSafetyAndOmplsOwnParser) {
 }
 
 TEST(AssistedGovernor, ReachesTheGoalWhereThePlainFieldStalls) {
-  const Artifact& artifact = screen_wall();
-  const Scenario& scenario = artifact.scenarios.front();
+  const CompiledSite& site = screen_wall();
+  const Artifact& artifact = site.artifact;
+  const Scenario& scenario = site.scenarios.front();
   const Controller controller = artifact.controller();
   const CraneModel plant{artifact.crane, PlantModel::exact};
-  ExplicitReferenceGovernor plain(artifact, controller, CraneModel{artifact.crane, artifact.design_kinematics});
-  const SimulationResult stalled = simulate(plant, controller, scenario, artifact.limits, artifact.simulation, &plain);
+  ExplicitReferenceGovernor plain(artifact);
+  const SimulationResult stalled = simulate(plant, controller, scenario, artifact.limits, site.simulation, &plain);
   EXPECT_GE(stalled.stalled_at, 0.0);
   EXPECT_FALSE(stalled.references.front().reached);
   EXPECT_TRUE(stalled.violations.empty());
@@ -338,7 +346,7 @@ TEST(AssistedGovernor, ReachesTheGoalWhereThePlainFieldStalls) {
   const AssistOptions assist = default_assist(artifact);
   const ScenarioPlan plan = plan_scenario(artifact, scenario, assist.plan);
   ASSERT_TRUE(plan.solved) << plan.error;
-  const SimulationResult assisted = govern_along_plan(artifact, controller, plant, scenario, plan, assist.lookahead);
+  const SimulationResult assisted = govern_along_plan(site, controller, plant, scenario, plan, assist.lookahead);
   EXPECT_TRUE(assisted.violations.empty());
   EXPECT_TRUE(assisted.references.front().reached);
   EXPECT_LT(assisted.stalled_at, 0.0);

@@ -87,12 +87,12 @@ TEST(PathTracker, PlaysEachLegAfterThePreviousOne) {
 
 TEST(PathGovernors, StepsDoNotAllocate) {
   const Artifact& artifact = testing::paper_artifact();
-  const Scenario& scenario = artifact.scenarios.front();
+  const Scenario& scenario = testing::paper_site().scenarios.front();
   const Vector2 start(scenario.initial_state(2), scenario.initial_state(3));
   const Vector2 goal = scenario.references.front().target;
   std::vector<PlannedLeg> legs{{goal, ReferencePath({start, Vector2(start(0), goal(1)), goal}), {TimingLaw::Profile::trapezoidal, 0.3, 0.1}}};
   PathTracker tracker(legs, 0.01);
-  AssistedGovernor assisted(artifact, artifact.controller(), CraneModel{artifact.crane, artifact.design_kinematics}, legs, 0.15);
+  AssistedGovernor assisted(artifact, legs, 0.15);
   tracker.reset(scenario.initial_state, start);
   assisted.reset(scenario.initial_state, start);
   Vector8 x = scenario.initial_state;

@@ -57,7 +57,7 @@ TEST(SiteLoader, LoadsThePapersSite) {
   ASSERT_TRUE(site.ground_z);
   EXPECT_DOUBLE_EQ(*site.ground_z, -2.2);
   EXPECT_NEAR(site.erg.zeta, 10 * kDeg, 1e-15);
-  EXPECT_EQ(site.simulation.governor_every, 10);
+  EXPECT_EQ(site.simulation.timing.governor_every, 10);
   const Scenario* paper = site.find_scenario("paper");
   ASSERT_NE(paper, nullptr);
   EXPECT_NEAR(paper->initial_state(2), 105 * kDeg, 1e-15);

@@ -35,10 +35,11 @@ verify::Geometry boxes_of(const Site& site) {
 
 verify::CraneGeometry crane_of(const Site& site) { return {site.crane.boom_length, site.crane.rope_length, site.load_radius}; }
 
-SimulationResult governed_run(const Artifact& a) {
+SimulationResult governed_run(const CompiledSite& site) {
+  const Artifact& a = site.artifact;
   const Controller controller = a.controller();
-  ExplicitReferenceGovernor erg(a, controller, CraneModel{a.crane, a.design_kinematics});
-  return simulate(CraneModel{a.crane, PlantModel::exact}, controller, *a.find_scenario("paper"), a.limits, a.simulation, &erg);
+  ExplicitReferenceGovernor erg(a);
+  return simulate(CraneModel{a.crane, PlantModel::exact}, controller, *site.find_scenario("paper"), a.limits, site.simulation, &erg);
 }
 
 report::TrajectoryTable table_of(const SimulationResult& r) { return report::parse_trajectory_csv(report::trajectory_csv(r), "run"); }
@@ -173,7 +174,7 @@ TEST(Verify, FindsTheBoomInABoxTheLoadMisses) {
 
 TEST(Verify, GovernedPaperRunIsClearAndAgreesWithTheSimulator) {
   const Site site = load_site(kSites + "mason_wall.yaml");
-  const SimulationResult run = governed_run(testing::paper_artifact());
+  const SimulationResult run = governed_run(testing::paper_site());
   const verify::Report r = verify::verify_trajectory(table_of(run), "paper", crane_of(site), boxes_of(site));
   EXPECT_TRUE(r.clear()) << verify::summary_line(r);
   // Recorded every 10 ms, the samples cover the motion between them too (issue 12, item 9).
@@ -230,7 +231,7 @@ TEST(Verify, SamplesTooFarApartAreNotCertified) {
 // A row whose angles put the load far from the load recorded beside them (theta4 = 1e308).
 TEST(Verify, AnglesThatContradictTheRecordedLoadAreNotCertified) {
   const Site site = load_site(kSites + "mason_wall.yaml");
-  const SimulationResult run = governed_run(testing::paper_artifact());
+  const SimulationResult run = governed_run(testing::paper_site());
   report::TrajectoryTable table = table_of(run);
   table.rows[table.rows.size() / 2].q(3) = 1e308;
   const verify::Report r = verify::verify_trajectory(table, "edited", crane_of(site), boxes_of(site));
@@ -244,7 +245,7 @@ TEST(Verify, AnglesThatContradictTheRecordedLoadAreNotCertified) {
 
 TEST(Verify, OctreeRouteAgreesWithTheBoxRouteWithinAVoxel) {
   const Site site = load_site(kSites + "mason_wall.yaml");
-  const report::TrajectoryTable table = table_of(governed_run(testing::paper_artifact()));
+  const report::TrajectoryTable table = table_of(governed_run(testing::paper_site()));
   const verify::Report by_boxes = verify::verify_trajectory(table, "paper", crane_of(site), boxes_of(site));
   for (const double resolution : {0.05, 0.1}) {
     const auto path = std::filesystem::temp_directory_path() / ("boomgov_verify_" + std::to_string(::getpid()) + ".bt");
@@ -273,8 +274,9 @@ TEST(Verify, ScannedPaperSiteIsAsSafeAsTheBoxes) {
   const Site boxes = load_site(kSites + "mason_wall.yaml");
   const Site scanned = load_site(kSites + "mason_wall_scan.yaml");
   CompileReport report;
-  const Artifact a = compile_site(scanned, report);
-  const SimulationResult run = governed_run(a);
+  const CompiledSite compiled = compile_site(scanned, report);
+  const Artifact& a = compiled.artifact;
+  const SimulationResult run = governed_run(compiled);
   EXPECT_FALSE(run.plant_failed) << run.failure;
   for (const ViolationEvent& v : run.violations) ADD_FAILURE() << v.kind << " " << v.name << " at " << v.start << " s";
   ASSERT_EQ(run.references.size(), 2u);
@@ -284,7 +286,7 @@ TEST(Verify, ScannedPaperSiteIsAsSafeAsTheBoxes) {
   EXPECT_TRUE(r.clear()) << verify::summary_line(r);
   // Figures for docs/compiler.md.
   const Artifact& paper = testing::paper_artifact();
-  const SimulationResult paper_run = governed_run(paper);
+  const SimulationResult paper_run = governed_run(testing::paper_site());
   auto area = [](const Artifact& art) {
     double s = 0.0, image = 0.0;
     for (const ObstacleRecord& o : art.obstacles) s += o.polygon_area, image += o.image_area;

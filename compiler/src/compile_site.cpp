@@ -202,7 +202,7 @@ void certify_inner_loop(const Site& site, const Controller& controller, Artifact
 
 const char* compiler_version() { return "boomgov-compiler 0.1.0"; }
 
-Artifact compile_site(const Site& site, CompileReport& report, const CompileProgress& progress) {
+CompiledSite compile_site(const Site& site, CompileReport& report, const CompileProgress& progress) {
   const auto start = Clock::now();
   report = {};
   report.worst_lyapunov_eigenvalue = -std::numeric_limits<double>::infinity();
@@ -228,9 +228,8 @@ Artifact compile_site(const Site& site, CompileReport& report, const CompileProg
   a.gain = controller.gain;
   a.gain_schedule = controller.schedule;
   a.erg = site.erg;
-  a.simulation = site.simulation;
+  a.timing = site.simulation.timing;
   a.limits = safety_limits(site);
-  a.scenarios = site.scenarios;
 
   // 1. Inflate by the swing margin (and the load radius).
   const SwingMargin margin = swing_margin(site.crane.rope_length, site.limits.swing, site.design_kinematics);
@@ -409,14 +408,14 @@ Artifact compile_site(const Site& site, CompileReport& report, const CompileProg
   {
     const double half_planes = static_cast<double>(a.constraints.size() + a.edges.size());
     const double worst = kGovernorEvaluationsPerStep * kSecondsPerHalfPlane * half_planes;
-    if (worst > kGovernorShareOfPeriod * site.erg.governor_period) {
+    if (worst > kGovernorShareOfPeriod * site.simulation.timing.governor_period()) {
       char text[400];
       std::snprintf(text, sizeof text,
                     ": erg.governor_period: %.0f half-planes in %zu polygons can cost a governor step up to %.2f ms on the "
                     "reference machine (3 x %.0f x 20 ns), more than %.0f %% of the %.3g ms period: lengthen the period, "
                     "coarsen the site (compiler.tolerance, scan.max_boxes) and check the worst step 'boomgov run' reports",
                     half_planes, a.polygons.size(), worst * 1e3, half_planes, kGovernorShareOfPeriod * 100.0,
-                    site.erg.governor_period * 1e3);
+                    site.simulation.timing.governor_period() * 1e3);
       report.warnings.push_back(site.path + text);
     }
   }
@@ -494,8 +493,7 @@ Artifact compile_site(const Site& site, CompileReport& report, const CompileProg
 
   // Every start must pass the governor's own check (swing, rates, every constraint, a
   // non-negative margin, a certified pitch): else `boomgov run` would refuse it.
-  const CraneModel design_model{a.crane, a.design_kinematics};
-  ExplicitReferenceGovernor governor(a, a.controller(), design_model);
+  ExplicitReferenceGovernor governor(a);
   for (std::size_t s = 0; s < site.scenarios.size(); ++s) {
     const Vector8& x0 = site.scenarios[s].initial_state;
     const std::string where = site.path + ": scenarios[" + std::to_string(s) + "].initial_state: ";
@@ -508,7 +506,7 @@ Artifact compile_site(const Site& site, CompileReport& report, const CompileProg
                                           : std::string("it violates a constraint")));
   }
   report.seconds_total = seconds_since(start);
-  return a;
+  return {std::move(a), site.simulation, site.scenarios};
 }
 
 }  // namespace boomgov

@@ -8,7 +8,7 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "boomgov/runtime/riccati.hpp"
+#include "boomgov/compiler/riccati.hpp"
 
 namespace boomgov {
 namespace {

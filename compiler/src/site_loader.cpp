@@ -274,14 +274,15 @@ Box read_box(const Context& ctx, const YAML::Node& node, const std::string& fiel
   return b;
 }
 
-ErgParameters read_erg(Mapping m) {
+// governor_period: erg.governor_period [s], which becomes the timing's governor_every.
+ErgParameters read_erg(Mapping m, double& governor_period) {
   ErgParameters e;
   e.k = positive(m, "k", Unit::plain, e.k);
   e.eta = positive(m, "eta", Unit::angle, e.eta);
   e.zeta = positive(m, "zeta", Unit::angle, e.zeta);
   e.delta = positive(m, "delta", Unit::angle, e.delta);
   if (!(e.zeta > e.delta)) fail(m.context(), m.get("zeta"), m.field("zeta"), "must exceed delta");
-  e.governor_period = positive(m, "governor_period", Unit::plain, e.governor_period);
+  governor_period = positive(m, "governor_period", Unit::plain, governor_period);
   e.stall_time = positive(m, "stall_time", Unit::plain, e.stall_time);
   e.stall_tolerance = positive(m, "stall_tolerance", Unit::angle, e.stall_tolerance);
   return e;
@@ -341,17 +342,18 @@ CraneBodies read_bodies(const Context& ctx, Mapping m) {
 }
 
 void read_simulation(Mapping m, SimulationSettings& s) {
-  s.plant_step = positive(m, "plant_step", Unit::plain, s.plant_step);
-  if (s.plant_step < ranges::kPlantStepMin || s.plant_step > ranges::kPlantStepMax) fail(m.context(), m.get("plant_step"), m.field("plant_step"), "must lie in [1e-6, 0.1] s");
+  LoopTiming& t = s.timing;
+  t.plant_step = positive(m, "plant_step", Unit::plain, t.plant_step);
+  if (t.plant_step < ranges::kPlantStepMin || t.plant_step > ranges::kPlantStepMax) fail(m.context(), m.get("plant_step"), m.field("plant_step"), "must lie in [1e-6, 0.1] s");
   auto period_in_steps = [&](const std::string& key, int fallback) {
     if (!m.has(key)) return fallback;
     const double period = positive(m, key, Unit::plain, 0);
-    const double ratio = period / s.plant_step;
+    const double ratio = period / t.plant_step;
     if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 1 || ratio > ranges::kMaxStepsPerPeriod)
       fail(m.context(), m.get(key), m.field(key), "must be a whole multiple of plant_step (at most 1e6 of them)");
     return static_cast<int>(std::lround(ratio));
   };
-  s.control_every = period_in_steps("control_period", s.control_every);
+  t.control_every = period_in_steps("control_period", t.control_every);
   s.record_every = period_in_steps("record_period", s.record_every);
   s.reach_tolerance = positive(m, "reach_tolerance", Unit::angle, s.reach_tolerance);
   s.settle_swing = positive(m, "settle_swing", Unit::angle, s.settle_swing);
@@ -499,15 +501,17 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
       // A changed octree makes compiled artifacts stale, as a changed site file does.
       site.content_hash = content_hash(yaml_text + std::string(1, '\0') + file.bytes);
     }
-    if (m.has("erg")) site.erg = read_erg(Mapping(ctx, m.get("erg"), "erg", {"k", "eta", "zeta", "delta", "governor_period", "stall_time", "stall_tolerance"}));
+    double governor_period = LoopTiming{}.governor_period();
+    if (m.has("erg")) site.erg = read_erg(Mapping(ctx, m.get("erg"), "erg", {"k", "eta", "zeta", "delta", "governor_period", "stall_time", "stall_tolerance"}), governor_period);
     if (m.has("compiler")) site.compiler = read_compiler(Mapping(ctx, m.get("compiler"), "compiler", {"tolerance", "decay_rate", "q_max", "stability_margin", "yaw_span", "body_images"}));
     if (m.has("simulation")) read_simulation(Mapping(ctx, m.get("simulation"), "simulation", {"plant_step", "control_period", "record_period", "reach_tolerance", "settle_swing", "settle_hold"}), site.simulation);
     {
-      const double ratio = site.erg.governor_period / site.simulation.plant_step;
+      LoopTiming& timing = site.simulation.timing;
+      const double ratio = governor_period / timing.plant_step;
       if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 1 || ratio > ranges::kMaxStepsPerPeriod)
         fail(ctx, root["erg"], "erg.governor_period", "must be a whole multiple of simulation.plant_step");
-      site.simulation.governor_every = static_cast<int>(std::lround(ratio));
-      if (site.simulation.governor_every % site.simulation.control_every != 0)
+      timing.governor_every = static_cast<int>(std::lround(ratio));
+      if (timing.governor_every % timing.control_every != 0)
         fail(ctx, root["erg"], "erg.governor_period", "must be a whole multiple of simulation.control_period");
     }
     const YAML::Node scenarios = m.required("scenarios");

@@ -41,7 +41,7 @@ double pitch_ceiling(const Site& site) {
   return c > -1.0 && c < 1.0 ? std::min(site.limits.pitch_max, std::acos(c)) : site.limits.pitch_max;
 }
 
-double control_period(const Site& site) { return site.simulation.plant_step * site.simulation.control_every; }
+double control_period(const Site& site) { return site.simulation.timing.control_period(); }
 
 bool covers(const LoopCertificate& certificate, double lo, double hi) {
   return certificate.certified.size() == 1 && certificate.certified.front().lo <= lo &&

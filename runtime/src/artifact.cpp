@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "artifact_validation.hpp"
+#include "boomgov/runtime/artifact_fields.hpp"
 #include "boomgov/runtime/content_hash.hpp"
 #include "boomgov/runtime/parameter_ranges.hpp"
 #include "boomgov/runtime/signature.hpp"
@@ -16,27 +17,12 @@ namespace boomgov {
 namespace {
 
 using nlohmann::json;
+using namespace artifact_fields;
 
 constexpr const char* kFormat = "boomgov-artifact";
 
 // ---- writing ----
 
-template <int R, int C>
-json matrix_json(const Eigen::Matrix<double, R, C>& M) {
-  json rows = json::array();
-  for (int r = 0; r < M.rows(); ++r) {
-    json row = json::array();
-    for (int c = 0; c < M.cols(); ++c) row.push_back(M(r, c));
-    rows.push_back(row);
-  }
-  return rows;
-}
-template <int N>
-json vector_json(const Eigen::Matrix<double, N, 1>& v) {
-  json out = json::array();
-  for (int i = 0; i < v.size(); ++i) out.push_back(v(i));
-  return out;
-}
 json points_json(const std::vector<Vector2>& points) {
   json out = json::array();
   for (const Vector2& p : points) out.push_back({p(0), p(1)});
@@ -59,76 +45,10 @@ json outline_json(const std::vector<ImageOutlineData>& rings) {
   }
   return outline;
 }
-json scenario_json(const Scenario& s) {
-  json refs = json::array();
-  for (const ReferenceCommand& r : s.references) {
-    json j = {{"target", vector_json<2>(r.target)}};
-    if (r.trigger == ReferenceTrigger::at_time) j["at"] = r.time;
-    else j["after_settled"] = true;
-    refs.push_back(j);
-  }
-  return {{"name", s.name}, {"initial_state", vector_json<8>(s.initial_state)}, {"references", refs}, {"duration", s.duration}};
-}
+// ---- reading: a FieldError carries the field path up to parse_artifact ----
 
-// ---- reading: a local exception carries the field path up to parse_artifact ----
-
-struct ReadError {
-  std::string field, problem;
-};
-
-const json& at(const json& j, const std::string& key, const std::string& path) {
-  if (!j.is_object()) throw ReadError{path, "must be an object"};
-  const auto it = j.find(key);
-  if (it == j.end()) throw ReadError{path.empty() ? key : path + "." + key, "missing"};
-  return *it;
-}
-std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
-double number(const json& j, const std::string& path) {
-  if (!j.is_number()) throw ReadError{path, "must be a number"};
-  const double v = j.get<double>();
-  if (!std::isfinite(v)) throw ReadError{path, "must be finite"};
-  return v;
-}
-double number(const json& j, const std::string& key, const std::string& path) { return number(at(j, key, path), join(path, key)); }
-// A whole number in [lo, hi], checked before the cast (a cast of 1e300 to int is undefined).
-int whole(const json& j, const std::string& key, const std::string& path, double lo, double hi) {
-  const double v = number(j, key, path);
-  if (v != std::floor(v) || v < lo || v > hi)
-    throw ReadError{join(path, key), "must be a whole number in [" + std::to_string(static_cast<long long>(lo)) + ", " +
-                                         std::to_string(static_cast<long long>(hi)) + "]"};
-  return static_cast<int>(v);
-}
-std::string text(const json& j, const std::string& key, const std::string& path) {
-  const json& v = at(j, key, path);
-  if (!v.is_string()) throw ReadError{join(path, key), "must be a string"};
-  return v.get<std::string>();
-}
-template <int R, int C>
-Eigen::Matrix<double, R, C> matrix(const json& j, const std::string& path) {
-  if (!j.is_array() || j.size() != static_cast<std::size_t>(R)) throw ReadError{path, "must have " + std::to_string(R) + " rows"};
-  Eigen::Matrix<double, R, C> M;
-  for (int r = 0; r < R; ++r) {
-    const json& row = j[static_cast<std::size_t>(r)];
-    if (!row.is_array() || row.size() != static_cast<std::size_t>(C))
-      throw ReadError{path, "row " + std::to_string(r) + " must have " + std::to_string(C) + " entries"};
-    for (int c = 0; c < C; ++c) M(r, c) = number(row[static_cast<std::size_t>(c)], path);
-  }
-  return M;
-}
-template <int N>
-Eigen::Matrix<double, N, 1> vector(const json& j, const std::string& path) {
-  if (!j.is_array() || j.size() != static_cast<std::size_t>(N)) throw ReadError{path, "must have " + std::to_string(N) + " entries"};
-  Eigen::Matrix<double, N, 1> v;
-  for (int i = 0; i < N; ++i) v(i) = number(j[static_cast<std::size_t>(i)], path);
-  return v;
-}
-const json& array(const json& j, const std::string& key, const std::string& path) {
-  const json& v = at(j, key, path);
-  if (!v.is_array()) throw ReadError{join(path, key), "must be a list"};
-  return v;
-}
 std::vector<Vector2> points(const json& j, const std::string& path) {
-  if (!j.is_array()) throw ReadError{path, "must be a list of points"};
+  if (!j.is_array()) throw FieldError{path, "must be a list of points"};
   std::vector<Vector2> out;
   for (const json& p : j) out.push_back(vector<2>(p, path));
   return out;
@@ -150,9 +70,9 @@ LinearConstraint constraint(const json& j, const std::string& path) {
   c.P = matrix<8, 8>(at(j, "P", path), join(path, "P"));
   const Vector2 range = vector<2>(at(j, "certified_pitch", path), join(path, "certified_pitch"));
   c.certified_pitch = {range(0), range(1)};
-  if (c.beta.squaredNorm() == 0.0) throw ReadError{join(path, "beta"), "must not be zero"};
+  if (c.beta.squaredNorm() == 0.0) throw FieldError{join(path, "beta"), "must not be zero"};
   if ((c.P - c.P.transpose()).cwiseAbs().maxCoeff() > 1e-9 * c.P.cwiseAbs().maxCoeff())
-    throw ReadError{join(path, "P"), "must be symmetric"};
+    throw FieldError{join(path, "P"), "must be symmetric"};
   return c;
 }
 std::vector<ImageOutlineData> outline(const json& j, const std::string& key, const std::string& path) {
@@ -165,33 +85,7 @@ std::vector<ImageOutlineData> outline(const json& j, const std::string& key, con
   }
   return rings;
 }
-bool boolean(const json& j, const std::string& key, const std::string& path) {
-  const json& v = at(j, key, path);
-  if (!v.is_boolean()) throw ReadError{join(path, key), "must be true or false"};
-  return v.get<bool>();
-}
 bool body_family(const std::string& f) { return f == "boom" || f == "hook_block" || f == "ballast_arm"; }
-
-Scenario scenario(const json& j, const std::string& path) {
-  Scenario s;
-  s.name = text(j, "name", path);
-  s.initial_state = vector<8>(at(j, "initial_state", path), join(path, "initial_state"));
-  s.duration = number(j, "duration", path);
-  const json& refs = array(j, "references", path);
-  for (std::size_t i = 0; i < refs.size(); ++i) {
-    const std::string rp = join(path, "references[" + std::to_string(i) + "]");
-    ReferenceCommand r;
-    r.target = vector<2>(at(refs[i], "target", rp), join(rp, "target"));
-    if (refs[i].contains("at")) {
-      r.trigger = ReferenceTrigger::at_time;
-      r.time = number(refs[i], "at", rp);
-    } else {
-      r.trigger = ReferenceTrigger::after_settled;
-    }
-    s.references.push_back(r);
-  }
-  return s;
-}
 
 json to_json(const Artifact& a) {
   json j;
@@ -214,13 +108,10 @@ json to_json(const Artifact& a) {
   j["controller"]["certified_pitch"] = certified;
   j["controller"]["stability_margin"] = a.stability_margin;
   const ErgParameters& e = a.erg;
-  j["erg"] = {{"k", e.k}, {"eta", e.eta}, {"zeta", e.zeta}, {"delta", e.delta}, {"governor_period", e.governor_period},
+  j["erg"] = {{"k", e.k}, {"eta", e.eta}, {"zeta", e.zeta}, {"delta", e.delta}, {"governor_period", a.timing.governor_period()},
               {"stall_time", e.stall_time}, {"stall_tolerance", e.stall_tolerance}};
-  const SimulationSettings& s = a.simulation;
-  j["simulation"] = {{"plant_step", s.plant_step},           {"control_every", s.control_every},
-                     {"governor_every", s.governor_every},   {"record_every", s.record_every},
-                     {"reach_tolerance", s.reach_tolerance}, {"settle_swing", s.settle_swing},
-                     {"settle_hold", s.settle_hold}};
+  const LoopTiming& t = a.timing;
+  j["simulation"] = {{"plant_step", t.plant_step}, {"control_every", t.control_every}, {"governor_every", t.governor_every}};
   json boxes = json::array();
   for (const Box& b : a.limits.boxes) boxes.push_back(box_json(b));
   j["limits"] = {{"theta3_min", a.limits.theta3_min}, {"theta3_max", a.limits.theta3_max},
@@ -257,12 +148,11 @@ json to_json(const Artifact& a) {
     j["body_images"].push_back({{"family", r.family}, {"obstacle", r.obstacle}, {"grown", box_json(r.grown)},
                                 {"outline", outline_json(r.outline)}, {"image_area", r.image_area},
                                 {"polygon_area", r.polygon_area}, {"max_excess", r.max_excess}});
-  j["scenarios"] = json::array();
-  for (const Scenario& sc : a.scenarios) j["scenarios"].push_back(scenario_json(sc));
   return j;
 }
 
-Artifact from_json(const json& j) {
+// governor_period: the file's erg.governor_period, which must agree with the timing (validated).
+Artifact from_json(const json& j, double& governor_period) {
   Artifact a;
   a.compiler_version = text(j, "compiler_version", "");
   const json& site = at(j, "site", "");
@@ -283,7 +173,7 @@ Artifact from_json(const json& j) {
   p.inertia_z = number(c, "inertia_z", "crane");
   p.ballast_inertia = number(c, "ballast_inertia", "crane");
   const std::string kinematics = text(j, "design_kinematics", "");
-  if (kinematics != "exact" && kinematics != "paper") throw ReadError{"design_kinematics", "must be 'exact' or 'paper'"};
+  if (kinematics != "exact" && kinematics != "paper") throw FieldError{"design_kinematics", "must be 'exact' or 'paper'"};
   a.design_kinematics = kinematics == "paper" ? PlantModel::paper : PlantModel::exact;
   const json& ctl = at(j, "controller", "");
   a.design_pitch = number(ctl, "design_pitch", "controller");
@@ -293,17 +183,17 @@ Artifact from_json(const json& j) {
     const std::string sp = "controller.gain_schedule[" + std::to_string(i) + "]";
     a.gain_schedule.theta3.push_back(number(schedule[i], "theta3", sp));
     a.gain_schedule.gains.push_back(matrix<2, 8>(at(schedule[i], "K", sp), sp + ".K"));
-    if (i > 0 && !(a.gain_schedule.theta3[i] > a.gain_schedule.theta3[i - 1])) throw ReadError{sp, "theta3 must increase"};
+    if (i > 0 && !(a.gain_schedule.theta3[i] > a.gain_schedule.theta3[i - 1])) throw FieldError{sp, "theta3 must increase"};
   }
   const json& certified = array(ctl, "certified_pitch", "controller");
-  if (certified.empty()) throw ReadError{"controller.certified_pitch", "must list at least one pitch interval"};
+  if (certified.empty()) throw FieldError{"controller.certified_pitch", "must list at least one pitch interval"};
   for (std::size_t i = 0; i < certified.size(); ++i) {
     const std::string cp = "controller.certified_pitch[" + std::to_string(i) + "]";
     if (!certified[i].is_array() || certified[i].size() != 2 || !certified[i][0].is_number() || !certified[i][1].is_number())
-      throw ReadError{cp, "must be [lo, hi] in rad"};
+      throw FieldError{cp, "must be [lo, hi] in rad"};
     const double lo = certified[i][0].get<double>(), hi = certified[i][1].get<double>();
     if (!(lo <= hi) || (i > 0 && !(lo > a.certified_pitch.back()[1])))
-      throw ReadError{cp, "intervals must be increasing and disjoint"};
+      throw FieldError{cp, "intervals must be increasing and disjoint"};
     a.certified_pitch.push_back({lo, hi});
   }
   a.stability_margin = number(ctl, "stability_margin", "controller");
@@ -312,17 +202,13 @@ Artifact from_json(const json& j) {
   a.erg.eta = number(e, "eta", "erg");
   a.erg.zeta = number(e, "zeta", "erg");
   a.erg.delta = number(e, "delta", "erg");
-  a.erg.governor_period = number(e, "governor_period", "erg");
+  governor_period = number(e, "governor_period", "erg");
   a.erg.stall_time = number(e, "stall_time", "erg");
   a.erg.stall_tolerance = number(e, "stall_tolerance", "erg");
   const json& s = at(j, "simulation", "");
-  a.simulation.plant_step = number(s, "plant_step", "simulation");
-  a.simulation.control_every = whole(s, "control_every", "simulation", 1, ranges::kMaxStepsPerPeriod);
-  a.simulation.governor_every = whole(s, "governor_every", "simulation", 1, ranges::kMaxStepsPerPeriod);
-  a.simulation.record_every = whole(s, "record_every", "simulation", 1, ranges::kMaxStepsPerPeriod);
-  a.simulation.reach_tolerance = number(s, "reach_tolerance", "simulation");
-  a.simulation.settle_swing = number(s, "settle_swing", "simulation");
-  a.simulation.settle_hold = number(s, "settle_hold", "simulation");
+  a.timing.plant_step = number(s, "plant_step", "simulation");
+  a.timing.control_every = whole(s, "control_every", "simulation", 1, ranges::kMaxStepsPerPeriod);
+  a.timing.governor_every = whole(s, "governor_every", "simulation", 1, ranges::kMaxStepsPerPeriod);
   const json& l = at(j, "limits", "");
   a.limits.theta3_min = number(l, "theta3_min", "limits");
   a.limits.theta3_max = number(l, "theta3_max", "limits");
@@ -348,20 +234,20 @@ Artifact from_json(const json& j) {
     PolygonConstraint poly;
     poly.family = text(polygons[i], "family", pp);
     if (poly.family != "load" && !body_family(poly.family))
-      throw ReadError{pp + ".family", "must be load, boom, hook_block or ballast_arm"};
+      throw FieldError{pp + ".family", "must be load, boom, hook_block or ballast_arm"};
     const json& names = array(polygons[i], "obstacles", pp);
     for (const json& n : names) {
-      if (!n.is_string()) throw ReadError{pp + ".obstacles", "must be strings"};
+      if (!n.is_string()) throw FieldError{pp + ".obstacles", "must be strings"};
       poly.obstacles.push_back(n.get<std::string>());
     }
     poly.yaw_copy = whole(polygons[i], "yaw_copy", pp, -1e6, 1e6);
     poly.vertices = points(at(polygons[i], "vertices", pp), pp + ".vertices");
     for (const json& k : array(polygons[i], "edges", pp)) {
       if (!k.is_number_integer() || k.get<long>() < 0 || k.get<std::size_t>() >= a.edges.size())
-        throw ReadError{pp + ".edges", "must index the edges list"};
+        throw FieldError{pp + ".edges", "must index the edges list"};
       poly.edges.push_back(k.get<int>());
     }
-    if (poly.edges.size() < 3) throw ReadError{pp + ".edges", "a polygon needs at least 3 edges"};
+    if (poly.edges.size() < 3) throw FieldError{pp + ".edges", "a polygon needs at least 3 edges"};
     a.polygons.push_back(std::move(poly));
   }
   const json& obstacles = array(j, "obstacles", "");
@@ -380,13 +266,13 @@ Artifact from_json(const json& j) {
     o.polygon_area = number(obstacles[i], "polygon_area", op);
     o.max_excess = number(obstacles[i], "max_excess", op);
     const json& dropped = at(obstacles[i], "dropped", op);
-    if (!dropped.is_boolean()) throw ReadError{op + ".dropped", "must be true or false"};
+    if (!dropped.is_boolean()) throw FieldError{op + ".dropped", "must be true or false"};
     o.dropped = dropped.get<bool>();
     a.obstacles.push_back(std::move(o));
   }
   const json& bodies = at(j, "bodies", "");
   for (const char* key : {"boom_radius", "boom_clearance", "hook_radius", "hook_clearance", "ballast_radius", "ballast_clearance"})
-    if (number(bodies, key, "bodies") < 0.0) throw ReadError{std::string("bodies.") + key, "must not be negative"};
+    if (number(bodies, key, "bodies") < 0.0) throw FieldError{std::string("bodies.") + key, "must not be negative"};
   a.bodies.boom_radius = number(bodies, "boom_radius", "bodies");
   a.bodies.boom_clearance = number(bodies, "boom_clearance", "bodies");
   a.bodies.hook_block = boolean(bodies, "hook_block", "bodies");
@@ -400,7 +286,7 @@ Artifact from_json(const json& j) {
     const std::string bp = "body_images[" + std::to_string(i) + "]";
     BodyImageRecord r;
     r.family = text(body_images[i], "family", bp);
-    if (!body_family(r.family)) throw ReadError{bp + ".family", "must be boom, hook_block or ballast_arm"};
+    if (!body_family(r.family)) throw FieldError{bp + ".family", "must be boom, hook_block or ballast_arm"};
     r.obstacle = text(body_images[i], "obstacle", bp);
     r.grown = box(at(body_images[i], "grown", bp), bp + ".grown");
     r.outline = outline(body_images[i], "outline", bp);
@@ -409,8 +295,6 @@ Artifact from_json(const json& j) {
     r.max_excess = number(body_images[i], "max_excess", bp);
     a.body_images_list.push_back(std::move(r));
   }
-  const json& scenarios = array(j, "scenarios", "");
-  for (std::size_t i = 0; i < scenarios.size(); ++i) a.scenarios.push_back(scenario(scenarios[i], "scenarios[" + std::to_string(i) + "]"));
   return a;
 }
 
@@ -450,8 +334,14 @@ bool check_signature(const json& signature, const std::string& payload, const Pu
 
 }  // namespace
 
-std::string serialize_artifact(const Artifact& artifact, const SecretKey* signing_key) {
+std::string serialize_artifact(const Artifact& artifact, const nlohmann::json& other_sections, const SecretKey* signing_key) {
   json j = to_json(artifact);
+  // Sections the runtime does not read join the payload (an object section the runtime writes too,
+  // "simulation", gains their keys), under the same hash and signature.
+  for (const auto& [key, value] : other_sections.items()) {
+    if (j.contains(key) && j[key].is_object() && value.is_object()) j[key].update(value);
+    else j[key] = value;
+  }
   // The payload: the compact dump of every key but payload_hash and signature. The integrity
   // hash covers it, so a corrupted number is caught, not just bad JSON; the signature covers the
   // same bytes, so an edit needs the secret key, not ten lines of code.
@@ -515,14 +405,15 @@ bool parse_artifact(const std::string& text_in, const std::string& path, Artifac
       return false;
     }
     if (!check_signature(signature, payload, trusted_key, path, error)) return false;
-    Artifact parsed = from_json(j);
+    double governor_period = 0.0;
+    Artifact parsed = from_json(j, governor_period);
     parsed.schema_version = version;
-    if (const auto problem = validate_artifact(parsed)) {
+    if (const auto problem = validate_artifact(parsed, governor_period)) {
       error = path + ": " + problem->field + ": " + problem->problem;
       return false;
     }
     out = std::move(parsed);  // `out` is left as it was on any refusal
-  } catch (const ReadError& e) {
+  } catch (const FieldError& e) {
     error = path + ": " + e.field + ": " + e.problem;
     return false;
   } catch (const std::exception& e) {

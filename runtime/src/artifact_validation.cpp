@@ -16,7 +16,7 @@
 namespace boomgov {
 namespace {
 
-[[noreturn]] void refuse(const std::string& field, const std::string& problem) { throw FieldProblem{field, problem}; }
+[[noreturn]] void refuse(const std::string& field, const std::string& problem) { throw FieldError{field, problem}; }
 
 std::string number_text(double v) {
   char out[32];
@@ -66,28 +66,25 @@ void check_limits(const SafetyLimits& l) {
   }
 }
 
-void check_timing(const ErgParameters& e, const SimulationSettings& s) {
+void check_timing(const ErgParameters& e, const LoopTiming& s, double governor_period) {
   positive(e.k, "erg.k");
   positive(e.eta, "erg.eta");
   positive(e.delta, "erg.delta");
   if (!(e.zeta > e.delta)) refuse("erg.zeta", "must exceed erg.delta (" + number_text(e.delta) + "), got " + number_text(e.zeta));
-  positive(e.governor_period, "erg.governor_period");
+  positive(governor_period, "erg.governor_period");
   positive(e.stall_time, "erg.stall_time");
   positive(e.stall_tolerance, "erg.stall_tolerance");
   if (!(s.plant_step >= ranges::kPlantStepMin && s.plant_step <= ranges::kPlantStepMax))
     refuse("simulation.plant_step", "must lie in [" + number_text(ranges::kPlantStepMin) + ", " + number_text(ranges::kPlantStepMax) +
                                         "] s, got " + number_text(s.plant_step));
   const std::initializer_list<std::pair<int, const char*>> periods{
-      {s.control_every, "control_every"}, {s.governor_every, "governor_every"}, {s.record_every, "record_every"}};
+      {s.control_every, "control_every"}, {s.governor_every, "governor_every"}};
   for (const auto& [every, name] : periods)
     if (every < 1 || every > ranges::kMaxStepsPerPeriod)
       refuse(std::string("simulation.") + name, "must be between 1 and " + number_text(ranges::kMaxStepsPerPeriod) + " plant steps");
   if (s.governor_every % s.control_every != 0) refuse("simulation.governor_every", "must be a whole multiple of control_every");
-  if (!same(e.governor_period, s.governor_every * s.plant_step))
-    refuse("erg.governor_period", "must equal simulation.governor_every x plant_step (" + number_text(s.governor_every * s.plant_step) + " s)");
-  positive(s.reach_tolerance, "simulation.reach_tolerance");
-  positive(s.settle_swing, "simulation.settle_swing");
-  nonnegative(s.settle_hold, "simulation.settle_hold");
+  if (!same(governor_period, s.governor_period()))
+    refuse("erg.governor_period", "must equal simulation.governor_every x plant_step (" + number_text(s.governor_period()) + " s)");
 }
 
 void check_controller(const Artifact& a) {
@@ -188,15 +185,6 @@ void check_standard_constraints(const Artifact& a) {
     if (e.count == 0 && (std::string(e.kind) != "ground" || ground_needed))
       refuse("constraints", std::string("the '") + e.kind + "' constraint is missing");
   if (!(yaw_min < yaw_max)) refuse("constraints", "yaw_min must lie below yaw_max");
-  for (std::size_t s = 0; s < a.scenarios.size(); ++s) {
-    const Scenario& sc = a.scenarios[s];
-    const std::string field = indexed("scenarios", s);
-    std::vector<std::pair<std::string, Vector2>> points{{".initial_state", sc.initial_state.segment<2>(2)}};
-    for (std::size_t r = 0; r < sc.references.size(); ++r) points.push_back({indexed(".references", r) + ".target", sc.references[r].target});
-    for (const auto& [where, p] : points)
-      if (!within(p(0), l.theta3_min, l.theta3_max) || !within(p(1), yaw_min, yaw_max))
-        refuse(field + where, "lies outside the pitch or yaw limits");
-  }
 }
 
 // Polygons (tangent embedding, docs/compiler.md): counter-clockwise and convex, n vertices and n
@@ -272,39 +260,20 @@ std::set<std::string> check_obstacles(const Artifact& a) {
   return kept;
 }
 
-void check_scenarios(const std::vector<Scenario>& scenarios) {
-  std::set<std::string> names;
-  for (std::size_t s = 0; s < scenarios.size(); ++s) {
-    const Scenario& sc = scenarios[s];
-    const std::string field = indexed("scenarios", s);
-    if (sc.name.empty() || !names.insert(sc.name).second) refuse(field + ".name", "must be a non-empty, unique name");
-    positive(sc.duration, field + ".duration");
-    if (sc.references.empty() || sc.references.front().trigger != ReferenceTrigger::at_time)
-      refuse(field + ".references", "must be a non-empty list whose first reference has a time");
-    double last = 0.0;
-    for (std::size_t r = 0; r < sc.references.size(); ++r) {
-      const ReferenceCommand& ref = sc.references[r];
-      if (ref.trigger != ReferenceTrigger::at_time) continue;
-      if (ref.time < last || ref.time > sc.duration) refuse(field + indexed(".references", r) + ".at", "times must not decrease and lie within the duration");
-      last = ref.time;
-    }
-  }
-}
 
 }  // namespace
 
-std::optional<FieldProblem> validate_artifact(const Artifact& a) {
+std::optional<FieldError> validate_artifact(const Artifact& a, double governor_period) {
   try {
     check_crane(a.crane);
     check_limits(a.limits);
-    check_timing(a.erg, a.simulation);
+    check_timing(a.erg, a.timing, governor_period);
     check_controller(a);
-    check_scenarios(a.scenarios);
     check_standard_constraints(a);
     const std::set<std::string> kept = check_obstacles(a);
     check_polygons(a, kept);  // the shape first: an edge's P is normalised to its (checked) beta
     for (std::size_t i = 0; i < a.edges.size(); ++i) check_lyapunov(a.edges[i], a.limits, indexed("edges", i));
-  } catch (const FieldProblem& problem) {
+  } catch (const FieldError& problem) {
     return problem;
   }
   return std::nullopt;

@@ -9,14 +9,12 @@
 #include <string>
 
 #include "boomgov/runtime/artifact.hpp"
+#include "boomgov/runtime/artifact_fields.hpp"
 
 namespace boomgov {
 
-struct FieldProblem {
-  std::string field, problem;
-};
-
-// The first field that no compiler run could have written, or nothing.
-std::optional<FieldProblem> validate_artifact(const Artifact& artifact);
+// The first field that no compiler run could have written, or nothing. `governor_period` is the
+// file's erg.governor_period, which must agree with the timing.
+std::optional<FieldError> validate_artifact(const Artifact& artifact, double governor_period);
 
 }  // namespace boomgov

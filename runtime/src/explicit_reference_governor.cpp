@@ -3,18 +3,23 @@
 #include <algorithm>
 #include <cmath>
 
+#include "boomgov/runtime/integrator.hpp"
+
 namespace boomgov {
 
-ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact, const Controller& controller,
-                                                     const CraneModel& prediction_model)
+ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact)
+    : ExplicitReferenceGovernor(artifact, artifact.design_model()) {}
+
+ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact, const CraneModel& prediction_model)
     : constraints_(artifact),
       certified_pitch_(artifact.certified_pitch),
-      controller_(controller),
+      controller_(artifact.controller()),
       prediction_model_(prediction_model),
       erg_(artifact.erg),
-      plant_step_(artifact.simulation.plant_step),
-      prediction_steps_(artifact.simulation.governor_every),
-      control_every_(artifact.simulation.control_every) {
+      plant_step_(artifact.timing.plant_step),
+      governor_period_(artifact.timing.governor_period()),
+      prediction_steps_(artifact.timing.governor_every),
+      control_every_(artifact.timing.control_every) {
   for (const LinearConstraint& c : artifact.constraints) names_.push_back(c.kind + " (" + c.name + ")");
   for (std::size_t j = 0; j < artifact.polygons.size(); ++j) {
     std::string label = "polygon " + std::to_string(j) + " of";
@@ -143,7 +148,7 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
   } else if (remaining > 0.0) {
     // Euler step of vdot = Delta rho (eq 21; eq 29 with k only inside Delta), clamped so that v
     // never overshoots r: with eta = 1e-3 and Ts = 0.01 s a plain step would oscillate around r.
-    Vector2 increment = erg_.governor_period * std::max(margin, 0.0) * field;
+    Vector2 increment = governor_period_ * std::max(margin, 0.0) * field;
     if (increment.norm() > remaining) increment *= remaining / increment.norm();
     const Vector2 candidate = across_gap(x, applied_, applied_ + increment);
     // Waiting at a gap's edge for the crane to settle is a hold, not a stall: it ends by itself.
@@ -153,7 +158,7 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
     if (waiting_at_gap && (applied_ - before).norm() <= erg_.stall_tolerance) status = GovernorStatus::holding;
   }
   if (!waiting_at_gap && remaining > erg_.stall_tolerance && (applied_ - before).norm() <= erg_.stall_tolerance)
-    still_time_ += erg_.governor_period;
+    still_time_ += governor_period_;
   else
     still_time_ = 0.0;
   if (still_time_ >= erg_.stall_time) status = GovernorStatus::stalled;

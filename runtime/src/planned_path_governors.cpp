@@ -51,9 +51,8 @@ GovernorOutput PathTracker::step(const Vector8& x, const Vector2& requested) noe
   return {applied_, GovernorStatus::ok, 0.0, -1};
 }
 
-AssistedGovernor::AssistedGovernor(const Artifact& artifact, const Controller& controller,
-                                   const CraneModel& prediction_model, std::vector<PlannedLeg> legs, double lookahead)
-    : erg_(artifact, controller, prediction_model), legs_(std::move(legs)), lookahead_(lookahead) {}
+AssistedGovernor::AssistedGovernor(const Artifact& artifact, std::vector<PlannedLeg> legs, double lookahead)
+    : erg_(artifact), legs_(std::move(legs)), lookahead_(lookahead) {}
 
 GovernorOutput AssistedGovernor::reset(const Vector8& x0, const Vector2& v0) noexcept {
   leg_ = -1;

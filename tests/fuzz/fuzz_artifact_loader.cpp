@@ -1,4 +1,5 @@
-// libFuzzer target: parse_artifact never throws; what it accepts serialises and parses again and
+// libFuzzer target: parse_compiled_site (the runtime's parse_artifact, then the simulator's
+// sections) never throws; what it accepts serialises and parses again and
 // is semantically valid by a check written independently of the loader's validator (P by its
 // eigenvalues, polygons by where their vertices lie, not by the validator's turn test).
 // Raw bytes almost never carry a matching payload_hash, so a JSON object is also re-sealed with
@@ -16,6 +17,7 @@
 #include "boomgov/runtime/artifact.hpp"
 #include "boomgov/runtime/content_hash.hpp"
 #include "boomgov/runtime/parameter_ranges.hpp"
+#include "boomgov/simulation/compiled_site.hpp"
 
 namespace {
 
@@ -29,7 +31,7 @@ void require(bool ok) {
 void require_semantically_valid(const Artifact& a) {
   const SafetyLimits& l = a.limits;
   require(a.erg.k > 0 && a.erg.eta > 0 && a.erg.delta > 0 && a.erg.zeta > a.erg.delta);
-  require(a.simulation.plant_step >= ranges::kPlantStepMin && a.simulation.plant_step <= ranges::kPlantStepMax);
+  require(a.timing.plant_step >= ranges::kPlantStepMin && a.timing.plant_step <= ranges::kPlantStepMax);
   require(l.swing_limit > 0 && l.swing_limit < ranges::kSwingMax);
   require(l.theta3_min > 0 && l.theta3_max < ranges::kPitchMax && l.theta3_min < l.theta3_max);
   require(a.crane.boom_length > 0 && a.crane.rope_length > 0 && a.crane.payload_mass > 0 && a.crane.gravity > 0);
@@ -69,15 +71,15 @@ void require_semantically_valid(const Artifact& a) {
 }
 
 void parse_and_round_trip(const std::string& text) {
-  Artifact artifact;
+  CompiledSite site;
   std::string error;
-  if (!parse_artifact(text, "fuzz.json", artifact, error)) {
+  if (!parse_compiled_site(text, "fuzz.json", site, error)) {
     require(!error.empty());  // a refusal always says why
     return;
   }
-  require_semantically_valid(artifact);
-  Artifact again;
-  require(parse_artifact(serialize_artifact(artifact), "again.json", again, error));
+  require_semantically_valid(site.artifact);
+  CompiledSite again;
+  require(parse_compiled_site(serialize_compiled_site(site), "again.json", again, error));
 }
 
 }  // namespace

@@ -15,8 +15,8 @@ namespace {
 void BM_CompilePaperSite(benchmark::State& state) {
   const Site site = load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
   CompileReport report;
-  for (auto _ : state) benchmark::DoNotOptimize(compile_site(site, report).edges.size());
-  state.counters["pieces"] = static_cast<double>(compile_site(site, report).polygons.size());
+  for (auto _ : state) benchmark::DoNotOptimize(compile_site(site, report).artifact.edges.size());
+  state.counters["pieces"] = static_cast<double>(compile_site(site, report).artifact.polygons.size());
   state.counters["embedding_ms"] = report.seconds_embedding * 1e3;
   state.counters["lyapunov_ms"] = report.seconds_lyapunov * 1e3;
   state.counters["certify_ms"] = report.seconds_certify * 1e3;
@@ -35,8 +35,8 @@ void BM_CompilePaperSiteLoadImagesOnly(benchmark::State& state) {
   Site site = load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
   site.compiler.body_images = false;
   CompileReport report;
-  for (auto _ : state) benchmark::DoNotOptimize(compile_site(site, report).edges.size());
-  state.counters["pieces"] = static_cast<double>(compile_site(site, report).polygons.size());
+  for (auto _ : state) benchmark::DoNotOptimize(compile_site(site, report).artifact.edges.size());
+  state.counters["pieces"] = static_cast<double>(compile_site(site, report).artifact.polygons.size());
   state.counters["embedding_ms"] = report.seconds_embedding * 1e3;
 }
 BENCHMARK(BM_CompilePaperSiteLoadImagesOnly)->Unit(benchmark::kMillisecond);
@@ -68,7 +68,7 @@ void BM_CompileGeneratedSite(benchmark::State& state) {
   std::size_t pieces = 0;
   std::size_t bodies = 0;
   for (auto _ : state) {
-    const Artifact a = compile_site(site, report);
+    const Artifact a = compile_site(site, report).artifact;
     pieces = a.polygons.size();
     bodies = body_pieces(a);
   }
@@ -84,7 +84,7 @@ void BM_CompileGeneratedSiteLoadImagesOnly(benchmark::State& state) {
   site.compiler.body_images = false;
   CompileReport report;
   std::size_t pieces = 0;
-  for (auto _ : state) pieces = compile_site(site, report).polygons.size();
+  for (auto _ : state) pieces = compile_site(site, report).artifact.polygons.size();
   state.counters["pieces"] = static_cast<double>(pieces);
   state.counters["embedding_ms"] = report.seconds_embedding * 1e3;
 }

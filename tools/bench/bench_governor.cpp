@@ -12,12 +12,13 @@ namespace boomgov {
 namespace {
 
 using bench::paper_artifact;
+using bench::paper_site;
 using bench::paper_samples;
 using bench::Sample;
 
 void BM_SafetyMarginAndNavigationField(benchmark::State& state) {
   const Artifact& a = paper_artifact();
-  ExplicitReferenceGovernor erg(a, a.controller(), CraneModel{a.crane, a.design_kinematics});
+  ExplicitReferenceGovernor erg(a);
   const std::vector<Sample>& samples = paper_samples();
   std::size_t i = 0;
   for (auto _ : state) {
@@ -32,7 +33,7 @@ BENCHMARK(BM_SafetyMarginAndNavigationField);
 
 void BM_GovernorStepWithPrediction(benchmark::State& state) {
   const Artifact& a = paper_artifact();
-  ExplicitReferenceGovernor erg(a, a.controller(), CraneModel{a.crane, a.design_kinematics});
+  ExplicitReferenceGovernor erg(a);
   const std::vector<Sample>& samples = paper_samples();
   std::size_t i = 0;
   for (auto _ : state) {
@@ -49,7 +50,7 @@ BENCHMARK(BM_GovernorStepWithPrediction);
 // the C++ side of tools/bench/bench_python.py, which times the same pair through Python.
 void BM_GovernorResetAndStep(benchmark::State& state) {
   const Artifact& a = paper_artifact();
-  ExplicitReferenceGovernor erg(a, a.controller(), CraneModel{a.crane, a.design_kinematics});
+  ExplicitReferenceGovernor erg(a);
   const std::vector<Sample>& samples = paper_samples();
   std::size_t i = 0;
   for (auto _ : state) {
@@ -63,10 +64,10 @@ BENCHMARK(BM_GovernorResetAndStep);
 void BM_PaperScenarioGoverned(benchmark::State& state) {
   const Artifact& a = paper_artifact();
   const Controller controller = a.controller();
-  const Scenario& scenario = *a.find_scenario("paper");
+  const Scenario& scenario = *paper_site().find_scenario("paper");
   for (auto _ : state) {
-    ExplicitReferenceGovernor erg(a, controller, CraneModel{a.crane, a.design_kinematics});
-    const SimulationResult r = simulate(CraneModel{a.crane, PlantModel::exact}, controller, scenario, a.limits, a.simulation, &erg);
+    ExplicitReferenceGovernor erg(a);
+    const SimulationResult r = simulate(CraneModel{a.crane, PlantModel::exact}, controller, scenario, a.limits, paper_site().simulation, &erg);
     benchmark::DoNotOptimize(r.peak_theta1);
   }
 }
@@ -100,7 +101,7 @@ void BM_MarginEveryPolygon(benchmark::State& state) {
   CompileReport report;
   Artifact a;
   try {
-    a = compile_site(site, report);
+    a = compile_site(site, report).artifact;
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
     return;

@@ -10,13 +10,14 @@ namespace boomgov {
 namespace {
 
 using bench::paper_artifact;
+using bench::paper_site;
 using bench::Sample;
-const Scenario& paper_scenario() { return *paper_artifact().find_scenario("paper"); }
+const Scenario& paper_scenario() { return *paper_site().find_scenario("paper"); }
 const std::vector<Sample>& governed_samples() { return bench::paper_samples(); }
 
 void BM_Online_ErgStep(benchmark::State& state) {
   const Artifact& a = paper_artifact();
-  ExplicitReferenceGovernor erg(a, a.controller(), CraneModel{a.crane, a.design_kinematics});
+  ExplicitReferenceGovernor erg(a);
   std::size_t i = 0;
   for (auto _ : state) {
     const Sample& s = governed_samples()[i++ % governed_samples().size()];
@@ -38,7 +39,7 @@ void BM_Online_AssistedErgStep(benchmark::State& state) {
   const Artifact& a = paper_artifact();
   const planner::AssistOptions assist = planner::default_assist(a);
   const planner::ScenarioPlan plan = planner::plan_scenario(a, paper_scenario(), assist.plan);
-  AssistedGovernor governor(a, a.controller(), CraneModel{a.crane, a.design_kinematics}, planner::planned_legs(plan), assist.lookahead);
+  AssistedGovernor governor(a, planner::planned_legs(plan), assist.lookahead);
   std::size_t i = 0;
   for (auto _ : state) {
     const Sample& s = governed_samples()[i++ % governed_samples().size()];
@@ -54,7 +55,7 @@ void BM_Online_PathTrackerStep(benchmark::State& state) {
   const Artifact& a = paper_artifact();
   std::vector<PlannedLeg> legs = planner::planned_legs(plan_of(planner::PlannerKind::rrtstar));
   for (PlannedLeg& l : legs) l.timing = {TimingLaw::Profile::trapezoidal, 0.5, 0.05};
-  PathTracker tracker(legs, a.simulation.plant_step * a.simulation.governor_every);
+  PathTracker tracker(legs, a.timing.governor_period());
   const Vector2 goal = legs.front().target;
   std::size_t i = 0;
   for (auto _ : state) {
@@ -82,7 +83,7 @@ void BM_Offline_TimingSearch(benchmark::State& state) {
   const Artifact& a = paper_artifact();
   const planner::ScenarioPlan plan = plan_of(planner::PlannerKind::rrtstar);
   for (auto _ : state) {
-    const planner::ExecutedPlan e = planner::execute_fastest(a, a.controller(), CraneModel{a.crane, PlantModel::exact}, paper_scenario(),
+    const planner::ExecutedPlan e = planner::execute_fastest(paper_site(), a.controller(), CraneModel{a.crane, PlantModel::exact}, paper_scenario(),
                                                              plan, planner::ExecutionSearch{});
     benchmark::DoNotOptimize(e.timing.speed);
     state.counters["simulations"] = e.simulations;

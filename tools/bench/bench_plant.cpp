@@ -5,7 +5,8 @@
 
 #include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/compiler/site_setup.hpp"
-#include "boomgov/runtime/simulator.hpp"
+#include "boomgov/runtime/integrator.hpp"
+#include "boomgov/simulation/simulator.hpp"
 
 namespace boomgov {
 namespace {

@@ -24,7 +24,7 @@ void BM_CompileScannedPaperSite(benchmark::State& state) {
   for (auto _ : state) {
     const Site site = load_site(kSites + "mason_wall_scan.yaml");
     boxes = site.obstacles.size();
-    pieces = compile_site(site, report).polygons.size();
+    pieces = compile_site(site, report).artifact.polygons.size();
   }
   state.counters["boxes"] = static_cast<double>(boxes);
   state.counters["pieces"] = static_cast<double>(pieces);
@@ -35,12 +35,13 @@ BENCHMARK(BM_CompileScannedPaperSite)->Unit(benchmark::kMillisecond);
 const std::string& paper_csv_1khz() {
   static const std::string csv = [] {
     CompileReport report;
-    const Artifact a = compile_site(load_site(kSites + "mason_wall.yaml"), report);
+    const CompiledSite site = compile_site(load_site(kSites + "mason_wall.yaml"), report);
+    const Artifact& a = site.artifact;
     const Controller controller = a.controller();
-    ExplicitReferenceGovernor erg(a, controller, CraneModel{a.crane, a.design_kinematics});
-    SimulationSettings settings = a.simulation;
+    ExplicitReferenceGovernor erg(a);
+    SimulationSettings settings = site.simulation;
     settings.record_every = 1;
-    return report::trajectory_csv(simulate(CraneModel{a.crane, PlantModel::exact}, controller, *a.find_scenario("paper"),
+    return report::trajectory_csv(simulate(CraneModel{a.crane, PlantModel::exact}, controller, *site.find_scenario("paper"),
                                            a.limits, settings, &erg));
   }();
   return csv;

@@ -12,13 +12,14 @@
 
 namespace boomgov::bench {
 
-inline const Artifact& paper_artifact() {
-  static const Artifact artifact = [] {
+inline const CompiledSite& paper_site() {
+  static const CompiledSite site = [] {
     CompileReport report;
     return compile_site(load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml"), report);
   }();
-  return artifact;
+  return site;
 }
+inline const Artifact& paper_artifact() { return paper_site().artifact; }
 
 struct Sample {
   Vector8 x;
@@ -29,9 +30,9 @@ inline const std::vector<Sample>& paper_samples() {
   static const std::vector<Sample> samples = [] {
     const Artifact& a = paper_artifact();
     const Controller controller = a.controller();
-    ExplicitReferenceGovernor erg(a, controller, CraneModel{a.crane, a.design_kinematics});
-    const SimulationResult r = simulate(CraneModel{a.crane, PlantModel::exact}, controller, *a.find_scenario("paper"),
-                                        a.limits, a.simulation, &erg);
+    ExplicitReferenceGovernor erg(a);
+    const SimulationResult r = simulate(CraneModel{a.crane, PlantModel::exact}, controller, *paper_site().find_scenario("paper"),
+                                        a.limits, paper_site().simulation, &erg);
     std::vector<Sample> out;
     for (const TrajectorySample& s : r.samples) out.push_back({s.x, s.applied, s.requested});
     return out;

@@ -19,7 +19,7 @@ bool same_file(const std::string& a, const std::string& b) {
 
 // Stale: the site the artifact names (or the one given) no longer has the compiled content.
 void check_against_site(const std::string& input, const InputOptions& options, LoadedInput& loaded) {
-  const Artifact& artifact = loaded.artifact;
+  const Artifact& artifact = loaded.site.artifact;
   const std::string site_path = options.site.empty() ? artifact.site_path : options.site;
   // The one bounded, non-blocking reader: a site.path edited to a FIFO or /dev/zero is refused
   // at once instead of waited on or read without end.
@@ -63,29 +63,29 @@ LoadedInput load_input(const std::string& input, const InputOptions& options) {
   if (is_site_file(input)) {
     if (!options.trusted_key.empty())
       throw InputError(input + ": --trusted-key: a site file carries no signature: compile and sign it, then run the artifact");
-    loaded.artifact = compile_site(load_site(input), loaded.report);
+    loaded.site = compile_site(load_site(input), loaded.report);
     loaded.compiled = true;
     return loaded;
   }
   std::string error;
   PublicKey trusted{};
   if (!options.trusted_key.empty() && !read_public_key(options.trusted_key, trusted, error)) throw InputError(error);
-  if (!load_artifact(input, loaded.artifact, error, options.trusted_key.empty() ? nullptr : &trusted)) throw InputError(error);
+  if (!load_compiled_site(input, loaded.site, error, options.trusted_key.empty() ? nullptr : &trusted)) throw InputError(error);
   check_against_site(input, options, loaded);
   return loaded;
 }
 
-const Scenario& find_scenario(const Artifact& artifact, const std::string& name, const std::string& input) {
-  const Scenario* scenario = artifact.find_scenario(name);
+const Scenario& find_scenario(const CompiledSite& site, const std::string& name, const std::string& input) {
+  const Scenario* scenario = site.find_scenario(name);
   if (scenario != nullptr) {
     // Its size before anything is allocated (an artifact's plant_step is not bounded on load).
-    if (const std::string too_big = simulation_size_problem(artifact.simulation, scenario->duration); !too_big.empty())
-      throw InputError(input + ": simulation.plant_step: " + std::to_string(artifact.simulation.plant_step) + " s over scenario '" +
+    if (const std::string too_big = simulation_size_problem(site.simulation, scenario->duration); !too_big.empty())
+      throw InputError(input + ": simulation.plant_step: " + std::to_string(site.simulation.timing.plant_step) + " s over scenario '" +
                        name + "' (" + std::to_string(scenario->duration) + " s) " + too_big);
     return *scenario;
   }
   std::string names;
-  for (const Scenario& s : artifact.scenarios) names += (names.empty() ? "" : ", ") + s.name;
+  for (const Scenario& s : site.scenarios) names += (names.empty() ? "" : ", ") + s.name;
   throw InputError(input + ": scenarios: no scenario named '" + name + "' (have: " + names + ")");
 }
 

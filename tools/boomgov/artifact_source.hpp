@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "boomgov/compiler/compile_site.hpp"
-#include "boomgov/runtime/artifact.hpp"
+#include "boomgov/simulation/compiled_site.hpp"
 
 namespace boomgov::cli {
 
@@ -21,7 +21,7 @@ struct InputOptions {
 void add_input_options(CLI::App& command, InputOptions& options);
 
 struct LoadedInput {
-  Artifact artifact;
+  CompiledSite site;                  // the artifact and the simulator's settings and scenarios
   CompileReport report;               // when compiled here
   bool compiled = false;
   std::vector<std::string> warnings;  // what was not checked (for the run table and summary.json)
@@ -30,6 +30,6 @@ struct LoadedInput {
 LoadedInput load_input(const std::string& input, const InputOptions& options);
 bool is_site_file(const std::string& path);
 // The scenario of that name, or an InputError that lists the ones there are.
-const Scenario& find_scenario(const Artifact& artifact, const std::string& name, const std::string& input);
+const Scenario& find_scenario(const CompiledSite& site, const std::string& name, const std::string& input);
 
 }  // namespace boomgov::cli

@@ -33,10 +33,10 @@ struct CompareOptions {
 void compare(const CompareOptions& options) {
   check_outputs({options.input, options.source.site}, {}, {{"-o", options.output}});
   const LoadedInput loaded = load_input(options.input, options.source);
-  const Artifact& artifact = loaded.artifact;
+  const Artifact& artifact = loaded.site.artifact;
   for (const std::string& w : loaded.report.warnings) std::cerr << "boomgov: warning: " << w << "\n";
   for (const std::string& w : loaded.warnings) std::cerr << "boomgov: warning: " << w << "\n";
-  const Scenario& scenario = find_scenario(artifact, options.scenario, options.input);
+  const Scenario& scenario = find_scenario(loaded.site, options.scenario, options.input);
   planner::ComparisonSettings settings;
   settings.planners.clear();
   for (const std::string& name : options.planners) {
@@ -54,7 +54,7 @@ void compare(const CompareOptions& options) {
   const std::size_t total = 1 + (settings.assisted ? 1 : 0) + settings.planners.size() * static_cast<std::size_t>(settings.seeds);
   std::size_t done = 0;
   const planner::Comparison comparison =
-      planner::run_comparison(artifact, scenario, compile_seconds, settings, [&](const std::string& what) {
+      planner::run_comparison(loaded.site, scenario, compile_seconds, settings, [&](const std::string& what) {
         std::fprintf(stderr, "\r  [%zu/%zu] %-24s", ++done, total, what.c_str());
       });
   std::fprintf(stderr, "\r%60s\r", "");

@@ -7,7 +7,7 @@
 #include "boomgov/compiler/compile_site.hpp"
 #include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/report/embedding_view.hpp"
-#include "boomgov/runtime/artifact.hpp"
+#include "boomgov/simulation/compiled_site.hpp"
 #include "commands.hpp"
 #include "output_directory.hpp"
 
@@ -79,15 +79,15 @@ void compile(const CompileOptions& options) {
   check_outputs({options.site, site.scan ? site.scan->resolved_path : ""}, outputs);
   CompileReport report;
   const bool show_progress = !options.quiet && site.obstacles.size() >= 20;
-  const Artifact artifact = compile_site(site, report, [&](const std::string& stage, std::size_t done, std::size_t total) {
+  const CompiledSite compiled = compile_site(site, report, [&](const std::string& stage, std::size_t done, std::size_t total) {
     if (show_progress) std::fprintf(stderr, "\r  %s %zu/%zu", stage.c_str(), done, total);
   });
   if (show_progress) std::fprintf(stderr, "\n");
   for (const std::string& w : report.warnings) std::cerr << "boomgov: warning: " << w << "\n";
-  std::vector<std::pair<std::string, std::string>> files{{options.output, serialize_artifact(artifact, options.sign.empty() ? nullptr : &key)}};
-  if (!options.svg.empty()) files.push_back({options.svg, report::render_embedding_svg(report::embedding_view(artifact))});
+  std::vector<std::pair<std::string, std::string>> files{{options.output, serialize_compiled_site(compiled, options.sign.empty() ? nullptr : &key)}};
+  if (!options.svg.empty()) files.push_back({options.svg, report::render_embedding_svg(report::embedding_view(compiled.artifact, compiled.scenarios))});
   write_files(files);
-  if (!options.quiet) print_report(artifact, report);
+  if (!options.quiet) print_report(compiled.artifact, report);
   std::cout << "  wrote " << options.output << (options.sign.empty() ? "" : " (signed, ed25519)")
             << (options.svg.empty() ? "" : " and " + options.svg) << "\n";
 }

@@ -19,7 +19,7 @@
 #include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/compiler/site_setup.hpp"
 #include "boomgov/report/plot.hpp"
-#include "boomgov/runtime/lqr.hpp"
+#include "boomgov/compiler/lqr.hpp"
 #include "commands.hpp"
 #include "output_directory.hpp"
 

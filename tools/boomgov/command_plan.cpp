@@ -35,9 +35,9 @@ struct PlanOptions {
 void plan(const PlanOptions& options) {
   check_outputs({options.input, options.source.site}, {}, {{"-o", options.output}});
   const LoadedInput loaded = load_input(options.input, options.source);
-  const Artifact& artifact = loaded.artifact;
+  const Artifact& artifact = loaded.site.artifact;
   for (const std::string& w : loaded.report.warnings) std::cerr << "boomgov: warning: " << w << "\n";
-  const Scenario& scenario = find_scenario(artifact, options.scenario, options.input);
+  const Scenario& scenario = find_scenario(loaded.site, options.scenario, options.input);
   planner::PlanRequest request;
   if (!planner::parse_planner(options.planner, request.planner))
     throw InputError("--planner: unknown planner '" + options.planner + "'");
@@ -59,7 +59,7 @@ void plan(const PlanOptions& options) {
     throw std::runtime_error(options.input + ": no plan found: " + plan.error + " (try more --iterations or another --planner)");
   }
   const PlantModel plant_kinematics = options.plant == "paper" ? PlantModel::paper : PlantModel::exact;
-  const planner::ExecutedPlan executed = planner::execute_fastest(artifact, artifact.controller(), CraneModel{artifact.crane, plant_kinematics},
+  const planner::ExecutedPlan executed = planner::execute_fastest(loaded.site, artifact.controller(), CraneModel{artifact.crane, plant_kinematics},
                                                                   scenario, plan, planner::ExecutionSearch{});
   std::cout << planner::plan_summary(plan, &executed);
   if (!executed.safe)

@@ -32,9 +32,9 @@ struct RunOptions {
 void run(const RunOptions& options) {
   check_outputs({options.input, options.source.site}, {}, {{"-o", options.output}});
   const LoadedInput loaded = load_input(options.input, options.source);
-  const Artifact& artifact = loaded.artifact;
+  const Artifact& artifact = loaded.site.artifact;
   for (const std::string& w : loaded.report.warnings) std::cerr << "boomgov: warning: " << w << "\n";
-  const Scenario* scenario = &find_scenario(artifact, options.scenario, options.input);
+  const Scenario* scenario = &find_scenario(loaded.site, options.scenario, options.input);
   Controller controller = artifact.controller();
   // The gain is the compiler's choice: a schedule made here would run a loop whose certified
   // pitch range and sampled stability nobody checked (issue 11's red team: a fixed-K artifact at
@@ -44,11 +44,10 @@ void run(const RunOptions& options) {
                      "(controller.gain_schedule, the default wherever the fixed K does not certify the pitch range)");
   const PlantModel plant_kinematics = options.plant == "paper" ? PlantModel::paper : PlantModel::exact;
   const CraneModel plant{artifact.crane, plant_kinematics};
-  const CraneModel prediction{artifact.crane, artifact.design_kinematics};
   std::optional<ExplicitReferenceGovernor> erg;
   std::optional<AssistedGovernor> assisted;
   std::vector<report::JointSpacePath> paths;
-  if (options.governor == "erg") erg.emplace(artifact, controller, prediction);
+  if (options.governor == "erg") erg.emplace(artifact);
   if (options.governor == "assisted") {
     // The path is planned once, before the run (offline), with the assist defaults.
     planner::AssistOptions assist = planner::default_assist(artifact);
@@ -58,12 +57,12 @@ void run(const RunOptions& options) {
     std::cout << "assist path (" << planner::ompl_planner_name(assist.plan.planner) << ", seed " << assist.plan.seed << "):\n"
               << planner::plan_summary(plan, nullptr);
     if (!plan.solved) throw std::runtime_error(options.input + ": no assist path found: " + plan.error);
-    assisted.emplace(artifact, controller, prediction, planner::planned_legs(plan), assist.lookahead);
+    assisted.emplace(artifact, planner::planned_legs(plan), assist.lookahead);
     for (std::size_t i = 0; i < plan.legs.size(); ++i)
       paths.push_back({"assist path, leg " + std::to_string(i + 1), plan.legs[i].waypoints, "#1f9e89", "2 3"});
   }
   ReferenceGovernor* governor = erg ? static_cast<ReferenceGovernor*>(&*erg) : assisted ? &*assisted : nullptr;
-  const SimulationResult result = simulate(plant, controller, *scenario, artifact.limits, artifact.simulation, governor);
+  const SimulationResult result = simulate(plant, controller, *scenario, artifact.limits, loaded.site.simulation, governor);
 
   // Nothing was run, so nothing is written (no report of a run that did not happen).
   if (result.infeasible_start)
@@ -71,7 +70,7 @@ void run(const RunOptions& options) {
   report::RunDescription description{artifact.site_name, scenario->name, options.governor, options.plant, artifact.limits,
                                      scenario->duration, "", loaded.warnings};
   if (options.gain_schedule) description.governor += " (gain scheduled)";
-  if (governor != nullptr) description.governor_period = artifact.erg.governor_period;
+  if (governor != nullptr) description.governor_period = artifact.timing.governor_period();
   if (erg) description.stalled_constraint = erg->describe(result.stalled_constraint);
   if (assisted) description.stalled_constraint = assisted->describe(result.stalled_constraint);
   const std::vector<std::string> figures{"joint_space.svg", "time_series.svg", "operational_space.svg"};

@@ -11,4 +11,4 @@ add_library(boomgov_planner STATIC
 add_library(boomgov::planner ALIAS boomgov_planner)
 target_include_directories(boomgov_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(boomgov_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-target_link_libraries(boomgov_planner PUBLIC boomgov::runtime boomgov::compiler boomgov::report PRIVATE boomgov::verify ${OMPL_LIBRARIES} boomgov_warnings)
+target_link_libraries(boomgov_planner PUBLIC boomgov::runtime boomgov::simulation boomgov::compiler boomgov::report PRIVATE boomgov::verify ${OMPL_LIBRARIES} boomgov_warnings)

@@ -16,7 +16,8 @@
 #include "boomgov/runtime/explicit_reference_governor.hpp"
 #include "boomgov/runtime/files.hpp"
 #include "boomgov/runtime/signature.hpp"
-#include "boomgov/runtime/simulator.hpp"
+#include "boomgov/simulation/compiled_site.hpp"
+#include "boomgov/simulation/simulator.hpp"
 
 namespace py = pybind11;
 
@@ -25,7 +26,7 @@ namespace {
 
 // A compiled site and what compiling it said.
 struct PyArtifact {
-  Artifact artifact;
+  CompiledSite site;
   std::vector<std::string> warnings;
 };
 
@@ -33,7 +34,7 @@ std::shared_ptr<PyArtifact> compile_file(const std::string& path) {
   auto out = std::make_shared<PyArtifact>();
   const Site site = load_site(path);  // InputError: FILE:LINE: FIELD: problem
   CompileReport report;
-  out->artifact = compile_site(site, report);
+  out->site = compile_site(site, report);
   out->warnings = report.warnings;
   return out;
 }
@@ -43,14 +44,14 @@ std::shared_ptr<PyArtifact> load_file(const std::string& path, const std::option
   std::string error;
   PublicKey key{};
   if (trusted_key && !read_public_key(*trusted_key, key, error)) throw InputError(error);
-  if (!load_artifact(path, out->artifact, error, trusted_key ? &key : nullptr)) throw InputError(error);
+  if (!load_compiled_site(path, out->site, error, trusted_key ? &key : nullptr)) throw InputError(error);
   return out;
 }
 
 // The project's one atomic writer (runtime/.../files.hpp), as `boomgov compile` writes.
 void save_file(const PyArtifact& a, const std::string& path) {
   std::string error;
-  if (!write_file_atomically(path, serialize_artifact(a.artifact), error)) throw InputError(error);
+  if (!write_file_atomically(path, serialize_compiled_site(a.site), error)) throw InputError(error);
 }
 
 // The governor with the artifact it was built from kept alive beside it.
@@ -58,8 +59,8 @@ class PyGovernor {
  public:
   explicit PyGovernor(std::shared_ptr<PyArtifact> a)
       : artifact_(std::move(a)),
-        controller_(artifact_->artifact.controller()),
-        erg_(artifact_->artifact, controller_, CraneModel{artifact_->artifact.crane, artifact_->artifact.design_kinematics}) {}
+        controller_(artifact_->site.artifact.controller()),
+        erg_(artifact_->site.artifact) {}
 
   py::tuple reset(const Vector8& x0, const Vector2& v0) { return result(erg_.reset(x0, v0)); }
   py::tuple step(const Vector8& x, const Vector2& r) { return result(erg_.step(x, r)); }
@@ -78,8 +79,8 @@ class PyGovernor {
 // boomgov run's simulation (tools/boomgov/command_run.cpp), as numpy arrays.
 py::dict simulate_scenario(const PyArtifact& a, const std::string& scenario_name, const std::string& governor,
                            const std::string& plant_kinematics) {
-  const Artifact& artifact = a.artifact;
-  const Scenario* scenario = artifact.find_scenario(scenario_name);
+  const Artifact& artifact = a.site.artifact;
+  const Scenario* scenario = a.site.find_scenario(scenario_name);
   if (!scenario) throw InputError("scenario '" + scenario_name + "': not in the artifact");
   if (governor != "erg" && governor != "none") throw InputError("governor '" + governor + "': expected 'erg' or 'none'");
   if (plant_kinematics != "exact" && plant_kinematics != "paper")
@@ -87,11 +88,11 @@ py::dict simulate_scenario(const PyArtifact& a, const std::string& scenario_name
   const Controller controller = artifact.controller();
   const CraneModel plant{artifact.crane, plant_kinematics == "paper" ? PlantModel::paper : PlantModel::exact};
   std::unique_ptr<ExplicitReferenceGovernor> erg;
-  if (governor == "erg") erg = std::make_unique<ExplicitReferenceGovernor>(artifact, controller, CraneModel{artifact.crane, artifact.design_kinematics});
+  if (governor == "erg") erg = std::make_unique<ExplicitReferenceGovernor>(artifact);
   SimulationResult r;
   {
     py::gil_scoped_release release;  // a 120 s scenario takes ~0.1 s
-    r = simulate(plant, controller, *scenario, artifact.limits, artifact.simulation, erg.get());
+    r = simulate(plant, controller, *scenario, artifact.limits, a.site.simulation, erg.get());
   }
   const auto n = static_cast<py::ssize_t>(r.samples.size());
   py::array_t<double> t(n), margin(n);
@@ -146,18 +147,18 @@ PYBIND11_MODULE(boomgov, m) {
   py::register_exception<InputError>(m, "Error", PyExc_ValueError);
 
   py::class_<PyArtifact, std::shared_ptr<PyArtifact>>(m, "Artifact", "A compiled site (docs/formats.md)")
-      .def_property_readonly("site_name", [](const PyArtifact& a) { return a.artifact.site_name; })
-      .def_property_readonly("site_path", [](const PyArtifact& a) { return a.artifact.site_path; })
+      .def_property_readonly("site_name", [](const PyArtifact& a) { return a.site.artifact.site_name; })
+      .def_property_readonly("site_path", [](const PyArtifact& a) { return a.site.artifact.site_path; })
       .def_property_readonly("warnings", [](const PyArtifact& a) { return a.warnings; })
       .def_property_readonly("scenarios", [](const PyArtifact& a) {
         std::vector<std::string> names;
-        for (const Scenario& s : a.artifact.scenarios) names.push_back(s.name);
+        for (const Scenario& s : a.site.scenarios) names.push_back(s.name);
         return names;
       })
-      .def_property_readonly("governor_period", [](const PyArtifact& a) { return a.artifact.erg.governor_period; })
-      .def_property_readonly("polygons", [](const PyArtifact& a) { return a.artifact.polygons.size(); })
+      .def_property_readonly("governor_period", [](const PyArtifact& a) { return a.site.artifact.timing.governor_period(); })
+      .def_property_readonly("polygons", [](const PyArtifact& a) { return a.site.artifact.polygons.size(); })
       .def_property_readonly("limits", [](const PyArtifact& a) {
-        const SafetyLimits& l = a.artifact.limits;
+        const SafetyLimits& l = a.site.artifact.limits;
         return py::dict(py::arg("pitch_min") = l.theta3_min, py::arg("pitch_max") = l.theta3_max,
                         py::arg("swing") = l.swing_limit, py::arg("ground_z") = l.ground_z,
                         py::arg("load_radius") = l.load_radius, py::arg("obstacles") = l.boxes.size());

@@ -9,4 +9,4 @@ add_library(boomgov_report STATIC
 )
 add_library(boomgov::report ALIAS boomgov_report)
 target_include_directories(boomgov_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(boomgov_report PUBLIC boomgov::runtime PRIVATE boomgov_warnings)
+target_link_libraries(boomgov_report PUBLIC boomgov::simulation PRIVATE boomgov_warnings)

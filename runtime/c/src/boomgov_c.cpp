@@ -23,7 +23,7 @@ struct boomgov_governor {
   explicit boomgov_governor(boomgov::Artifact a)
       : artifact(std::move(a)),
         controller(artifact.controller()),
-        governor(artifact, controller, boomgov::CraneModel{artifact.crane, artifact.design_kinematics}) {
+        governor(artifact) {
     const std::size_t count = artifact.constraints.size() + artifact.polygons.size();
     for (std::size_t i = 0; i < count; ++i) names.push_back(governor.describe(static_cast<int>(i)));
   }
@@ -143,10 +143,10 @@ boomgov_status boomgov_governor_torque(const boomgov_governor* g, const double x
   return BOOMGOV_OK;
 }
 
-double boomgov_governor_period(const boomgov_governor* g) { return g ? g->artifact.erg.governor_period : 0.0; }
+double boomgov_governor_period(const boomgov_governor* g) { return g ? g->artifact.timing.governor_period() : 0.0; }
 
 double boomgov_control_period(const boomgov_governor* g) {
-  return g ? g->artifact.simulation.plant_step * g->artifact.simulation.control_every : 0.0;
+  return g ? g->artifact.timing.control_period() : 0.0;
 }
 
 int boomgov_governor_limits(const boomgov_governor* g, boomgov_limits* limits) {

@@ -142,7 +142,7 @@ struct StallNames {
 SimulationResult run_one(const Artifact& artifact, const CraneModel& plant, const Scenario& scenario,
                          const SimulationSettings& settings, const PlantConditions& conditions, StallNames& stalled_name) {
   const Controller controller = artifact.controller();
-  ExplicitReferenceGovernor erg(artifact, controller, CraneModel{artifact.crane, artifact.design_kinematics});
+  ExplicitReferenceGovernor erg(artifact);
   SimulationResult r = simulate(plant, controller, scenario, artifact.limits, settings, &erg, conditions);
   stalled_name = {};
   if (r.stalled_at >= 0.0) stalled_name = {erg.describe(r.stalled_constraint), stall_reason(artifact, erg, r)};
@@ -187,9 +187,9 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
     Artifact nominal, governed;
     try {
       CompileReport report;
-      nominal = compile_site(site, report);
+      nominal = compile_site(site, report).artifact;
       out.warnings += static_cast<int>(report.warnings.size());
-      if (tighten) governed = compile_site(tightened(site, tighten_for(site, s.tighten_force, s.tighten_noise)), report);
+      if (tighten) governed = compile_site(tightened(site, tighten_for(site, s.tighten_force, s.tighten_noise)), report).artifact;
       else governed = nominal;
     } catch (const std::exception&) {
       ++out.rejected;  // e.g. a box that, inflated, contains the pivot
@@ -198,7 +198,7 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
     // Violations are always judged against the site's own limits.
     governed.limits = nominal.limits;
     SplitMix64 random(mix(seed, 77));
-    ExplicitReferenceGovernor sampler(governed, governed.controller(), CraneModel{governed.crane, governed.design_kinematics});
+    ExplicitReferenceGovernor sampler(governed);
     const std::vector<Pair> pairs = sample_pairs(s, governed, sampler, random);
     if (pairs.empty()) {
       ++out.rejected;
@@ -231,7 +231,7 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
       scenario.initial_state = equilibrium_state(pairs[k].start);
       scenario.references = {{pairs[k].goal, ReferenceTrigger::at_time, 0.0}};
       scenario.duration = s.duration;
-      SimulationSettings settings = governed.simulation;
+      SimulationSettings settings = site.simulation;
       settings.stop_when_reached = true;
       // A steady wind holds the load deflected by atan(F / (m g)): "settled" allows for it.
       const double deflection = std::atan((s.wind + s.gust) / (p.payload_mass * p.gravity));

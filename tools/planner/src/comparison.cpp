@@ -69,8 +69,9 @@ MethodMetrics metrics(const MethodResult& m) {
   return out;
 }
 
-Comparison run_comparison(const Artifact& artifact, const Scenario& scenario, double compile_seconds,
+Comparison run_comparison(const CompiledSite& site, const Scenario& scenario, double compile_seconds,
                           const ComparisonSettings& settings, const ComparisonProgress& progress) {
+  const Artifact& artifact = site.artifact;
   const auto t0 = std::chrono::steady_clock::now();
   Comparison c;
   c.site = artifact.site_name;
@@ -81,7 +82,6 @@ Comparison run_comparison(const Artifact& artifact, const Scenario& scenario, do
   const AssistOptions& assist = *c.settings.assist;
   const Controller controller = artifact.controller();
   const CraneModel plant{artifact.crane, PlantModel::exact};
-  const CraneModel prediction{artifact.crane, artifact.design_kinematics};
   auto say = [&](const std::string& what) {
     if (progress) progress(what);
   };
@@ -91,8 +91,8 @@ Comparison run_comparison(const Artifact& artifact, const Scenario& scenario, do
     MethodResult m;
     m.method = "erg";
     m.planner_name = "boomgov_ERG";
-    ExplicitReferenceGovernor erg(artifact, controller, prediction);
-    m.result = simulate(plant, controller, scenario, artifact.limits, artifact.simulation, &erg);
+    ExplicitReferenceGovernor erg(artifact);
+    m.result = simulate(plant, controller, scenario, artifact.limits, site.simulation, &erg);
     m.safe = kept_limits(m.result);
     if (m.result.stalled_at >= 0.0) m.note = "stalled at " + fixed(m.result.stalled_at, 2) + " s on " + erg.describe(m.result.stalled_constraint);
     m.compile_seconds = compile_seconds;
@@ -110,7 +110,7 @@ Comparison run_comparison(const Artifact& artifact, const Scenario& scenario, do
     take_plan(plan, m);
     m.compile_seconds = compile_seconds;
     if (plan.solved) {
-      m.result = govern_along_plan(artifact, controller, plant, scenario, plan, assist.lookahead);
+      m.result = govern_along_plan(site, controller, plant, scenario, plan, assist.lookahead);
       m.safe = kept_limits(m.result);
       if (m.result.stalled_at >= 0.0) m.note = "stalled at " + fixed(m.result.stalled_at, 2) + " s";
     } else {
@@ -140,7 +140,7 @@ Comparison run_comparison(const Artifact& artifact, const Scenario& scenario, do
         c.methods.push_back(std::move(m));
         continue;
       }
-      ExecutedPlan executed = execute_fastest(artifact, controller, plant, scenario, plan, settings.search);
+      ExecutedPlan executed = execute_fastest(site, controller, plant, scenario, plan, settings.search);
       m.search_seconds = executed.seconds;
       m.safe = executed.safe;
       m.timing = executed.timing;

@@ -41,14 +41,15 @@ bool safe(const Artifact& artifact, const SimulationResult& r) {
 // lingers where the inner loop is weak: beyond 90 deg pitch the fixed gain is unstable), so
 // a log-spaced scan over the bracket finds the fastest safe speed first, and bisection on
 // log(speed) then refines it against the next faster scanned speed.
-TimingCandidate search_profile(const Artifact& artifact, const Controller& controller, const CraneModel& plant,
+TimingCandidate search_profile(const CompiledSite& site, const Controller& controller, const CraneModel& plant,
                                const Scenario& scenario, const std::vector<PlannedLeg>& legs, TimingLaw law,
                                const ExecutionSearch& search, int& simulations) {
+  const Artifact& artifact = site.artifact;
   auto run = [&](double speed, SimulationResult& out) {
     law.speed = speed;
-    out = execute_plan(artifact, controller, plant, scenario, with_timing(legs, law));
+    out = execute_plan(site, controller, plant, scenario, with_timing(legs, law));
     ++simulations;
-    return safe(artifact, out);
+    return safe(site.artifact, out);
   };
   TimingCandidate best;
   best.timing = law;
@@ -93,16 +94,18 @@ double maneuver_time(const SimulationResult& result) {
   return total;
 }
 
-SimulationResult execute_plan(const Artifact& artifact, const Controller& controller, const CraneModel& plant,
+SimulationResult execute_plan(const CompiledSite& site, const Controller& controller, const CraneModel& plant,
                               const Scenario& scenario, const std::vector<PlannedLeg>& legs) {
+  const Artifact& artifact = site.artifact;
   Scenario extended = scenario;
   for (const PlannedLeg& leg : legs) extended.duration += leg.timing.duration(leg.path.length());
-  PathTracker tracker(legs, artifact.simulation.plant_step * artifact.simulation.governor_every);
-  return simulate(plant, controller, extended, artifact.limits, artifact.simulation, &tracker);
+  PathTracker tracker(legs, artifact.timing.governor_period());
+  return simulate(plant, controller, extended, artifact.limits, site.simulation, &tracker);
 }
 
-ExecutedPlan execute_fastest(const Artifact& artifact, const Controller& controller, const CraneModel& plant,
+ExecutedPlan execute_fastest(const CompiledSite& site, const Controller& controller, const CraneModel& plant,
                              const Scenario& scenario, const ScenarioPlan& plan, const ExecutionSearch& search) {
+  const Artifact& artifact = site.artifact;
   const auto t0 = std::chrono::steady_clock::now();
   ExecutedPlan executed;
   const std::vector<PlannedLeg> legs = planned_legs(plan);
@@ -116,7 +119,7 @@ ExecutedPlan execute_fastest(const Artifact& artifact, const Controller& control
     std::vector<std::thread> workers;
     for (std::size_t i = 0; i < laws.size(); ++i)
       workers.emplace_back([&, i] {
-        executed.candidates[i] = search_profile(artifact, controller, plant, scenario, legs, laws[i], search, counts[i]);
+        executed.candidates[i] = search_profile(site, controller, plant, scenario, legs, laws[i], search, counts[i]);
       });
     for (std::thread& w : workers) w.join();
   }
@@ -130,7 +133,7 @@ ExecutedPlan execute_fastest(const Artifact& artifact, const Controller& control
     executed.safe = true;
     executed.timing = chosen->timing;
     executed.legs = with_timing(legs, chosen->timing);
-    executed.result = execute_plan(artifact, controller, plant, scenario, executed.legs);
+    executed.result = execute_plan(site, controller, plant, scenario, executed.legs);
     ++executed.simulations;
   }
   executed.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -146,11 +149,11 @@ AssistOptions default_assist(const Artifact& artifact) {
   return options;
 }
 
-SimulationResult govern_along_plan(const Artifact& artifact, const Controller& controller, const CraneModel& plant,
+SimulationResult govern_along_plan(const CompiledSite& site, const Controller& controller, const CraneModel& plant,
                                    const Scenario& scenario, const ScenarioPlan& plan, double lookahead) {
-  AssistedGovernor governor(artifact, controller, CraneModel{artifact.crane, artifact.design_kinematics},
-                            planned_legs(plan), lookahead);
-  return simulate(plant, controller, scenario, artifact.limits, artifact.simulation, &governor);
+  const Artifact& artifact = site.artifact;
+  AssistedGovernor governor(artifact, planned_legs(plan), lookahead);
+  return simulate(plant, controller, scenario, artifact.limits, site.simulation, &governor);
 }
 
 }  // namespace boomgov::planner

@@ -5,7 +5,7 @@
 
 namespace boomgov::report {
 
-EmbeddingFigureData embedding_view(const Artifact& artifact, const Scenario* scenario) {
+EmbeddingFigureData embedding_view(const Artifact& artifact, const std::vector<Scenario>& scenarios) {
   EmbeddingFigureData data;
   data.title = artifact.site_name + " - tangent embedding (" + std::to_string(artifact.polygons.size()) + " convex polygons)";
   data.boom_length = artifact.crane.boom_length;
@@ -40,21 +40,19 @@ EmbeddingFigureData embedding_view(const Artifact& artifact, const Scenario* sce
     data.body_images.push_back(std::move(f));
   }
   auto add_points = [&](const Scenario& s) {
-    const std::string prefix = scenario == nullptr && artifact.scenarios.size() > 1 ? s.name + ": " : "";
+    const std::string prefix = scenarios.size() > 1 ? s.name + ": " : "";
     data.points.push_back({prefix + "start", Vector2(s.initial_state(2), s.initial_state(3))});
     for (std::size_t r = 0; r < s.references.size(); ++r)
       data.points.push_back({prefix + "reference " + std::to_string(r + 1), s.references[r].target});
   };
-  if (scenario != nullptr) add_points(*scenario);
-  else
-    for (const Scenario& s : artifact.scenarios) add_points(s);
+  for (const Scenario& s : scenarios) add_points(s);
   return data;
 }
 
 std::string joint_space_svg(const Artifact& artifact, const Scenario& scenario, const SimulationResult& result,
                             const std::string& title, const std::vector<JointSpacePath>& paths) {
   constexpr double kDeg = 180.0 / std::numbers::pi;
-  EmbeddingFigureData data = embedding_view(artifact, &scenario);
+  EmbeddingFigureData data = embedding_view(artifact, {scenario});
   data.title = title;
   double lo = 1e300, hi = -1e300;
   for (const TrajectorySample& s : result.samples) {

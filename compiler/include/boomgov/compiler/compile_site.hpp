@@ -8,13 +8,13 @@
 #include <vector>
 
 #include "boomgov/compiler/site.hpp"
-#include "boomgov/runtime/artifact.hpp"
+#include "boomgov/simulation/compiled_site.hpp"
 
 namespace boomgov {
 
 // The compile-time period check (docs/performance.md): a governor step's worst cost on the
 // reference machine is kGovernorEvaluationsPerStep x kSecondsPerHalfPlane x half-planes
-// (BM_MarginEveryPolygon); compile warns when that exceeds this share of erg.governor_period.
+// (BM_MarginEveryPolygon); compile warns when that exceeds this share of the governor period.
 inline constexpr double kSecondsPerHalfPlane = 20e-9;
 inline constexpr double kGovernorEvaluationsPerStep = 3.0;
 inline constexpr double kGovernorShareOfPeriod = 0.25;
@@ -32,7 +32,7 @@ struct CompileReport {
 // progress(stage, done, total) is called during the long stages.
 using CompileProgress = std::function<void(const std::string& stage, std::size_t done, std::size_t total)>;
 
-Artifact compile_site(const Site& site, CompileReport& report, const CompileProgress& progress = {});
+CompiledSite compile_site(const Site& site, CompileReport& report, const CompileProgress& progress = {});
 
 // The version string the compiler writes into artifacts.
 const char* compiler_version();

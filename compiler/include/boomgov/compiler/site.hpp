@@ -9,10 +9,10 @@
 #include "boomgov/compiler/octree.hpp"
 #include "boomgov/runtime/crane_parameters.hpp"
 #include "boomgov/runtime/erg_parameters.hpp"
-#include "boomgov/runtime/lqr.hpp"
+#include "boomgov/compiler/lqr.hpp"
 #include "boomgov/runtime/safety.hpp"
-#include "boomgov/runtime/scenario.hpp"
-#include "boomgov/runtime/simulator.hpp"
+#include "boomgov/simulation/scenario.hpp"
+#include "boomgov/simulation/simulator.hpp"
 
 namespace boomgov {
 

@@ -1,18 +1,20 @@
 #pragma once
 // A compiled site (docs/formats.md, "Artifact"): everything the runtime needs to govern the
-// crane, as plain data. Written by the compiler, loaded once by the runtime; no CGAL inside.
+// crane, as plain data. Written by the compiler, loaded once by the runtime; no CGAL inside. The
+// file's simulator settings and scenarios are not the runtime's: boomgov/simulation reads them.
 
 #include <array>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "boomgov/runtime/controller.hpp"
 #include "boomgov/runtime/erg_parameters.hpp"
+#include "boomgov/runtime/loop_timing.hpp"
 #include "boomgov/runtime/safety.hpp"
-#include "boomgov/runtime/scenario.hpp"
 #include "boomgov/runtime/signature.hpp"
-#include "boomgov/runtime/simulator.hpp"
 
 namespace boomgov {
 
@@ -76,7 +78,7 @@ struct Artifact {
   std::vector<std::array<double, 2>> certified_pitch;
   double stability_margin = 0.0;  // the decay rate certified [1/s]
   ErgParameters erg;
-  SimulationSettings simulation;
+  LoopTiming timing;    // plant step, inner-loop and governor periods
   SafetyLimits limits;  // what a run is checked against (original boxes)
   double swing_margin_horizontal = 0.0, swing_margin_vertical = 0.0;
   double decay_rate = 0.0, q_max = 0.0;
@@ -87,29 +89,26 @@ struct Artifact {
   CraneBodies bodies;
   bool body_images = true;  // compiled with the body families (compiler.body_images)
   std::vector<BodyImageRecord> body_images_list;
-  std::vector<Scenario> scenarios;
 
+  // The model the controller and the governor's prediction are designed on.
+  CraneModel design_model() const { return {crane, design_kinematics}; }
   Controller controller() const {
     Controller c;
-    c.model = {crane, design_kinematics};
+    c.model = design_model();
     c.gain = gain;
     c.schedule = gain_schedule;
     return c;
   }
-  const Scenario* find_scenario(const std::string& name) const {
-    for (const Scenario& s : scenarios)
-      if (s.name == name) return &s;
-    return nullptr;
-  }
 };
 
-// JSON text <-> Artifact. serialize_artifact signs the payload when given a secret key.
+// JSON text <-> Artifact. serialize_artifact writes `other_sections` (a JSON object: the
+// simulator's settings and scenarios) into the same payload, and signs it when given a secret key.
 // parse_artifact returns false with a one-line message naming the file and the field on a wrong
 // format, a newer schema, a corrupt or truncated file, a payload_hash that does not match, a
 // field no compiler run could have written (semantic validation, docs/formats.md), and, given a
 // trusted key, an unsigned artifact or one whose signature does not verify with that key. It
 // never throws.
-std::string serialize_artifact(const Artifact& artifact, const SecretKey* signing_key = nullptr);
+std::string serialize_artifact(const Artifact& artifact, const nlohmann::json& other_sections, const SecretKey* signing_key = nullptr);
 bool parse_artifact(const std::string& text, const std::string& path, Artifact& out, std::string& error,
                     const PublicKey* trusted_key = nullptr);
 bool load_artifact(const std::string& path, Artifact& out, std::string& error, const PublicKey* trusted_key = nullptr);

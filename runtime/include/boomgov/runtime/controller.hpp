@@ -3,7 +3,7 @@
 // compensation evaluated at the applied reference v (the paper prints it at pi/3 only).
 
 #include "boomgov/runtime/crane_model.hpp"
-#include "boomgov/runtime/lqr.hpp"
+#include "boomgov/runtime/gain_schedule.hpp"
 
 namespace boomgov {
 

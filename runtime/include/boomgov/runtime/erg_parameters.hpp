@@ -11,7 +11,6 @@ struct ErgParameters {
   double eta = 1e-3;                            // attraction smoothing radius (eq 26) [rad]
   double zeta = 10.0 * std::numbers::pi / 180;  // repulsion influence distance (eqs 27-28) [rad]
   double delta = 0.09;                          // static safety margin (eqs 27-28) [rad]
-  double governor_period = 0.01;                // Ts [s]
   double stall_time = 5.0;                      // v still for this long, r not reached: stalled [s]
   double stall_tolerance = 1e-6;                // |v(k) - v(k-1)| counted as still [rad]
 };

@@ -15,8 +15,10 @@ namespace boomgov {
 
 class ExplicitReferenceGovernor final : public ReferenceGovernor {
  public:
-  // `prediction_model` is the model of the one-step prediction (the artifact's design kinematics).
-  ExplicitReferenceGovernor(const Artifact& artifact, const Controller& controller, const CraneModel& prediction_model);
+  // The artifact's controller, timing and design model (its one-step prediction); another
+  // prediction model on request (e.g. the exact kinematics under an artifact designed on the paper's).
+  explicit ExplicitReferenceGovernor(const Artifact& artifact);
+  ExplicitReferenceGovernor(const Artifact& artifact, const CraneModel& prediction_model);
 
   GovernorOutput reset(const Vector8& x0, const Vector2& v0) noexcept override;
   GovernorOutput step(const Vector8& x, const Vector2& requested) noexcept override;
@@ -50,7 +52,7 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   Controller controller_;
   CraneModel prediction_model_;
   ErgParameters erg_;
-  double plant_step_;
+  double plant_step_, governor_period_;  // [s]
   int prediction_steps_, control_every_;
   Vector2 applied_ = Vector2::Zero();
   double still_time_ = 0.0;

@@ -39,8 +39,7 @@ class PathTracker final : public ReferenceGovernor {
 class AssistedGovernor final : public ReferenceGovernor {
  public:
   // `lookahead` [rad]: how far ahead of v on the path the ERG's target is put.
-  AssistedGovernor(const Artifact& artifact, const Controller& controller, const CraneModel& prediction_model,
-                   std::vector<PlannedLeg> legs, double lookahead);
+  AssistedGovernor(const Artifact& artifact, std::vector<PlannedLeg> legs, double lookahead);
   GovernorOutput reset(const Vector8& x0, const Vector2& v0) noexcept override;
   GovernorOutput step(const Vector8& x, const Vector2& requested) noexcept override;
   std::string describe(int limiting) const { return erg_.describe(limiting); }

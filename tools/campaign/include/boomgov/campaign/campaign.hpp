@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "boomgov/compiler/site.hpp"
-#include "boomgov/runtime/disturbance.hpp"
+#include "boomgov/simulation/disturbance.hpp"
 
 namespace boomgov::campaign {
 

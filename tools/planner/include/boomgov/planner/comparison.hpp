@@ -61,7 +61,7 @@ struct Comparison {
 
 using ComparisonProgress = std::function<void(const std::string& what)>;
 
-Comparison run_comparison(const Artifact& artifact, const Scenario& scenario, double compile_seconds,
+Comparison run_comparison(const CompiledSite& site, const Scenario& scenario, double compile_seconds,
                           const ComparisonSettings& settings, const ComparisonProgress& progress = {});
 
 // The files: comparison.csv, comparison.json, paths.svg, the OMPL benchmark log, the table.

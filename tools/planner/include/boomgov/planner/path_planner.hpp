@@ -11,6 +11,7 @@
 
 #include "boomgov/planner/joint_space_map.hpp"
 #include "boomgov/runtime/planned_path_governors.hpp"
+#include "boomgov/simulation/scenario.hpp"
 
 namespace boomgov::planner {
 

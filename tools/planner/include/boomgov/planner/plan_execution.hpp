@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "boomgov/planner/path_planner.hpp"
-#include "boomgov/runtime/simulator.hpp"
+#include "boomgov/simulation/compiled_site.hpp"
 
 namespace boomgov::planner {
 
@@ -39,11 +39,11 @@ struct ExecutedPlan {
 // A run is safe when it has no violation and the plant did not fail; it finishes when the last
 // reference is reached; the fastest is the one of least maneuver_time. The scenario's duration is extended by the paths' durations, so that a
 // slow timing is judged on safety, not cut off.
-ExecutedPlan execute_fastest(const Artifact& artifact, const Controller& controller, const CraneModel& plant,
+ExecutedPlan execute_fastest(const CompiledSite& site, const Controller& controller, const CraneModel& plant,
                              const Scenario& scenario, const ScenarioPlan& plan, const ExecutionSearch& search);
 
 // The run of one timing law (the search's unit; `plan` and `run` use it to replay a choice).
-SimulationResult execute_plan(const Artifact& artifact, const Controller& controller, const CraneModel& plant,
+SimulationResult execute_plan(const CompiledSite& site, const Controller& controller, const CraneModel& plant,
                               const Scenario& scenario, const std::vector<PlannedLeg>& legs);
 
 struct AssistOptions {
@@ -56,7 +56,7 @@ struct AssistOptions {
 AssistOptions default_assist(const Artifact& artifact);
 
 // The planner-assisted governor on `plan` (planned with options.plan).
-SimulationResult govern_along_plan(const Artifact& artifact, const Controller& controller, const CraneModel& plant,
+SimulationResult govern_along_plan(const CompiledSite& site, const Controller& controller, const CraneModel& plant,
                                    const Scenario& scenario, const ScenarioPlan& plan, double lookahead);
 
 // The time the maneuver takes: the sum over the references of the time from each request to

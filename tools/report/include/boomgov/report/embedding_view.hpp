@@ -7,13 +7,13 @@
 
 #include "boomgov/report/embedding_figure.hpp"
 #include "boomgov/runtime/artifact.hpp"
-#include "boomgov/runtime/simulator.hpp"
+#include "boomgov/simulation/simulator.hpp"
 
 namespace boomgov::report {
 
-// The artifact's obstacles, pieces and limits, with the points of `scenario` (or, if null, of
-// every scenario).
-EmbeddingFigureData embedding_view(const Artifact& artifact, const Scenario* scenario = nullptr);
+// The artifact's obstacles, pieces and limits, with the start and references of each scenario
+// (named when there are several).
+EmbeddingFigureData embedding_view(const Artifact& artifact, const std::vector<Scenario>& scenarios);
 
 // A polyline drawn over the joint space: a planned path, another method's trajectory.
 struct JointSpacePath {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "boomgov/runtime/simulator.hpp"
+#include "boomgov/simulation/simulator.hpp"
 
 namespace boomgov::report {
 

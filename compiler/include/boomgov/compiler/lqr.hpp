@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "boomgov/runtime/crane_model.hpp"
+#include "boomgov/runtime/gain_schedule.hpp"
 
 namespace boomgov {
 
@@ -23,14 +24,6 @@ struct LqrDesign {
 
 // K of the linearisation at the equilibrium with pitch theta3 (yaw does not enter).
 LqrDesign design_lqr(const CraneModel& model, double theta3, const LqrWeights& weights);
-
-// K(theta3v) tabulated on an increasing grid and linearly interpolated (clamped at the ends).
-struct GainSchedule {
-  std::vector<double> theta3;
-  std::vector<Matrix28> gains;
-  bool empty() const { return theta3.empty(); }
-};
-Matrix28 interpolate_gain(const GainSchedule& schedule, double theta3);
 
 // Grid of about `count` points over [theta3_min, theta3_max], symmetric about pi/2 and without
 // points closer than `exclusion` to it: there the radial swing cannot be influenced by pitch (the coupling

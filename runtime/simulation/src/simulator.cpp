@@ -1,42 +1,13 @@
-#include "boomgov/runtime/simulator.hpp"
+#include "boomgov/simulation/simulator.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 
+#include "boomgov/runtime/integrator.hpp"
+
 namespace boomgov {
-
-const char* to_string(GovernorStatus status) {
-  switch (status) {
-    case GovernorStatus::ok: return "ok";
-    case GovernorStatus::holding: return "holding";
-    case GovernorStatus::stalled: return "stalled";
-    case GovernorStatus::infeasible_start: return "infeasible_start";
-    case GovernorStatus::invalid_input: return "invalid_input";
-  }
-  return "unknown";
-}
-
-bool rk4_step(const CraneModel& model, Vector8& x, const Vector2& u, double h) noexcept {
-  Vector8 k1, k2, k3, k4;
-  if (!state_derivative(model, x, u, k1)) return false;
-  if (!state_derivative(model, x + 0.5 * h * k1, u, k2)) return false;
-  if (!state_derivative(model, x + 0.5 * h * k2, u, k3)) return false;
-  if (!state_derivative(model, x + h * k3, u, k4)) return false;
-  x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-  return x.allFinite();
-}
-
-bool rk4_step(const CraneModel& model, Vector8& x, const Vector2& u, const Vector3& F, double h) noexcept {
-  Vector8 k1, k2, k3, k4;
-  if (!state_derivative(model, x, u, F, k1)) return false;
-  if (!state_derivative(model, x + 0.5 * h * k1, u, F, k2)) return false;
-  if (!state_derivative(model, x + 0.5 * h * k2, u, F, k3)) return false;
-  if (!state_derivative(model, x + h * k3, u, F, k4)) return false;
-  x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-  return x.allFinite();
-}
 
 namespace {
 
@@ -139,10 +110,10 @@ class ReferenceSchedule {
 
 std::string simulation_size_problem(const SimulationSettings& settings, double duration) {
   char text[160];
-  const double steps = duration / settings.plant_step;
+  const double steps = duration / settings.timing.plant_step;
   const double samples = steps / std::max(1, settings.record_every);
   if (!(steps <= kMaxPlantSteps))
-    std::snprintf(text, sizeof text, "asks for %.3g plant steps of %g s (at most %.3g)", steps, settings.plant_step, kMaxPlantSteps);
+    std::snprintf(text, sizeof text, "asks for %.3g plant steps of %g s (at most %.3g)", steps, settings.timing.plant_step, kMaxPlantSteps);
   else if (!(samples <= kMaxTrajectorySamples))
     std::snprintf(text, sizeof text, "asks for %.3g trajectory samples (at most %.3g)", samples, kMaxTrajectorySamples);
   else
@@ -163,10 +134,10 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
   const WindField wind(conditions.wind);
   MeasurementNoise noise(conditions.noise);
   Vector8 measured = Vector8::Zero();
-  const double h = settings.plant_step;
+  const double h = settings.timing.plant_step;
   const long steps = std::lround(scenario.duration / h);
   result.samples.reserve(static_cast<std::size_t>(steps / std::max(1, settings.record_every) + 2));
-  result.governor_step_seconds.reserve(static_cast<std::size_t>(steps / std::max(1, settings.governor_every) + 2));
+  result.governor_step_seconds.reserve(static_cast<std::size_t>(steps / std::max(1, settings.timing.governor_every) + 2));
   result.min_clearance.assign(limits.boxes.size(), 1e300);
 
   Vector8 x = scenario.initial_state;
@@ -197,7 +168,7 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
     // What the controller and the governor see this step (noise is drawn once per step).
     measured = x;
     noise.corrupt(measured);
-    if (step % settings.governor_every == 0) {
+    if (step % settings.timing.governor_every == 0) {
       if (governor != nullptr) {
         const auto begin = std::chrono::steady_clock::now();
         governed = governor->step(measured, requested);
@@ -213,7 +184,7 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
       }
       applied = governed.applied;
     }
-    if (step % settings.control_every == 0) u = controller.torque(measured, applied);
+    if (step % settings.timing.control_every == 0) u = controller.torque(measured, applied);
 
     // Checks at every plant step.
     const Vector3 load = load_position(plant, x.head<4>());

@@ -1,4 +1,4 @@
-#include "boomgov/runtime/riccati.hpp"
+#include "boomgov/compiler/riccati.hpp"
 
 #include <algorithm>
 #include <cmath>

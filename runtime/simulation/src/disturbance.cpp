@@ -1,4 +1,4 @@
-#include "boomgov/runtime/disturbance.hpp"
+#include "boomgov/simulation/disturbance.hpp"
 
 #include <cmath>
 #include <numbers>

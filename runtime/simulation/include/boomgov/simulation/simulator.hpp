@@ -6,22 +6,16 @@
 #include <vector>
 
 #include "boomgov/runtime/controller.hpp"
-#include "boomgov/runtime/disturbance.hpp"
+#include "boomgov/runtime/loop_timing.hpp"
 #include "boomgov/runtime/reference_governor.hpp"
 #include "boomgov/runtime/safety.hpp"
-#include "boomgov/runtime/scenario.hpp"
+#include "boomgov/simulation/disturbance.hpp"
+#include "boomgov/simulation/scenario.hpp"
 
 namespace boomgov {
 
-// One RK4 step of length h with u held. False if the state left the model's domain.
-bool rk4_step(const CraneModel& model, Vector8& x, const Vector2& u, double h) noexcept;
-// The same with a force on the payload held over the step (crane frame) [N].
-bool rk4_step(const CraneModel& model, Vector8& x, const Vector2& u, const Vector3& load_force, double h) noexcept;
-
 struct SimulationSettings {
-  double plant_step = 1e-3;      // [s]
-  int control_every = 1;         // controller period, in plant steps
-  int governor_every = 10;       // governor period, in plant steps
+  LoopTiming timing;             // the governed loop's rates: the artifact's
   int record_every = 10;         // trajectory sample period, in plant steps
   double reach_tolerance = 0.5 * 3.14159265358979323846 / 180.0;  // |theta3,4 - r| [rad]
   double settle_swing = 0.5 * 3.14159265358979323846 / 180.0;     // |theta1,2| [rad]
