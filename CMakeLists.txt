@@ -39,6 +39,8 @@ add_library(boomgov_warnings INTERFACE)
 target_compile_options(boomgov_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${BOOMGOV_WERROR}>:-Werror>)
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 
@@ -49,6 +51,7 @@ add_subdirectory(tools/planner) # OMPL comparison planner (offline)
 add_subdirectory(tools/verify) # trajectory replay against the real geometry (Cartesian)
 add_subdirectory(tools)       # the boomgov command
 add_subdirectory(tools/python) # the Python module (pybind11), when its packages are installed
+add_subdirectory(tools/package) # install rules, the CMake package, the Debian package
 
 if(BOOMGOV_BUILD_TESTS)
   enable_testing()

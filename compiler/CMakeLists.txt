@@ -12,8 +12,10 @@ add_library(boomgov_design STATIC
   src/riccati.cpp
 )
 add_library(boomgov::design ALIAS boomgov_design)
-target_include_directories(boomgov_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(boomgov_design PUBLIC boomgov::runtime PRIVATE boomgov_warnings)
+target_include_directories(boomgov_design PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(boomgov_design PROPERTIES EXPORT_NAME design)
+target_link_libraries(boomgov_design PUBLIC boomgov::runtime PRIVATE $<BUILD_INTERFACE:boomgov_warnings>)
 
 add_library(boomgov_compiler STATIC
   src/compile_site.cpp
@@ -30,8 +32,10 @@ add_library(boomgov_compiler STATIC
   src/octree.cpp
 )
 add_library(boomgov::compiler ALIAS boomgov_compiler)
-target_include_directories(boomgov_compiler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(boomgov_compiler PUBLIC boomgov::design boomgov::simulation PRIVATE yaml-cpp CGAL::CGAL boomgov_warnings)
+target_include_directories(boomgov_compiler PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(boomgov_compiler PROPERTIES EXPORT_NAME compiler)
+target_link_libraries(boomgov_compiler PUBLIC boomgov::design boomgov::simulation PRIVATE yaml-cpp CGAL::CGAL $<BUILD_INTERFACE:boomgov_warnings>)
 # OctoMap only behind compiler/include/boomgov/compiler/octree.hpp (plain types).
 target_include_directories(boomgov_compiler SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(boomgov_compiler PRIVATE ${OCTOMAP_LIBRARIES})
@@ -43,3 +47,8 @@ target_link_libraries(boomgov_compiler PRIVATE ${OCTOMAP_LIBRARIES})
 if(BOOMGOV_SANITIZE)
   set_source_files_properties(src/convex_runs.cpp src/embedding_booleans.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
 endif()
+
+# The design library and the compiler are installed for those who compile sites in-process
+# (find_package(boomgov COMPONENTS compiler)); their headers are plain data, CGAL stays inside.
+install(TARGETS boomgov_design boomgov_compiler EXPORT boomgov-compiler-targets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -18,10 +18,14 @@ add_library(boomgov_runtime STATIC
   src/signature.cpp
 )
 add_library(boomgov::runtime ALIAS boomgov_runtime)
-target_include_directories(boomgov_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(boomgov_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(boomgov_runtime PROPERTIES EXPORT_NAME runtime)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 target_link_libraries(boomgov_runtime PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::SODIUM boomgov_warnings)
+  PRIVATE PkgConfig::SODIUM $<BUILD_INTERFACE:boomgov_warnings>)
+install(TARGETS boomgov_runtime EXPORT boomgov-runtime-targets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 add_subdirectory(c)          # boomgov::c, the C API
 add_subdirectory(simulation) # boomgov::simulation, the nonlinear crane simulated under the runtime

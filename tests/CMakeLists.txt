@@ -87,3 +87,13 @@ if(TARGET boomgov_python)
   set_tests_properties(Python.pytest PROPERTIES ENVIRONMENT
     "PYTHONPATH=${BOOMGOV_PYTHON_DIR};BOOMGOV_CLI=$<TARGET_FILE:boomgov>;BOOMGOV_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()
+
+# Installation and packaging (issue 16), in the Release suite: the consumer links the installed
+# (unsanitized) libraries with its own flags.
+if(NOT BOOMGOV_SANITIZE AND NOT BOOMGOV_FUZZ)
+  add_test(NAME Install.ConsumerBuildsAndRunsAgainstThePrefix COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer.sh
+    ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_consumer "${BOOMGOV_PYTHON}")
+  add_test(NAME Package.DebianPackageListsItsFilesAndDependencies COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/deb_contents.sh
+    ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/package)
+  set_tests_properties(Install.ConsumerBuildsAndRunsAgainstThePrefix Package.DebianPackageListsItsFilesAndDependencies PROPERTIES TIMEOUT 300)
+endif()

@@ -20,3 +20,5 @@ set_target_properties(boomgov_python PROPERTIES OUTPUT_NAME boomgov LIBRARY_OUTP
 target_link_libraries(boomgov_python PRIVATE boomgov::compiler boomgov::runtime boomgov_warnings)
 set(BOOMGOV_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "where the boomgov module is built")
 set(BOOMGOV_PYTHON ${Python_EXECUTABLE} CACHE INTERNAL "the interpreter it is built for")
+# Debian's python3 reads PREFIX/lib/python3/dist-packages (/usr/lib/python3/dist-packages for the package).
+install(TARGETS boomgov_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
