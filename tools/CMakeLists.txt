@@ -27,7 +27,7 @@ add_executable(boomgov
   boomgov/command_campaign.cpp
   boomgov/command_keygen.cpp
 )
-target_link_libraries(boomgov PRIVATE boomgov::compiler boomgov::runtime boomgov::report boomgov::planner boomgov::verify
+target_link_libraries(boomgov PRIVATE boomgov::compiler boomgov::runtime boomgov::report boomgov::planner boomgov::verify_files
   boomgov::campaign CLI11::CLI11 boomgov_warnings)
 if(MPI_CXX_FOUND)
   target_link_libraries(boomgov PRIVATE boomgov::campaign_mpi)

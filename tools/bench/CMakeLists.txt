@@ -9,6 +9,6 @@ add_executable(boomgov_bench_planner bench_planner.cpp)
 target_link_libraries(boomgov_bench_planner PRIVATE boomgov::planner boomgov::compiler boomgov::runtime benchmark::benchmark boomgov_warnings)
 target_compile_definitions(boomgov_bench_planner PRIVATE BOOMGOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(boomgov_bench_verify bench_verify.cpp)
-target_link_libraries(boomgov_bench_verify PRIVATE boomgov::compiler boomgov::runtime boomgov::report boomgov::verify
+target_link_libraries(boomgov_bench_verify PRIVATE boomgov::compiler boomgov::runtime boomgov::report boomgov::verify_files
   benchmark::benchmark boomgov_warnings)
 target_compile_definitions(boomgov_bench_verify PRIVATE BOOMGOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

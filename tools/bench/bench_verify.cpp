@@ -3,15 +3,12 @@
 // 120 s trajectory sampled at 1 kHz (CSV parsing included) against the paper's boxes.
 #include <benchmark/benchmark.h>
 
-#include <limits>
-
 #include "boomgov/compiler/compile_site.hpp"
-#include "boomgov/compiler/octree.hpp"
 #include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/report/run_report.hpp"
 #include "boomgov/report/trajectory_reader.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
-#include "boomgov/verify/verify.hpp"
+#include "boomgov/verify/verify_files.hpp"
 
 namespace boomgov {
 namespace {
@@ -48,10 +45,7 @@ const std::string& paper_csv_1khz() {
 
 void BM_Verify120sAt1kHz(benchmark::State& state) {
   const Site site = load_site(kSites + "mason_wall.yaml");
-  verify::Geometry g;
-  g.source = site.path;
-  g.ground_z = site.ground_z;
-  for (const Box& b : site.obstacles) g.obstacles.push_back({b.name, {b}});
+  const verify::Geometry g = verify::site_geometry(site);
   const verify::CraneGeometry crane{site.crane.boom_length, site.crane.rope_length, site.load_radius};
   const std::string& csv = paper_csv_1khz();
   std::size_t samples = 0;
@@ -69,15 +63,7 @@ BENCHMARK(BM_Verify120sAt1kHz)->Unit(benchmark::kMillisecond);
 // `boomgov verify --octomap` does): thousands of boxes.
 void BM_Verify120sAt1kHzAgainstScanVoxels(benchmark::State& state) {
   const Site site = load_site(kSites + "mason_wall.yaml");
-  OctreeBoxSettings voxels;
-  voxels.unknown = UnknownSpace::free;
-  voxels.max_boxes = std::numeric_limits<std::size_t>::max();
-  voxels.min_fill = 1.0;
-  voxels.close_gaps = false;
-  verify::Geometry g;
-  g.source = "mason_wall_scan.bt";
-  g.ground_z = site.ground_z;
-  g.obstacles.push_back({"occupied voxels", octree_boxes(read_octree_file(kSites + "mason_wall_scan.bt"), voxels).boxes});
+  const verify::Geometry g = verify::octree_geometry(kSites + "mason_wall_scan.bt", site);
   const verify::CraneGeometry crane{site.crane.boom_length, site.crane.rope_length, site.load_radius};
   const std::string& csv = paper_csv_1khz();
   for (auto _ : state) {
