@@ -1,8 +1,9 @@
 """The Python module (tools/python, docs/python.md): the governed paper scenario equals `boomgov
 run`'s to 1e-12, errors carry the command line's one-line message, the governor steps with numpy
-arrays. Run by ctest (Python.pytest) with PYTHONPATH at the built module and BOOMGOV_CLI,
+arrays, boomgov.verify reports what `boomgov verify` reports and ends with its exit status. Run by ctest (Python.pytest) with PYTHONPATH at the built module and BOOMGOV_CLI,
 BOOMGOV_SOURCE_DIR set."""
 import csv
+import json
 import math
 import os
 import subprocess
@@ -32,10 +33,17 @@ def cli_error(*args):
     return lines[0][len("boomgov: error: "):], p.returncode
 
 
-def test_governed_paper_scenario_equals_boomgov_run(paper, tmp_path):
-    p = subprocess.run([CLI, "run", SITE, "-o", str(tmp_path)], capture_output=True, text=True)
+@pytest.fixture(scope="module")
+def paper_run(tmp_path_factory):
+    """`boomgov run` of the paper scenario: its output directory."""
+    out = tmp_path_factory.mktemp("paper_run")
+    p = subprocess.run([CLI, "run", SITE, "-o", str(out)], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
-    with open(tmp_path / "trajectory.csv") as f:
+    return out
+
+
+def test_governed_paper_scenario_equals_boomgov_run(paper, paper_run):
+    with open(paper_run / "trajectory.csv") as f:
         rows = list(csv.DictReader(f))
     run = boomgov.simulate(paper, "paper", governor="erg")
     assert len(rows) == len(run["t"]) > 10000
@@ -135,3 +143,113 @@ def test_a_trusted_key_refuses_an_unsigned_artifact(paper, tmp_path):
     with pytest.raises(boomgov.Error) as e:
         boomgov.load_artifact(unsigned, trusted_key=key + ".pub")
     assert "signature" in str(e.value)
+
+
+def cli_verify(*args):
+    """`boomgov verify ... -o REPORT`: (exit code, the line it prints, the report it writes)."""
+    with tempfile.TemporaryDirectory() as d:
+        report = os.path.join(d, "verify.json")
+        p = subprocess.run([CLI, "verify", *args, "-o", report], capture_output=True, text=True)
+        assert p.stderr == "", p.stderr
+        with open(report) as f:
+            return p.returncode, p.stdout.strip(), json.load(f)
+
+
+def same_as_the_command(result, code, line, report):
+    """boomgov.verify's dict is the command's report, plus its line and exit status."""
+    assert result["exit_code"] == code
+    assert result["summary"] == line
+    assert {k: v for k, v in result.items() if k not in ("status", "exit_code", "summary")}.keys() == report.keys()
+    for key, value in report.items():
+        if key == "obstacles":
+            assert len(result[key]) == len(value)
+            for ours, theirs in zip(result[key], value):
+                assert ours.keys() == theirs.keys()
+                for k, v in theirs.items():
+                    if k.endswith("_at"):
+                        assert isinstance(ours[k], np.ndarray) and ours[k].shape == (3,)
+                        assert np.array_equal(ours[k], np.array(v))
+                    else:
+                        assert ours[k] == v, k
+        elif key == "first_intrusion" and value is not None:
+            assert isinstance(result[key]["point"], np.ndarray)
+            assert np.array_equal(result[key]["point"], np.array(value["point"]))
+            assert {k: v for k, v in result[key].items() if k != "point"} == {k: v for k, v in value.items() if k != "point"}
+        else:
+            assert result[key] == value, key
+
+
+def test_verify_reports_what_boomgov_verify_reports(paper_run):
+    csv_path = str(paper_run / "trajectory.csv")
+    result = boomgov.verify(csv_path, SITE)
+    same_as_the_command(result, *cli_verify(csv_path, "--site", SITE))
+    assert result["status"] == "certified" and result["exit_code"] == 0
+    assert result["clear"] and result["certified"] and result["first_intrusion"] is None
+    assert [c["name"] for c in result["obstacles"]] == ["wall", "brick", "mason", "ground"]
+    assert min(c["load_clearance"] for c in result["obstacles"]) > 0
+    assert result["samples"] > 10000
+
+    scan = os.path.join(SOURCE, "sites", "mason_wall_scan.bt")
+    voxels = boomgov.verify(csv_path, SITE, octomap=scan)
+    same_as_the_command(voxels, *cli_verify(csv_path, "--site", SITE, "--octomap", scan))
+    assert voxels["obstacles"][0]["name"] == "occupied voxels"
+
+
+def test_verify_an_intrusion_and_samples_too_sparse(paper_run, tmp_path):
+    csv_path = str(paper_run / "trajectory.csv")
+    # The same trajectory against a site whose pole stands where the load passed (as
+    # tests/test_verify_cli.cpp): exit 3, the first intrusion named.
+    with open(SITE) as f:
+        text = f.read()
+    mason = "{name: mason, min: [1.30, -1.35, -2.20], max: [1.70, -0.95, -0.40]}"
+    assert mason in text
+    pole = tmp_path / "pole.yaml"
+    pole.write_text(text.replace(mason, mason + "\n  - {name: pole, min: [1.0, -1.45, -1.0], max: [1.3, -1.1, 0.5]}"))
+    result = boomgov.verify(csv_path, str(pole))
+    same_as_the_command(result, *cli_verify(csv_path, "--site", str(pole)))
+    assert result["status"] == "intrusion" and result["exit_code"] == 3 and not result["clear"]
+    assert result["first_intrusion"]["obstacle"] == "pole" and result["first_intrusion"]["depth"] > 0
+    assert result["intruding_samples"] > 0
+
+    # Every 400th sample of the run: clear where sampled, but the samples cannot vouch for the
+    # motion between them (exit 4).
+    with open(csv_path) as f:
+        rows = f.readlines()
+    sparse = tmp_path / "sparse.csv"
+    sparse.write_text(rows[0] + "".join(rows[1::400]))
+    result = boomgov.verify(str(sparse), SITE)
+    same_as_the_command(result, *cli_verify(str(sparse), "--site", SITE))
+    assert result["status"] == "not_certified" and result["exit_code"] == 4
+    assert result["clear"] and not result["certified"] and result["first_uncovered_interval"] is not None
+
+
+def test_the_documented_verify_example_runs(paper_run, tmp_path):
+    out = tmp_path / "clearances.png"
+    example = os.path.join(SOURCE, "tools", "python", "examples", "verify_run.py")
+    p = subprocess.run([os.sys.executable, example, SITE, str(paper_run / "trajectory.csv"), str(out)],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert out.stat().st_size > 10000
+    assert p.stdout.splitlines()[0] == cli_verify(str(paper_run / "trajectory.csv"), "--site", SITE)[1]
+    assert "  wall     load " in p.stdout
+
+
+def test_verify_errors_carry_the_command_lines_message(paper_run, tmp_path):
+    csv_path = str(paper_run / "trajectory.csv")
+    cells = tmp_path / "cell.csv"
+    cells.write_text("t,theta1,theta2,theta3,theta4\n0,0,0,1,1\n0.01,0,zero,1,1\n")
+    corrupt = tmp_path / "corrupt.bt"
+    corrupt.write_bytes(b"# Octomap OcTree binary file\nid OcTree\nsize 3\nres 0.1\ndata\n\x03")
+    for args, octomap, needle in (
+        ([str(tmp_path / "none.csv"), SITE], None, "none.csv: cannot open the trajectory"),
+        ([str(cells), SITE], None, "cell.csv:3: theta2: not a number: 'zero'"),
+        ([csv_path, str(tmp_path / "none.yaml")], None, "none.yaml"),
+        ([csv_path, SITE], str(tmp_path / "none.bt"), "none.bt: cannot open"),
+        ([csv_path, SITE], str(corrupt), "corrupt.bt: data: truncated"),
+    ):
+        with pytest.raises(boomgov.Error) as e:
+            boomgov.verify(*args, octomap=octomap)
+        extra = ["--octomap", octomap] if octomap else []
+        message, code = cli_error("verify", args[0], "--site", args[1], *extra)
+        assert str(e.value) == message and code == 2
+        assert needle in message

@@ -1,6 +1,6 @@
 // The Python module `boomgov` (pybind11, docs/python.md): compile a site, load an artifact, step
-// the governor with numpy arrays, simulate a scenario into numpy arrays. Errors raise
-// boomgov.Error with the command line's one-line message.
+// the governor with numpy arrays, simulate a scenario into numpy arrays, verify a trajectory.csv
+// against the site. Errors raise boomgov.Error with the command line's one-line message.
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -17,6 +17,8 @@
 #include "boomgov/runtime/files.hpp"
 #include "boomgov/runtime/signature.hpp"
 #include "boomgov/runtime/simulator.hpp"
+#include "boomgov/verify/verify_files.hpp"
+#include "exit_codes.hpp"
 
 namespace py = pybind11;
 
@@ -135,6 +137,29 @@ py::dict simulate_scenario(const PyArtifact& a, const std::string& scenario_name
   return out;
 }
 
+// boomgov verify (tools/boomgov/command_verify.cpp) as Python values: the report the command
+// writes with -o (docs/formats.md, "Verify report"), its points as numpy arrays, plus the line it
+// prints and the status it ends with.
+py::dict verify_file(const std::string& trajectory, const std::string& site, const std::optional<std::string>& octomap) {
+  verify::Report r;
+  {
+    py::gil_scoped_release release;
+    r = verify::verify_files(trajectory, site, octomap.value_or(""));
+  }
+  py::dict out = py::module_::import("json").attr("loads")(verify::report_json(r));
+  const py::module_ np = py::module_::import("numpy");
+  auto points = [&](py::dict d) {
+    for (py::handle key : py::list(d))  // the keys first: values change, the dict's size does not
+      if (const std::string name = py::str(key); name == "point" || name.ends_with("_at")) d[key] = np.attr("array")(d[key]);
+  };
+  for (py::handle obstacle : out["obstacles"]) points(obstacle.cast<py::dict>());
+  if (!out["first_intrusion"].is_none()) points(out["first_intrusion"].cast<py::dict>());
+  out["status"] = !r.clear() ? "intrusion" : !r.certified() ? "not_certified" : "certified";
+  out["exit_code"] = static_cast<int>(!r.clear() ? cli::kExitIntrusion : !r.certified() ? cli::kExitNotCertified : cli::kExitOk);
+  out["summary"] = verify::summary_line(r);
+  return out;
+}
+
 }  // namespace
 }  // namespace boomgov::python
 
@@ -180,4 +205,7 @@ PYBIND11_MODULE(boomgov, m) {
 
   m.def("simulate", &simulate_scenario, py::arg("artifact"), py::arg("scenario") = "paper", py::arg("governor") = "erg",
         py::arg("plant") = "exact", "Simulate a scenario as `boomgov run` does: a dict of numpy arrays");
+  m.def("verify", &verify_file, py::arg("trajectory"), py::arg("site"), py::arg("octomap") = py::none(),
+        "Replay a trajectory.csv against the site's boxes (or an octree's voxels) as `boomgov verify` does: "
+        "a dict with status, exit_code, clearances per obstacle, the first intrusion and gap");
 }
