@@ -35,7 +35,7 @@ class PlanCli : public ::testing::Test {
 };
 
 TEST_F(PlanCli, PlanWritesTheRunFilesAndThePlan) {
-  const Result r = boomgov("plan " + site("mason_wall.yaml") + " --planner rrtconnect --seed 3 -o " + dir_.string());
+  const Result r = boomgov("plan " + site("mason_wall.yaml") + " --planner rrtconnect --seed 3 --timing-search quick -o " + dir_.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* f : {"trajectory.csv", "summary.json", "plan.json", "joint_space.svg", "time_series.svg", "operational_space.svg", "report.html"})
     EXPECT_TRUE(fs::exists(dir_ / f)) << f;
@@ -52,7 +52,7 @@ TEST_F(PlanCli, PlanWritesTheRunFilesAndThePlan) {
 
 TEST_F(PlanCli, BadOptionsGiveAnErrorAndWriteNothing) {
   for (const std::string args : {"--planner rrt", "--planner rrtstar --iterations 10 --time 1", "--planner rrtstar --scenario nope",
-                                 "--planner rrtstar --clearance 90"}) {
+                                 "--planner rrtstar --clearance 90", "--planner rrtstar --timing-search fast"}) {
     const Result r = boomgov("plan " + site("mason_wall.yaml") + " " + args + " -o " + dir_.string());
     EXPECT_NE(r.exit_code, 0) << args;
     EXPECT_FALSE(fs::exists(dir_)) << args;
@@ -61,7 +61,7 @@ TEST_F(PlanCli, BadOptionsGiveAnErrorAndWriteNothing) {
 }
 
 TEST_F(PlanCli, CompareWritesTableCsvJsonSvgAndLog) {
-  const Result r = boomgov("compare " + site("screen_wall.yaml") + " --scenario round_the_screen --planners rrtconnect --seeds 1 -o " +
+  const Result r = boomgov("compare " + site("screen_wall.yaml") + " --scenario round_the_screen --planners rrtconnect --seeds 1 --timing-search quick -o " +
                            dir_.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* f : {"comparison.csv", "comparison.json", "paths.svg", "benchmark.log"}) EXPECT_TRUE(fs::exists(dir_ / f)) << f;

@@ -11,6 +11,7 @@
 #include "boomgov/planner/comparison.hpp"
 #include "commands.hpp"
 #include "output_directory.hpp"
+#include "timing_search.hpp"
 
 namespace boomgov::cli {
 namespace {
@@ -27,6 +28,7 @@ struct CompareOptions {
   int iterations = 4000;
   double clearance_deg = 0.0;
   bool no_assisted = false;
+  std::string timing_search = "full";
   std::string output = "out/compare";
 };
 
@@ -49,6 +51,7 @@ void compare(const CompareOptions& options) {
   settings.iterations = options.iterations;
   settings.map.clearance = options.clearance_deg / kDeg;
   settings.assisted = !options.no_assisted;
+  settings.search = timing_search(options.timing_search);
   // Compile time: measured here when the input is a site; an artifact's own compile is not known.
   const double compile_seconds = loaded.compiled ? loaded.report.seconds_total : 0.0;
   const std::size_t total = 1 + (settings.assisted ? 1 : 0) + settings.planners.size() * static_cast<std::size_t>(settings.seeds);
@@ -85,6 +88,7 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("--clearance", options->clearance_deg, "Planners keep this far from every constraint [deg]")
       ->check(CLI::Range(0.0, 45.0))->capture_default_str();
   cmd->add_flag("--no-assisted", options->no_assisted, "Leave out the planner-assisted governor");
+  add_timing_search_option(*cmd, options->timing_search);
   cmd->add_option("-o,--output", options->output, "Output directory")->capture_default_str();
   cmd->callback([options] { compare(*options); });
 }

@@ -12,6 +12,7 @@
 #include "boomgov/report/run_report.hpp"
 #include "commands.hpp"
 #include "output_directory.hpp"
+#include "timing_search.hpp"
 
 namespace boomgov::cli {
 namespace {
@@ -29,6 +30,7 @@ struct PlanOptions {
   double clearance_deg = 0.0;
   bool true_images = false;
   std::string plant = "exact";
+  std::string timing_search = "full";
   std::string output = "out/plan";
 };
 
@@ -60,7 +62,7 @@ void plan(const PlanOptions& options) {
   }
   const PlantModel plant_kinematics = options.plant == "paper" ? PlantModel::paper : PlantModel::exact;
   const planner::ExecutedPlan executed = planner::execute_fastest(artifact, artifact.controller(), CraneModel{artifact.crane, plant_kinematics},
-                                                                  scenario, plan, planner::ExecutionSearch{});
+                                                                  scenario, plan, timing_search(options.timing_search));
   std::cout << planner::plan_summary(plan, &executed);
   if (!executed.safe)
     throw std::runtime_error(options.input + ": the plan was found but no timing down to the slowest tried kept the limits");
@@ -105,6 +107,7 @@ void add_plan_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 45.0))->capture_default_str();
   cmd->add_flag("--true-images", options->true_images, "Also keep out of the exact joint-space images of the obstacles");
   cmd->add_option("--plant", options->plant, "Plant kinematics")->check(CLI::IsMember({"exact", "paper"}))->capture_default_str();
+  add_timing_search_option(*cmd, options->timing_search);
   cmd->add_option("-o,--output", options->output, "Output directory")->capture_default_str();
   cmd->callback([options] { plan(*options); });
 }

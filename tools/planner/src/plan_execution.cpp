@@ -101,6 +101,14 @@ SimulationResult execute_plan(const Artifact& artifact, const Controller& contro
   return simulate(plant, controller, extended, artifact.limits, artifact.simulation, &tracker);
 }
 
+ExecutionSearch quick_execution_search() {
+  ExecutionSearch s;
+  s.scan = 5;
+  s.bisections = 3;
+  s.accelerations = {0.1};
+  return s;
+}
+
 ExecutedPlan execute_fastest(const Artifact& artifact, const Controller& controller, const CraneModel& plant,
                              const Scenario& scenario, const ScenarioPlan& plan, const ExecutionSearch& search) {
   const auto t0 = std::chrono::steady_clock::now();

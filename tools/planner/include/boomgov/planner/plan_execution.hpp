@@ -19,6 +19,10 @@ struct ExecutionSearch {
   bool constant = true;                      // try the constant-speed profile
   std::vector<double> accelerations{0.05, 0.1, 0.2, 0.4, 0.8};  // trapezoids tried [rad/s^2]
 };
+// A small search (`--timing-search quick`): constant speed and one trapezoid (0.1 rad/s^2), 5
+// speeds and 3 bisections each, about half the simulations of the default. For a quick look at
+// a plan and for the CLI tests; the default search is what docs/comparison.md's figures use.
+ExecutionSearch quick_execution_search();
 
 struct TimingCandidate {
   TimingLaw timing;    // the fastest safe speed of its profile (speed 0: none was safe)
