@@ -71,7 +71,7 @@ TEST(Campaign, PitchOptionNarrowsTheDraw) {
 TEST(Campaign, RepeatsForASeedWhateverTheThreadCount) {
   CampaignSettings s;
   s.seed = 7;
-  s.sites = 3;
+  s.sites = kScale > 1 ? 2 : 3;  // still fewer sites than the 3 threads
   s.maneuvers_per_site = 2;
   s.duration = 15.0;
   s.wind = 0.3;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <unistd.h>
 
 #include "boomgov/campaign/campaign_shards.hpp"
@@ -21,10 +22,17 @@ using testing::boomgov;
 using testing::read;
 using testing::Result;
 
+// Sanitized builds run the campaigns with 3 sites, one per shard (docs/robustness.md, "Sanitizers").
+#ifdef BOOMGOV_SANITIZED
+constexpr int kSites = 3, kCliSites = 3;
+#else
+constexpr int kSites = 5, kCliSites = 4;
+#endif
+
 CampaignSettings small_campaign() {
   CampaignSettings s;
   s.seed = 11;
-  s.sites = 5;
+  s.sites = kSites;
   s.maneuvers_per_site = 2;
   s.duration = 15.0;
   s.wind = 0.3;
@@ -151,17 +159,18 @@ class CampaignCli : public ::testing::Test {
   fs::path dir_;
 };
 
-constexpr const char* kCampaign = "campaign --seed 4 --sites 4 --maneuvers-per-site 2 --duration 15 -q";
+const std::string kCampaign =
+    "campaign --seed 4 --sites " + std::to_string(kCliSites) + " --maneuvers-per-site 2 --duration 15 -q";
 
 TEST_F(CampaignCli, ShardsMergedWriteTheUnshardedFiles) {
-  Result whole = boomgov(std::string(kCampaign) + " --threads 1 -o " + (dir_ / "whole").string());
+  Result whole = boomgov(kCampaign + " --threads 1 -o " + (dir_ / "whole").string());
   ASSERT_EQ(whole.exit_code, 0) << whole.output;
   EXPECT_NE(whole.output.find("violation rate < "), std::string::npos) << whole.output;
   EXPECT_FALSE(fs::exists(dir_ / "whole" / "shard.json"));
   std::string shards;
   for (int k = 0; k < 3; ++k) {
     const fs::path out = dir_ / ("s" + std::to_string(k));
-    const Result r = boomgov(std::string(kCampaign) + " --threads 1 --shard " + std::to_string(k) + "/3 -o " + out.string());
+    const Result r = boomgov(kCampaign + " --threads 1 --shard " + std::to_string(k) + "/3 -o " + out.string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_TRUE(fs::exists(out / "shard.json"));
     shards += " " + out.string();
@@ -179,7 +188,7 @@ TEST_F(CampaignCli, ShardsMergedWriteTheUnshardedFiles) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("shard 2 of 3 is missing"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "bad"));
-  r = boomgov(std::string(kCampaign) + " --shard 3/3 -o " + (dir_ / "bad").string());
+  r = boomgov(kCampaign + " --shard 3/3 -o " + (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--shard"), std::string::npos) << r.output;
   r = boomgov("campaign merge " + (dir_ / "whole").string() + " -o " + (dir_ / "bad").string());
@@ -189,7 +198,7 @@ TEST_F(CampaignCli, ShardsMergedWriteTheUnshardedFiles) {
 
 #ifdef BOOMGOV_MPIRUN
 TEST_F(CampaignCli, ThreeMpiRanksWriteTheUnshardedFiles) {
-  Result whole = boomgov(std::string(kCampaign) + " --threads 1 -o " + (dir_ / "whole").string());
+  Result whole = boomgov(kCampaign + " --threads 1 -o " + (dir_ / "whole").string());
   ASSERT_EQ(whole.exit_code, 0) << whole.output;
   // Root may run mpirun only when told so; 3 ranks on a 2-core machine need --oversubscribe.
   // Under ASan, LeakSanitizer would report OpenMPI's own allocations that live until exit.

@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "boomgov/runtime/constraint_set.hpp"
 #include "paper_artifact.hpp"
@@ -12,22 +13,44 @@
 namespace boomgov {
 namespace {
 
-double half_plane_margin(const LinearConstraint& c, const Vector8& x, const Vector2& v) {
-  const Vector8 e = x - equilibrium_state(v);
-  const double threshold = std::max(c.d - c.beta.dot(equilibrium_state(v)), 0.0);
-  return threshold * threshold / c.beta.dot(c.P.ldlt().solve(c.beta)) - e.dot(c.P * e);
-}
-
-double brute_force_margin(const Artifact& a, const Vector8& x, const Vector2& v) {
-  double best = std::numeric_limits<double>::infinity();
-  for (const LinearConstraint& c : a.constraints) best = std::min(best, half_plane_margin(c, x, v));
-  for (const PolygonConstraint& p : a.polygons) {
-    double polygon = -std::numeric_limits<double>::infinity();
-    for (const int e : p.edges) polygon = std::max(polygon, half_plane_margin(a.edges[static_cast<std::size_t>(e)], x, v));
-    best = std::min(best, polygon);
+// Eqs (22)-(24) term by term, with each full P. The denominator beta' P^-1 beta depends on the
+// constraint only: computed once per constraint (an LDLT per half-plane per sample made this
+// test the slowest of the sanitized suite), still from the full P, never from the set's shapes.
+struct BruteForce {
+  explicit BruteForce(const Artifact& a) : artifact(a) {
+    for (const LinearConstraint& c : a.constraints) linear.push_back(c.beta.dot(c.P.ldlt().solve(c.beta)));
+    for (const LinearConstraint& c : a.edges) edge.push_back(c.beta.dot(c.P.ldlt().solve(c.beta)));
   }
-  return best;
-}
+  static double half_plane_margin(const LinearConstraint& c, double denominator, const Vector8& x, const Vector2& v) {
+    const Vector8 e = x - equilibrium_state(v);
+    const double threshold = std::max(c.d - c.beta.dot(equilibrium_state(v)), 0.0);
+    return threshold * threshold / denominator - e.dot(c.P * e);
+  }
+  double margin(const Vector8& x, const Vector2& v) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < artifact.constraints.size(); ++i)
+      best = std::min(best, half_plane_margin(artifact.constraints[i], linear[i], x, v));
+    for (const PolygonConstraint& p : artifact.polygons) {
+      double polygon = -std::numeric_limits<double>::infinity();
+      for (const int e : p.edges) {
+        const auto k = static_cast<std::size_t>(e);
+        polygon = std::max(polygon, half_plane_margin(artifact.edges[k], edge[k], x, v));
+      }
+      best = std::min(best, polygon);
+    }
+    return best;
+  }
+  const Artifact& artifact;
+  std::vector<double> linear, edge;  // beta' P^-1 beta of each constraint, each edge
+};
+
+// Sanitized builds draw fewer states (docs/robustness.md, "Sanitizers"): the same draw, its first
+// fifth; a mismatch anywhere in the set still shows at a few thousand states.
+#ifdef BOOMGOV_SANITIZED
+constexpr int kStates = 10000;
+#else
+constexpr int kStates = 50000;
+#endif
 
 TEST(ConstraintSet, MarginEqualsBruteForceEverywhere) {
   const Artifact& a = testing::paper_artifact();
@@ -35,8 +58,9 @@ TEST(ConstraintSet, MarginEqualsBruteForceEverywhere) {
   EXPECT_GT(set.shape_count(), 0) << "the compiler's P should be block scalings of a few shapes";
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> pitch(a.limits.theta3_min, a.limits.theta3_max), yaw(-8.0, 8.0);
+  const BruteForce brute_force(a);
   int culled = 0, sign_checks = 0;
-  for (int n = 0; n < 50000; ++n) {
+  for (int n = 0; n < kStates; ++n) {
     // Small tracking errors (culling is on) and, now and then, large ones (it falls back).
     std::normal_distribution<double> error(0.0, n % 10 == 0 ? 0.3 : 0.02);
     const Vector2 v(pitch(rng), yaw(rng));
@@ -45,13 +69,13 @@ TEST(ConstraintSet, MarginEqualsBruteForceEverywhere) {
     int limiting = -1;
     ConstraintSet::Evaluated evaluated;
     const double fast = set.margin(x, v, limiting, evaluated);
-    const double exact = brute_force_margin(a, x, v);
+    const double exact = brute_force.margin(x, v);
     culled += !evaluated.all;
     ASSERT_NEAR(fast, exact, 1e-9 * (1.0 + std::abs(exact))) << "v = " << v.transpose() << ", x = " << x.transpose();
     sign_checks += (fast >= 0.0) == (exact >= 0.0);
   }
-  EXPECT_GT(culled, 25000) << "the grid should skip far polygons most of the time";
-  EXPECT_EQ(sign_checks, 50000);
+  EXPECT_GT(culled, kStates / 2) << "the grid should skip far polygons most of the time";
+  EXPECT_EQ(sign_checks, kStates);
 }
 
 TEST(ConstraintSet, PolygonsLeftOutAreFartherThanTheRepulsionReaches) {

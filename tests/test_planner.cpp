@@ -31,13 +31,7 @@ const Artifact& screen_wall() {
 }
 
 // A small timing search: enough to find a safe timing, cheap enough for CI.
-ExecutionSearch quick_search() {
-  ExecutionSearch s;
-  s.scan = 5;
-  s.bisections = 3;
-  s.accelerations = {0.1};
-  return s;
-}
+ExecutionSearch quick_search() { return quick_execution_search(); }
 
 TEST(JointSpaceMap, AgreesWithTheRuntimeConstraintsAtRest) {
   const Artifact& artifact = testing::paper_artifact();
@@ -236,9 +230,16 @@ std::vector<std::string> split(const std::string& line, char sep) {
 
 // The paper comparison is computed once and checked by the three parts below: one test, not a
 // fixture of three, because ctest runs every discovered test in a process of its own and the
-// comparison costs ~2 min under ASan.
+// comparison costs ~2 min under ASan. Sanitized builds run one seed per planner, not two
+// (docs/robustness.md, "Sanitizers"): the columns, the safety and the log are per run.
+#ifdef BOOMGOV_SANITIZED
+constexpr int kComparisonSeeds = 1;
+#else
+constexpr int kComparisonSeeds = 2;
+#endif
+
 void every_method_has_every_column(const Comparison& c) {
-  ASSERT_EQ(c.methods.size(), 2u + 2u * 2u);
+  ASSERT_EQ(c.methods.size(), 2u + 2u * kComparisonSeeds);
   std::vector<std::string> lines = split(comparison_csv(c), '\n');
   ASSERT_TRUE(lines.back().empty());  // the file ends with a newline
   lines.pop_back();
@@ -305,7 +306,7 @@ void ompls_own_parser_reads_the_benchmark_log(const Comparison& c) {
 TEST(PaperComparison, ColumnsSafetyAndOmplsOwnParser) {
   ComparisonSettings settings;
   settings.planners = {PlannerKind::rrtconnect, PlannerKind::bitstar};
-  settings.seeds = 2;
+  settings.seeds = kComparisonSeeds;
   settings.iterations = 1500;
   settings.search = quick_search();
   const Artifact& artifact = testing::paper_artifact();
