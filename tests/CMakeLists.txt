@@ -1,6 +1,17 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The paper's site compiled once per ctest run (tests/paper_artifact.hpp): ~8 s a process under
+# the sanitizers, paid before by every test of these programs.
+set(paper_artifact ${CMAKE_CURRENT_BINARY_DIR}/paper/mason_wall.artifact.json)
+add_test(NAME PaperArtifact.Compile COMMAND sh -c "mkdir -p '${CMAKE_CURRENT_BINARY_DIR}/paper' && \
+  '$<TARGET_FILE:boomgov>' compile '${PROJECT_SOURCE_DIR}/sites/mason_wall.yaml' -o '${paper_artifact}' -q")
+set_tests_properties(PaperArtifact.Compile PROPERTIES FIXTURES_SETUP paper_artifact COST 1000)  # first: others wait on it
+set(paper_artifact_users artifact_validation constraint_set disturbance no_allocation paper_scenario planner reference_path verify)
+# Programs with tests of 40 s and more under the sanitizers: started first (ctest -j runs the
+# costliest first; a fresh clone has no measured costs), so that none of them ends the suite alone.
+set(slow_programs campaign campaign_shards plan_cli planner verify)
+
 # One test executable per file: tests/test_NAME.cpp -> boomgov_test_NAME.
 function(boomgov_add_test name)
   add_executable(boomgov_test_${name} test_${name}.cpp ${ARGN})
@@ -9,7 +20,19 @@ function(boomgov_add_test name)
   target_compile_definitions(boomgov_test_${name} PRIVATE
     BOOMGOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" BOOMGOV_CLI="$<TARGET_FILE:boomgov>")
   add_dependencies(boomgov_test_${name} boomgov)
-  gtest_discover_tests(boomgov_test_${name} DISCOVERY_TIMEOUT 60)
+  set(properties "")
+  if(name IN_LIST paper_artifact_users)
+    target_compile_definitions(boomgov_test_${name} PRIVATE BOOMGOV_PAPER_ARTIFACT="${paper_artifact}")
+    list(APPEND properties FIXTURES_REQUIRED paper_artifact)
+  endif()
+  if(name IN_LIST slow_programs)
+    list(APPEND properties COST 100)
+  endif()
+  if(properties)
+    gtest_discover_tests(boomgov_test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
+  else()
+    gtest_discover_tests(boomgov_test_${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 boomgov_add_test(artifact)

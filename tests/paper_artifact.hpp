@@ -1,17 +1,35 @@
 #pragma once
-// The paper's site (sites/mason_wall.yaml), compiled once per test program.
+// The paper's site (sites/mason_wall.yaml), compiled once per test program, or once per ctest
+// run: ctest runs every test in a process of its own, so the programs that use it most read the
+// artifact the fixture PaperArtifact.Compile wrote with `boomgov compile` (tests/CMakeLists.txt,
+// BOOMGOV_PAPER_ARTIFACT). The file is used only when it is newer than this program and the
+// site (else this program compiles the site itself, as before); the round trip through the file
+// is exact (tests/test_artifact.cpp, RoundTripKeepsEveryConstraintExactly, compiles in-process).
 
+#include <filesystem>
 #include <string>
+#include <system_error>
 
 #include "boomgov/compiler/compile_site.hpp"
 #include "boomgov/compiler/site_loader.hpp"
+#include "boomgov/runtime/artifact.hpp"
 
 namespace boomgov::testing {
 
 inline const Artifact& paper_artifact() {
   static const Artifact artifact = [] {
+    const std::string site = std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml";
+#ifdef BOOMGOV_PAPER_ARTIFACT
+    namespace fs = std::filesystem;
+    std::error_code e1, e2, e3;
+    const auto written = fs::last_write_time(BOOMGOV_PAPER_ARTIFACT, e1);
+    const bool fresh = !e1 && written >= fs::last_write_time("/proc/self/exe", e2) && written >= fs::last_write_time(site, e3);
+    Artifact loaded;
+    std::string error;
+    if (fresh && !e2 && !e3 && load_artifact(BOOMGOV_PAPER_ARTIFACT, loaded, error)) return loaded;
+#endif
     CompileReport report;
-    return compile_site(load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml"), report);
+    return compile_site(load_site(site), report);
   }();
   return artifact;
 }
