@@ -6,8 +6,11 @@ add_library(boomgov_campaign STATIC campaign/src/campaign.cpp campaign/src/campa
 add_library(boomgov::campaign ALIAS boomgov_campaign)
 target_include_directories(boomgov_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/campaign/include)
 target_link_libraries(boomgov_campaign PUBLIC boomgov::compiler boomgov::runtime Threads::Threads PRIVATE boomgov_warnings)
-# Campaigns over MPI ranks where MPI is installed (tools/deps installs OpenMPI).
-find_package(MPI COMPONENTS CXX QUIET)
+# Campaigns over MPI ranks where MPI is installed (tools/deps installs OpenMPI). Not in the
+# sanitized build: its MPI test runs in the Release suite only (tests/CMakeLists.txt).
+if(NOT BOOMGOV_SANITIZE)
+  find_package(MPI COMPONENTS CXX QUIET)
+endif()
 if(MPI_CXX_FOUND)
   add_library(boomgov_campaign_mpi STATIC campaign/src/campaign_mpi.cpp)
   add_library(boomgov::campaign_mpi ALIAS boomgov_campaign_mpi)
