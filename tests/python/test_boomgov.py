@@ -179,7 +179,7 @@ def same_as_the_command(result, code, line, report):
             assert result[key] == value, key
 
 
-def test_verify_reports_what_boomgov_verify_reports(paper_run):
+def test_verify_reports_what_boomgov_verify_reports(paper_run, tmp_path):
     csv_path = str(paper_run / "trajectory.csv")
     result = boomgov.verify(csv_path, SITE)
     same_as_the_command(result, *cli_verify(csv_path, "--site", SITE))
@@ -189,9 +189,11 @@ def test_verify_reports_what_boomgov_verify_reports(paper_run):
     assert min(c["load_clearance"] for c in result["obstacles"]) > 0
     assert result["samples"] > 10000
 
-    scan = os.path.join(SOURCE, "sites", "mason_wall_scan.bt")
-    voxels = boomgov.verify(csv_path, SITE, octomap=scan)
-    same_as_the_command(voxels, *cli_verify(csv_path, "--site", SITE, "--octomap", scan))
+    # The site's boxes as an octree at 0.1 m (a scan's 14 000 voxels would take seconds twice).
+    octree = str(tmp_path / "site.bt")
+    assert subprocess.run([CLI, "octomap", SITE, "-o", octree, "--resolution", "0.1"], capture_output=True).returncode == 0
+    voxels = boomgov.verify(csv_path, SITE, octomap=octree)
+    same_as_the_command(voxels, *cli_verify(csv_path, "--site", SITE, "--octomap", octree))
     assert voxels["obstacles"][0]["name"] == "occupied voxels"
 
 
