@@ -17,7 +17,9 @@ if(NOT Python_FOUND OR NOT pybind11_FOUND)
 endif()
 pybind11_add_module(boomgov_python MODULE NO_EXTRAS boomgov_module.cpp)  # NO_EXTRAS: no LTO (a slow serial link)
 set_target_properties(boomgov_python PROPERTIES OUTPUT_NAME boomgov LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
-target_link_libraries(boomgov_python PRIVATE boomgov::compiler boomgov::runtime boomgov_warnings)
+target_link_libraries(boomgov_python PRIVATE boomgov::compiler boomgov::runtime boomgov::verify_files boomgov_warnings)
+# The command line's exit codes (one table), for boomgov.verify's exit_code.
+target_include_directories(boomgov_python PRIVATE ${PROJECT_SOURCE_DIR}/tools/boomgov)
 set(BOOMGOV_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "where the boomgov module is built")
 set(BOOMGOV_PYTHON ${Python_EXECUTABLE} CACHE INTERNAL "the interpreter it is built for")
 # Debian's python3 reads PREFIX/lib/python3/dist-packages (/usr/lib/python3/dist-packages for the package).

@@ -103,6 +103,14 @@ SimulationResult execute_plan(const CompiledSite& site, const Controller& contro
   return simulate(plant, controller, extended, artifact.limits, site.simulation, &tracker);
 }
 
+ExecutionSearch quick_execution_search() {
+  ExecutionSearch s;
+  s.scan = 5;
+  s.bisections = 3;
+  s.accelerations = {0.1};
+  return s;
+}
+
 ExecutedPlan execute_fastest(const CompiledSite& site, const Controller& controller, const CraneModel& plant,
                              const Scenario& scenario, const ScenarioPlan& plan, const ExecutionSearch& search) {
   const Artifact& artifact = site.artifact;
