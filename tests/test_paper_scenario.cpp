@@ -3,7 +3,10 @@
 // scheduling); ungoverned, it breaks the swing limit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <vector>
 
 #include "boomgov/runtime/explicit_reference_governor.hpp"
 
@@ -88,6 +91,55 @@ TEST(PaperScenario, DefaultGainIsScheduledAndCertifiesTheStart) {
   EXPECT_LT(a.certified_pitch[0][1], 90 * deg);
   EXPECT_GT(a.certified_pitch[1][0], 90 * deg);
   EXPECT_LE(a.certified_pitch[1][0], 105 * deg);
+}
+
+// Issue 15: the field repels once per obstacle (docs/erg.md), so the governed motion follows the
+// geometry, not its decomposition. The site compiled at a quarter of the embedding tolerance
+// (twice the pieces, each standing at most 0.13 deg outside the images instead of 0.52) reaches
+// both references too (with one repulsion per piece v stalled 0.3 deg short of reference 2 there),
+// and the path of v, the trace that the field decides (vdot = Delta rho: the margin only sets
+// the speed along it), stays within kBound of the default one: the covered regions differ by at
+// most the coarse embedding's excess, 0.52 deg, and the measured Hausdorff distance is 0.48 deg.
+// The times differ (the margin's edge lines move with the pieces: docs/erg.md).
+TEST(PaperScenario, ThePathOfVDoesNotDependOnTheDecomposition) {
+  const Artifact& coarse = paper_artifact();
+  Site site = load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
+  site.compiler.tolerance *= 0.25;
+  CompileReport report;
+  const Artifact fine = compile_site(site, report);
+  EXPECT_GE(fine.polygons.size(), 2 * coarse.polygons.size() - 10);
+  auto governed = [](const Artifact& a) {
+    ExplicitReferenceGovernor erg(a, a.controller(), CraneModel{a.crane, a.design_kinematics});
+    return simulate(CraneModel{a.crane, PlantModel::exact}, a.controller(), *a.find_scenario("paper"), a.limits, a.simulation, &erg);
+  };
+  const SimulationResult a = governed(coarse), b = governed(fine);
+  expect_safe_and_reached(a);
+  EXPECT_FALSE(b.plant_failed) << b.failure;
+  for (const ViolationEvent& v : b.violations) ADD_FAILURE() << v.kind << " " << v.name << " at " << v.start << " s";
+  for (const ReferenceOutcome& o : b.references) EXPECT_TRUE(o.reached) << o.target.transpose();
+  // The traces as points 0.05 deg apart (adds at most 0.025 deg), then their Hausdorff distance.
+  constexpr double kDeg = 3.14159265358979 / 180, kBound = 0.75 * kDeg;
+  auto trace = [&](const SimulationResult& r) {
+    std::vector<Vector2> points{r.samples.front().applied};
+    for (const TrajectorySample& s : r.samples)
+      if ((s.applied - points.back()).norm() >= 0.05 * kDeg) points.push_back(s.applied);
+    return points;
+  };
+  const std::vector<Vector2> pa = trace(a), pb = trace(b);
+  auto directed = [](const std::vector<Vector2>& p, const std::vector<Vector2>& q) {
+    double worst = 0.0;
+    for (const Vector2& x : p) {
+      double nearest = 1e300;
+      for (const Vector2& y : q) nearest = std::min(nearest, (x - y).norm());
+      worst = std::max(worst, nearest);
+    }
+    return worst;
+  };
+  const double hausdorff = std::max(directed(pa, pb), directed(pb, pa));
+  EXPECT_LE(hausdorff, kBound);
+  std::printf("%zu and %zu pieces: paths of v %.3f deg apart (Hausdorff); reference 1 after %.2f / %.2f s, reference 2 %.2f / %.2f s\n",
+              coarse.polygons.size(), fine.polygons.size(), hausdorff / kDeg, a.references[0].time_to_within,
+              b.references[0].time_to_within, a.references[1].time_to_within, b.references[1].time_to_within);
 }
 
 TEST(PaperScenario, UngovernedBreaksTheSwingLimit) {

@@ -2,8 +2,11 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <numeric>
 
 namespace boomgov {
 namespace {
@@ -69,6 +72,7 @@ ConstraintSet::ConstraintSet(const Artifact& artifact) {
       m = std::max(m, h.scale[b]);
     }
   }
+  make_groups(artifact);
   if (polygons_.empty()) return;
 
   // The grid: cells of near_distance/2 over the pitch limits and the polygons' yaw extent.
@@ -106,10 +110,88 @@ ConstraintSet::ConstraintSet(const Artifact& artifact) {
       }
   }
   cell_start_.push_back(0);
-  for (const std::vector<int>& list : lists) {
+  for (std::vector<int>& list : lists) {
+    std::stable_sort(list.begin(), list.end(), [&](int a, int b) { return group_[static_cast<std::size_t>(a)] < group_[static_cast<std::size_t>(b)]; });
     cell_items_.insert(cell_items_.end(), list.begin(), list.end());
     cell_start_.push_back(static_cast<int>(cell_items_.size()));
   }
+}
+
+// Separating axes of convex polygons: a and b are disjoint iff one has an edge with the other
+// wholly outside it. Closer than kContact [rad] counts as touching (pieces of one image share
+// their column edges up to rounding).
+bool ConstraintSet::touch(std::size_t a, std::size_t b) const noexcept {
+  constexpr double kContact = 1e-7;
+  auto separates = [&](const Polygon& p, const Polygon& q) {
+    for (int l = 0; l < p.edge_count; ++l) {
+      const HalfPlane& h = edges_[static_cast<std::size_t>(p.first_edge + l)];
+      double nearest = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < q.edge_count; ++k)
+        nearest = std::min(nearest, h.d - h.beta_v.dot(vertices_[static_cast<std::size_t>(q.first_vertex + k)]));
+      if (nearest > kContact) return true;
+    }
+    return false;
+  };
+  return !separates(polygons_[a], polygons_[b]) && !separates(polygons_[b], polygons_[a]);
+}
+
+// One group per obstacle as the field sees it (docs/erg.md, "Navigation field"): polygons that
+// list a common obstacle (in any family or yaw copy, merged pieces joining their obstacles) or
+// that touch are one group (union-find); ids in the order of each group's first polygon.
+void ConstraintSet::make_groups(const Artifact& artifact) {
+  const std::size_t n = polygons_.size();
+  std::vector<std::size_t> parent(n);
+  std::iota(parent.begin(), parent.end(), std::size_t{0});
+  auto root = [&](std::size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  auto join = [&](std::size_t a, std::size_t b) {
+    a = root(a), b = root(b);
+    parent[std::max(a, b)] = std::min(a, b);
+  };
+  std::map<std::string, std::size_t> first;
+  for (std::size_t j = 0; j < n; ++j)
+    for (const std::string& name : artifact.polygons[j].obstacles)
+      if (const auto [it, inserted] = first.emplace(name, j); !inserted) join(it->second, j);
+  // Contact: a sweep over the pitch extents, then the yaw extents, then the separating axes.
+  std::vector<std::array<double, 4>> extent(n);  // lo3, hi3, lo4, hi4
+  for (std::size_t j = 0; j < n; ++j) {
+    const Polygon& p = polygons_[j];
+    extent[j] = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                 std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+    for (int k = 0; k < p.edge_count; ++k) {
+      const Vector2& vertex = vertices_[static_cast<std::size_t>(p.first_vertex + k)];
+      extent[j] = {std::min(extent[j][0], vertex(0)), std::max(extent[j][1], vertex(0)), std::min(extent[j][2], vertex(1)),
+                   std::max(extent[j][3], vertex(1))};
+    }
+  }
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return extent[a][0] < extent[b][0]; });
+  constexpr double kSlack = 1e-6;  // [rad] wider than touch()'s contact distance
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = i + 1; k < n && extent[order[k]][0] <= extent[order[i]][1] + kSlack; ++k) {
+      const std::size_t a = order[i], b = order[k];
+      if (extent[a][2] <= extent[b][3] + kSlack && extent[b][2] <= extent[a][3] + kSlack && root(a) != root(b) && touch(a, b)) join(a, b);
+    }
+  group_.assign(n, -1);
+  std::vector<int> id(n, -1);
+  for (std::size_t j = 0; j < n; ++j) {
+    int& g = id[root(j)];
+    if (g < 0) g = group_count_++;
+    group_[j] = g;
+  }
+  by_group_.resize(n);
+  std::iota(by_group_.begin(), by_group_.end(), 0);
+  std::stable_sort(by_group_.begin(), by_group_.end(), [&](int a, int b) { return group_[static_cast<std::size_t>(a)] < group_[static_cast<std::size_t>(b)]; });
+}
+
+ConstraintSet::Evaluated ConstraintSet::near(const Vector2& v) const noexcept {
+  const int cell = cell_of(v);
+  if (cell < 0) return {by_group_.data(), by_group_.data() + by_group_.size(), true};
+  return {cell_items_.data() + cell_start_[static_cast<std::size_t>(cell)],
+          cell_items_.data() + cell_start_[static_cast<std::size_t>(cell) + 1], false};
 }
 
 int ConstraintSet::cell_of(const Vector2& v) const noexcept {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace boomgov {
 
@@ -19,6 +20,7 @@ ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact, c
   for (std::size_t j = 0; j < artifact.polygons.size(); ++j) {
     std::string label = "polygon " + std::to_string(j) + " of";
     for (const std::string& o : artifact.polygons[j].obstacles) label += " " + o;
+    if (artifact.polygons[j].family != "load") label += " (" + artifact.polygons[j].family + ")";
     names_.push_back(label);
   }
 }
@@ -68,33 +70,54 @@ Vector2 ExplicitReferenceGovernor::across_gap(const Vector8& x, const Vector2& f
   return out;
 }
 
-double ExplicitReferenceGovernor::safety_margin(const Vector8& x, const Vector2& v, int& limiting) noexcept {
-  return erg_.k * constraints_.margin(x, v, limiting, evaluated_);
+double ExplicitReferenceGovernor::safety_margin(const Vector8& x, const Vector2& v, int& limiting) const noexcept {
+  ConstraintSet::Evaluated evaluated;
+  return erg_.k * constraints_.margin(x, v, limiting, evaluated);
 }
 
-Vector2 ExplicitReferenceGovernor::navigation_field(const Vector2& requested, const Vector2& v) const noexcept {
+Vector2 ExplicitReferenceGovernor::navigation_field(const Vector2& requested, const Vector2& v, int& repelling) const noexcept {
   // Attraction (eq 26).
   const Vector2 to_goal = requested - v;
   Vector2 field = to_goal / std::max(to_goal.norm(), erg_.eta);
   // Repulsion (eqs 27-28) in v-space with weight max((zeta - dist)/(zeta - delta), 0): from each
-  // stand-alone constraint that involves v, along its normal; from each polygon, away from its
-  // nearest point, dist being the distance to the polygon (the paper's maximising half-plane
-  // would repel from an edge's whole line: a thin piece then blocks references far from it).
+  // stand-alone constraint that involves v, along its normal; from each obstacle group, away
+  // from the nearest point of the union of its pieces, dist being the distance to that union
+  // (one term per obstacle, not per convex piece: the field is the geometry's, not the
+  // decomposition's; docs/erg.md).
   const double span = erg_.zeta - erg_.delta;
-  for (const ConstraintSet::HalfPlane& h : constraints_.constraints()) {
-    if (h.beta_v_norm <= 0.0) continue;
-    const double weight = std::max((erg_.zeta - ConstraintSet::distance(h, v)) / span, 0.0);
-    field -= weight * h.beta_v / h.beta_v_norm;
-  }
-  auto repel = [&](std::size_t j) {
-    Vector2 away;
-    const double weight = std::max((erg_.zeta - constraints_.polygon_distance(j, v, away)) / span, 0.0);
+  double strongest = 0.0;
+  repelling = -1;
+  auto repel = [&](double distance, const Vector2& away, int index) {
+    const double weight = std::max((erg_.zeta - distance) / span, 0.0);
     field += weight * away;
+    if (weight > strongest) {
+      strongest = weight;
+      repelling = index;
+    }
   };
-  if (evaluated_.all) {
-    for (std::size_t j = 0; j < constraints_.polygon_count(); ++j) repel(j);
-  } else {
-    for (const int* j = evaluated_.begin; j != evaluated_.end; ++j) repel(static_cast<std::size_t>(*j));
+  const std::vector<ConstraintSet::HalfPlane>& stand_alone = constraints_.constraints();
+  for (std::size_t i = 0; i < stand_alone.size(); ++i) {
+    const ConstraintSet::HalfPlane& h = stand_alone[i];
+    if (h.beta_v_norm > 0.0) repel(ConstraintSet::distance(h, v), -h.beta_v / h.beta_v_norm, static_cast<int>(i));
+  }
+  // The polygons near v, a group's pieces one after another (the others are farther than zeta).
+  const int n = static_cast<int>(stand_alone.size());
+  const ConstraintSet::Evaluated near = constraints_.near(v);
+  for (const int* j = near.begin; j != near.end;) {
+    const int group = constraints_.group(static_cast<std::size_t>(*j));
+    double nearest = std::numeric_limits<double>::infinity();
+    Vector2 away = Vector2::Zero();
+    int piece = -1;
+    for (; j != near.end && constraints_.group(static_cast<std::size_t>(*j)) == group; ++j) {
+      Vector2 direction;
+      const double distance = constraints_.polygon_distance(static_cast<std::size_t>(*j), v, direction);
+      if (distance < nearest) {
+        nearest = distance;
+        away = direction;
+        piece = *j;
+      }
+    }
+    repel(nearest, away, n + piece);
   }
   return field;
 }
@@ -108,7 +131,7 @@ bool ExplicitReferenceGovernor::predict(Vector8& x, const Vector2& v) const noex
   return true;
 }
 
-bool ExplicitReferenceGovernor::one_step_safe(const Vector8& x, const Vector2& v) noexcept {
+bool ExplicitReferenceGovernor::one_step_safe(const Vector8& x, const Vector2& v) const noexcept {
   int ignored = -1;
   if (safety_margin(x, v, ignored) < 0.0) return false;
   Vector8 predicted = x;
@@ -128,28 +151,44 @@ GovernorOutput ExplicitReferenceGovernor::reset(const Vector8& x0, const Vector2
 GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& requested) noexcept {
   if (infeasible_) return {applied_, GovernorStatus::infeasible_start, 0.0, -1};
   if (!x.allFinite() || !requested.allFinite()) return {applied_, GovernorStatus::invalid_input, 0.0, -1};
-  int limiting = -1;
+  int limiting = -1, repelling = -1;
   const double margin = safety_margin(x, applied_, limiting);
-  const Vector2 field = navigation_field(requested, applied_);
+  const Vector2 field = navigation_field(requested, applied_, repelling);
   const Vector2 before = applied_;
   const double remaining = (requested - applied_).norm();
   GovernorStatus status = GovernorStatus::ok;
+  int halvings = -1;
   bool waiting_at_gap = false;
   if (remaining > 0.0 && remaining <= erg_.eta && certified(requested(0)) && one_step_safe(x, requested)) {
     // Inside the eta-ball the attraction shrinks linearly while a nearby constraint's repulsion
     // does not, so the field's equilibrium lies short of r; apply r itself once it passes the
     // one-step check (docs/erg.md).
     applied_ = requested;
+    halvings = 0;
   } else if (remaining > 0.0) {
     // Euler step of vdot = Delta rho (eq 21; eq 29 with k only inside Delta), clamped so that v
     // never overshoots r: with eta = 1e-3 and Ts = 0.01 s a plain step would oscillate around r.
     Vector2 increment = erg_.governor_period * std::max(margin, 0.0) * field;
     if (increment.norm() > remaining) increment *= remaining / increment.norm();
-    const Vector2 candidate = across_gap(x, applied_, applied_ + increment);
-    // Waiting at a gap's edge for the crane to settle is a hold, not a stall: it ends by itself.
-    waiting_at_gap = candidate(0) != applied_(0) + increment(0) && candidate(0) == applied_(0);
-    if (increment.squaredNorm() > 0.0 && certified(candidate(0)) && one_step_safe(x, candidate)) applied_ = candidate;
-    else status = GovernorStatus::holding;
+    // A refused candidate is halved up to kMaxStepHalvings times before v holds: the check is a
+    // sign test on a margin that passes near zero beside a constraint, and a shorter step there
+    // is often safe (docs/erg.md). At most kMaxStepHalvings + 1 predictions per step.
+    halvings = kStepHeld;
+    Vector2 refused = applied_;
+    for (int depth = 0; depth <= kMaxStepHalvings && increment.squaredNorm() > 0.0; ++depth, increment *= 0.5) {
+      const Vector2 candidate = across_gap(x, applied_, applied_ + increment);
+      // Waiting at a gap's edge for the crane to settle is a hold, not a stall: it ends by itself.
+      if (depth == 0) waiting_at_gap = candidate(0) != applied_(0) + increment(0) && candidate(0) == applied_(0);
+      // (A halved jump across a gap is the same jump: checked once.)
+      if (depth > 0 && candidate == refused) continue;
+      refused = candidate;
+      if (certified(candidate(0)) && one_step_safe(x, candidate)) {
+        applied_ = candidate;
+        halvings = depth;
+        break;
+      }
+    }
+    if (halvings == kStepHeld) status = GovernorStatus::holding;
     if (waiting_at_gap && (applied_ - before).norm() <= erg_.stall_tolerance) status = GovernorStatus::holding;
   }
   if (!waiting_at_gap && remaining > erg_.stall_tolerance && (applied_ - before).norm() <= erg_.stall_tolerance)
@@ -157,7 +196,7 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
   else
     still_time_ = 0.0;
   if (still_time_ >= erg_.stall_time) status = GovernorStatus::stalled;
-  return {applied_, status, margin, limiting};
+  return {applied_, status, margin, limiting, halvings, repelling};
 }
 
 }  // namespace boomgov

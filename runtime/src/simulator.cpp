@@ -204,9 +204,13 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
         result.governor_step_seconds.push_back(
             std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
         if (governed.status == GovernorStatus::holding) ++result.governor_holding_steps;
+        if (governed.halvings >= 0 && governed.halvings <= kStepHeld) ++result.governor_steps[static_cast<std::size_t>(governed.halvings)];
         if (governed.status == GovernorStatus::stalled && result.stalled_at < 0.0) {
           result.stalled_at = t;
           result.stalled_constraint = governed.limiting_constraint;
+          result.stalled_repelling = governed.repelling_constraint;
+          result.stalled_applied = governed.applied;
+          result.stalled_distance = (requested - governed.applied).norm();
         }
       } else {
         governed.applied = requested;

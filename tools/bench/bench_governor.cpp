@@ -22,9 +22,9 @@ void BM_SafetyMarginAndNavigationField(benchmark::State& state) {
   std::size_t i = 0;
   for (auto _ : state) {
     const Sample& s = samples[i++ % samples.size()];
-    int limiting = -1;
+    int limiting = -1, repelling = -1;
     benchmark::DoNotOptimize(erg.safety_margin(s.x, s.v, limiting));
-    benchmark::DoNotOptimize(erg.navigation_field(s.r, s.v));
+    benchmark::DoNotOptimize(erg.navigation_field(s.r, s.v, repelling));
   }
   state.counters["constraints"] = static_cast<double>(a.constraints.size() + a.edges.size());
 }

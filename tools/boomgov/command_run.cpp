@@ -73,7 +73,9 @@ void run(const RunOptions& options) {
   if (options.gain_schedule) description.governor += " (gain scheduled)";
   if (governor != nullptr) description.governor_period = artifact.erg.governor_period;
   if (erg) description.stalled_constraint = erg->describe(result.stalled_constraint);
+  if (erg) description.stalled_repelling = erg->describe(result.stalled_repelling);
   if (assisted) description.stalled_constraint = assisted->describe(result.stalled_constraint);
+  if (assisted) description.stalled_repelling = assisted->describe(result.stalled_repelling);
   const std::vector<std::string> figures{"joint_space.svg", "time_series.svg", "operational_space.svg"};
   write_directory(options.output, {{"trajectory.csv", report::trajectory_csv(result)},
                                {"summary.json", report::summary_json(description, result)},

@@ -94,7 +94,9 @@ Comparison run_comparison(const Artifact& artifact, const Scenario& scenario, do
     ExplicitReferenceGovernor erg(artifact, controller, prediction);
     m.result = simulate(plant, controller, scenario, artifact.limits, artifact.simulation, &erg);
     m.safe = kept_limits(m.result);
-    if (m.result.stalled_at >= 0.0) m.note = "stalled at " + fixed(m.result.stalled_at, 2) + " s on " + erg.describe(m.result.stalled_constraint);
+    if (m.result.stalled_at >= 0.0)
+      m.note = "stalled at " + fixed(m.result.stalled_at, 2) + " s, held by " + erg.describe(m.result.stalled_repelling) + " (margin set by " +
+               erg.describe(m.result.stalled_constraint) + ")";
     m.compile_seconds = compile_seconds;
     c.methods.push_back(std::move(m));
   }

@@ -98,8 +98,21 @@ std::string summary_json(const RunDescription& run, const SimulationResult& resu
   j["violation_count"] = result.violations.size();
   const auto& steps = result.governor_step_seconds;
   j["governor_holding_steps"] = result.governor_holding_steps;
+  j["governor_steps"] = {{"full", result.governor_steps[0]},
+                         {"halved", std::vector<int>(result.governor_steps.begin() + 1, result.governor_steps.begin() + kStepHeld)},
+                         {"held", result.governor_steps[kStepHeld]}};
   j["stalled_at"] = time_or_null(result.stalled_at);
   j["stalled_constraint"] = result.stalled_constraint;
+  if (result.stalled_at < 0.0) {
+    j["stall"] = nullptr;
+  } else {
+    j["stall"] = {{"at", result.stalled_at},
+                  {"held_by", run.stalled_repelling},
+                  {"held_by_index", result.stalled_repelling},
+                  {"applied", {result.stalled_applied(0), result.stalled_applied(1)}},
+                  {"distance_to_reference", result.stalled_distance},
+                  {"margin_set_by", run.stalled_constraint}};
+  }
   const double worst = steps.empty() ? 0.0 : *std::max_element(steps.begin(), steps.end());
   j["governor_step"] = {{"count", steps.size()}, {"median", median(steps)}, {"max", worst}};
   if (run.governor_period > 0.0) {
@@ -271,8 +284,25 @@ std::string terminal_table(const RunDescription& run, const SimulationResult& re
   }
   if (!result.violations.empty()) out << (result.violations.size() > 5 ? ", ...)" : ")");
   out << "\n";
-  if (result.stalled_at >= 0.0)
-    out << "  STALLED at t = " << fixed(result.stalled_at, 2) << " s (r not reached; safety margin then set by " << run.stalled_constraint << ")\n";
+  if (result.stalled_at >= 0.0) {
+    const bool repelled = result.stalled_repelling >= 0;
+    out << "  STALLED at t = " << fixed(result.stalled_at, 2) << " s, v = (" << fixed(result.stalled_applied(0) * kDeg, 2) << ", "
+        << fixed(result.stalled_applied(1) * kDeg, 2) << ") deg, " << fixed(result.stalled_distance * kDeg, 2) << " deg from r: held by "
+        << (repelled ? "the repulsion of " + run.stalled_repelling : std::string("the one-step check (nothing repels)"))
+        << " (safety margin set by " << run.stalled_constraint << ")\n";
+  }
+  int stepped = 0;
+  for (const int n : result.governor_steps) stepped += n;
+  if (stepped > 0) {
+    int halved = 0;
+    std::string depths;
+    for (int k = 1; k <= kMaxStepHalvings; ++k) {
+      halved += result.governor_steps[static_cast<std::size_t>(k)];
+      depths += (k == 1 ? "" : " / ") + std::to_string(result.governor_steps[static_cast<std::size_t>(k)]);
+    }
+    out << "  governor steps: " << result.governor_steps[0] << " full, " << halved << " halved (" << depths << " after 1.."
+        << kMaxStepHalvings << " halvings), " << result.governor_steps[kStepHeld] << " held\n";
+  }
   const auto& steps = result.governor_step_seconds;
   if (!steps.empty()) {
     const double worst = *std::max_element(steps.begin(), steps.end());

@@ -10,6 +10,10 @@
 //    `near_distance` to a reference in the cell. Every other polygon has a half-plane at least
 //    near_distance from v, so its margin is at least near_distance^2 - V_bound: when that exceeds
 //    the minimum found among the listed ones they are skipped, otherwise all are evaluated.
+//
+// For the navigation field (one repulsion per obstacle, docs/erg.md) the polygons are also
+// grouped: polygons that list a common obstacle, or that touch, are one group; each cell's list
+// and the list of all polygons are ordered by group.
 
 #include <string>
 #include <vector>
@@ -36,7 +40,8 @@ class ConstraintSet {
     int first_vertex = 0;
   };
 
-  // Which polygons an evaluation looked at: a cell's list, or all of them.
+  // Which polygons an evaluation looked at: a cell's list, or all of them (for margin(), all
+  // with begin = end = nullptr; for near(), all as a list ordered by group).
   struct Evaluated {
     const int* begin = nullptr;
     const int* end = nullptr;
@@ -49,6 +54,14 @@ class ConstraintSet {
   // nearest point to v. Never below max_l of the edges' distances, so a polygon left out of an
   // evaluation is at least near_distance() away.
   double polygon_distance(std::size_t j, const Vector2& v, Vector2& away) const noexcept;
+
+  // The polygons that may lie within near_distance() >= zeta of v (a cell's list; all of them
+  // outside the grid), ordered by group: each group's pieces are contiguous. Every polygon left
+  // out is farther than near_distance() from v.
+  Evaluated near(const Vector2& v) const noexcept;
+  // The obstacle group of polygon j (0 .. group_count() - 1).
+  int group(std::size_t j) const noexcept { return group_[j]; }
+  int group_count() const { return group_count_; }
 
   // Signed distance of v to a half-plane's boundary (positive on the admissible side).
   static double distance(const HalfPlane& h, const Vector2& v) noexcept {
@@ -76,6 +89,8 @@ class ConstraintSet {
   double lyapunov(const HalfPlane& h, const Vector8& e, const double* q) const noexcept;
   double polygon_margin(std::size_t j, const Vector2& v, const Vector8& e, const double* q) const noexcept;
   int cell_of(const Vector2& v) const noexcept;
+  void make_groups(const Artifact& artifact);
+  bool touch(std::size_t a, std::size_t b) const noexcept;
 
   std::vector<Shape> shapes_;
   std::vector<HalfPlane> constraints_, edges_;
@@ -88,6 +103,9 @@ class ConstraintSet {
   double near_distance_ = 0.0, cell_ = 0.0, origin3_ = 0.0, origin4_ = 0.0;
   int cells3_ = 0, cells4_ = 0;
   std::vector<int> cell_start_, cell_items_;
+  // Obstacle groups: per polygon, and every polygon ordered by group.
+  std::vector<int> group_, by_group_;
+  int group_count_ = 0;
 };
 
 }  // namespace boomgov

@@ -23,10 +23,11 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
 
   // Dynamic safety margin Delta(x, v) = k min(min_i Delta_i, min_j max_l Delta_jl) (eqs 22, 24)
   // and the constraint that sets it: 0..n-1 a stand-alone constraint, n + j polygon j.
-  double safety_margin(const Vector8& x, const Vector2& v, int& limiting) noexcept;
-  // Navigation field rho(r, v) = attraction + repulsion (eqs 25-28), over the polygons that the
-  // last safety_margin() call at this v looked at (every other one is farther than zeta).
-  Vector2 navigation_field(const Vector2& requested, const Vector2& v) const noexcept;
+  double safety_margin(const Vector8& x, const Vector2& v, int& limiting) const noexcept;
+  // Navigation field rho(r, v) = attraction + repulsion (eqs 25-28): one repulsion per
+  // stand-alone constraint and one per obstacle group (docs/erg.md), and the term that repels
+  // most (a constraint index, or n + j with j the group's piece nearest to v; -1 if none repels).
+  Vector2 navigation_field(const Vector2& requested, const Vector2& v, int& repelling) const noexcept;
   // Name of a constraint index as returned by safety_margin().
   std::string describe(int limiting) const;
   // Whether the inner loop is certified stable at applied pitch theta3v (the artifact's
@@ -36,7 +37,7 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
  private:
   bool predict(Vector8& x, const Vector2& v) const noexcept;
   // The one-step check: Delta(x, v) >= 0 now and at the state predicted one period ahead.
-  bool one_step_safe(const Vector8& x, const Vector2& v) noexcept;
+  bool one_step_safe(const Vector8& x, const Vector2& v) const noexcept;
   // A candidate in a gap between two certified intervals, or beyond it, moves to the gap's far end in the
   // direction of travel, so that v crosses the gap in one step and is never applied inside it;
   // but only from rest: until the crane x has settled at the near end (crossing_settled), the
@@ -44,7 +45,6 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   Vector2 across_gap(const Vector8& x, const Vector2& from, const Vector2& candidate) const noexcept;
 
   ConstraintSet constraints_;
-  ConstraintSet::Evaluated evaluated_;
   std::vector<std::string> names_;
   std::vector<std::array<double, 2>> certified_pitch_;
   Controller controller_;

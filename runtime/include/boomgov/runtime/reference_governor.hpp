@@ -16,11 +16,22 @@ enum class GovernorStatus {
 
 const char* to_string(GovernorStatus status);
 
+// How often the ERG halves a refused candidate step before it holds v (docs/erg.md).
+inline constexpr int kMaxStepHalvings = 4;
+inline constexpr int kStepHeld = kMaxStepHalvings + 1;
+
 struct GovernorOutput {
   Vector2 applied = Vector2::Zero();  // v = (theta3, theta4) [rad]
   GovernorStatus status = GovernorStatus::ok;
   double safety_margin = 0.0;         // dynamic safety margin Delta(x, v) (paper eq 22)
   int limiting_constraint = -1;       // index of the constraint that sets it, -1 if none
+  // The step taken: -1 none tried (v = r, or no governor logic), 0 the full step, 1 ..
+  // kMaxStepHalvings the step halved that many times, kStepHeld v held (every length refused,
+  // or a zero margin).
+  int halvings = -1;
+  // The navigation field's largest repulsion at the v stepped from (limiting_constraint's
+  // numbering; -1 if nothing repels): what balances the attraction when v stalls.
+  int repelling_constraint = -1;
 };
 
 class ReferenceGovernor {

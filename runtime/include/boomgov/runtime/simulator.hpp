@@ -2,6 +2,7 @@
 // Fixed-step RK4 simulation of the nonlinear crane under the LQR inner loop and an optional
 // reference governor; deterministic, inputs held over each control period.
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -66,8 +67,14 @@ struct SimulationResult {
   double theta3_min = 0.0, theta3_max = 0.0;    // seen [rad]
   std::vector<double> governor_step_seconds;    // wall time of each governor step
   int governor_holding_steps = 0;               // steps whose candidate failed the check
+  // Governor steps by the step taken (GovernorOutput::halvings): [0] the full step, [k] halved k
+  // times, [kStepHeld] v held.
+  std::array<int, kStepHeld + 1> governor_steps{};
   double stalled_at = -1.0;                     // first time the governor reported stalled [s]
   int stalled_constraint = -1;                  // the constraint limiting it then
+  int stalled_repelling = -1;                   // the field's largest repulsion then: what holds v
+  Vector2 stalled_applied = Vector2::Zero();    // where v stopped [rad]
+  double stalled_distance = 0.0;                // |r - v| then [rad]
   bool infeasible_start = false;
   bool plant_failed = false;
   std::string failure;
