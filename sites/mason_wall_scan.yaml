@@ -49,8 +49,8 @@ scan:
 erg:
   k: 30
   eta: 1e-3
-  zeta: 7 deg       # 10 deg in the box site: here hundreds of polygons lie near the path and
-                    # their repulsions add up, holding v 2.6 deg short of reference 2 (docs/compiler.md)
+  zeta: 10 deg      # the box site's: one repulsion per obstacle group, so the scan's hundreds of
+                    # abutting boxes repel as the wall does (docs/erg.md, docs/compiler.md)
   delta: 0.09
   governor_period: 0.01
 

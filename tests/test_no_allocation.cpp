@@ -1,7 +1,10 @@
 // The real-time path does not allocate: the plant step, the controller, and the governor step.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdio>
 #include <numbers>
+#include <random>
 
 #include "allocation_counter.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
@@ -60,6 +63,37 @@ TEST(NoAllocation, GovernorStep) {
     for (int i = 0; i < 10; ++i) ASSERT_TRUE(rk4_step(plant, x, controller.torque(x, out.applied), 1e-3));
   }
   EXPECT_EQ(allocations, 0u);
+}
+
+// Steps whose candidate the one-step check refuses (swinging starts beside the constraints):
+// the halvings and the hold allocate nothing either, and every kind of step occurs.
+TEST(NoAllocation, GovernorStepThatHalvesOrHolds) {
+  const Artifact& artifact = testing::paper_artifact();
+  ExplicitReferenceGovernor erg(artifact, artifact.controller(), CraneModel{artifact.crane, artifact.design_kinematics});
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> pitch(artifact.limits.theta3_min, artifact.limits.theta3_max), yaw(-3.0, 3.0),
+      swing(-0.8 * artifact.limits.swing_limit, 0.8 * artifact.limits.swing_limit), rate(-0.3, 0.3);
+  std::array<int, kStepHeld + 1> kinds{};
+  std::size_t allocations = 0;
+  for (int n = 0; n < 4000; ++n) {
+    const Vector2 v(pitch(rng), yaw(rng));
+    Vector8 x = equilibrium_state(v);
+    x(0) = swing(rng), x(1) = swing(rng), x(4) = rate(rng), x(5) = rate(rng);
+    if (erg.reset(x, v).status != GovernorStatus::ok) continue;
+    GovernorOutput out;
+    {
+      testing::CountAllocations guard;
+      out = erg.step(x, Vector2(pitch(rng), yaw(rng)));
+      allocations += guard.count();
+    }
+    if (out.halvings >= 0) ++kinds[static_cast<std::size_t>(out.halvings)];
+  }
+  EXPECT_EQ(allocations, 0u);
+  std::printf("steps: %d full, %d / %d / %d / %d halved 1..4 times, %d held\n", kinds[0], kinds[1], kinds[2], kinds[3], kinds[4],
+              kinds[kStepHeld]);
+  EXPECT_GT(kinds[0], 0);
+  EXPECT_GT(kinds[1], 0) << "no step was halved: the test does not reach the halving";
+  EXPECT_GT(kinds[kStepHeld], 0);
 }
 
 }  // namespace

@@ -96,11 +96,12 @@ TEST(PaperScenario, DefaultGainIsScheduledAndCertifiesTheStart) {
 // Issue 15: the field repels once per obstacle (docs/erg.md), so the governed motion follows the
 // geometry, not its decomposition. The site compiled at a quarter of the embedding tolerance
 // (twice the pieces, each standing at most 0.13 deg outside the images instead of 0.52) reaches
-// both references too (with one repulsion per piece v stalled 0.3 deg short of reference 2 there),
-// and the path of v, the trace that the field decides (vdot = Delta rho: the margin only sets
-// the speed along it), stays within kBound of the default one: the covered regions differ by at
-// most the coarse embedding's excess, 0.52 deg, and the measured Hausdorff distance is 0.48 deg.
-// The times differ (the margin's edge lines move with the pieces: docs/erg.md).
+// both references too, and the path of v (the trace the field decides: vdot = Delta rho, the
+// margin sets only the speed along it) stays within kBound of the default one. Measured: 0.064
+// deg (Hausdorff, points 0.05 deg apart); with one repulsion per piece it was 0.465 deg and v
+// stalled 0.3 deg short of reference 2. kBound is measured, not derived: the two distance
+// functions differ by at most the coarse excess (0.52 deg), but streamlines need not stay that
+// close. The times differ (the margin's edge lines move with the pieces: docs/erg.md).
 TEST(PaperScenario, ThePathOfVDoesNotDependOnTheDecomposition) {
   const Artifact& coarse = paper_artifact();
   Site site = load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
@@ -118,7 +119,7 @@ TEST(PaperScenario, ThePathOfVDoesNotDependOnTheDecomposition) {
   for (const ViolationEvent& v : b.violations) ADD_FAILURE() << v.kind << " " << v.name << " at " << v.start << " s";
   for (const ReferenceOutcome& o : b.references) EXPECT_TRUE(o.reached) << o.target.transpose();
   // The traces as points 0.05 deg apart (adds at most 0.025 deg), then their Hausdorff distance.
-  constexpr double kDeg = 3.14159265358979 / 180, kBound = 0.75 * kDeg;
+  constexpr double kDeg = 3.14159265358979 / 180, kBound = 0.15 * kDeg;
   auto trace = [&](const SimulationResult& r) {
     std::vector<Vector2> points{r.samples.front().applied};
     for (const TrajectorySample& s : r.samples)
