@@ -101,23 +101,33 @@ Vector2 ExplicitReferenceGovernor::navigation_field(const Vector2& requested, co
     if (h.beta_v_norm > 0.0) repel(ConstraintSet::distance(h, v), -h.beta_v / h.beta_v_norm, static_cast<int>(i));
   }
   // The polygons near v, a group's pieces one after another (the others are farther than zeta).
+  // The weight takes the group's distance D_g = min_j D_j; the direction is the mean of the
+  // pieces' directions weighted by exp(-(D_j - D_g) / kBlend) (the nearest piece's alone would
+  // flip where two pieces are equally near, and v would chatter there instead of coming to rest;
+  // pieces sharing the nearest point share its direction, so the mean does not count pieces).
+  constexpr double kBlend = 1.0 * 3.14159265358979323846 / 180.0;  // [rad]
   const int n = static_cast<int>(stand_alone.size());
   const ConstraintSet::Evaluated near = constraints_.near(v);
   for (const int* j = near.begin; j != near.end;) {
     const int group = constraints_.group(static_cast<std::size_t>(*j));
-    double nearest = std::numeric_limits<double>::infinity();
+    double nearest = std::numeric_limits<double>::infinity(), total = 0.0;
     Vector2 away = Vector2::Zero();
     int piece = -1;
     for (; j != near.end && constraints_.group(static_cast<std::size_t>(*j)) == group; ++j) {
       Vector2 direction;
       const double distance = constraints_.polygon_distance(static_cast<std::size_t>(*j), v, direction);
-      if (distance < nearest) {
+      if (distance < nearest) {  // rescale the sums to the new minimum (online, as a softmax)
+        const double scale = std::exp((distance - nearest) / kBlend);
+        total *= scale;
+        away *= scale;
         nearest = distance;
-        away = direction;
         piece = *j;
       }
+      const double w = std::exp((nearest - distance) / kBlend);
+      total += w;
+      away += w * direction;
     }
-    repel(nearest, away, n + piece);
+    repel(nearest, away / total, n + piece);
   }
   return field;
 }
