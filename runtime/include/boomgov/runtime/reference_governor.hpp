@@ -8,7 +8,7 @@ namespace boomgov {
 
 enum class GovernorStatus {
   ok,                // v moved towards r (or has reached it)
-  holding,           // the candidate failed the one-step check or the margin is zero: v kept
+  holding,           // every length of the candidate failed the one-step check, or the margin is zero: v kept
   stalled,           // r not reached and v has not moved for the configured time
   infeasible_start,  // the state violates a constraint already: nothing is run
   invalid_input,     // non-finite state or reference
