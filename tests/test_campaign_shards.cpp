@@ -79,6 +79,20 @@ TEST(CampaignShards, TheShardFileIsLossless) {
     EXPECT_EQ(back.maneuvers[i].peak_swing, r.maneuvers[i].peak_swing);  // bit for bit
     EXPECT_EQ(back.maneuvers[i].seed, r.maneuvers[i].seed);
   }
+  // Every field a merged campaign writes comes back, the stall's too (a stall is rare in a
+  // campaign this small, so one is written in by hand): the CSV and summary of the merge.
+  CampaignResult stalled = r;
+  stalled.settings.shard_index = 0, stalled.settings.shard_count = 1;
+  ASSERT_FALSE(stalled.maneuvers.empty());
+  ManeuverRecord& m = stalled.maneuvers.front();
+  m.stalled = true, m.stalled_at = 7.5, m.stalled_pitch = 1.2, m.stalled_yaw = -0.4;
+  m.stalled_constraint = "polygon 3 (box0, box1)";
+  m.stall_reason = "field at rest (nearest: polygon 3 (box0, box1) at 2.10 deg)";
+  const CampaignResult merged = merge_shards({parse_shard_json(shard_json(stalled))});
+  const CampaignResult expected = merge_shards({stalled});
+  EXPECT_NE(campaign_csv(merged).find(m.stall_reason), std::string::npos);
+  EXPECT_EQ(campaign_csv(merged), campaign_csv(expected));
+  EXPECT_EQ(campaign_json(merged), campaign_json(expected));
   EXPECT_THROW(parse_shard_json("{}"), std::invalid_argument);
   EXPECT_THROW(parse_shard_json("not json"), std::invalid_argument);
   nlohmann::json j = nlohmann::json::parse(text);

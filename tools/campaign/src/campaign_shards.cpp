@@ -72,6 +72,7 @@ void each_field(Record& m, Visit&& visit) {
   visit("reached", m.reached), visit("time_to_goal", m.time_to_goal), visit("time_to_settled", m.time_to_settled);
   visit("stalled", m.stalled), visit("stalled_at", m.stalled_at), visit("stalled_pitch", m.stalled_pitch);
   visit("stalled_yaw", m.stalled_yaw), visit("stalled_constraint", m.stalled_constraint);
+  visit("stall_reason", m.stall_reason);
   visit("plant_failed", m.plant_failed), visit("violations", m.violations), visit("violation_kinds", m.violation_kinds);
   visit("worst_swing", m.worst_swing), visit("worst_pitch", m.worst_pitch), visit("worst_obstacle", m.worst_obstacle);
   visit("worst_ground", m.worst_ground), visit("min_clearance", m.min_clearance), visit("peak_swing", m.peak_swing);
