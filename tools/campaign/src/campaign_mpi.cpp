@@ -2,7 +2,7 @@
 
 #include <mpi.h>
 
-#include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -57,34 +57,34 @@ MpiCampaign run_campaign_mpi(const CampaignSettings& settings, const CampaignPro
     payload = std::string("!rank ") + std::to_string(rank) + ": " + e.what();
   }
 
-  const int size = static_cast<int>(payload.size());
-  std::vector<int> sizes(static_cast<std::size_t>(ranks), 0), offsets(static_cast<std::size_t>(ranks), 0);
-  check(MPI_Gather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Gather");
-  std::string gathered;
-  if (rank == 0) {
-    long long total = 0;
-    for (int r = 0; r < ranks; ++r) {
-      offsets[static_cast<std::size_t>(r)] = static_cast<int>(total);
-      total += sizes[static_cast<std::size_t>(r)];
-    }
-    if (total > 2'000'000'000LL) {  // MPI counts are int; the other ranks wait in MPI_Gatherv
-      std::fprintf(stderr, "boomgov: error: MPI: the shards' results exceed 2 GB: run fewer maneuvers at once\n");
-      MPI_Abort(MPI_COMM_WORLD, 1);
-    }
-    gathered.resize(static_cast<std::size_t>(total));
-  }
-  check(MPI_Gatherv(payload.data(), size, MPI_CHAR, gathered.data(), sizes.data(), offsets.data(), MPI_CHAR, 0, MPI_COMM_WORLD),
-        "MPI_Gatherv");
-
+  // Rank r > 0 sends its text's size, then the text; rank 0 takes them in rank order and parses
+  // each before the next, so no count exceeds one rank's text (MPI counts are int: 2 GiB) and
+  // rank 0 never holds more than one text: a gather of all of them at once stopped at 2 GB in
+  // all, about 2.6 x 10^6 maneuvers (0.78 kB each).
+  constexpr int kSizeTag = 1, kTextTag = 2;
+  if (payload.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    payload = "!rank " + std::to_string(rank) + ": its shard's results exceed 2 GiB: run more ranks";
   MpiCampaign out;
   out.ranks = ranks;
   out.root = rank == 0;
   std::string error;
-  if (rank == 0) {
+  if (rank != 0) {
+    const int size = static_cast<int>(payload.size());
+    check(MPI_Send(&size, 1, MPI_INT, 0, kSizeTag, MPI_COMM_WORLD), "MPI_Send");
+    check(MPI_Send(payload.data(), size, MPI_CHAR, 0, kTextTag, MPI_COMM_WORLD), "MPI_Send");
+    if (!payload.empty() && payload.front() == '!') error = payload.substr(1);
+  } else {
     std::vector<CampaignResult> shards;
-    for (int r = 0; r < ranks && error.empty(); ++r) {
-      const std::string part = gathered.substr(static_cast<std::size_t>(offsets[static_cast<std::size_t>(r)]),
-                                               static_cast<std::size_t>(sizes[static_cast<std::size_t>(r)]));
+    std::string part;
+    for (int r = 0; r < ranks; ++r) {
+      if (r == 0) part = std::move(payload);
+      else {
+        int size = 0;
+        check(MPI_Recv(&size, 1, MPI_INT, r, kSizeTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
+        part.assign(static_cast<std::size_t>(size), '\0');
+        check(MPI_Recv(part.data(), size, MPI_CHAR, r, kTextTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
+      }
+      if (!error.empty()) continue;  // still receive the rest: a rank blocks until its text is taken
       if (!part.empty() && part.front() == '!') error = part.substr(1);
       else {
         try {
@@ -101,8 +101,6 @@ MpiCampaign run_campaign_mpi(const CampaignSettings& settings, const CampaignPro
         error = e.what();
       }
     }
-  } else if (!payload.empty() && payload.front() == '!') {
-    error = payload.substr(1);
   }
   // Rank 0's verdict reaches every rank, so all of them exit alike.
   int failed = error.empty() ? 0 : 1;
