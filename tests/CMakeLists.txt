@@ -111,6 +111,9 @@ if(TARGET boomgov_python)
     "PYTHONPATH=${BOOMGOV_PYTHON_DIR};BOOMGOV_CLI=$<TARGET_FILE:boomgov>;BOOMGOV_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()
 
+# The layers: the runtime includes nothing from the simulator, the compiler or the tools.
+add_test(NAME Layering.TheRuntimeIncludesNoOuterLayer COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/layering.sh ${PROJECT_SOURCE_DIR})
+
 # Installation and packaging (issue 16), in the Release suite: the consumer links the installed
 # (unsanitized) libraries with its own flags.
 if(NOT BOOMGOV_SANITIZE AND NOT BOOMGOV_FUZZ)
