@@ -9,11 +9,11 @@
 
 #include "boomgov/campaign/campaign.hpp"
 #include "boomgov/compiler/compile_site.hpp"
+#include "boomgov/runtime/units.hpp"
 
 namespace boomgov::campaign {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Sanitized builds run the same campaigns smaller (docs/robustness.md, "Sanitizers").
 #ifdef BOOMGOV_SANITIZED

@@ -12,11 +12,11 @@
 #include "boomgov/compiler/lqr.hpp"
 #include "boomgov/runtime/integrator.hpp"
 #include "boomgov/simulation/simulator.hpp"
+#include "boomgov/runtime/units.hpp"
 
 namespace boomgov {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 Vector4 random_configuration(std::mt19937& rng) {
   std::uniform_real_distribution<double> swing(-0.3, 0.3), pitch(10 * kDeg, 160 * kDeg), yaw(-7.0, 7.0);

@@ -12,11 +12,11 @@
 #include "boomgov/compiler/loop_certificate.hpp"
 #include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/compiler/site_setup.hpp"
+#include "boomgov/runtime/units.hpp"
 
 namespace boomgov {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 Site paper_site() { return load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml"); }
 

@@ -10,6 +10,7 @@
 
 #include "boomgov/runtime/explicit_reference_governor.hpp"
 
+#include "boomgov/runtime/units.hpp"
 #include "paper_artifact.hpp"
 
 namespace boomgov {
@@ -122,7 +123,7 @@ TEST(PaperScenario, ThePathOfVDoesNotDependOnTheDecomposition) {
   for (const ViolationEvent& v : b.violations) ADD_FAILURE() << v.kind << " " << v.name << " at " << v.start << " s";
   for (const ReferenceOutcome& o : b.references) EXPECT_TRUE(o.reached) << o.target.transpose();
   // The traces as points 0.05 deg apart (adds at most 0.025 deg), then their Hausdorff distance.
-  constexpr double kDeg = 3.14159265358979 / 180, kBound = 0.15 * kDeg;
+  constexpr double kBound = 0.15 * kDeg;
   auto trace = [&](const SimulationResult& r) {
     std::vector<Vector2> points{r.samples.front().applied};
     for (const TrajectorySample& s : r.samples)

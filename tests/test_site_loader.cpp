@@ -7,11 +7,11 @@
 #include <regex>
 
 #include "boomgov/compiler/site_loader.hpp"
+#include "boomgov/runtime/units.hpp"
 
 namespace boomgov {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::string paper_site_text() {
   std::ifstream in(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");

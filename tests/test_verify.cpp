@@ -18,11 +18,11 @@
 #include "boomgov/runtime/explicit_reference_governor.hpp"
 #include "boomgov/verify/verify.hpp"
 #include "paper_artifact.hpp"
+#include "boomgov/runtime/units.hpp"
 
 namespace boomgov {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 const std::string kSites = std::string(BOOMGOV_SOURCE_DIR) + "/sites/";
 
 verify::Geometry boxes_of(const Site& site) {

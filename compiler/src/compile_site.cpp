@@ -18,6 +18,7 @@
 #include "boomgov/compiler/swing_margin.hpp"
 #include "boomgov/compiler/tangent_embedding.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "boomgov/runtime/units.hpp"
 
 namespace boomgov {
 namespace {
@@ -25,7 +26,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 LinearConstraint state_constraint(std::string kind, std::string name, int index, double sign, double d) {
   LinearConstraint c;
@@ -149,11 +149,6 @@ Matrix8 closed_loop_at(const Controller& controller, double theta3) {
   return lin.A - lin.B * controller.gain_at(theta3);
 }
 
-std::string number_text(double v, const char* format = "%.2f") {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, v);
-  return buffer;
-}
 
 // The certified pitch range of the inner loop (docs/erg.md, "Certified pitch range"): the
 // sampled loop must hold wherever the continuous one does, the range becomes the artifact's
@@ -166,7 +161,7 @@ void certify_inner_loop(const Site& site, const Controller& controller, Artifact
   if (loop.sampling_fails)
     throw InputError(site.path + ": simulation.control_period: " + number_text(period, "%g") + " s is too long: the " +
                      gain + " sampled at it decays at " + number_text(loop.sampling_worst_rate, "%.3g") +
-                     " 1/s at pitch " + number_text(loop.sampling_worst_theta3v / kDeg) +
+                     " 1/s at pitch " + number_text(loop.sampling_worst_theta3v / kDeg, "%.2f") +
                      " deg, below compiler.stability_margin " + number_text(margin, "%g") + " 1/s");
   if (loop.certified.empty())
     throw InputError(site.path + ": controller: the inner loop (" + gain + ") decays at compiler.stability_margin " +
@@ -174,7 +169,7 @@ void certify_inner_loop(const Site& site, const Controller& controller, Artifact
   std::string range;
   for (const PitchInterval& i : loop.certified) {
     a.certified_pitch.push_back({i.lo, i.hi});
-    range += (range.empty() ? "" : ", ") + number_text(i.lo / kDeg) + " .. " + number_text(i.hi / kDeg) + " deg";
+    range += (range.empty() ? "" : ", ") + number_text(i.lo / kDeg, "%.2f") + " .. " + number_text(i.hi / kDeg, "%.2f") + " deg";
   }
   a.stability_margin = margin;
   if (loop.certified.front().lo > site.limits.pitch_min)
@@ -192,7 +187,7 @@ void certify_inner_loop(const Site& site, const Controller& controller, Artifact
       points.push_back({"references[" + std::to_string(r) + "].target", sc.references[r].target(0)});
     for (const auto& [field, pitch] : points)
       if (!loop.contains(pitch))
-        throw InputError(site.path + ": scenarios[" + std::to_string(s) + "]." + field + ": pitch " + number_text(pitch / kDeg) +
+        throw InputError(site.path + ": scenarios[" + std::to_string(s) + "]." + field + ": pitch " + number_text(pitch / kDeg, "%.2f") +
                          " deg lies where the inner loop is not certified stable (" + gain + " certified on " + range +
                          " at compiler.stability_margin " + number_text(margin, "%g") + " 1/s)" + remedy);
   }

@@ -12,17 +12,13 @@
 #include <vector>
 
 #include "boomgov/runtime/parameter_ranges.hpp"
+#include "boomgov/runtime/units.hpp"
 
 namespace boomgov {
 namespace {
 
 [[noreturn]] void refuse(const std::string& field, const std::string& problem) { throw FieldError{field, problem}; }
 
-std::string number_text(double v) {
-  char out[32];
-  std::snprintf(out, sizeof out, "%.6g", v);
-  return out;
-}
 void positive(double v, const std::string& field) {
   if (!(v > 0.0)) refuse(field, "must be positive, got " + number_text(v));
 }

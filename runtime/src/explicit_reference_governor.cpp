@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "boomgov/runtime/integrator.hpp"
+#include "boomgov/runtime/units.hpp"
 
 namespace boomgov {
 
@@ -51,7 +52,6 @@ namespace {
 // has the other sign (issue 11's red team: an 8 kg payload jumping with the boom 23 deg behind
 // diverged). So the jump is taken only from rest at the gap's edge.
 bool crossing_settled(const Vector8& x, double v3) noexcept {
-  constexpr double kDeg = 3.14159265358979323846 / 180.0;
   constexpr double kPitch = 0.5 * kDeg, kSwing = 1.0 * kDeg, kRate = 1.0 * kDeg;  // [rad], [rad/s]
   return std::abs(x(2) - v3) <= kPitch && std::abs(x(0)) <= kSwing && std::abs(x(1)) <= kSwing &&
          std::abs(x(4)) <= 2.0 * kRate && std::abs(x(5)) <= 2.0 * kRate && std::abs(x(6)) <= kRate;

@@ -12,11 +12,11 @@
 #include "commands.hpp"
 #include "output_directory.hpp"
 #include "timing_search.hpp"
+#include "boomgov/runtime/units.hpp"
 
 namespace boomgov::cli {
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 struct CompareOptions {
   std::string input;
@@ -49,7 +49,7 @@ void compare(const CompareOptions& options) {
   settings.seeds = options.seeds;
   settings.first_seed = options.first_seed;
   settings.iterations = options.iterations;
-  settings.map.clearance = options.clearance_deg / kDeg;
+  settings.map.clearance = options.clearance_deg / kDegPerRad;
   settings.assisted = !options.no_assisted;
   settings.search = timing_search(options.timing_search);
   // Compile time: measured here when the input is a site; an artifact's own compile is not known.

@@ -10,6 +10,7 @@
 #include "boomgov/simulation/compiled_site.hpp"
 #include "commands.hpp"
 #include "output_directory.hpp"
+#include "boomgov/runtime/units.hpp"
 
 namespace boomgov::cli {
 namespace {
@@ -23,11 +24,10 @@ struct CompileOptions {
 };
 
 void print_report(const Artifact& a, const CompileReport& report) {
-  constexpr double kDeg = 180.0 / std::numbers::pi;
   std::printf("%s: %zu obstacles -> %zu convex polygons, %zu half-planes + %zu linear constraints\n", a.site_name.c_str(),
               a.obstacles.size(), a.polygons.size(), a.edges.size(), a.constraints.size());
   std::printf("  swing margin %.4f m horizontal, %.4f m rise; image columns %.3f deg\n", a.swing_margin_horizontal,
-              a.swing_margin_vertical, report.column_width * kDeg);
+              a.swing_margin_vertical, report.column_width * kDegPerRad);
   std::printf("  obstacle              pieces  polygon/image area  max excess [deg]\n");
   for (const ObstacleRecord& o : a.obstacles) {
     std::size_t pieces = 0;
@@ -38,7 +38,7 @@ void print_report(const Artifact& a, const CompileReport& report) {
       continue;
     }
     std::printf("  %-20s  %6zu  %18.3f  %16.3f\n", o.box.name.c_str(), pieces,
-                o.image_area > 0 ? o.polygon_area / o.image_area : 0.0, o.max_excess * kDeg);
+                o.image_area > 0 ? o.polygon_area / o.image_area : 0.0, o.max_excess * kDegPerRad);
   }
   // The bodies' images (docs/compiler.md s.1b), one row per obstacle a body reaches.
   for (const BodyImageRecord& b : a.body_images_list) {
@@ -47,7 +47,7 @@ void print_report(const Artifact& a, const CompileReport& report) {
       for (const std::string& n : p.obstacles) pieces += p.family == b.family && n == b.obstacle;
     const std::string label = b.obstacle + " (" + b.family + ")";
     std::printf("  %-20s  %6zu  %18.3f  %16.3f\n", label.c_str(), pieces, b.image_area > 0 ? b.polygon_area / b.image_area : 0.0,
-                b.max_excess * kDeg);
+                b.max_excess * kDegPerRad);
   }
   double lo = 1e9, hi = -1e9;
   for (const auto* list : {&a.constraints, &a.edges})
@@ -58,12 +58,12 @@ void print_report(const Artifact& a, const CompileReport& report) {
   std::printf("  Lyapunov: %d max-det solves (%s), decay rate %.3f 1/s, worst LMI eigenvalue %.2e, worst gap %.1e\n",
               report.max_det_solves, report.decoupled ? "decoupled blocks, block scaling" : "full 8x8", a.decay_rate,
               report.worst_lyapunov_eigenvalue, report.worst_duality_gap);
-  std::printf("  every P certifies applied pitch within [%.0f, %.0f] deg (design point %.0f deg)\n", hi * kDeg, lo * kDeg,
-              a.design_pitch * kDeg);
+  std::printf("  every P certifies applied pitch within [%.0f, %.0f] deg (design point %.0f deg)\n", hi * kDegPerRad, lo * kDegPerRad,
+              a.design_pitch * kDegPerRad);
   std::printf("  inner loop (%s K) certified to decay at >= %g 1/s for applied pitch in", a.gain_schedule.empty() ? "fixed" : "scheduled",
               a.stability_margin);
   for (std::size_t i = 0; i < a.certified_pitch.size(); ++i)
-    std::printf("%s [%.2f, %.2f]", i ? "," : "", a.certified_pitch[i][0] * kDeg, a.certified_pitch[i][1] * kDeg);
+    std::printf("%s [%.2f, %.2f]", i ? "," : "", a.certified_pitch[i][0] * kDegPerRad, a.certified_pitch[i][1] * kDegPerRad);
   std::printf(" deg\n");
   std::printf("  time %.0f ms (embedding %.0f, Lyapunov %.0f, certify %.0f)\n", report.seconds_total * 1e3,
               report.seconds_embedding * 1e3, report.seconds_lyapunov * 1e3, report.seconds_certify * 1e3);

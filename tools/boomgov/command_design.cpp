@@ -22,11 +22,11 @@
 #include "boomgov/compiler/lqr.hpp"
 #include "commands.hpp"
 #include "output_directory.hpp"
+#include "boomgov/runtime/units.hpp"
 
 namespace boomgov::cli {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;  // [rad] per degree
 // |max Re lambda| below this [1/s] is "marginal": at theta3v = pi/2 the radial swing is an
 // undamped pendulum whatever K is, and rounding leaves a real part of order 1e-16 either sign.
 constexpr double kMarginal = 1e-9;

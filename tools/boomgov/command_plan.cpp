@@ -13,11 +13,11 @@
 #include "commands.hpp"
 #include "output_directory.hpp"
 #include "timing_search.hpp"
+#include "boomgov/runtime/units.hpp"
 
 namespace boomgov::cli {
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 struct PlanOptions {
   std::string input;
@@ -47,7 +47,7 @@ void plan(const PlanOptions& options) {
   request.iterations = options.iterations;
   request.time_limit = options.time_limit;
   if (options.time_limit > 0.0) request.iterations = std::numeric_limits<int>::max();  // --time alone bounds it
-  request.map.clearance = options.clearance_deg / kDeg;
+  request.map.clearance = options.clearance_deg / kDegPerRad;
   request.map.true_images = options.true_images;
 
   const planner::ScenarioPlan plan = planner::plan_scenario(artifact, scenario, request);

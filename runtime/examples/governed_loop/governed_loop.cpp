@@ -13,6 +13,7 @@
 #include "boomgov/runtime/constraint_set.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
 #include "boomgov/runtime/integrator.hpp"
+#include "boomgov/runtime/units.hpp"
 
 int main(int argc, char** argv) {
   using namespace boomgov;
@@ -20,7 +21,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: %s ARTIFACT.json START_PITCH START_YAW GOAL_PITCH GOAL_YAW (deg)\n", argv[0]);
     return 2;
   }
-  constexpr double kDeg = 3.14159265358979323846 / 180.0;
   Artifact artifact;
   std::string error;
   if (!load_artifact(argv[1], artifact, error)) {

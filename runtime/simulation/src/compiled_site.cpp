@@ -7,6 +7,7 @@
 #include "boomgov/runtime/artifact_fields.hpp"
 #include "boomgov/runtime/files.hpp"
 #include "boomgov/runtime/parameter_ranges.hpp"
+#include "boomgov/runtime/units.hpp"
 
 namespace boomgov {
 namespace {
@@ -49,11 +50,6 @@ Scenario scenario(const json& j, const std::string& path) {
 // ---- validation: what no compiler run could have written ----
 
 [[noreturn]] void refuse(const std::string& field, const std::string& problem) { throw FieldError{field, problem}; }
-std::string number_text(double v) {
-  char out[32];
-  std::snprintf(out, sizeof out, "%.6g", v);
-  return out;
-}
 void positive(double v, const std::string& field) {
   if (!(v > 0.0)) refuse(field, "must be positive, got " + number_text(v));
 }

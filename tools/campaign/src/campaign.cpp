@@ -21,11 +21,11 @@
 #include "boomgov/compiler/site_setup.hpp"
 #include "boomgov/compiler/swing_margin.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "boomgov/runtime/units.hpp"
 
 namespace boomgov::campaign {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::string fixed(double v, int digits);
 

@@ -17,13 +17,13 @@
 #include "boomgov/report/numbers.hpp"
 #include "boomgov/report/plot.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "boomgov/runtime/units.hpp"
 
 namespace boomgov::planner {
 namespace {
 
 using report::fixed;
 using report::median;
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 std::string label(const MethodResult& m) {
   if (m.method == "erg") return "erg";
@@ -147,7 +147,7 @@ Comparison run_comparison(const CompiledSite& site, const Scenario& scenario, do
       m.safe = executed.safe;
       m.timing = executed.timing;
       if (executed.safe) m.result = std::move(executed.result);
-      else m.note = "no timing kept the limits (slowest tried " + fixed(settings.search.min_speed * kDeg, 2) + " deg/s)";
+      else m.note = "no timing kept the limits (slowest tried " + fixed(settings.search.min_speed * kDegPerRad, 2) + " deg/s)";
       c.methods.push_back(std::move(m));
     }
   c.seconds = seconds_since(t0);
@@ -170,9 +170,9 @@ std::string comparison_csv(const Comparison& c) {
                                    m.safe ? "1" : "0"};
     for (std::size_t r = 0; r < refs; ++r) cells.push_back(r < k.reach.size() && k.reach[r] >= 0 ? fixed(k.reach[r], 3) : "");
     cells.push_back(k.finish >= 0 ? fixed(k.finish, 3) : "");
-    cells.push_back(ran ? fixed(k.path_length * kDeg, 2) : "");
-    cells.push_back(fixed(m.planned_length * kDeg, 2));
-    cells.push_back(ran ? fixed(k.peak_swing * kDeg, 3) : "");
+    cells.push_back(ran ? fixed(k.path_length * kDegPerRad, 2) : "");
+    cells.push_back(fixed(m.planned_length * kDegPerRad, 2));
+    cells.push_back(ran ? fixed(k.peak_swing * kDegPerRad, 3) : "");
     cells.push_back(ran && std::isfinite(k.min_clearance) ? fixed(k.min_clearance, 4) : "");
     cells.push_back(ran ? std::to_string(k.violations) : "");
     cells.push_back(ran ? fixed(k.online_median * 1e6, 3) : "");
@@ -182,8 +182,8 @@ std::string comparison_csv(const Comparison& c) {
     cells.push_back(fixed(m.compile_seconds, 4));
     cells.push_back(fixed(k.offline, 4));
     cells.push_back(timed ? to_string(m.timing.profile) : "");
-    cells.push_back(timed ? fixed(m.timing.speed * kDeg, 3) : "");
-    cells.push_back(timed && m.timing.profile == TimingLaw::Profile::trapezoidal ? fixed(m.timing.acceleration * kDeg, 3) : "");
+    cells.push_back(timed ? fixed(m.timing.speed * kDegPerRad, 3) : "");
+    cells.push_back(timed && m.timing.profile == TimingLaw::Profile::trapezoidal ? fixed(m.timing.acceleration * kDegPerRad, 3) : "");
     std::string note = m.note;
     std::replace(note.begin(), note.end(), ',', ';');
     cells.push_back(note);
@@ -293,7 +293,7 @@ std::string comparison_table(const Comparison& c) {
       out << "  not run: " << m.note << "\n";
       continue;
     }
-    std::snprintf(line, sizeof line, "  %10.1f  %11.2f  %9.3f  %4d  %8.2f/%-8.1f  %10.3f", k.path_length * kDeg, k.peak_swing * kDeg,
+    std::snprintf(line, sizeof line, "  %10.1f  %11.2f  %9.3f  %4d  %8.2f/%-8.1f  %10.3f", k.path_length * kDegPerRad, k.peak_swing * kDegPerRad,
                   k.min_clearance, k.violations, k.online_median * 1e6, k.online_max * 1e6, k.offline);
     out << line;
     if (!m.note.empty()) out << "  (" << m.note << ")";

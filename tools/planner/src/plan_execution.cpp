@@ -44,7 +44,6 @@ bool safe(const Artifact& artifact, const SimulationResult& r) {
 TimingCandidate search_profile(const CompiledSite& site, const Controller& controller, const CraneModel& plant,
                                const Scenario& scenario, const std::vector<PlannedLeg>& legs, TimingLaw law,
                                const ExecutionSearch& search, int& simulations) {
-  const Artifact& artifact = site.artifact;
   auto run = [&](double speed, SimulationResult& out) {
     law.speed = speed;
     out = execute_plan(site, controller, plant, scenario, with_timing(legs, law));
@@ -113,7 +112,6 @@ ExecutionSearch quick_execution_search() {
 
 ExecutedPlan execute_fastest(const CompiledSite& site, const Controller& controller, const CraneModel& plant,
                              const Scenario& scenario, const ScenarioPlan& plan, const ExecutionSearch& search) {
-  const Artifact& artifact = site.artifact;
   const auto t0 = std::chrono::steady_clock::now();
   ExecutedPlan executed;
   const std::vector<PlannedLeg> legs = planned_legs(plan);

@@ -1,4 +1,5 @@
 #include "boomgov/planner/plan_report.hpp"
+#include "boomgov/runtime/units.hpp"
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -7,7 +8,6 @@
 namespace boomgov::planner {
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 nlohmann::json timing_json(const TimingLaw& t) {
   return {{"profile", to_string(t.profile)},
@@ -64,7 +64,7 @@ std::string plan_summary(const ScenarioPlan& plan, const ExecutedPlan* executed)
   for (std::size_t i = 0; i < plan.legs.size(); ++i) {
     const LegPlan& l = plan.legs[i];
     std::snprintf(line, sizeof line, "  leg %zu: %s, %ld states, length %.1f deg (raw %.1f), clearance %.2f deg, %.3f s\n", i + 1,
-                  l.status.c_str(), l.graph_states, l.length * kDeg, l.raw_length * kDeg, l.clearance * kDeg, l.seconds);
+                  l.status.c_str(), l.graph_states, l.length * kDegPerRad, l.raw_length * kDegPerRad, l.clearance * kDegPerRad, l.seconds);
     out += line;
   }
   if (executed == nullptr) return out;
@@ -77,13 +77,13 @@ std::string plan_summary(const ScenarioPlan& plan, const ExecutedPlan* executed)
     if (c.timing.profile == TimingLaw::Profile::constant)
       std::snprintf(line, sizeof line, "    %s constant speed      ", chosen ? "*" : " ");
     else
-      std::snprintf(line, sizeof line, "    %s trapezoid %5.1f deg/s2", chosen ? "*" : " ", c.timing.acceleration * kDeg);
+      std::snprintf(line, sizeof line, "    %s trapezoid %5.1f deg/s2", chosen ? "*" : " ", c.timing.acceleration * kDegPerRad);
     out += line;
     if (!c.safe) {
       out += ": no safe speed\n";
       continue;
     }
-    std::snprintf(line, sizeof line, ": %6.2f deg/s, maneuver time %s\n", c.timing.speed * kDeg,
+    std::snprintf(line, sizeof line, ": %6.2f deg/s, maneuver time %s\n", c.timing.speed * kDegPerRad,
                   c.finish < 0.0 ? "never" : (std::to_string(c.finish).substr(0, 6) + " s").c_str());
     out += line;
   }

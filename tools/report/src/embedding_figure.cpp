@@ -1,4 +1,5 @@
 #include "boomgov/report/embedding_figure.hpp"
+#include "boomgov/runtime/units.hpp"
 
 #include <algorithm>
 #include <array>
@@ -10,7 +11,6 @@
 namespace boomgov::report {
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kTangentExtension = 2.5;
 constexpr double kLegendRoom = 0.3;  // of the theta4 span, added on the right of the default view  // [deg] past each vertex: enough to read the line, not to clutter
@@ -124,24 +124,24 @@ Panel joint_space_panel(const EmbeddingFigureData& data) {
   p.x_label = "\xce\xb8" "4 boom yaw [deg]";
   p.y_label = "\xce\xb8" "3 boom pitch [deg]";
   if (data.yaw_view) {
-    p.x_range = std::make_pair(data.yaw_view->first * kDeg, data.yaw_view->second * kDeg);
+    p.x_range = std::make_pair(data.yaw_view->first * kDegPerRad, data.yaw_view->second * kDegPerRad);
   } else {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     auto include = [&](double theta4_deg) {
       lo = std::min(lo, theta4_deg);
       hi = std::max(hi, theta4_deg);
     };
-    for (const EmbeddingFigurePoint& q : data.points) include(q.joint.y() * kDeg);
+    for (const EmbeddingFigurePoint& q : data.points) include(q.joint.y() * kDegPerRad);
     for (const EmbeddingFigureObstacle& o : data.obstacles)
       for (const auto& ring : o.boundary)
         for (const Vector2& v : ring)
-          if (std::abs(v.y() * kDeg) <= 180.0) include(v.y() * kDeg);
+          if (std::abs(v.y() * kDegPerRad) <= 180.0) include(v.y() * kDegPerRad);
     if (!(lo <= hi)) lo = -180.0, hi = 180.0;
     lo = std::max(lo - 10.0, -360.0);
     hi = std::min(hi + 10.0, 360.0);
     p.x_range = std::make_pair(lo, hi + kLegendRoom * (hi - lo));  // the legend sits top right
   }
-  p.y_range = data.pitch_view ? std::make_pair(data.pitch_view->first * kDeg, data.pitch_view->second * kDeg)
+  p.y_range = data.pitch_view ? std::make_pair(data.pitch_view->first * kDegPerRad, data.pitch_view->second * kDegPerRad)
                               : std::make_pair(0.0, 180.0);
 
   // Pieces, lightly filled, then their edges as tangent lines (one series per obstacle).
@@ -152,7 +152,7 @@ Panel joint_space_panel(const EmbeddingFigureData& data) {
     const std::string& owner = piece.obstacles.front();
     const std::string color = color_of(data, owner);
     std::vector<Vector2> ring;
-    for (const Vector2& v : piece.vertices) ring.emplace_back(v.y() * kDeg, v.x() * kDeg);
+    for (const Vector2& v : piece.vertices) ring.emplace_back(v.y() * kDegPerRad, v.x() * kDegPerRad);
     if (piece.family != "load") {
       // A body's pieces: faint fill, dashed outline, no tangent lines (they would hide the load's).
       const std::string key = owner + " " + piece.family;
@@ -201,7 +201,7 @@ Panel joint_space_panel(const EmbeddingFigureData& data) {
     s.style = LineStyle{obstacle_color(o.name, i), 1.8, "", 1.0};
     for (const auto& ring : o.boundary) {
       std::vector<Vector2> r;
-      for (const Vector2& v : ring) r.emplace_back(v.y() * kDeg, v.x() * kDeg);
+      for (const Vector2& v : ring) r.emplace_back(v.y() * kDegPerRad, v.x() * kDegPerRad);
       append_ring(s, r);
     }
     p.series.push_back(std::move(s));
@@ -212,18 +212,18 @@ Panel joint_space_panel(const EmbeddingFigureData& data) {
     s.style = LineStyle{color_of(data, b.obstacle), 1.6, "1.5 2.5", 1.0};
     for (const auto& ring : b.boundary) {
       std::vector<Vector2> r;
-      for (const Vector2& v : ring) r.emplace_back(v.y() * kDeg, v.x() * kDeg);
+      for (const Vector2& v : ring) r.emplace_back(v.y() * kDegPerRad, v.x() * kDegPerRad);
       append_ring(s, r);
     }
     p.series.push_back(std::move(s));
   }
   const LineStyle limit{kLimitColor, 1.2, "6 4", 1.0};
-  p.hlines.push_back({data.pitch_min * kDeg, limit, "joint limits"});
-  p.hlines.push_back({data.pitch_max * kDeg, limit, "joint limits"});
-  if (data.yaw_min) p.vlines.push_back({*data.yaw_min * kDeg, limit, "joint limits"});
-  if (data.yaw_max) p.vlines.push_back({*data.yaw_max * kDeg, limit, "joint limits"});
+  p.hlines.push_back({data.pitch_min * kDegPerRad, limit, "joint limits"});
+  p.hlines.push_back({data.pitch_max * kDegPerRad, limit, "joint limits"});
+  if (data.yaw_min) p.vlines.push_back({*data.yaw_min * kDegPerRad, limit, "joint limits"});
+  if (data.yaw_max) p.vlines.push_back({*data.yaw_max * kDegPerRad, limit, "joint limits"});
   for (std::size_t i = 0; i < data.points.size(); ++i)
-    p.markers.push_back(marker(data.points[i].label, data.points[i].joint.y() * kDeg, data.points[i].joint.x() * kDeg, i));
+    p.markers.push_back(marker(data.points[i].label, data.points[i].joint.y() * kDegPerRad, data.points[i].joint.x() * kDegPerRad, i));
   return p;
 }
 

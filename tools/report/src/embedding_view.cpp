@@ -1,4 +1,5 @@
 #include "boomgov/report/embedding_view.hpp"
+#include "boomgov/runtime/units.hpp"
 
 #include <algorithm>
 #include <numbers>
@@ -51,7 +52,6 @@ EmbeddingFigureData embedding_view(const Artifact& artifact, const std::vector<S
 
 std::string joint_space_svg(const Artifact& artifact, const Scenario& scenario, const SimulationResult& result,
                             const std::string& title, const std::vector<JointSpacePath>& paths) {
-  constexpr double kDeg = 180.0 / std::numbers::pi;
   EmbeddingFigureData data = embedding_view(artifact, {scenario});
   data.title = title;
   double lo = 1e300, hi = -1e300;
@@ -73,18 +73,18 @@ std::string joint_space_svg(const Artifact& artifact, const Scenario& scenario, 
   applied.label = "applied reference v";
   applied.style = {"#111111", 1.5, "5 3", 1.0};
   for (const TrajectorySample& s : result.samples) {
-    state.x.push_back(s.x(3) * kDeg);
-    state.y.push_back(s.x(2) * kDeg);
-    applied.x.push_back(s.applied(1) * kDeg);
-    applied.y.push_back(s.applied(0) * kDeg);
+    state.x.push_back(s.x(3) * kDegPerRad);
+    state.y.push_back(s.x(2) * kDegPerRad);
+    applied.x.push_back(s.applied(1) * kDegPerRad);
+    applied.y.push_back(s.applied(0) * kDegPerRad);
   }
   for (const JointSpacePath& p : paths) {
     Series s;
     s.label = p.label;
     s.style = {p.color, 2.0, p.dash, 1.0};
     for (const Vector2& v : p.points) {
-      s.x.push_back(v(1) * kDeg);
-      s.y.push_back(v(0) * kDeg);
+      s.x.push_back(v(1) * kDegPerRad);
+      s.y.push_back(v(0) * kDegPerRad);
     }
     panel.series.push_back(s);
   }

@@ -1,4 +1,5 @@
 #include "boomgov/report/plot.hpp"
+#include "boomgov/report/numbers.hpp"
 
 #include <algorithm>
 #include <array>
@@ -63,20 +64,6 @@ std::string strip_negative_zero(std::string s) {
   return s.substr(1);
 }
 
-std::string compact_exponent(const std::string& s) {
-  const auto e = s.find('e');
-  if (e == std::string::npos) return s;
-  std::string mantissa = s.substr(0, e);
-  std::string exponent = s.substr(e + 1);
-  bool negative = false;
-  if (!exponent.empty() && (exponent[0] == '+' || exponent[0] == '-')) {
-    negative = exponent[0] == '-';
-    exponent.erase(0, 1);
-  }
-  const auto nz = exponent.find_first_not_of('0');
-  if (nz == std::string::npos) return mantissa;
-  return mantissa + "e" + (negative ? "-" : "") + exponent.substr(nz);
-}
 
 // Label for a tick value on an axis with step `step` (= m * 10^k) whose
 // largest magnitude is `magnitude`.

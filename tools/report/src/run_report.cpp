@@ -10,11 +10,11 @@
 
 #include "boomgov/report/numbers.hpp"
 #include "boomgov/report/plot.hpp"
+#include "boomgov/runtime/units.hpp"
 
 namespace boomgov::report {
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 nlohmann::json time_or_null(double t) { return t < 0.0 ? nlohmann::json(nullptr) : nlohmann::json(t); }
 
@@ -135,20 +135,20 @@ std::string time_series_svg(const RunDescription& run, const SimulationResult& r
   pitch.title = "Boom pitch theta3";
   pitch.x_label = "time [s]";
   pitch.y_label = "theta3 [deg]";
-  pitch.series.push_back(column(result, "requested r", "#d62728", kDeg, [](const TrajectorySample& s) { return s.requested(0); }, "5 3"));
-  pitch.series.push_back(column(result, "applied v", "#2ca02c", kDeg, [](const TrajectorySample& s) { return s.applied(0); }));
-  pitch.series.push_back(column(result, "theta3", "#1f77b4", kDeg, [](const TrajectorySample& s) { return s.x(2); }));
-  pitch.hlines.push_back({run.limits.theta3_min * kDeg, limit_style, "pitch limits"});
-  pitch.hlines.push_back({run.limits.theta3_max * kDeg, limit_style, ""});
+  pitch.series.push_back(column(result, "requested r", "#d62728", kDegPerRad, [](const TrajectorySample& s) { return s.requested(0); }, "5 3"));
+  pitch.series.push_back(column(result, "applied v", "#2ca02c", kDegPerRad, [](const TrajectorySample& s) { return s.applied(0); }));
+  pitch.series.push_back(column(result, "theta3", "#1f77b4", kDegPerRad, [](const TrajectorySample& s) { return s.x(2); }));
+  pitch.hlines.push_back({run.limits.theta3_min * kDegPerRad, limit_style, "pitch limits"});
+  pitch.hlines.push_back({run.limits.theta3_max * kDegPerRad, limit_style, ""});
   f.panels.push_back(pitch);
 
   Panel yaw;
   yaw.title = "Boom yaw theta4";
   yaw.x_label = "time [s]";
   yaw.y_label = "theta4 [deg]";
-  yaw.series.push_back(column(result, "requested r", "#d62728", kDeg, [](const TrajectorySample& s) { return s.requested(1); }, "5 3"));
-  yaw.series.push_back(column(result, "applied v", "#2ca02c", kDeg, [](const TrajectorySample& s) { return s.applied(1); }));
-  yaw.series.push_back(column(result, "theta4", "#1f77b4", kDeg, [](const TrajectorySample& s) { return s.x(3); }));
+  yaw.series.push_back(column(result, "requested r", "#d62728", kDegPerRad, [](const TrajectorySample& s) { return s.requested(1); }, "5 3"));
+  yaw.series.push_back(column(result, "applied v", "#2ca02c", kDegPerRad, [](const TrajectorySample& s) { return s.applied(1); }));
+  yaw.series.push_back(column(result, "theta4", "#1f77b4", kDegPerRad, [](const TrajectorySample& s) { return s.x(3); }));
   f.panels.push_back(yaw);
 
   for (int i = 0; i < 2; ++i) {
@@ -156,10 +156,10 @@ std::string time_series_svg(const RunDescription& run, const SimulationResult& r
     swing.title = i == 0 ? "Radial swing theta1" : "Tangential swing theta2";
     swing.x_label = "time [s]";
     swing.y_label = i == 0 ? "theta1 [deg]" : "theta2 [deg]";
-    swing.series.push_back(i == 0 ? column(result, "theta1", "#1f77b4", kDeg, [](const TrajectorySample& s) { return s.x(0); })
-                                  : column(result, "theta2", "#1f77b4", kDeg, [](const TrajectorySample& s) { return s.x(1); }));
-    swing.hlines.push_back({run.limits.swing_limit * kDeg, limit_style, "swing limit"});
-    swing.hlines.push_back({-run.limits.swing_limit * kDeg, limit_style, ""});
+    swing.series.push_back(i == 0 ? column(result, "theta1", "#1f77b4", kDegPerRad, [](const TrajectorySample& s) { return s.x(0); })
+                                  : column(result, "theta2", "#1f77b4", kDegPerRad, [](const TrajectorySample& s) { return s.x(1); }));
+    swing.hlines.push_back({run.limits.swing_limit * kDegPerRad, limit_style, "swing limit"});
+    swing.hlines.push_back({-run.limits.swing_limit * kDegPerRad, limit_style, ""});
     f.panels.push_back(swing);
   }
   for (int i = 0; i < 2; ++i) {
@@ -261,13 +261,13 @@ std::string terminal_table(const RunDescription& run, const SimulationResult& re
   out << "  reference              reached  within 0.5 deg  settled\n";
   for (const ReferenceOutcome& o : result.references) {
     char line[160];
-    std::snprintf(line, sizeof line, "  (%6.1f, %6.1f) deg   %-7s  %-14s  %s\n", o.target(0) * kDeg, o.target(1) * kDeg,
+    std::snprintf(line, sizeof line, "  (%6.1f, %6.1f) deg   %-7s  %-14s  %s\n", o.target(0) * kDegPerRad, o.target(1) * kDegPerRad,
                   o.reached ? "yes" : "no", o.time_to_within < 0 ? "-" : (fixed(o.time_to_within, 2) + " s").c_str(),
                   o.time_to_settled < 0 ? "-" : (fixed(o.time_to_settled, 2) + " s").c_str());
     out << line;
   }
-  out << "  peak |theta1| " << fixed(result.peak_theta1 * kDeg, 2) << " deg, |theta2| " << fixed(result.peak_theta2 * kDeg, 2)
-      << " deg (limit " << fixed(run.limits.swing_limit * kDeg, 2) << ")\n";
+  out << "  peak |theta1| " << fixed(result.peak_theta1 * kDegPerRad, 2) << " deg, |theta2| " << fixed(result.peak_theta2 * kDegPerRad, 2)
+      << " deg (limit " << fixed(run.limits.swing_limit * kDegPerRad, 2) << ")\n";
   out << "  peak |u3| " << fixed(result.peak_u3, 1) << " N m, |u4| " << fixed(result.peak_u4, 1) << " N m\n";
   if (run.limits.boxes.size() <= 12) {
     for (std::size_t b = 0; b < run.limits.boxes.size(); ++b)
@@ -286,8 +286,8 @@ std::string terminal_table(const RunDescription& run, const SimulationResult& re
   out << "\n";
   if (result.stalled_at >= 0.0) {
     const bool repelled = result.stalled_repelling >= 0;
-    out << "  STALLED at t = " << fixed(result.stalled_at, 2) << " s, v = (" << fixed(result.stalled_applied(0) * kDeg, 2) << ", "
-        << fixed(result.stalled_applied(1) * kDeg, 2) << ") deg, " << fixed(result.stalled_distance * kDeg, 2) << " deg from r: held by "
+    out << "  STALLED at t = " << fixed(result.stalled_at, 2) << " s, v = (" << fixed(result.stalled_applied(0) * kDegPerRad, 2) << ", "
+        << fixed(result.stalled_applied(1) * kDegPerRad, 2) << ") deg, " << fixed(result.stalled_distance * kDegPerRad, 2) << " deg from r: held by "
         << (repelled ? "the repulsion of " + run.stalled_repelling : std::string("the one-step check (nothing repels)"))
         << " (safety margin set by " << run.stalled_constraint << ")\n";
   }
@@ -323,15 +323,15 @@ std::string report_html(const RunDescription& run, const SimulationResult& resul
   std::vector<std::vector<std::string>> rows;
   for (std::size_t i = 0; i < result.references.size(); ++i) {
     const ReferenceOutcome& o = result.references[i];
-    rows.push_back({std::to_string(i + 1), fixed(o.target(0) * kDeg, 1) + ", " + fixed(o.target(1) * kDeg, 1),
+    rows.push_back({std::to_string(i + 1), fixed(o.target(0) * kDegPerRad, 1) + ", " + fixed(o.target(1) * kDegPerRad, 1),
                     o.requested_at < 0 ? "-" : fixed(o.requested_at, 2), o.reached ? "yes" : "no",
                     o.time_to_within < 0 ? "-" : fixed(o.time_to_within, 2), o.time_to_settled < 0 ? "-" : fixed(o.time_to_settled, 2)});
   }
   std::vector<std::vector<std::string>> peaks{
-      {"peak |theta1| [deg]", fixed(result.peak_theta1 * kDeg, 2), fixed(run.limits.swing_limit * kDeg, 2)},
-      {"peak |theta2| [deg]", fixed(result.peak_theta2 * kDeg, 2), fixed(run.limits.swing_limit * kDeg, 2)},
-      {"theta3 range [deg]", fixed(result.theta3_min * kDeg, 1) + " .. " + fixed(result.theta3_max * kDeg, 1),
-       fixed(run.limits.theta3_min * kDeg, 1) + " .. " + fixed(run.limits.theta3_max * kDeg, 1)},
+      {"peak |theta1| [deg]", fixed(result.peak_theta1 * kDegPerRad, 2), fixed(run.limits.swing_limit * kDegPerRad, 2)},
+      {"peak |theta2| [deg]", fixed(result.peak_theta2 * kDegPerRad, 2), fixed(run.limits.swing_limit * kDegPerRad, 2)},
+      {"theta3 range [deg]", fixed(result.theta3_min * kDegPerRad, 1) + " .. " + fixed(result.theta3_max * kDegPerRad, 1),
+       fixed(run.limits.theta3_min * kDegPerRad, 1) + " .. " + fixed(run.limits.theta3_max * kDegPerRad, 1)},
       {"peak |u3| [N m]", fixed(result.peak_u3, 1), "-"},
       {"peak |u4| [N m]", fixed(result.peak_u4, 1), "-"},
       {"violations", std::to_string(result.violations.size()), "0"}};

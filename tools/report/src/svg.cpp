@@ -1,4 +1,5 @@
 #include "boomgov/report/svg.hpp"
+#include "boomgov/report/numbers.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -19,22 +20,6 @@ bool is_signed_zero_text(const std::string& s) {
   return true;
 }
 
-// "1.5e+06" -> "1.5e6", "2e-07" -> "2e-7".
-std::string compact_exponent(const std::string& s) {
-  const auto e = s.find_first_of("eE");
-  if (e == std::string::npos) return s;
-  std::string mantissa = s.substr(0, e);
-  std::string exponent = s.substr(e + 1);
-  bool negative = false;
-  if (!exponent.empty() && (exponent[0] == '+' || exponent[0] == '-')) {
-    negative = exponent[0] == '-';
-    exponent.erase(0, 1);
-  }
-  const auto nz = exponent.find_first_not_of('0');
-  exponent = nz == std::string::npos ? "0" : exponent.substr(nz);
-  if (exponent == "0") return mantissa;
-  return mantissa + "e" + (negative ? "-" : "") + exponent;
-}
 
 // Keeps only a plain SVG dash array (digits, '.', ',', spaces).
 std::string sanitize_dash(const std::string& dash) {
