@@ -316,7 +316,6 @@ TEST(PaperComparison, ColumnsSafetyAndOmplsOwnParser) {
   settings.iterations = 1500;
   settings.search = quick_search();
   const CompiledSite& site = testing::paper_site();
-  const Artifact& artifact = site.artifact;
   const Comparison comparison = run_comparison(site, site.scenarios.front(), 0.03, settings);
   {
     SCOPED_TRACE("every method has every column");
