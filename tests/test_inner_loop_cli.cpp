@@ -8,8 +8,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <tuple>
+#include <vector>
 
 #include "boomgov/simulation/compiled_site.hpp"
 #include "cli_runner.hpp"
@@ -128,6 +132,57 @@ TEST_F(InnerLoopCli, HeavyPayloadCrossesTheGapFromRest) {
     duration: 40
 )"), "erg");
   EXPECT_NE(summary.find("\"reached\": true"), std::string::npos) << summary;
+}
+
+// Issue 15's red team: with a large erg.eta the step that applies r from inside the eta-ball
+// skipped the gap rule, and v leapt across the uncertified gap around 90 deg while the boom was
+// 10 deg away (eta 1 rad, 97 -> 84 deg), or from 3 deg below the gap's edge (eta 0.3, 86 -> 95).
+// Every applied v (recorded at every governor step) lies outside the gap, and v crosses it only
+// with the boom within 0.5 deg of the edge it leaves.
+TEST_F(InnerLoopCli, ALargeEtaStillCrossesTheGapFromRest) {
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  for (const auto& [eta, start, goal] : {std::tuple{"1.0", "97 deg", "84 deg"}, std::tuple{"0.3", "86 deg", "95 deg"}}) {
+    std::string text = paper_;
+    text.replace(text.find("eta: 1e-3"), 9, std::string("eta: ") + eta);
+    text.replace(text.find("  - name: paper"), std::string::npos,
+                 std::string("  - name: case\n    initial_state: [0, 0, ") + start + ", 90 deg, 0, 0, 0, 0]\n" +
+                     "    references:\n      - {target: [" + goal + ", 90 deg], at: 0}\n    duration: 40\n");
+    const fs::path s = dir_ / (std::string("eta_") + eta + ".yaml");
+    std::ofstream(s) << text;
+    const fs::path out = dir_ / (std::string("run_") + eta);
+    const Result r = boomgov("run " + s.string() + " --scenario case -o " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    // trajectory.csv's columns by name (docs/formats.md): t, ..., theta3, ..., applied_theta3, ...
+    std::istringstream csv(read(out / "trajectory.csv"));
+    std::string line;
+    std::getline(csv, line);
+    std::vector<std::string> header;
+    for (std::istringstream cells(line); std::getline(cells, line, ',');) header.push_back(line);
+    const auto column = [&](const std::string& name) { return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin()); };
+    const std::size_t v3 = column("applied_theta3"), theta3 = column("theta3");
+    ASSERT_LT(v3, header.size());
+    struct { std::vector<std::vector<double>> rows; } table;
+    while (std::getline(csv, line)) {
+      std::vector<double> row;
+      for (std::istringstream cells(line); std::getline(cells, line, ',');) row.push_back(std::atof(line.c_str()));
+      table.rows.push_back(row);
+    }
+    const double gap_lo = 89.0 * kDeg, gap_hi = 91.0 * kDeg;  // the paper crane's [89.03, 90.96] deg, rounded out
+    int crossings = 0;
+    for (std::size_t i = 0; i < table.rows.size(); ++i) {
+      const double v = table.rows[i][v3];
+      EXPECT_FALSE(v > gap_lo + 0.05 * kDeg && v < gap_hi - 0.05 * kDeg) << "eta " << eta << ": v3 = " << v / kDeg << " deg in the gap";
+      if (i == 0) continue;
+      const double before = table.rows[i - 1][v3];
+      if ((before < 90.0 * kDeg) != (v < 90.0 * kDeg)) {  // from one side of the gap to the other
+        ++crossings;
+        // The step at row i saw the state of row i (a sample holds x and the v applied then).
+        EXPECT_LT(std::abs(table.rows[i][theta3] - before), 0.5 * kDeg)
+            << "eta " << eta << ": v crossed at t = " << table.rows[i][0] << " s with the boom at " << table.rows[i][theta3] / kDeg << " deg";
+      }
+    }
+    EXPECT_GE(crossings, 1) << "eta " << eta;
+  }
 }
 
 TEST_F(InnerLoopCli, RunExitsThreeOnABrokenLimitAndFourOnAFailedPlant) {
