@@ -146,7 +146,7 @@ TEST_F(InnerLoopCli, ALargeEtaStillCrossesTheGapFromRest) {
     text.replace(text.find("eta: 1e-3"), 9, std::string("eta: ") + eta);
     text.replace(text.find("  - name: paper"), std::string::npos,
                  std::string("  - name: case\n    initial_state: [0, 0, ") + start + ", 90 deg, 0, 0, 0, 0]\n" +
-                     "    references:\n      - {target: [" + goal + ", 90 deg], at: 0}\n    duration: 40\n");
+                     "    references:\n      - {target: [" + goal + ", 90 deg], at: 0}\n    duration: 15\n");
     const fs::path s = dir_ / (std::string("eta_") + eta + ".yaml");
     std::ofstream(s) << text;
     const fs::path out = dir_ / (std::string("run_") + eta);
