@@ -69,7 +69,11 @@ TEST(NoAllocation, GovernorStep) {
 // Steps whose candidate the one-step check refuses (swinging starts beside the constraints):
 // the halvings and the hold allocate nothing either, and every kind of step occurs.
 TEST(NoAllocation, GovernorStepThatHalvesOrHolds) {
-  const Artifact& artifact = testing::paper_artifact();
+  // The DSM gain k raised 1000-fold: full steps overshoot what the one-step check accepts, so
+  // halvings happen often and not by a knife-edge of rounding (one in 1600 steps at the paper's k,
+  // none under clang's rounding).
+  Artifact artifact = testing::paper_artifact();
+  artifact.erg.k *= 1000.0;
   ExplicitReferenceGovernor erg(artifact);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> pitch(artifact.limits.theta3_min, artifact.limits.theta3_max), yaw(-3.0, 3.0),
