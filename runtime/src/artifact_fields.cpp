@@ -1,5 +1,7 @@
 #include "boomgov/runtime/artifact_fields.hpp"
 
+#include "boomgov/runtime/units.hpp"
+
 namespace boomgov::artifact_fields {
 
 std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
@@ -45,5 +47,15 @@ bool boolean(const json& j, const std::string& key, const std::string& path) {
   if (!v.is_boolean()) throw FieldError{join(path, key), "must be true or false"};
   return v.get<bool>();
 }
+
+void refuse(const std::string& field, const std::string& problem) { throw FieldError{field, problem}; }
+void positive(double v, const std::string& field) {
+  if (!(v > 0.0)) refuse(field, "must be positive, got " + number_text(v));
+}
+void nonnegative(double v, const std::string& field) {
+  if (v < 0.0) refuse(field, "must not be negative, got " + number_text(v));
+}
+bool within(double v, double lo, double hi) { return v >= lo - 1e-9 && v <= hi + 1e-9; }
+std::string indexed(const std::string& list, std::size_t i) { return list + "[" + std::to_string(i) + "]"; }
 
 }  // namespace boomgov::artifact_fields

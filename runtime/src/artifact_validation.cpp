@@ -17,19 +17,12 @@
 namespace boomgov {
 namespace {
 
-[[noreturn]] void refuse(const std::string& field, const std::string& problem) { throw FieldError{field, problem}; }
+using namespace artifact_fields;
 
-void positive(double v, const std::string& field) {
-  if (!(v > 0.0)) refuse(field, "must be positive, got " + number_text(v));
-}
-void nonnegative(double v, const std::string& field) {
-  if (v < 0.0) refuse(field, "must not be negative, got " + number_text(v));
-}
+
 // Equal up to rounding: what the compiler computed and what is recomputed here from the same
 // inputs agree to far better than this.
 bool same(double a, double b) { return std::abs(a - b) <= 1e-9 * (1.0 + std::abs(a) + std::abs(b)); }
-bool within(double v, double lo, double hi) { return v >= lo - 1e-9 && v <= hi + 1e-9; }
-std::string indexed(const std::string& list, std::size_t i) { return list + "[" + std::to_string(i) + "]"; }
 
 void check_crane(const CraneParameters& c) {
   positive(c.boom_mass, "crane.boom_mass");

@@ -177,8 +177,8 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
   // r itself is applied from inside the eta-ball only where that is no crossing of a gap in the
   // certified pitch range: a crossing goes through across_gap, from rest at the gap's edge (the
   // red team of issue 15: with eta = 1 rad, v leapt from 91.97 to 84 deg with the boom at 94.4).
-  const bool crosses_gap = across_gap(x, applied_, requested)(0) != requested(0);
-  if (remaining > 0.0 && remaining <= erg_.eta && !crosses_gap && certified(requested(0)) && one_step_safe(x, requested)) {
+  if (remaining > 0.0 && remaining <= erg_.eta && across_gap(x, applied_, requested)(0) == requested(0) &&
+      certified(requested(0)) && one_step_safe(x, requested)) {
     // Inside the eta-ball the attraction shrinks linearly while a nearby constraint's repulsion
     // does not, so the field's equilibrium lies short of r; apply r itself once it passes the
     // one-step check (docs/erg.md).

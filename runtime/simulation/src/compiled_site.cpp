@@ -49,17 +49,10 @@ Scenario scenario(const json& j, const std::string& path) {
 
 // ---- validation: what no compiler run could have written ----
 
-[[noreturn]] void refuse(const std::string& field, const std::string& problem) { throw FieldError{field, problem}; }
-void positive(double v, const std::string& field) {
-  if (!(v > 0.0)) refuse(field, "must be positive, got " + number_text(v));
-}
-bool within(double v, double lo, double hi) { return v >= lo - 1e-9 && v <= hi + 1e-9; }
-std::string indexed(const std::string& list, std::size_t i) { return list + "[" + std::to_string(i) + "]"; }
-
 void check_settings(const SimulationSettings& s) {
   positive(s.reach_tolerance, "simulation.reach_tolerance");
   positive(s.settle_swing, "simulation.settle_swing");
-  if (s.settle_hold < 0.0) refuse("simulation.settle_hold", "must not be negative, got " + number_text(s.settle_hold));
+  nonnegative(s.settle_hold, "simulation.settle_hold");
 }
 
 // Every start and target inside the pitch limits and the yaw constraints (validated already).

@@ -31,6 +31,13 @@ std::string text(const json& j, const std::string& key, const std::string& path)
 const json& array(const json& j, const std::string& key, const std::string& path);
 bool boolean(const json& j, const std::string& key, const std::string& path);
 
+// Semantic checks of what was read (throw FieldError): "must be positive, got 0", ...
+[[noreturn]] void refuse(const std::string& field, const std::string& problem);
+void positive(double v, const std::string& field);
+void nonnegative(double v, const std::string& field);
+bool within(double v, double lo, double hi);  // to 1e-9: what the compiler wrote from the same limits
+std::string indexed(const std::string& list, std::size_t i);  // "scenarios[2]"
+
 template <int R, int C>
 Eigen::Matrix<double, R, C> matrix(const json& j, const std::string& path) {
   if (!j.is_array() || j.size() != static_cast<std::size_t>(R)) throw FieldError{path, "must have " + std::to_string(R) + " rows"};
