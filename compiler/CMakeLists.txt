@@ -22,6 +22,7 @@ add_library(boomgov_compiler STATIC
   src/site_loader.cpp
   src/site_setup.cpp
   src/swing_margin.cpp
+  src/tightening.cpp
   src/obstacle_image.cpp
   src/image_columns.cpp
   src/image_outline.cpp

@@ -135,13 +135,15 @@ TEST(Artifact, CorruptNumberIsRefused) {
 
 TEST(Artifact, NewerSchemaIsRefused) {
   std::string text = serialize_compiled_site(testing::paper_site());
-  const auto at = text.find("\"schema_version\": 2");
+  const std::string current = "\"schema_version\": " + std::to_string(kArtifactSchemaVersion);
+  const std::string next = std::to_string(kArtifactSchemaVersion + 1);
+  const auto at = text.find(current);
   ASSERT_NE(at, std::string::npos);
-  text.replace(at, 19, "\"schema_version\": 3");
+  text.replace(at, current.size(), "\"schema_version\": " + next);
   Artifact out;
   std::string error;
   EXPECT_FALSE(parse_artifact(text, "a.json", out, error));
-  EXPECT_NE(error.find("schema_version: 3 is newer"), std::string::npos) << error;
+  EXPECT_NE(error.find("schema_version: " + next + " is newer"), std::string::npos) << error;
 }
 
 TEST(Artifact, ForeignJsonIsRefused) {

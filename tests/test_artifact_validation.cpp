@@ -65,7 +65,9 @@ TEST(ArtifactValidation, EveryCompiledSiteIsAccepted) {
 #endif
   for (int seed = 1; seed <= random_sites; ++seed) {
     const Site site = campaign::random_site(static_cast<std::uint64_t>(seed), 1, 8);
-    sites.push_back(seed % 2 ? site : campaign::tightened(site, campaign::tighten_for(site, 0.5, 0.002)));
+    Site declared = site;  // half of them declare wind, noise and a rope tolerance: tightened constraints
+    declared.uncertainty = {.wind_mean = 0.4, .wind_gust = 0.1, .noise_angle = 0.002, .rope_tolerance = 0.05};
+    sites.push_back(seed % 2 ? site : declared);
   }
   int compiled = 0;
   for (const Site& site : sites) {

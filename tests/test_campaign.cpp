@@ -95,24 +95,6 @@ TEST(Campaign, RandomSitesCompileAndHoldTheirBoxCount) {
   EXPECT_EQ(random_site(3, 4, 4).obstacles.size(), 4u);
 }
 
-TEST(Tightening, MarginIsTwiceTheWindDeflectionPlusTheNoise) {
-  const Site site = random_site(1, 1, 1);
-  const double mg = site.crane.payload_mass * site.crane.gravity;
-  const Tightening t = tighten_for(site, 1.0, 0.1 * kDeg);
-  EXPECT_NEAR(t.swing_angle, 2.0 * std::atan(1.0 / mg) + 0.1 * kDeg, 1e-15);
-  // The load radius makes up the reach the compiler no longer inflates for: horizontally
-  // l sqrt(2) (tm - tm'), vertically the difference of the rises l (1 - sqrt(1 - 2 tm^2)).
-  const double l = site.crane.rope_length, tm = site.limits.swing, tm2 = tm - t.swing_angle;
-  EXPECT_NEAR(t.load_radius,
-              l * std::numbers::sqrt2 * t.swing_angle + l * (std::sqrt(1 - 2 * tm2 * tm2) - std::sqrt(1 - 2 * tm * tm)), 1e-12);
-  const Site s = tightened(site, t);
-  EXPECT_DOUBLE_EQ(s.limits.swing, site.limits.swing - t.swing_angle);
-  EXPECT_DOUBLE_EQ(s.load_radius, site.load_radius + t.load_radius);
-  EXPECT_GT(t.pitch, 0.1 * kDeg);  // the inner loop gives way to a steady force (no integral action)
-  EXPECT_DOUBLE_EQ(s.limits.pitch_min, site.limits.pitch_min + t.pitch);
-  EXPECT_THROW(tighten_for(site, 5.0, 0.0), std::invalid_argument);  // more than the swing limit
-}
-
 TEST(Tightening, AbsorbsTheWindItWasDerivedFor) {
   // 0.3 N mean + 0.2 N gusts, tightened for 0.5 N: no violation, and a cost in time to goal.
   CampaignSettings s;

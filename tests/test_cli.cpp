@@ -179,7 +179,7 @@ TEST_F(Cli, CampaignWritesItsFilesAndRefusesBadRanges) {
   EXPECT_NE(r.output.find("--boxes"), std::string::npos) << r.output;
   r = boomgov("campaign --tighten-wind 5 -o " + (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("swing limit"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("leaves nothing of limits.swing"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "bad"));
 }
 

@@ -121,6 +121,23 @@ TEST(SiteLoader, BadFieldsAreRefused) {
                  "simulation.plant_step", "must lie in");
 }
 
+TEST(SiteLoader, DeclaredUncertainty) {
+  const std::string site = paper_site_text();
+  const Site s = parse_site(replace(site, "\nlimits:", "\nuncertainty: {wind: {mean: 0.3, gust: 0.2}, noise: {angle: 0.1 deg, rate: 1 deg}, rope_tolerance: 0.05}\nlimits:"),
+                            "u.yaml");
+  EXPECT_DOUBLE_EQ(s.uncertainty.wind_mean, 0.3);
+  EXPECT_DOUBLE_EQ(s.uncertainty.wind_gust, 0.2);
+  EXPECT_DOUBLE_EQ(s.uncertainty.noise_angle, 0.1 * kDeg);
+  EXPECT_DOUBLE_EQ(s.uncertainty.noise_rate, 1.0 * kDeg);
+  EXPECT_DOUBLE_EQ(s.uncertainty.rope_tolerance, 0.05);
+  EXPECT_FALSE(parse_site(site, "paper.yaml").uncertainty.declared());
+  expect_refused(replace(site, "\nlimits:", "\nuncertainty: {wind: {mean: -1}}\nlimits:"), "uncertainty.wind.mean", "must not be negative");
+  expect_refused(replace(site, "\nlimits:", "\nuncertainty: {rope_tolerance: 0.9}\nlimits:"), "uncertainty.rope_tolerance", "must lie in");
+  expect_refused(replace(site, "\nlimits:", "\nuncertainty: {noise: {angle: 10 deg}}\nlimits:"), "uncertainty.noise.angle", "must lie in");
+  expect_refused(replace(site, "\nlimits:", "\nuncertainty: {wind: 0.3}\nlimits:"), "uncertainty.wind", "mapping");
+  expect_refused(replace(site, "\nlimits:", "\nuncertainty: {gusts: 1}\nlimits:"), "uncertainty.gusts", "unknown field");
+}
+
 TEST(SiteLoader, BoomBodies) {
   const std::string site = paper_site_text();
   const Site none = parse_site(site, "site.yaml");

@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "boomgov/compiler/loop_certificate.hpp"
+#include "boomgov/compiler/tightening.hpp"
 #include "boomgov/compiler/lyapunov_design.hpp"
 #include "boomgov/compiler/obstacle_image.hpp"
 #include "boomgov/compiler/site_loader.hpp"
@@ -197,9 +198,13 @@ void certify_inner_loop(const Site& site, const Controller& controller, Artifact
 
 const char* compiler_version() { return "boomgov-compiler 0.1.0"; }
 
-CompiledSite compile_site(const Site& site, CompileReport& report, const CompileProgress& progress) {
+CompiledSite compile_site(const Site& declared, CompileReport& report, const CompileProgress& progress) {
   const auto start = Clock::now();
   report = {};
+  // The constraints are those of the site tightened for its declared uncertainty; a run is
+  // judged against the declared limits (docs/robustness.md).
+  const ConstraintTightening tightening = tightening_for(declared);
+  const Site site = tightened(declared, tightening);
   report.worst_lyapunov_eigenvalue = -std::numeric_limits<double>::infinity();
   if ((site.limits.yaw_min && *site.limits.yaw_min < site.compiler.yaw_span_min) ||
       (site.limits.yaw_max && *site.limits.yaw_max > site.compiler.yaw_span_max))
@@ -224,7 +229,9 @@ CompiledSite compile_site(const Site& site, CompileReport& report, const Compile
   a.gain_schedule = controller.schedule;
   a.erg = site.erg;
   a.timing = site.simulation.timing;
-  a.limits = safety_limits(site);
+  a.limits = safety_limits(declared);
+  a.uncertainty = declared.uncertainty;
+  a.tightening = tightening;
 
   // 1. Inflate by the swing margin (and the load radius).
   const SwingMargin margin = swing_margin(site.crane.rope_length, site.limits.swing, site.design_kinematics);

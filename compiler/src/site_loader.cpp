@@ -256,6 +256,24 @@ SiteLimits read_limits(Mapping m) {
   return l;
 }
 
+// uncertainty: {wind: {mean, gust} [N], noise: {angle, rate} [rad, rad/s; 'deg' allowed],
+// rope_tolerance: a fraction of the rope length}.
+DeclaredUncertainty read_uncertainty(Mapping m) {
+  DeclaredUncertainty u;
+  if (m.has("wind")) {
+    Mapping w(m.context(), m.get("wind"), m.field("wind"), {"mean", "gust"});
+    u.wind_mean = within(w, "mean", Unit::plain, 0.0, 0.0, 1e6, "N");
+    u.wind_gust = within(w, "gust", Unit::plain, 0.0, 0.0, 1e6, "N");
+  }
+  if (m.has("noise")) {
+    Mapping n(m.context(), m.get("noise"), m.field("noise"), {"angle", "rate"});
+    u.noise_angle = within(n, "angle", Unit::angle, 0.0, 0.0, 0.1, "rad");
+    u.noise_rate = within(n, "rate", Unit::angle, 0.0, 0.0, 10.0, "rad/s");
+  }
+  u.rope_tolerance = within(m, "rope_tolerance", Unit::plain, 0.0, 0.0, 0.5, "(a fraction of crane.rope_length)");
+  return u;
+}
+
 Box read_box(const Context& ctx, const YAML::Node& node, const std::string& field) {
   Mapping m(ctx, node, field, {"name", "min", "max", "yaw"});
   Box b;
@@ -456,7 +474,7 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
   site.path = path;
   site.content_hash = content_hash(yaml_text);
   try {
-    Mapping m(ctx, root, "", {"format", "name", "description", "crane", "design_kinematics", "controller", "limits", "load_radius", "ground_z", "boom", "obstacles", "scan", "erg", "compiler", "simulation", "scenarios"});
+    Mapping m(ctx, root, "", {"format", "name", "description", "crane", "design_kinematics", "controller", "limits", "uncertainty", "load_radius", "ground_z", "boom", "obstacles", "scan", "erg", "compiler", "simulation", "scenarios"});
     const YAML::Node format = m.required("format");
     if (!format.IsScalar() || format.Scalar() != "boomgov-site/1")
       fail(ctx, format, "format", "must be 'boomgov-site/1', got '" + (format.IsScalar() ? format.Scalar() : "?") + "'");
@@ -470,6 +488,7 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
     if (m.has("limits")) site.limits = read_limits(Mapping(ctx, m.get("limits"), "limits", {"pitch", "swing", "yaw", "torque"}));
     if (site.controller.design_pitch < site.limits.pitch_min || site.controller.design_pitch > site.limits.pitch_max)
       fail(ctx, root["controller"]["design_pitch"], "controller.design_pitch", "must lie inside limits.pitch");
+    if (m.has("uncertainty")) site.uncertainty = read_uncertainty(Mapping(ctx, m.get("uncertainty"), "uncertainty", {"wind", "noise", "rope_tolerance"}));
     site.load_radius = nonnegative(m, "load_radius", Unit::length, 0.0);
     if (m.has("boom")) site.bodies = read_bodies(ctx, Mapping(ctx, m.get("boom"), "boom", {"radius", "clearance", "hook_block", "ballast_arm"}));
     if (m.has("ground_z")) site.ground_z = number(ctx, m.get("ground_z"), "ground_z", Unit::length);

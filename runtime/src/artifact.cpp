@@ -117,6 +117,12 @@ json to_json(const Artifact& a) {
   j["limits"] = {{"theta3_min", a.limits.theta3_min}, {"theta3_max", a.limits.theta3_max},
                  {"swing", a.limits.swing_limit},     {"load_radius", a.limits.load_radius},
                  {"ground_z", a.limits.ground_z},     {"boxes", boxes}};
+  const DeclaredUncertainty& u = a.uncertainty;
+  j["uncertainty"] = {{"wind_mean", u.wind_mean},     {"wind_gust", u.wind_gust},   {"noise_angle", u.noise_angle},
+                      {"noise_rate", u.noise_rate},   {"rope_tolerance", u.rope_tolerance}};
+  const ConstraintTightening& tt = a.tightening;
+  j["tightening"] = {{"swing", tt.swing}, {"pitch", tt.pitch}, {"yaw", tt.yaw}, {"load_radius", tt.load_radius},
+                     {"stability_margin", tt.stability_margin}};
   j["swing_margin"] = {{"horizontal", a.swing_margin_horizontal}, {"vertical", a.swing_margin_vertical}};
   j["lyapunov"] = {{"decay_rate", a.decay_rate}, {"q_max", a.q_max}};
   j["constraints"] = json::array();
@@ -150,6 +156,19 @@ json to_json(const Artifact& a) {
                                 {"polygon_area", r.polygon_area}, {"max_excess", r.max_excess}});
   return j;
 }
+
+}  // namespace
+
+SafetyLimits Artifact::constrained_limits() const {
+  SafetyLimits l = limits;
+  l.theta3_min += tightening.pitch;
+  l.theta3_max -= tightening.pitch;
+  l.swing_limit -= tightening.swing;
+  l.load_radius += tightening.load_radius;
+  return l;
+}
+
+namespace {
 
 // governor_period: the file's erg.governor_period, which must agree with the timing (validated).
 Artifact from_json(const json& j, double& governor_period) {
@@ -217,6 +236,18 @@ Artifact from_json(const json& j, double& governor_period) {
   a.limits.ground_z = number(l, "ground_z", "limits");
   const json& boxes = array(l, "boxes", "limits");
   for (std::size_t i = 0; i < boxes.size(); ++i) a.limits.boxes.push_back(box(boxes[i], "limits.boxes[" + std::to_string(i) + "]"));
+  const json& u = at(j, "uncertainty", "");
+  a.uncertainty.wind_mean = number(u, "wind_mean", "uncertainty");
+  a.uncertainty.wind_gust = number(u, "wind_gust", "uncertainty");
+  a.uncertainty.noise_angle = number(u, "noise_angle", "uncertainty");
+  a.uncertainty.noise_rate = number(u, "noise_rate", "uncertainty");
+  a.uncertainty.rope_tolerance = number(u, "rope_tolerance", "uncertainty");
+  const json& tt = at(j, "tightening", "");
+  a.tightening.swing = number(tt, "swing", "tightening");
+  a.tightening.pitch = number(tt, "pitch", "tightening");
+  a.tightening.yaw = number(tt, "yaw", "tightening");
+  a.tightening.load_radius = number(tt, "load_radius", "tightening");
+  a.tightening.stability_margin = number(tt, "stability_margin", "tightening");
   const json& margin = at(j, "swing_margin", "");
   a.swing_margin_horizontal = number(margin, "horizontal", "swing_margin");
   a.swing_margin_vertical = number(margin, "vertical", "swing_margin");

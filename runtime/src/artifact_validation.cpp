@@ -55,6 +55,30 @@ void check_limits(const SafetyLimits& l) {
   }
 }
 
+// The declared uncertainty and the tightening are non-negative, and the tightened limits are
+// still limits (the compiler refuses a site whose margin leaves no range).
+void check_uncertainty(const Artifact& a) {
+  const DeclaredUncertainty& u = a.uncertainty;
+  nonnegative(u.wind_mean, "uncertainty.wind_mean");
+  nonnegative(u.wind_gust, "uncertainty.wind_gust");
+  nonnegative(u.noise_angle, "uncertainty.noise_angle");
+  nonnegative(u.noise_rate, "uncertainty.noise_rate");
+  nonnegative(u.rope_tolerance, "uncertainty.rope_tolerance");
+  const ConstraintTightening& t = a.tightening;
+  nonnegative(t.swing, "tightening.swing");
+  nonnegative(t.pitch, "tightening.pitch");
+  nonnegative(t.yaw, "tightening.yaw");
+  nonnegative(t.load_radius, "tightening.load_radius");
+  nonnegative(t.stability_margin, "tightening.stability_margin");
+  if (t.stability_margin > a.stability_margin)
+    refuse("tightening.stability_margin", "exceeds controller.stability_margin, which it raises");
+  if (!u.declared() && (t.swing > 0.0 || t.pitch > 0.0 || t.yaw > 0.0 || t.load_radius > 0.0 || t.stability_margin > 0.0))
+    refuse("tightening", "must be zero where no uncertainty is declared");
+  const SafetyLimits l = a.constrained_limits();
+  if (!(l.swing_limit > 0.0)) refuse("tightening.swing", "leaves no swing range (limits.swing " + number_text(a.limits.swing_limit) + " rad)");
+  if (!(l.theta3_min < l.theta3_max)) refuse("tightening.pitch", "leaves no pitch range");
+}
+
 void check_timing(const ErgParameters& e, const LoopTiming& s, double governor_period) {
   positive(e.k, "erg.k");
   positive(e.eta, "erg.eta");
@@ -77,7 +101,7 @@ void check_timing(const ErgParameters& e, const LoopTiming& s, double governor_p
 }
 
 void check_controller(const Artifact& a) {
-  const SafetyLimits& l = a.limits;
+  const SafetyLimits l = a.constrained_limits();
   if (!within(a.design_pitch, l.theta3_min, l.theta3_max)) refuse("controller.design_pitch", "must lie inside the pitch limits");
   if (a.gain_schedule.theta3.size() != a.gain_schedule.gains.size()) refuse("controller.gain_schedule", "one gain per theta3");
   for (std::size_t i = 0; i < a.gain_schedule.theta3.size(); ++i)
@@ -133,7 +157,7 @@ Vector8 unit(int index, double sign) {
 // each of pitch_min, pitch_max, yaw_min, yaw_max once, the four swing bounds, and the ground
 // exactly where the limits make one.
 void check_standard_constraints(const Artifact& a) {
-  const SafetyLimits& l = a.limits;
+  const SafetyLimits l = a.constrained_limits();
   const CraneParameters& crane = a.crane;
   const double ground_c = (l.ground_z + crane.rope_length + l.load_radius) / crane.boom_length;
   if (ground_c >= std::cos(l.theta3_min)) refuse("limits.ground_z", "the load would hit the ground at every pitch inside the limits");
@@ -232,7 +256,8 @@ std::set<std::string> check_obstacles(const Artifact& a) {
   if (a.obstacles.size() != a.limits.boxes.size())
     refuse("obstacles", "must hold one record per box of limits.boxes (" + std::to_string(a.limits.boxes.size()) + "), has " +
                             std::to_string(a.obstacles.size()));
-  const double horizontal = a.swing_margin_horizontal + a.limits.load_radius, vertical = a.limits.load_radius;
+  const double load_radius = a.constrained_limits().load_radius;
+  const double horizontal = a.swing_margin_horizontal + load_radius, vertical = load_radius;
   std::set<std::string> kept;
   for (std::size_t i = 0; i < a.obstacles.size(); ++i) {
     const ObstacleRecord& o = a.obstacles[i];
@@ -256,12 +281,14 @@ std::optional<FieldError> validate_artifact(const Artifact& a, double governor_p
   try {
     check_crane(a.crane);
     check_limits(a.limits);
+    check_uncertainty(a);
     check_timing(a.erg, a.timing, governor_period);
     check_controller(a);
     check_standard_constraints(a);
     const std::set<std::string> kept = check_obstacles(a);
     check_polygons(a, kept);  // the shape first: an edge's P is normalised to its (checked) beta
-    for (std::size_t i = 0; i < a.edges.size(); ++i) check_lyapunov(a.edges[i], a.limits, indexed("edges", i));
+    const SafetyLimits constrained = a.constrained_limits();
+    for (std::size_t i = 0; i < a.edges.size(); ++i) check_lyapunov(a.edges[i], constrained, indexed("edges", i));
   } catch (const FieldError& problem) {
     return problem;
   }

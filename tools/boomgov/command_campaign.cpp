@@ -13,6 +13,7 @@
 #include "boomgov/campaign/campaign_mpi.hpp"
 #endif
 #include "boomgov/compiler/site_loader.hpp"
+#include "boomgov/compiler/tightening.hpp"
 #include "boomgov/runtime/files.hpp"
 #include "commands.hpp"
 #include "output_directory.hpp"
@@ -25,7 +26,7 @@ struct CampaignOptions {
   std::vector<int> boxes{1, 8};
   std::vector<double> mass_scale{1.0, 1.0}, rope_scale{1.0, 1.0};
   std::vector<double> pitch_deg;  // empty: the site's whole pitch range
-  double noise_angle_deg = 0.0, noise_rate_deg = 0.0, tighten_noise_deg = 0.0;
+  double noise_angle_deg = 0.0, noise_rate_deg = 0.0, tighten_noise_deg = 0.0, tighten_rope_pct = 0.0;
   std::string output = "out/campaign";
   std::string shard;  // "K/N"
   bool mpi = false;
@@ -72,11 +73,14 @@ void run(CampaignOptions options) {
   s.noise_angle = options.noise_angle_deg * deg;
   s.noise_rate = options.noise_rate_deg * deg;
   s.tighten_noise = options.tighten_noise_deg * deg;
-  if (s.tighten_force > 0.0 || s.tighten_noise > 0.0) {
+  s.tighten_rope = options.tighten_rope_pct / 100.0;
+  if (campaign::tightens(s)) {
     try {
-      campaign::tighten_for(campaign::random_site(1, 1, 1), s.tighten_force, s.tighten_noise);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(std::string("--tighten-wind/--tighten-noise: ") + e.what());
+      tightening_for(campaign::declaring(campaign::random_site(1, 1, 1), s));
+    } catch (const InputError& e) {
+      // "campaign site 1: uncertainty: ..." names no file: say which options it comes from.
+      const std::string line = e.what();
+      throw InputError("--tighten-wind/--tighten-noise/--tighten-rope: " + line.substr(line.find("uncertainty: ") + 13));
     }
   }
   if (!options.shard.empty()) parse_shard(options.shard, s);
@@ -155,8 +159,9 @@ void add_campaign_command(CLI::App& app) {
   cmd->add_option("--gust", s.gust, "Gust bound on top of the mean wind [N]")->check(CLI::Range(0.0, 1e3))->capture_default_str();
   cmd->add_option("--noise-angle", o->noise_angle_deg, "Measured angle noise bound (uniform) [deg]")->check(CLI::Range(0.0, 10.0))->capture_default_str();
   cmd->add_option("--noise-rate", o->noise_rate_deg, "Measured rate noise bound (uniform) [deg/s]")->check(CLI::Range(0.0, 100.0))->capture_default_str();
-  cmd->add_option("--tighten-wind", s.tighten_force, "Tighten the constraints for a wind bound (mean + gust) [N]")->check(CLI::Range(0.0, 1e3))->capture_default_str();
+  cmd->add_option("--tighten-wind", s.tighten_force, "The sites declare this wind bound (mean + gust) [N]: the compiler tightens for it")->check(CLI::Range(0.0, 1e3))->capture_default_str();
   cmd->add_option("--tighten-noise", o->tighten_noise_deg, "Tighten the constraints for an angle noise bound [deg]")->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  cmd->add_option("--tighten-rope", o->tighten_rope_pct, "Tighten the constraints for a rope length tolerance [%]")->check(CLI::Range(0.0, 50.0))->capture_default_str();
   cmd->add_option("--shard", o->shard, "Run only shard K of N (sites i with i mod N = K); merge with 'campaign merge'");
   cmd->add_flag("--mpi", o->mpi, "Spread the sites over the MPI ranks (mpirun -n N boomgov campaign --mpi ...); rank 0 writes");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");

@@ -65,6 +65,12 @@ void print_report(const Artifact& a, const CompileReport& report) {
   for (std::size_t i = 0; i < a.certified_pitch.size(); ++i)
     std::printf("%s [%.2f, %.2f]", i ? "," : "", a.certified_pitch[i][0] * kDegPerRad, a.certified_pitch[i][1] * kDegPerRad);
   std::printf(" deg\n");
+  if (a.uncertainty.declared()) {
+    const ConstraintTightening& t = a.tightening;
+    std::printf("  tightened for the declared uncertainty: swing -%.2f deg, pitch -%.2f deg each end, yaw -%.2f deg each end, load radius +%.3f m%s\n",
+                t.swing * kDegPerRad, t.pitch * kDegPerRad, t.yaw * kDegPerRad, t.load_radius,
+                t.stability_margin > 0.0 ? (", stability margin raised to " + number_text(t.stability_margin, "%.3g") + " 1/s").c_str() : "");
+  }
   std::printf("  time %.0f ms (embedding %.0f, Lyapunov %.0f, certify %.0f)\n", report.seconds_total * 1e3,
               report.seconds_embedding * 1e3, report.seconds_lyapunov * 1e3, report.seconds_certify * 1e3);
 }

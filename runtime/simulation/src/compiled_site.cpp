@@ -62,6 +62,7 @@ void check_scenarios(const std::vector<Scenario>& scenarios, const Artifact& a) 
     if (c.kind == "yaw_min") yaw_min = -c.d;
     if (c.kind == "yaw_max") yaw_max = c.d;
   }
+  const SafetyLimits constrained = a.constrained_limits();  // the compiler admits no point outside them
   std::set<std::string> names;
   for (std::size_t s = 0; s < scenarios.size(); ++s) {
     const Scenario& sc = scenarios[s];
@@ -69,7 +70,7 @@ void check_scenarios(const std::vector<Scenario>& scenarios, const Artifact& a) 
     std::vector<std::pair<std::string, Vector2>> points{{".initial_state", sc.initial_state.segment<2>(2)}};
     for (std::size_t r = 0; r < sc.references.size(); ++r) points.push_back({indexed(".references", r) + ".target", sc.references[r].target});
     for (const auto& [where, p] : points)
-      if (!within(p(0), a.limits.theta3_min, a.limits.theta3_max) || !within(p(1), yaw_min, yaw_max))
+      if (!within(p(0), constrained.theta3_min, constrained.theta3_max) || !within(p(1), yaw_min, yaw_max))
         refuse(field + where, "lies outside the pitch or yaw limits");
     if (sc.name.empty() || !names.insert(sc.name).second) refuse(field + ".name", "must be a non-empty, unique name");
     positive(sc.duration, field + ".duration");

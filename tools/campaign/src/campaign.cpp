@@ -20,6 +20,7 @@
 #include "boomgov/compiler/loop_certificate.hpp"
 #include "boomgov/compiler/site_setup.hpp"
 #include "boomgov/compiler/swing_margin.hpp"
+#include "boomgov/compiler/tightening.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
 #include "boomgov/runtime/units.hpp"
 
@@ -183,20 +184,17 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
   for (int attempt = 0; attempt < 20; ++attempt) {
     const std::uint64_t seed = mix(site_seed, static_cast<std::uint64_t>(attempt));
     const Site site = random_site(seed, s.min_boxes, s.max_boxes);
-    const bool tighten = s.tighten_force > 0.0 || s.tighten_noise > 0.0;
+    const bool tighten = tightens(s);
     Artifact nominal, governed;
     try {
       CompileReport report;
       nominal = compile_site(site, report).artifact;
       out.warnings += static_cast<int>(report.warnings.size());
-      if (tighten) governed = compile_site(tightened(site, tighten_for(site, s.tighten_force, s.tighten_noise)), report).artifact;
-      else governed = nominal;
+      governed = tighten ? compile_site(declaring(site, s), report).artifact : nominal;
     } catch (const std::exception&) {
       ++out.rejected;  // e.g. a box that, inflated, contains the pivot
       continue;
     }
-    // Violations are always judged against the site's own limits.
-    governed.limits = nominal.limits;
     SplitMix64 random(mix(seed, 77));
     ExplicitReferenceGovernor sampler(governed);
     const std::vector<Pair> pairs = sample_pairs(s, governed, sampler, random);
@@ -284,61 +282,14 @@ std::string confidence_statement(const CampaignTotals& t) {
 
 }  // namespace
 
-Tightening tighten_for(const Site& site, double force_bound, double noise_angle_bound) {
-  // A force F on the payload of a pendulum at rest deflects it by atan(F / (m g)); applied as a
-  // step to an undamped pendulum it swings to twice that, and the LQR only damps the swing, so
-  // 2 atan(F / (m g)) bounds the swing the model does not predict. Measurement noise on the
-  // angles adds its bound once: the governor may believe the swing is that much smaller.
-  Tightening t;
-  t.swing_angle = 2.0 * std::atan(force_bound / (site.crane.payload_mass * site.crane.gravity)) + noise_angle_bound;
-  if (t.swing_angle >= site.limits.swing)
-    throw std::invalid_argument("the disturbance margin " + std::to_string(t.swing_angle / kDeg) +
-                                " deg is not smaller than the swing limit");
-  // The compiler inflates the boxes by the load's reach under the (tightened) swing limit; the
-  // true swing can be the margin larger, so the load radius takes up the difference: the
-  // horizontal reach l sqrt(2) (tm - tm') plus the difference of the vertical rises.
-  const double l = site.crane.rope_length, tm = site.limits.swing, tm2 = tm - t.swing_angle;
-  const SwingMargin full = swing_margin(l, tm, site.design_kinematics), reduced = swing_margin(l, tm2, site.design_kinematics);
-  t.load_radius = (full.horizontal - reduced.horizontal) + (full.vertical_rise - reduced.vertical_rise);
-  // Pitch: the inner loop has no integral action, so a steady force F on the load holds the
-  // boom off its reference by the static response of the linearised closed loop,
-  // x_ss = -(A - B K)^-1 [0; M^-1 J^T F]. Its largest pitch component over the pitch range
-  // within 20 deg of either end of the range, over horizontal directions, times 2 for a step's
-  // overshoot, plus the noise bound, is taken off each end of the range. Only pitches where the
-  // loop is stable count: beyond 90 deg the fixed gain cannot hold a reference at all
-  // (docs/compiler.md), so there is nothing to tighten for.
-  const Controller controller = design_controller(site);
-  double largest = 0.0;
-  constexpr double band = 20.0 * kDeg;  // what matters is the response near each end of the range
-  for (int k = 0; k <= 40; ++k) {
-    const double offset = band * (k % 21) / 20.0;
-    const double pitch = k <= 20 ? site.limits.pitch_min + offset : site.limits.pitch_max - offset;
-    if (continuous_decay_rate(controller, pitch) <= 0.0) continue;
-    const Linearization lin = linearize_at_equilibrium(controller.model, Vector2(pitch, 0.0));
-    const Matrix8 closed = lin.A - lin.B * controller.gain_at(pitch);
-    const Vector4 q(0.0, 0.0, pitch, 0.0);
-    const Matrix4 M = mass_matrix(controller.model, q);
-    const Matrix34 J = load_jacobian(controller.model, q);
-    for (const Vector3& direction : {Vector3(1, 0, 0), Vector3(0, 1, 0)}) {  // wind is horizontal
-      Vector8 forcing = Vector8::Zero();
-      forcing.tail<4>() = M.llt().solve(J.transpose() * (force_bound * direction));
-      const Vector8 steady = -closed.fullPivLu().solve(forcing);
-      if (steady.allFinite()) largest = std::max(largest, std::abs(steady(2)));
-    }
-  }
-  t.pitch = 2.0 * largest + noise_angle_bound;
-  if (2.0 * t.pitch >= site.limits.pitch_max - site.limits.pitch_min)
-    throw std::invalid_argument("the disturbance's pitch margin leaves no pitch range");
-  return t;
-}
+bool tightens(const CampaignSettings& s) { return s.tighten_force > 0.0 || s.tighten_noise > 0.0 || s.tighten_rope > 0.0; }
 
-Site tightened(const Site& site, const Tightening& t) {
-  Site s = site;
-  s.limits.swing -= t.swing_angle;
-  s.load_radius += t.load_radius;
-  s.limits.pitch_min += t.pitch;
-  s.limits.pitch_max -= t.pitch;
-  return s;
+Site declaring(const Site& site, const CampaignSettings& s) {
+  Site out = site;
+  out.uncertainty.wind_mean = s.tighten_force;
+  out.uncertainty.noise_angle = s.tighten_noise;
+  out.uncertainty.rope_tolerance = s.tighten_rope;
+  return out;
 }
 
 Site random_site(std::uint64_t seed, int min_boxes, int max_boxes) {
@@ -370,8 +321,7 @@ CampaignResult run_campaign(const CampaignSettings& settings, const CampaignProg
   const auto begin = std::chrono::steady_clock::now();
   CampaignResult result;
   result.settings = settings;
-  if (settings.tighten_force > 0.0 || settings.tighten_noise > 0.0)
-    result.tightening = tighten_for(random_site(settings.seed, 1, 1), settings.tighten_force, settings.tighten_noise);
+  if (tightens(settings)) result.tightening = tightening_for(declaring(random_site(settings.seed, 1, 1), settings));
   if (settings.shard_count < 1 || settings.shard_index < 0 || settings.shard_index >= settings.shard_count)
     throw std::invalid_argument("shard " + std::to_string(settings.shard_index) + " of " + std::to_string(settings.shard_count));
   std::vector<int> mine;  // this shard's sites, in campaign order
@@ -482,7 +432,7 @@ std::string campaign_json(const CampaignResult& result) {
                    {"mass_scale", {s.mass_scale_min, s.mass_scale_max}}, {"rope_scale", {s.rope_scale_min, s.rope_scale_max}},
                    {"wind_n", s.wind}, {"gust_n", s.gust}, {"noise_angle_rad", s.noise_angle},
                    {"noise_rate_rad_s", s.noise_rate}, {"tighten_force_n", s.tighten_force},
-                   {"tighten_noise_rad", s.tighten_noise}};
+                   {"tighten_noise_rad", s.tighten_noise}, {"tighten_rope", s.tighten_rope}};
   j["sites_compiled"] = result.sites_compiled;
   j["sites_rejected"] = result.sites_rejected;
   j["compile_warnings"] = result.compile_warnings;
@@ -505,9 +455,9 @@ std::string campaign_json(const CampaignResult& result) {
     j["time_to_goal_s"] = {{"mean", t.mean_time_to_goal}, {"median", t.median_time_to_goal}};
   else
     j["time_to_goal_s"] = {{"mean", nullptr}, {"median", nullptr}};
-  if (s.tighten_force > 0.0 || s.tighten_noise > 0.0)
-    j["tightening"] = {{"swing_rad", result.tightening.swing_angle}, {"load_radius_m", result.tightening.load_radius},
-                       {"pitch_rad", result.tightening.pitch}, {"compared", t.compared}, {"mean_time_to_goal_s", t.mean_time_to_goal_both},
+  if (tightens(s))
+    j["tightening"] = {{"swing_rad", result.tightening.swing}, {"load_radius_m", result.tightening.load_radius},
+                       {"pitch_rad", result.tightening.pitch}, {"yaw_rad", result.tightening.yaw}, {"compared", t.compared}, {"mean_time_to_goal_s", t.mean_time_to_goal_both},
                        {"mean_time_to_goal_untightened_s", t.mean_time_to_goal_untightened},
                        {"untightened_maneuvers_with_violation", t.untightened_with_violation}};
   nlohmann::json stalls = nlohmann::json::array(), violating = nlohmann::json::array();
@@ -548,8 +498,8 @@ std::string campaign_table(const CampaignResult& result) {
     out << "  time to goal: mean " << fixed(t.mean_time_to_goal, 2) << " s, median " << fixed(t.median_time_to_goal, 2) << " s\n";
   else
     out << "  time to goal: no maneuver reached its goal\n";
-  if (result.settings.tighten_force > 0.0 || result.settings.tighten_noise > 0.0)
-    out << "  tightened by: swing " << fixed(result.tightening.swing_angle / kDeg, 3) << " deg, load radius +"
+  if (tightens(result.settings))
+    out << "  tightened by: swing " << fixed(result.tightening.swing / kDeg, 3) << " deg, load radius +"
         << fixed(result.tightening.load_radius * 1000.0, 1) << " mm, pitch " << fixed(result.tightening.pitch / kDeg, 3)
         << " deg off each end\n"
         << "  tightened vs untightened (" << t.compared << " reached both ways): "

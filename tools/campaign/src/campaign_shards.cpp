@@ -16,7 +16,7 @@ json settings_json(const CampaignSettings& s) {
           {"pitch_min", s.pitch_min}, {"pitch_max", s.pitch_max}, {"mass_scale_min", s.mass_scale_min},
           {"mass_scale_max", s.mass_scale_max}, {"rope_scale_min", s.rope_scale_min}, {"rope_scale_max", s.rope_scale_max},
           {"wind", s.wind}, {"gust", s.gust}, {"noise_angle", s.noise_angle}, {"noise_rate", s.noise_rate},
-          {"tighten_force", s.tighten_force}, {"tighten_noise", s.tighten_noise}};
+          {"tighten_force", s.tighten_force}, {"tighten_noise", s.tighten_noise}, {"tighten_rope", s.tighten_rope}};
 }
 
 // Threads change nothing in the rows (tests/test_campaign.cpp), so shards may differ in them.
@@ -59,6 +59,7 @@ CampaignSettings parse_settings(const json& j) {
   s.noise_rate = field<double>(j, "noise_rate", w);
   s.tighten_force = field<double>(j, "tighten_force", w);
   s.tighten_noise = field<double>(j, "tighten_noise", w);
+  s.tighten_rope = field<double>(j, "tighten_rope", w);
   return s;
 }
 
@@ -91,8 +92,8 @@ std::string shard_json(const CampaignResult& r) {
   j["sites_rejected"] = r.sites_rejected;
   j["compile_warnings"] = r.compile_warnings;
   j["seconds"] = r.seconds;
-  j["tightening"] = {{"swing_angle", r.tightening.swing_angle}, {"load_radius", r.tightening.load_radius},
-                     {"pitch", r.tightening.pitch}};
+  j["tightening"] = {{"swing", r.tightening.swing}, {"load_radius", r.tightening.load_radius},
+                     {"pitch", r.tightening.pitch}, {"yaw", r.tightening.yaw}};
   json rows = json::array();
   for (const ManeuverRecord& m : r.maneuvers) {
     json row;
@@ -120,7 +121,8 @@ CampaignResult parse_shard_json(const std::string& text) {
   r.compile_warnings = field<int>(j, "compile_warnings", "shard file");
   r.seconds = field<double>(j, "seconds", "shard file");
   const json tightening = j.value("tightening", json());
-  r.tightening.swing_angle = field<double>(tightening, "swing_angle", "tightening");
+  r.tightening.swing = field<double>(tightening, "swing", "tightening");
+  r.tightening.yaw = field<double>(tightening, "yaw", "tightening");
   r.tightening.load_radius = field<double>(tightening, "load_radius", "tightening");
   r.tightening.pitch = field<double>(tightening, "pitch", "tightening");
   if (!j.contains("maneuvers") || !j["maneuvers"].is_array()) throw std::invalid_argument("maneuvers: missing");

@@ -11,6 +11,7 @@
 #include "boomgov/runtime/erg_parameters.hpp"
 #include "boomgov/compiler/lqr.hpp"
 #include "boomgov/runtime/safety.hpp"
+#include "boomgov/runtime/uncertainty.hpp"
 #include "boomgov/simulation/scenario.hpp"
 #include "boomgov/simulation/simulator.hpp"
 
@@ -66,6 +67,7 @@ struct Site {
   PlantModel design_kinematics = PlantModel::exact;  // model of the governor's one-step prediction
   ControllerDesign controller;
   SiteLimits limits;
+  DeclaredUncertainty uncertainty;  // the constraints are tightened for it (tightening.hpp)
   double load_radius = 0.0;  // [m]
   CraneBodies bodies;        // boom (and hook block, ballast arm) sizes; radius 0 by default
   std::optional<double> ground_z;  // [m]

@@ -15,11 +15,13 @@
 #include "boomgov/runtime/loop_timing.hpp"
 #include "boomgov/runtime/safety.hpp"
 #include "boomgov/runtime/signature.hpp"
+#include "boomgov/runtime/uncertainty.hpp"
 
 namespace boomgov {
 
 // 2: the crane's bodies (boom, hook block, ballast arm) as constraint families (docs/formats.md).
-inline constexpr int kArtifactSchemaVersion = 2;
+// 3: the declared uncertainty and the tightening compiled for it.
+inline constexpr int kArtifactSchemaVersion = 3;
 
 // beta^T x <= d, x the crane state (paper eqs 8-13 and the polygon edges' half-planes).
 struct LinearConstraint {
@@ -80,6 +82,8 @@ struct Artifact {
   ErgParameters erg;
   LoopTiming timing;    // plant step, inner-loop and governor periods
   SafetyLimits limits;  // what a run is checked against (original boxes)
+  DeclaredUncertainty uncertainty;   // what the site declares it does not know
+  ConstraintTightening tightening;   // what the constraints were tightened by for it
   double swing_margin_horizontal = 0.0, swing_margin_vertical = 0.0;
   double decay_rate = 0.0, q_max = 0.0;
   std::vector<LinearConstraint> constraints;  // stand-alone linear constraints
@@ -90,6 +94,9 @@ struct Artifact {
   bool body_images = true;  // compiled with the body families (compiler.body_images)
   std::vector<BodyImageRecord> body_images_list;
 
+  // The limits the constraints embed: `limits` tightened for the declared uncertainty (the same
+  // when none is declared). A run is judged against `limits`.
+  SafetyLimits constrained_limits() const;
   // The model the controller and the governor's prediction are designed on.
   CraneModel design_model() const { return {crane, design_kinematics}; }
   Controller controller() const {

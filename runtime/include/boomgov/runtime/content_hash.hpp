@@ -9,7 +9,7 @@
 namespace boomgov {
 
 inline std::string content_hash(std::string_view bytes) {
-  std::uint64_t h = 1469598103934665603ULL;
+  std::uint64_t h = 14695981039346656037ULL;  // the FNV-1a 64 offset basis (schema 3; 2 had dropped a digit)
   for (const char c : bytes) {
     h ^= static_cast<unsigned char>(c);
     h *= 1099511628211ULL;

@@ -36,23 +36,18 @@ struct CampaignSettings {
   // bound `gust` [N]; noise bounds on the measured angles [rad] and rates [rad/s].
   double wind = 0.0, gust = 0.0;
   double noise_angle = 0.0, noise_rate = 0.0;
-  // Tighten the constraints for a disturbance (tighten_for(), docs/robustness.md); the same
-  // maneuvers also run untightened, for the cost in time to goal.
-  double tighten_force = 0.0;      // wind bound [N] (mean + gust) the margin absorbs
-  double tighten_noise = 0.0;      // angle noise bound [rad] it absorbs
+  // The random sites declare this uncertainty (`uncertainty` of a site file) and the compiler
+  // tightens their constraints for it (docs/robustness.md); the same maneuvers also run on the
+  // site compiled without it, for the cost in time to goal.
+  double tighten_force = 0.0;      // wind bound [N] (mean + gust): uncertainty.wind.mean
+  double tighten_noise = 0.0;      // angle noise bound [rad]: uncertainty.noise.angle
+  double tighten_rope = 0.0;       // rope length tolerance (fraction): uncertainty.rope_tolerance
 };
 
-// The margin for a disturbance and what it does to a site: the swing limit shrinks by the
-// angle, the load radius grows so the obstacle inflation and the ground keep the original swing,
-// the pitch range shrinks by the pitch the force can push the inner loop off its reference.
-struct Tightening {
-  double swing_angle = 0.0;   // [rad]
-  double load_radius = 0.0;   // added [m]
-  double pitch = 0.0;         // [rad], off each end of the pitch range
-};
-// Throws std::invalid_argument when the margin leaves no swing or pitch range.
-Tightening tighten_for(const Site& site, double force_bound, double noise_angle_bound);
-Site tightened(const Site& site, const Tightening& tightening);
+// The site as the campaign's governed runs compile it: declaring the uncertainty the settings
+// name (tighten_*), for which the compiler tightens the constraints (compiler/.../tightening.hpp).
+Site declaring(const Site& site, const CampaignSettings& settings);
+bool tightens(const CampaignSettings& settings);
 
 // A random site: 1..8 boxes around the crane on the paper's crane, limits and governor.
 Site random_site(std::uint64_t seed, int min_boxes, int max_boxes);
@@ -92,7 +87,7 @@ struct CampaignResult {
   int sites_compiled = 0, sites_rejected = 0;  // rejected: did not compile, or no feasible pair
   int compile_warnings = 0;
   double seconds = 0.0;
-  Tightening tightening;  // applied, when asked for (every site has the same crane and limits)
+  ConstraintTightening tightening;  // applied, when asked for (every site has the same crane and limits)
 };
 
 // progress(done, total) after each site, from a worker thread (serialised).
