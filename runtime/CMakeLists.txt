@@ -15,6 +15,7 @@ add_library(boomgov_runtime STATIC
   src/reference_governor.cpp
   src/reference_path.cpp
   src/safety.cpp
+  src/torque_constraints.cpp
   src/signature.cpp
 )
 add_library(boomgov::runtime ALIAS boomgov_runtime)

@@ -66,6 +66,32 @@ TEST(NoAllocation, GovernorStep) {
   EXPECT_EQ(allocations, 0u);
 }
 
+// With torque limits: the margin and the field evaluate them through the controller (its gain at
+// v3 and its torque at x_v) and the prediction saturates the torque: nothing allocates either.
+TEST(NoAllocation, GovernorStepWithTorqueLimits) {
+  Artifact artifact = testing::paper_artifact();
+  artifact.limits.torque_max(0) = 84.0;
+  for (const double sign : {1.0, -1.0}) artifact.torque_constraints.push_back({0, sign, 84.0, artifact.constraints[0].P, {0.0, 0.0}});
+  const Controller controller = artifact.controller();
+  ExplicitReferenceGovernor erg(artifact);
+  const Scenario& scenario = *testing::paper_site().find_scenario("paper");
+  Vector8 x = scenario.initial_state;
+  erg.reset(x, Vector2(x(2), x(3)));
+  const CraneModel plant{artifact.crane, PlantModel::exact};
+  std::size_t allocations = 0;
+  for (int k = 0; k < 500; ++k) {
+    GovernorOutput out;
+    {
+      testing::CountAllocations guard;
+      out = erg.step(x, scenario.references[0].target);
+      allocations += guard.count();
+    }
+    ASSERT_NE(out.status, GovernorStatus::invalid_input);
+    for (int i = 0; i < 10; ++i) ASSERT_TRUE(rk4_step(plant, x, controller.torque(x, out.applied), 1e-3));
+  }
+  EXPECT_EQ(allocations, 0u);
+}
+
 // Steps whose candidate the one-step check refuses (swinging starts beside the constraints):
 // the halvings and the hold allocate nothing either, and every kind of step occurs.
 TEST(NoAllocation, GovernorStepThatHalvesOrHolds) {

@@ -193,6 +193,32 @@ void certify_inner_loop(const Site& site, const Controller& controller, Artifact
   }
 }
 
+// The torque that holds the crane at rest at v (u_eq, eq 18) must lie within the limits at every
+// scenario point, else v could never rest there: refused. Where it exceeds a limit elsewhere in
+// the pitch range, v cannot pass that pitch: a warning (docs/erg.md, "Torque limits").
+void check_static_torque(const Site& site, const Controller& controller, const Artifact& a, CompileReport& report) {
+  if (!a.limits.torque_limited()) return;
+  auto need = [&](const Vector2& v) -> Vector2 { return controller.torque(equilibrium_state(v), v).cwiseAbs(); };
+  for (std::size_t s = 0; s < site.scenarios.size(); ++s) {
+    const Scenario& sc = site.scenarios[s];
+    std::vector<std::pair<std::string, Vector2>> points{{"initial_state", Vector2(sc.initial_state(2), sc.initial_state(3))}};
+    for (std::size_t r = 0; r < sc.references.size(); ++r)
+      points.push_back({"references[" + std::to_string(r) + "].target", sc.references[r].target});
+    for (const auto& [field, p] : points)
+      for (int i = 0; i < 2; ++i)
+        if (need(p)(i) >= a.limits.torque_max(i))
+          throw InputError(site.path + ": scenarios[" + std::to_string(s) + "]." + field + ": holding the crane at rest there takes " +
+                           number_text(need(p)(i), "%.2f") + " N m of " + (i == 0 ? "u3" : "u4") + ", not below limits.torque." +
+                           (i == 0 ? "u3" : "u4") + " (" + number_text(a.limits.torque_max(i), "%g") + " N m)");
+  }
+  double worst = 0.0, at = 0.0;
+  for (double th = site.limits.pitch_min; th <= pitch_ceiling(site) + 1e-12; th += 0.1 * kDeg)
+    if (need(Vector2(th, 0.0))(0) > worst) worst = need(Vector2(th, 0.0))(0), at = th;
+  if (worst >= a.limits.torque_max(0))
+    report.warnings.push_back(site.path + ": limits.torque.u3: holding the crane at rest at pitch " + number_text(at / kDeg, "%.1f") +
+                              " deg takes " + number_text(worst, "%.2f") + " N m, above the limit: the governor cannot take v across the pitches where it exceeds it");
+}
+
 }  // namespace
 
 const char* compiler_version() { return "boomgov-compiler 0.1.0"; }
@@ -204,8 +230,6 @@ CompiledSite compile_site(const Site& site, CompileReport& report, const Compile
   if ((site.limits.yaw_min && *site.limits.yaw_min < site.compiler.yaw_span_min) ||
       (site.limits.yaw_max && *site.limits.yaw_max > site.compiler.yaw_span_max))
     throw InputError(site.path + ": limits.yaw: reaches beyond compiler.yaw_span, where the obstacles are not embedded");
-  if (site.limits.torque_u3 || site.limits.torque_u4)
-    throw InputError(site.path + ": limits.torque: torque constraints are not supported by this compiler version");
   for (std::size_t i = 0; i < site.obstacles.size(); ++i) {
     const Box& b = site.obstacles[i];
     if (signed_distance(b, Vector3::Zero()) <= 0.0)
@@ -484,6 +508,31 @@ CompiledSite compile_site(const Site& site, CompileReport& report, const Compile
   };
   for (LinearConstraint& c : a.constraints) certify(c);
   for (LinearConstraint& c : a.edges) certify(c);
+  // Torque limits (docs/erg.md, "Torque limits"): each sign of each limit gets the P of the unit
+  // direction of its normal -sign K_i at the design point, designed and certified as above; the
+  // normal and the offset themselves are the runtime controller's at every v.
+  const Matrix28 design_gain = controller.gain_at(a.design_pitch);
+  for (int input = 0; input < 2; ++input) {
+    if (!std::isfinite(a.limits.torque_max(input))) continue;
+    const std::string field = site.path + ": limits.torque." + (input == 0 ? "u3" : "u4") + ": ";
+    for (const double sign : {1.0, -1.0}) {
+      LinearConstraint c;
+      c.name = std::string(sign < 0.0 ? "-" : "") + (input == 0 ? "u3" : "u4") + " <= limit";
+      const Vector8 b = -sign * design_gain.row(input).transpose();
+      if (!(b.norm() > 0.0)) throw InputError(field + "the gain at design_pitch does not act on this input");
+      c.beta = b / b.norm();
+      design(c);
+      certify(c);
+      TorqueConstraint tc;
+      tc.input = input;
+      tc.sign = sign;
+      tc.limit = a.limits.torque_max(input);
+      tc.P = c.P;
+      tc.certified_pitch = c.certified_pitch;
+      a.torque_constraints.push_back(tc);
+    }
+  }
+  check_static_torque(site, controller, a, report);
   report.seconds_certify = seconds_since(t);
 
   // Every start must pass the governor's own check (swing, rates, every constraint, a

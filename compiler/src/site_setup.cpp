@@ -56,6 +56,8 @@ SafetyLimits safety_limits(const Site& site) {
   l.load_radius = site.load_radius;
   l.ground_z = site.ground_z.value_or(-1e9);
   l.boxes = site.obstacles;
+  if (site.limits.torque_u3) l.torque_max(0) = *site.limits.torque_u3;
+  if (site.limits.torque_u4) l.torque_max(1) = *site.limits.torque_u4;
   return l;
 }
 

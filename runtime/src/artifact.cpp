@@ -117,6 +117,17 @@ json to_json(const Artifact& a) {
   j["limits"] = {{"theta3_min", a.limits.theta3_min}, {"theta3_max", a.limits.theta3_max},
                  {"swing", a.limits.swing_limit},     {"load_radius", a.limits.load_radius},
                  {"ground_z", a.limits.ground_z},     {"boxes", boxes}};
+  // Additive (schema 2 unchanged): written only for a torque-limited site, absent means none.
+  if (a.limits.torque_limited()) {
+    json torque = json::object();
+    for (int i = 0; i < 2; ++i)
+      if (std::isfinite(a.limits.torque_max(i))) torque[i == 0 ? "u3" : "u4"] = a.limits.torque_max(i);
+    j["limits"]["torque"] = torque;
+    j["torque_constraints"] = json::array();
+    for (const TorqueConstraint& t : a.torque_constraints)
+      j["torque_constraints"].push_back({{"input", t.input == 0 ? "u3" : "u4"}, {"sign", t.sign}, {"limit", t.limit},
+                                         {"P", matrix_json<8, 8>(t.P)}, {"certified_pitch", {t.certified_pitch[0], t.certified_pitch[1]}}});
+  }
   j["swing_margin"] = {{"horizontal", a.swing_margin_horizontal}, {"vertical", a.swing_margin_vertical}};
   j["lyapunov"] = {{"decay_rate", a.decay_rate}, {"q_max", a.q_max}};
   j["constraints"] = json::array();
@@ -215,6 +226,14 @@ Artifact from_json(const json& j, double& governor_period) {
   a.limits.swing_limit = number(l, "swing", "limits");
   a.limits.load_radius = number(l, "load_radius", "limits");
   a.limits.ground_z = number(l, "ground_z", "limits");
+  if (l.contains("torque")) {
+    const json& torque = at(l, "torque", "limits");
+    if (!torque.is_object() || torque.empty()) throw FieldError{"limits.torque", "must be {u3: N m, u4: N m} with at least one"};
+    for (const auto& [key, value] : torque.items()) {
+      if (key != "u3" && key != "u4") throw FieldError{"limits.torque." + key, "unknown input (u3 or u4)"};
+      a.limits.torque_max(key == "u3" ? 0 : 1) = number(torque, key, "limits.torque");
+    }
+  }
   const json& boxes = array(l, "boxes", "limits");
   for (std::size_t i = 0; i < boxes.size(); ++i) a.limits.boxes.push_back(box(boxes[i], "limits.boxes[" + std::to_string(i) + "]"));
   const json& margin = at(j, "swing_margin", "");
@@ -249,6 +268,23 @@ Artifact from_json(const json& j, double& governor_period) {
     }
     if (poly.edges.size() < 3) throw FieldError{pp + ".edges", "a polygon needs at least 3 edges"};
     a.polygons.push_back(std::move(poly));
+  }
+  if (j.contains("torque_constraints")) {
+    const json& torque = array(j, "torque_constraints", "");
+    for (std::size_t i = 0; i < torque.size(); ++i) {
+      const std::string tp = "torque_constraints[" + std::to_string(i) + "]";
+      TorqueConstraint t;
+      const std::string input = text(torque[i], "input", tp);
+      if (input != "u3" && input != "u4") throw FieldError{tp + ".input", "must be u3 or u4"};
+      t.input = input == "u3" ? 0 : 1;
+      t.sign = number(torque[i], "sign", tp);
+      t.limit = number(torque[i], "limit", tp);
+      t.P = matrix<8, 8>(at(torque[i], "P", tp), tp + ".P");
+      if ((t.P - t.P.transpose()).cwiseAbs().maxCoeff() > 1e-9 * t.P.cwiseAbs().maxCoeff()) throw FieldError{tp + ".P", "must be symmetric"};
+      const Vector2 range = vector<2>(at(torque[i], "certified_pitch", tp), tp + ".certified_pitch");
+      t.certified_pitch = {range(0), range(1)};
+      a.torque_constraints.push_back(t);
+    }
   }
   const json& obstacles = array(j, "obstacles", "");
   for (std::size_t i = 0; i < obstacles.size(); ++i) {

@@ -45,6 +45,8 @@ void check_limits(const SafetyLimits& l) {
   if (!(l.swing_limit > 0.0) || !(l.swing_limit < ranges::kSwingMax))
     refuse("limits.swing", "must lie in (0, " + number_text(ranges::kSwingMax) + ") rad, got " + number_text(l.swing_limit));
   nonnegative(l.load_radius, "limits.load_radius");
+  for (int i = 0; i < 2; ++i)
+    if (l.torque_max(i) != std::numeric_limits<double>::infinity()) positive(l.torque_max(i), i == 0 ? "limits.torque.u3" : "limits.torque.u4");
   std::set<std::string> names;
   for (std::size_t i = 0; i < l.boxes.size(); ++i) {
     const Box& b = l.boxes[i];
@@ -227,6 +229,32 @@ void check_polygons(const Artifact& a, const std::set<std::string>& kept_obstacl
     if (covered.count(name) == 0) refuse("polygons", "obstacle '" + name + "' is within reach but no polygon embeds it");
 }
 
+// The torque constraints are those compile_site writes from limits.torque: both signs of each
+// limit, once each, the limit copied; P positive definite and normalised for the unit direction
+// of -sign K_i at the design pitch (docs/erg.md, "Torque limits").
+void check_torque_constraints(const Artifact& a) {
+  int count[2][2] = {{0, 0}, {0, 0}};
+  const Matrix28 K = a.controller().gain_at(a.design_pitch);
+  for (std::size_t i = 0; i < a.torque_constraints.size(); ++i) {
+    const TorqueConstraint& t = a.torque_constraints[i];
+    const std::string field = indexed("torque_constraints", i);
+    if (t.sign != 1.0 && t.sign != -1.0) refuse(field + ".sign", "must be 1 or -1");
+    if (std::isinf(a.limits.torque_max(t.input))) refuse(field + ".input", "has no limit in limits.torque");
+    if (!same(t.limit, a.limits.torque_max(t.input))) refuse(field + ".limit", "must be limits.torque's (" + number_text(a.limits.torque_max(t.input)) + ")");
+    if (++count[t.input][t.sign > 0.0] > 1) refuse(field, "a second constraint with the same input and sign");
+    const Vector8 b = -t.sign * K.row(t.input).transpose();
+    if (!(b.norm() > 0.0)) refuse(field, "the gain at design_pitch does not act on this input");
+    LinearConstraint c;
+    c.beta = b / b.norm();
+    c.P = t.P;
+    c.certified_pitch = t.certified_pitch;
+    check_lyapunov(c, a.limits, field);
+  }
+  for (int i = 0; i < 2; ++i)
+    if (!std::isinf(a.limits.torque_max(i)) && (count[i][0] != 1 || count[i][1] != 1))
+      refuse("torque_constraints", std::string("must hold both signs of the ") + (i == 0 ? "u3" : "u4") + " limit");
+}
+
 // One record per box of `limits`, in order; inflated by the swing margin and the load radius.
 std::set<std::string> check_obstacles(const Artifact& a) {
   if (a.obstacles.size() != a.limits.boxes.size())
@@ -262,6 +290,7 @@ std::optional<FieldError> validate_artifact(const Artifact& a, double governor_p
     const std::set<std::string> kept = check_obstacles(a);
     check_polygons(a, kept);  // the shape first: an edge's P is normalised to its (checked) beta
     for (std::size_t i = 0; i < a.edges.size(); ++i) check_lyapunov(a.edges[i], a.limits, indexed("edges", i));
+    check_torque_constraints(a);
   } catch (const FieldError& problem) {
     return problem;
   }

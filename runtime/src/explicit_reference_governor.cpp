@@ -14,6 +14,8 @@ ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact)
 
 ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact, const CraneModel& prediction_model)
     : constraints_(artifact),
+      torque_(artifact),
+      torque_max_(artifact.limits.torque_max),
       certified_pitch_(artifact.certified_pitch),
       controller_(artifact.controller()),
       prediction_model_(prediction_model),
@@ -28,6 +30,11 @@ ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact, c
     for (const std::string& o : artifact.polygons[j].obstacles) label += " " + o;
     if (artifact.polygons[j].family != "load") label += " (" + artifact.polygons[j].family + ")";
     names_.push_back(label);
+  }
+  for (std::size_t i = 0; i < torque_.size(); ++i) {
+    const TorqueConstraint& t = artifact.torque_constraints[i];
+    names_.push_back(std::string("torque (") + (t.sign < 0.0 ? "-" : "") + (t.input == 0 ? "u3" : "u4") + " <= " +
+                     (t.input == 0 ? "u3max" : "u4max") + ")");
   }
 }
 
@@ -77,7 +84,12 @@ Vector2 ExplicitReferenceGovernor::across_gap(const Vector8& x, const Vector2& f
 
 double ExplicitReferenceGovernor::safety_margin(const Vector8& x, const Vector2& v, int& limiting) const noexcept {
   ConstraintSet::Evaluated evaluated;
-  return erg_.k * constraints_.margin(x, v, limiting, evaluated);
+  const double geometric = constraints_.margin(x, v, limiting, evaluated);
+  if (torque_.empty()) return erg_.k * geometric;
+  int row = -1;
+  const double torque = torque_.margin(controller_, x, v, row);
+  if (torque < geometric) limiting = static_cast<int>(names_.size() - torque_.size()) + row;
+  return erg_.k * std::min(geometric, torque);
 }
 
 Vector2 ExplicitReferenceGovernor::navigation_field(const Vector2& requested, const Vector2& v, int& repelling) const noexcept {
@@ -134,13 +146,26 @@ Vector2 ExplicitReferenceGovernor::navigation_field(const Vector2& requested, co
     }
     repel(nearest, away / total, n + piece);
   }
+  // Torque limits: where the static need |u_eq(v)| approaches the limit, away from where it
+  // would reach it (a constraint on v alone, like a pitch limit; docs/erg.md, "Torque limits").
+  if (!torque_.empty()) {
+    const int first_torque = static_cast<int>(names_.size() - torque_.size());
+    TorqueConstraintSet::StaticDistance statics[TorqueConstraintSet::kMaxRows];
+    torque_.static_distances(controller_, v, statics);
+    for (std::size_t t = 0; t < torque_.size(); ++t)
+      if (statics[t].repels) repel(statics[t].distance, statics[t].away, first_torque + static_cast<int>(t));
+  }
   return field;
+}
+
+Vector2 ExplicitReferenceGovernor::actuator_torque(const Vector8& x, const Vector2& v) const noexcept {
+  return controller_.torque(x, v).cwiseMax(-torque_max_).cwiseMin(torque_max_);
 }
 
 bool ExplicitReferenceGovernor::predict(Vector8& x, const Vector2& v) const noexcept {
   Vector2 u = Vector2::Zero();
   for (int i = 0; i < prediction_steps_; ++i) {
-    if (i % control_every_ == 0) u = controller_.torque(x, v);
+    if (i % control_every_ == 0) u = actuator_torque(x, v);
     if (!rk4_step(prediction_model_, x, u, plant_step_)) return false;
   }
   return true;
@@ -159,7 +184,8 @@ GovernorOutput ExplicitReferenceGovernor::reset(const Vector8& x0, const Vector2
   int limiting = -1;
   const bool finite = x0.allFinite() && v0.allFinite();
   const double margin = finite ? safety_margin(x0, v0, limiting) : -1.0;
-  infeasible_ = !finite || !constraints_.admissible(x0) || margin < 0.0 || !certified(v0(0));
+  infeasible_ = !finite || !constraints_.admissible(x0) || !torque_.admissible(controller_, x0, v0) || margin < 0.0 ||
+                !certified(v0(0));
   return {applied_, infeasible_ ? GovernorStatus::infeasible_start : GovernorStatus::ok, margin, limiting};
 }
 

@@ -61,6 +61,41 @@ void BM_GovernorResetAndStep(benchmark::State& state) {
 }
 BENCHMARK(BM_GovernorResetAndStep);
 
+// The same steps with the torque limit of sites/mason_wall_torque.yaml (docs/erg.md, "Torque
+// limits"): the margin and the field evaluate its two constraints through the controller.
+const Artifact& torque_artifact() {
+  static const Artifact artifact = [] {
+    CompileReport report;
+    return compile_site(load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall_torque.yaml"), report).artifact;
+  }();
+  return artifact;
+}
+
+void BM_SafetyMarginAndNavigationFieldTorqueLimited(benchmark::State& state) {
+  ExplicitReferenceGovernor erg(torque_artifact());
+  const std::vector<Sample>& samples = paper_samples();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Sample& s = samples[i++ % samples.size()];
+    int limiting = -1, repelling = -1;
+    benchmark::DoNotOptimize(erg.safety_margin(s.x, s.v, limiting));
+    benchmark::DoNotOptimize(erg.navigation_field(s.r, s.v, repelling));
+  }
+}
+BENCHMARK(BM_SafetyMarginAndNavigationFieldTorqueLimited);
+
+void BM_GovernorResetAndStepTorqueLimited(benchmark::State& state) {
+  ExplicitReferenceGovernor erg(torque_artifact());
+  const std::vector<Sample>& samples = paper_samples();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Sample& s = samples[i++ % samples.size()];
+    benchmark::DoNotOptimize(erg.reset(s.x, s.v));
+    benchmark::DoNotOptimize(erg.step(s.x, s.r));
+  }
+}
+BENCHMARK(BM_GovernorResetAndStepTorqueLimited);
+
 void BM_PaperScenarioGoverned(benchmark::State& state) {
   const Artifact& a = paper_artifact();
   const Controller controller = a.controller();

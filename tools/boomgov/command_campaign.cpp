@@ -25,6 +25,7 @@ struct CampaignOptions {
   std::vector<int> boxes{1, 8};
   std::vector<double> mass_scale{1.0, 1.0}, rope_scale{1.0, 1.0};
   std::vector<double> pitch_deg;  // empty: the site's whole pitch range
+  std::vector<double> torque_limit;  // U3 U4 [N m], empty: none
   double noise_angle_deg = 0.0, noise_rate_deg = 0.0, tighten_noise_deg = 0.0;
   std::string output = "out/campaign";
   std::string shard;  // "K/N"
@@ -65,6 +66,11 @@ void run(CampaignOptions options) {
         options.pitch_deg[1] > 180.0)
       throw InputError("--pitch: expected LO HI [deg] with 0 <= LO < HI <= 180");
     s.pitch_min = options.pitch_deg[0] * deg, s.pitch_max = options.pitch_deg[1] * deg;
+  }
+  if (!options.torque_limit.empty()) {
+    if (options.torque_limit.size() != 2 || options.torque_limit[0] < 0.0 || options.torque_limit[1] < 0.0)
+      throw InputError("--torque-limit: expected U3 U4 [N m], each > 0 or 0 for none");
+    s.torque_u3 = options.torque_limit[0], s.torque_u4 = options.torque_limit[1];
   }
   s.min_boxes = options.boxes[0], s.max_boxes = options.boxes[1];
   s.mass_scale_min = options.mass_scale[0], s.mass_scale_max = options.mass_scale[1];
@@ -157,6 +163,7 @@ void add_campaign_command(CLI::App& app) {
   cmd->add_option("--noise-rate", o->noise_rate_deg, "Measured rate noise bound (uniform) [deg/s]")->check(CLI::Range(0.0, 100.0))->capture_default_str();
   cmd->add_option("--tighten-wind", s.tighten_force, "Tighten the constraints for a wind bound (mean + gust) [N]")->check(CLI::Range(0.0, 1e3))->capture_default_str();
   cmd->add_option("--tighten-noise", o->tighten_noise_deg, "Tighten the constraints for an angle noise bound [deg]")->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  cmd->add_option("--torque-limit", o->torque_limit, "Actuator limits |u3| <= U3, |u4| <= U4 of every random site [N m] (0: none)")->expected(2);
   cmd->add_option("--shard", o->shard, "Run only shard K of N (sites i with i mod N = K); merge with 'campaign merge'");
   cmd->add_flag("--mpi", o->mpi, "Spread the sites over the MPI ranks (mpirun -n N boomgov campaign --mpi ...); rank 0 writes");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");

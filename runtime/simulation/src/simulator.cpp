@@ -150,6 +150,10 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
   const int ground_slot = violations.add_slot("ground", "ground");
   std::vector<int> box_slots;
   for (const Box& box : limits.boxes) box_slots.push_back(violations.add_slot("obstacle", box.name));
+  // Actuator limits: the commanded torque over a limit is a violation; the plant gets it saturated.
+  int torque_slots[2] = {-1, -1};
+  for (int i = 0; i < 2; ++i)
+    if (std::isfinite(limits.torque_max(i))) torque_slots[i] = violations.add_slot("torque", i == 0 ? "u3" : "u4");
   GovernorOutput governed{applied, GovernorStatus::ok, 0.0, -1};
   if (governor != nullptr) {
     governed = governor->reset(x, applied);
@@ -159,7 +163,7 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
     }
   }
   result.theta3_min = result.theta3_max = x(2);
-  Vector2 u = Vector2::Zero();
+  Vector2 u = Vector2::Zero(), commanded = Vector2::Zero();
 
   for (long step = 0; step <= steps && !result.infeasible_start; ++step) {
     const double t = static_cast<double>(step) * h;
@@ -188,14 +192,19 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
       }
       applied = governed.applied;
     }
-    if (step % settings.timing.control_every == 0) u = controller.torque(measured, applied);
+    if (step % settings.timing.control_every == 0) {
+      commanded = controller.torque(measured, applied);
+      u = commanded.cwiseMax(-limits.torque_max).cwiseMin(limits.torque_max);
+    }
 
     // Checks at every plant step.
     const Vector3 load = load_position(plant, x.head<4>());
     result.peak_theta1 = std::max(result.peak_theta1, std::abs(x(0)));
     result.peak_theta2 = std::max(result.peak_theta2, std::abs(x(1)));
-    result.peak_u3 = std::max(result.peak_u3, std::abs(u(0)));
-    result.peak_u4 = std::max(result.peak_u4, std::abs(u(1)));
+    result.peak_u3 = std::max(result.peak_u3, std::abs(commanded(0)));
+    result.peak_u4 = std::max(result.peak_u4, std::abs(commanded(1)));
+    for (int i = 0; i < 2; ++i)
+      if (torque_slots[i] >= 0) violations.check(torque_slots[i], std::abs(commanded(i)) - limits.torque_max(i), t);
     result.theta3_min = std::min(result.theta3_min, x(2));
     result.theta3_max = std::max(result.theta3_max, x(2));
     violations.check(radial_slot, std::abs(x(0)) - limits.swing_limit, t);

@@ -171,10 +171,12 @@ void fill(ManeuverRecord& m, const SimulationResult& r, const StallNames& stalle
     if (e.kind == "pitch") m.worst_pitch = std::max(m.worst_pitch, e.worst);
     else if (e.kind == "ground") m.worst_ground = std::max(m.worst_ground, e.worst);
     else if (e.kind == "obstacle") m.worst_obstacle = std::max(m.worst_obstacle, e.worst);
+    else if (e.kind == "torque") m.worst_torque = std::max(m.worst_torque, e.worst);
     else m.worst_swing = std::max(m.worst_swing, e.worst);
   }
   for (const double c : r.min_clearance) m.min_clearance = std::min(m.min_clearance, c);
   m.peak_swing = std::max(r.peak_theta1, r.peak_theta2);
+  m.peak_u3 = r.peak_u3, m.peak_u4 = r.peak_u4;
 }
 
 SiteOutcome run_site(const CampaignSettings& s, int site_index) {
@@ -182,7 +184,9 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
   const std::uint64_t site_seed = mix(s.seed, static_cast<std::uint64_t>(site_index));
   for (int attempt = 0; attempt < 20; ++attempt) {
     const std::uint64_t seed = mix(site_seed, static_cast<std::uint64_t>(attempt));
-    const Site site = random_site(seed, s.min_boxes, s.max_boxes);
+    Site site = random_site(seed, s.min_boxes, s.max_boxes);
+    if (s.torque_u3 > 0.0) site.limits.torque_u3 = s.torque_u3;
+    if (s.torque_u4 > 0.0) site.limits.torque_u4 = s.torque_u4;
     const bool tighten = s.tighten_force > 0.0 || s.tighten_noise > 0.0;
     Artifact nominal, governed;
     try {
@@ -422,6 +426,9 @@ CampaignTotals totals(const CampaignResult& result) {
     t.worst_pitch = std::max(t.worst_pitch, m.worst_pitch);
     t.worst_obstacle = std::max(t.worst_obstacle, m.worst_obstacle);
     t.worst_ground = std::max(t.worst_ground, m.worst_ground);
+    t.worst_torque = std::max(t.worst_torque, m.worst_torque);
+    t.peak_u3 = std::max(t.peak_u3, m.peak_u3);
+    t.peak_u4 = std::max(t.peak_u4, m.peak_u4);
     if (m.reached) times.push_back(m.time_to_goal);
     if (m.compared) {
       t.untightened_with_violation += m.violations_untightened > 0;
@@ -453,7 +460,8 @@ std::string campaign_csv(const CampaignResult& result) {
          "wind_n,gust_n,wind_direction_rad,ran,reached,time_to_goal_s,time_to_settled_s,stalled,stalled_at_s,"
          "stalled_pitch_rad,stalled_yaw_rad,stalled_constraint,plant_failed,violations,violation_kinds,"
          "worst_swing_rad,worst_pitch_rad,worst_obstacle_m,worst_ground_m,min_clearance_m,peak_swing_rad,"
-         "reached_untightened,time_to_goal_untightened_s,violations_untightened,stall_reason\n";
+         "reached_untightened,time_to_goal_untightened_s,violations_untightened,stall_reason,peak_u3_nm,peak_u4_nm,"
+         "worst_torque_nm\n";
   for (const ManeuverRecord& m : result.maneuvers) {
     out << m.site << ',' << m.maneuver << ',' << m.boxes << ',' << m.seed << ',' << fixed(m.start_pitch, 5) << ','
         << fixed(m.start_yaw, 5) << ',' << fixed(m.goal_pitch, 5) << ',' << fixed(m.goal_yaw, 5) << ','
@@ -465,7 +473,8 @@ std::string campaign_csv(const CampaignResult& result) {
         << fixed(m.worst_pitch, 7) << ',' << fixed(m.worst_obstacle, 6) << ',' << fixed(m.worst_ground, 6) << ','
         << fixed(m.min_clearance > 1e299 ? -1.0 : m.min_clearance, 5) << ',' << fixed(m.peak_swing, 6) << ','
         << m.reached_untightened << ',' << fixed(m.time_to_goal_untightened, 3) << ',' << m.violations_untightened << ','
-        << csv_field(m.stall_reason) << '\n';
+        << csv_field(m.stall_reason) << ',' << fixed(m.peak_u3, 4) << ',' << fixed(m.peak_u4, 4) << ',' << fixed(m.worst_torque, 6)
+        << '\n';
   }
   return out.str();
 }
@@ -482,7 +491,9 @@ std::string campaign_json(const CampaignResult& result) {
                    {"mass_scale", {s.mass_scale_min, s.mass_scale_max}}, {"rope_scale", {s.rope_scale_min, s.rope_scale_max}},
                    {"wind_n", s.wind}, {"gust_n", s.gust}, {"noise_angle_rad", s.noise_angle},
                    {"noise_rate_rad_s", s.noise_rate}, {"tighten_force_n", s.tighten_force},
-                   {"tighten_noise_rad", s.tighten_noise}};
+                   {"tighten_noise_rad", s.tighten_noise},
+                   {"torque_limit_nm", {{"u3", s.torque_u3 > 0.0 ? nlohmann::json(s.torque_u3) : nlohmann::json(nullptr)},
+                                        {"u4", s.torque_u4 > 0.0 ? nlohmann::json(s.torque_u4) : nlohmann::json(nullptr)}}}};
   j["sites_compiled"] = result.sites_compiled;
   j["sites_rejected"] = result.sites_rejected;
   j["compile_warnings"] = result.compile_warnings;
@@ -499,7 +510,8 @@ std::string campaign_json(const CampaignResult& result) {
                                {"method", "exact binomial (Clopper-Pearson), one-sided"},
                                {"statement", confidence_statement(t)}};
   j["worst"] = {{"swing_rad", t.worst_swing}, {"pitch_rad", t.worst_pitch},
-                {"obstacle_m", t.worst_obstacle}, {"ground_m", t.worst_ground}};
+                {"obstacle_m", t.worst_obstacle}, {"ground_m", t.worst_ground}, {"torque_nm", t.worst_torque}};
+  j["peak_torque_nm"] = {{"u3", t.peak_u3}, {"u4", t.peak_u4}};
   // No goal reached: no mean to state (null), rather than a mean of 0 s.
   if (t.reached > 0)
     j["time_to_goal_s"] = {{"mean", t.mean_time_to_goal}, {"median", t.median_time_to_goal}};
@@ -535,7 +547,8 @@ std::string campaign_table(const CampaignResult& result) {
   out << "  violations: " << t.with_violation << " maneuvers (" << t.violation_events << " events)";
   if (t.with_violation > 0)
     out << ", worst swing " << fixed(t.worst_swing / kDeg, 3) << " deg, pitch " << fixed(t.worst_pitch / kDeg, 3)
-        << " deg, obstacle " << fixed(t.worst_obstacle * 1000.0, 1) << " mm, ground " << fixed(t.worst_ground * 1000.0, 1) << " mm";
+        << " deg, obstacle " << fixed(t.worst_obstacle * 1000.0, 1) << " mm, ground " << fixed(t.worst_ground * 1000.0, 1) << " mm, torque "
+        << fixed(t.worst_torque, 2) << " N m";
   std::map<std::string, int> reasons;  // stalls by the kind of reason (the text before " (")
   for (const ManeuverRecord& m : result.maneuvers)
     if (m.stalled) ++reasons[m.stall_reason.substr(0, m.stall_reason.find(" ("))];
@@ -544,6 +557,9 @@ std::string campaign_table(const CampaignResult& result) {
     for (const auto& [reason, count] : reasons) out << " " << count << " " << reason << ";";
   }
   out << "\n  " << confidence_statement(t) << "\n";
+  const CampaignSettings& cs = result.settings;
+  out << "  peak |u3| " << fixed(t.peak_u3, 1) << " N m" << (cs.torque_u3 > 0.0 ? " (limit " + fixed(cs.torque_u3, 1) + ")" : std::string())
+      << ", |u4| " << fixed(t.peak_u4, 1) << " N m" << (cs.torque_u4 > 0.0 ? " (limit " + fixed(cs.torque_u4, 1) + ")" : std::string()) << "\n";
   if (t.reached > 0)
     out << "  time to goal: mean " << fixed(t.mean_time_to_goal, 2) << " s, median " << fixed(t.median_time_to_goal, 2) << " s\n";
   else

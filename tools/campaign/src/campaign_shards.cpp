@@ -16,7 +16,8 @@ json settings_json(const CampaignSettings& s) {
           {"pitch_min", s.pitch_min}, {"pitch_max", s.pitch_max}, {"mass_scale_min", s.mass_scale_min},
           {"mass_scale_max", s.mass_scale_max}, {"rope_scale_min", s.rope_scale_min}, {"rope_scale_max", s.rope_scale_max},
           {"wind", s.wind}, {"gust", s.gust}, {"noise_angle", s.noise_angle}, {"noise_rate", s.noise_rate},
-          {"tighten_force", s.tighten_force}, {"tighten_noise", s.tighten_noise}};
+          {"tighten_force", s.tighten_force}, {"tighten_noise", s.tighten_noise}, {"torque_u3", s.torque_u3},
+          {"torque_u4", s.torque_u4}};
 }
 
 // Threads change nothing in the rows (tests/test_campaign.cpp), so shards may differ in them.
@@ -59,6 +60,8 @@ CampaignSettings parse_settings(const json& j) {
   s.noise_rate = field<double>(j, "noise_rate", w);
   s.tighten_force = field<double>(j, "tighten_force", w);
   s.tighten_noise = field<double>(j, "tighten_noise", w);
+  s.torque_u3 = field<double>(j, "torque_u3", w);
+  s.torque_u4 = field<double>(j, "torque_u4", w);
   return s;
 }
 
@@ -78,6 +81,7 @@ void each_field(Record& m, Visit&& visit) {
   visit("worst_ground", m.worst_ground), visit("min_clearance", m.min_clearance), visit("peak_swing", m.peak_swing);
   visit("compared", m.compared), visit("reached_untightened", m.reached_untightened);
   visit("time_to_goal_untightened", m.time_to_goal_untightened), visit("violations_untightened", m.violations_untightened);
+  visit("peak_u3", m.peak_u3), visit("peak_u4", m.peak_u4), visit("worst_torque", m.worst_torque);
 }
 
 }  // namespace

@@ -59,6 +59,7 @@ MethodMetrics metrics(const MethodResult& m) {
   for (std::size_t i = 1; i < r.samples.size(); ++i)
     out.path_length += (r.samples[i].x.segment<2>(2) - r.samples[i - 1].x.segment<2>(2)).norm();
   out.peak_swing = std::max(r.peak_theta1, r.peak_theta2);
+  out.peak_u3 = r.peak_u3, out.peak_u4 = r.peak_u4;
   out.min_clearance = r.min_clearance.empty() ? std::numeric_limits<double>::quiet_NaN()
                                               : *std::min_element(r.min_clearance.begin(), r.min_clearance.end());
   out.violations = static_cast<int>(r.violations.size());
@@ -76,6 +77,7 @@ Comparison run_comparison(const CompiledSite& site, const Scenario& scenario, do
   Comparison c;
   c.site = artifact.site_name;
   c.scenario = scenario.name;
+  c.torque_max = artifact.limits.torque_max;
   c.compile_seconds = compile_seconds;
   c.settings = settings;
   if (!c.settings.assist) c.settings.assist = default_assist(artifact);
@@ -161,7 +163,7 @@ std::string comparison_csv(const Comparison& c) {
   for (std::size_t r = 0; r < refs; ++r) out += ",reach_" + std::to_string(r + 1) + "_s";
   out += ",finish_s,path_length_deg,planned_length_deg,peak_swing_deg,min_clearance_m,violations,"
          "online_median_us,online_max_us,planning_s,timing_search_s,compile_s,offline_s,"
-         "timing_profile,timing_speed_deg_s,timing_acceleration_deg_s2,note\n";
+         "timing_profile,timing_speed_deg_s,timing_acceleration_deg_s2,note,peak_u3_nm,peak_u4_nm\n";
   for (const MethodResult& m : c.methods) {
     const MethodMetrics k = metrics(m);
     const bool ran = !m.result.samples.empty();
@@ -187,6 +189,8 @@ std::string comparison_csv(const Comparison& c) {
     std::string note = m.note;
     std::replace(note.begin(), note.end(), ',', ';');
     cells.push_back(note);
+    cells.push_back(ran ? fixed(k.peak_u3, 3) : "");
+    cells.push_back(ran ? fixed(k.peak_u4, 3) : "");
     for (std::size_t i = 0; i < cells.size(); ++i) {
       if (i > 0) out.push_back(',');
       out.append(cells[i]);
@@ -204,6 +208,8 @@ std::string comparison_json(const Comparison& c) {
   j["site"] = c.site;
   j["scenario"] = c.scenario;
   j["compile_seconds"] = c.compile_seconds;
+  j["torque_limit"] = {{"u3", std::isfinite(c.torque_max(0)) ? json(c.torque_max(0)) : json(nullptr)},
+                       {"u4", std::isfinite(c.torque_max(1)) ? json(c.torque_max(1)) : json(nullptr)}};
   j["seconds"] = c.seconds;
   j["settings"] = {{"seeds", c.settings.seeds},
                    {"first_seed", c.settings.first_seed},
@@ -230,6 +236,7 @@ std::string comparison_json(const Comparison& c) {
     row["path_length"] = k.path_length;
     row["planned_length"] = m.planned_length;
     row["peak_swing"] = k.peak_swing;
+    row["peak_torque"] = {{"u3", k.peak_u3}, {"u4", k.peak_u4}};
     row["min_clearance"] = std::isfinite(k.min_clearance) ? json(k.min_clearance) : json(nullptr);
     row["violations"] = k.violations;
     row["online_step_seconds"] = {{"median", k.online_median}, {"max", k.online_max}, {"count", m.result.governor_step_seconds.size()}};
@@ -275,11 +282,15 @@ std::string comparison_table(const Comparison& c) {
   std::size_t refs = 0;
   for (const MethodResult& m : c.methods) refs = std::max(refs, m.result.references.size());
   std::ostringstream out;
-  out << c.site << " / " << c.scenario << ": " << c.methods.size() << " runs in " << fixed(c.seconds, 1) << " s\n";
+  out << c.site << " / " << c.scenario << ": " << c.methods.size() << " runs in " << fixed(c.seconds, 1) << " s";
+  if (std::isfinite(c.torque_max(0)) || std::isfinite(c.torque_max(1)))
+    out << " (torque limits |u3| " << (std::isfinite(c.torque_max(0)) ? fixed(c.torque_max(0), 1) : std::string("-")) << ", |u4| "
+        << (std::isfinite(c.torque_max(1)) ? fixed(c.torque_max(1), 1) : std::string("-")) << " N m)";
+  out << "\n";
   char line[512];
   std::string head = "  method            ";
   for (std::size_t r = 0; r < refs; ++r) head += "  ref" + std::to_string(r + 1) + " [s]";
-  head += "  path [deg]  swing [deg]  clear [m]  viol  step med/max [us]  offline [s]\n";
+  head += "  path [deg]  swing [deg]  clear [m]  |u3|/|u4| [N m]  viol  step med/max [us]  offline [s]\n";
   out << head;
   for (const MethodResult& m : c.methods) {
     const MethodMetrics k = metrics(m);
@@ -293,8 +304,9 @@ std::string comparison_table(const Comparison& c) {
       out << "  not run: " << m.note << "\n";
       continue;
     }
-    std::snprintf(line, sizeof line, "  %10.1f  %11.2f  %9.3f  %4d  %8.2f/%-8.1f  %10.3f", k.path_length * kDegPerRad, k.peak_swing * kDegPerRad,
-                  k.min_clearance, k.violations, k.online_median * 1e6, k.online_max * 1e6, k.offline);
+    std::snprintf(line, sizeof line, "  %10.1f  %11.2f  %9.3f  %7.1f/%-7.1f  %4d  %8.2f/%-8.1f  %10.3f", k.path_length * kDegPerRad,
+                  k.peak_swing * kDegPerRad, k.min_clearance, k.peak_u3, k.peak_u4, k.violations, k.online_median * 1e6, k.online_max * 1e6,
+                  k.offline);
     out << line;
     if (!m.note.empty()) out << "  (" << m.note << ")";
     out << "\n";

@@ -90,6 +90,10 @@ std::string summary_json(const RunDescription& run, const SimulationResult& resu
   j["peak"] = {{"theta1", result.peak_theta1}, {"theta2", result.peak_theta2}, {"u3", result.peak_u3}, {"u4", result.peak_u4}};
   j["theta3_range"] = {result.theta3_min, result.theta3_max};
   j["limits"] = {{"swing", run.limits.swing_limit}, {"pitch", {run.limits.theta3_min, run.limits.theta3_max}}};
+  // The actuators' limits where the site has them (null: none); the peaks above are commanded.
+  for (int i = 0; i < 2; ++i)
+    j["limits"]["torque"][i == 0 ? "u3" : "u4"] =
+        std::isfinite(run.limits.torque_max(i)) ? nlohmann::json(run.limits.torque_max(i)) : nlohmann::json(nullptr);
   j["min_clearance"] = nlohmann::json::object();
   for (std::size_t b = 0; b < run.limits.boxes.size(); ++b) j["min_clearance"][run.limits.boxes[b].name] = result.min_clearance[b];
   j["violations"] = nlohmann::json::array();
@@ -169,6 +173,10 @@ std::string time_series_svg(const RunDescription& run, const SimulationResult& r
     torque.y_label = i == 0 ? "u3 [N m]" : "u4 [N m]";
     torque.series.push_back(i == 0 ? column(result, "u3", "#9467bd", 1.0, [](const TrajectorySample& s) { return s.u(0); })
                                    : column(result, "u4", "#9467bd", 1.0, [](const TrajectorySample& s) { return s.u(1); }));
+    if (std::isfinite(run.limits.torque_max(i))) {
+      torque.hlines.push_back({run.limits.torque_max(i), limit_style, "torque limit"});
+      torque.hlines.push_back({-run.limits.torque_max(i), limit_style, ""});
+    }
     f.panels.push_back(torque);
   }
   return render_svg(f);
@@ -268,7 +276,11 @@ std::string terminal_table(const RunDescription& run, const SimulationResult& re
   }
   out << "  peak |theta1| " << fixed(result.peak_theta1 * kDegPerRad, 2) << " deg, |theta2| " << fixed(result.peak_theta2 * kDegPerRad, 2)
       << " deg (limit " << fixed(run.limits.swing_limit * kDegPerRad, 2) << ")\n";
-  out << "  peak |u3| " << fixed(result.peak_u3, 1) << " N m, |u4| " << fixed(result.peak_u4, 1) << " N m\n";
+  auto limit_text = [&](int i) {
+    return std::isfinite(run.limits.torque_max(i)) ? " (limit " + fixed(run.limits.torque_max(i), 1) + ")" : std::string();
+  };
+  out << "  peak |u3| " << fixed(result.peak_u3, 1) << " N m" << limit_text(0) << ", |u4| " << fixed(result.peak_u4, 1) << " N m"
+      << limit_text(1) << "\n";
   if (run.limits.boxes.size() <= 12) {
     for (std::size_t b = 0; b < run.limits.boxes.size(); ++b)
       out << "  min clearance to " << run.limits.boxes[b].name << ": " << fixed(result.min_clearance[b], 3) << " m\n";
@@ -332,8 +344,8 @@ std::string report_html(const RunDescription& run, const SimulationResult& resul
       {"peak |theta2| [deg]", fixed(result.peak_theta2 * kDegPerRad, 2), fixed(run.limits.swing_limit * kDegPerRad, 2)},
       {"theta3 range [deg]", fixed(result.theta3_min * kDegPerRad, 1) + " .. " + fixed(result.theta3_max * kDegPerRad, 1),
        fixed(run.limits.theta3_min * kDegPerRad, 1) + " .. " + fixed(run.limits.theta3_max * kDegPerRad, 1)},
-      {"peak |u3| [N m]", fixed(result.peak_u3, 1), "-"},
-      {"peak |u4| [N m]", fixed(result.peak_u4, 1), "-"},
+      {"peak |u3| [N m]", fixed(result.peak_u3, 1), std::isfinite(run.limits.torque_max(0)) ? fixed(run.limits.torque_max(0), 1) : "-"},
+      {"peak |u4| [N m]", fixed(result.peak_u4, 1), std::isfinite(run.limits.torque_max(1)) ? fixed(run.limits.torque_max(1), 1) : "-"},
       {"violations", std::to_string(result.violations.size()), "0"}};
   for (std::size_t b = 0; b < run.limits.boxes.size(); ++b)
     peaks.push_back({"min clearance to " + run.limits.boxes[b].name + " [m]", fixed(result.min_clearance[b], 3), "> 0"});

@@ -37,7 +37,7 @@ std::string printable(std::string_view cell) {
 }  // namespace
 
 TrajectoryTable parse_trajectory_csv(const std::string& text, const std::string& source) {
-  constexpr std::array<const char*, 8> kNames{"t", "theta1", "theta2", "theta3", "theta4", "load_x", "load_y", "load_z"};
+  constexpr std::array<const char*, 10> kNames{"t", "theta1", "theta2", "theta3", "theta4", "load_x", "load_y", "load_z", "u3", "u4"};
   std::array<long, kNames.size()> column{};
   column.fill(-1);
   std::vector<std::string_view> cells;
@@ -64,6 +64,9 @@ TrajectoryTable parse_trajectory_csv(const std::string& text, const std::string&
       const int loads = (column[5] >= 0) + (column[6] >= 0) + (column[7] >= 0);
       if (loads != 0 && loads != 3) fail(source, 1, "load_x/load_y/load_z", "give all three columns or none");
       table.has_recorded_load = loads == 3;
+      const int torques = (column[8] >= 0) + (column[9] >= 0);
+      if (torques == 1) fail(source, 1, "u3/u4", "give both columns or none");
+      table.has_torque = torques == 2;
       continue;
     }
     if (line.empty() || line == "\r") continue;
@@ -90,6 +93,7 @@ TrajectoryTable parse_trajectory_csv(const std::string& text, const std::string&
     row.time = value[0];
     row.q = Vector4(value[1], value[2], value[3], value[4]);
     row.recorded_load = Vector3(value[5], value[6], value[7]);
+    row.u = Vector2(value[8], value[9]);
     table.rows.push_back(row);
   }
   if (line_number == 0) fail(source, 1, "(header)", "empty file");

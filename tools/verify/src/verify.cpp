@@ -177,6 +177,18 @@ Report verify_trajectory(const report::TrajectoryTable& trajectory, const std::s
   std::vector<PartIndex> indices;
   for (const std::vector<Solid>& parts : solids) indices.emplace_back(parts);
   if (trajectory.has_recorded_load) r.max_recorded_deviation = 0.0;
+  r.torque_max = crane.torque_max;
+  if (trajectory.has_torque) {
+    r.peak_torque = Vector2::Zero();
+    for (const report::TrajectoryRow& row : trajectory.rows) {
+      r.peak_torque = r.peak_torque.cwiseMax(row.u.cwiseAbs());
+      // At the limit to rounding: the actuator saturated, the loop asked for at least that much.
+      bool at_limit = false;
+      for (int i = 0; i < 2; ++i)
+        at_limit = at_limit || (std::isfinite(crane.torque_max(i)) && std::abs(row.u(i)) >= crane.torque_max(i) * (1.0 - 1e-9));
+      r.samples_at_torque_limit += at_limit;
+    }
+  }
   // Sweep bounds of the intervals; a sample's clearance is needed up to the larger of its two.
   const std::size_t n = trajectory.rows.size();
   std::vector<Sweep> sweeps(n > 0 ? n - 1 : 0);
@@ -323,6 +335,10 @@ std::string report_json(const Report& r) {
   j["min_clearance_between_samples"] = finite_or_null(r.min_between_clearance);
   j["uncovered_intervals"] = r.uncovered_intervals;
   j["recorded_load_mismatch"] = r.recorded_mismatch();
+  auto limit = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  j["torque"] = {{"peak", r.peak_torque(0) < 0 ? nlohmann::json(nullptr) : nlohmann::json({{"u3", r.peak_torque(0)}, {"u4", r.peak_torque(1)}})},
+                 {"limit", {{"u3", limit(r.torque_max(0))}, {"u4", limit(r.torque_max(1))}}},
+                 {"samples_at_limit", r.samples_at_torque_limit}};
   if (r.first_gap) {
     const Gap& g = *r.first_gap;
     j["first_uncovered_interval"] = {{"start", g.start}, {"end", g.end}, {"sample", g.row}, {"part", g.part},
@@ -380,6 +396,13 @@ static std::string body_summary(const Report& r) {
 std::string summary_line(const Report& r) {
   std::string head = "verify " + r.trajectory + " against " + r.geometry + ": " + std::to_string(r.samples) + " samples, " +
                      fixed(r.start, 2) + "-" + fixed(r.end, 2) + " s: ";
+  if (r.peak_torque(0) >= 0.0 && r.torque_max.array().isFinite().any()) {
+    auto one = [&](int i) {
+      return fixed(r.peak_torque(i), 1) + (std::isfinite(r.torque_max(i)) ? " (limit " + fixed(r.torque_max(i), 1) + ")" : std::string());
+    };
+    head += "peak |u3| " + one(0) + ", |u4| " + one(1) + " N m" +
+            (r.samples_at_torque_limit > 0 ? ", AT THE LIMIT in " + std::to_string(r.samples_at_torque_limit) + " samples" : std::string()) + "; ";
+  }
   if (r.first_intrusion) {
     const Intrusion& i = *r.first_intrusion;
     return head + "INTRUSION: first at t = " + fixed(i.time, 3) + " s, the " + i.part + " " + fixed(i.depth, 3) + " m inside " +

@@ -41,6 +41,8 @@ CraneGeometry crane_geometry(const Site& site) {
   crane.ballast_length = site.crane.ballast_length;
   crane.ballast_radius = site.bodies.ballast_radius;
   crane.hook_radius = site.bodies.hook_block ? site.bodies.hook_radius : 0.0;
+  if (site.limits.torque_u3) crane.torque_max(0) = *site.limits.torque_u3;
+  if (site.limits.torque_u4) crane.torque_max(1) = *site.limits.torque_u4;
   return crane;
 }
 

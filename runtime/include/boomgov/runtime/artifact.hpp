@@ -31,6 +31,20 @@ struct LinearConstraint {
   std::array<double, 2> certified_pitch = {0.0, 0.0};  // applied theta3v over which P certifies decrease
 };
 
+// An actuator limit as a governor constraint (docs/erg.md, "Torque limits"): sign * u_i <= limit,
+// with u = -K(v3) (x - x_v) + u_eq(v) the inner loop's torque, affine in x for a given v. Its
+// normal and offset depend on v, so the runtime evaluates them through the Controller; only the
+// Lyapunov matrix is compiled.
+struct TorqueConstraint {
+  int input = 0;      // 0: u3 (pitch), 1: u4 (yaw)
+  double sign = 1.0;  // +1: u_i <= limit, -1: -u_i <= limit
+  double limit = 0.0; // [N m], limits.torque's
+  // Designed at design_pitch for the unit direction b = -sign K_i(design_pitch) / |K_i|, normalised
+  // b^T P^-1 b = 1 as every other constraint's.
+  Matrix8 P = Matrix8::Identity();
+  std::array<double, 2> certified_pitch = {0.0, 0.0};
+};
+
 // One convex polygon of a tangent embedding: the load is safe while the reference lies in the
 // union of its edges' outer half-planes.
 struct PolygonConstraint {
@@ -85,6 +99,7 @@ struct Artifact {
   std::vector<LinearConstraint> constraints;  // stand-alone linear constraints
   std::vector<LinearConstraint> edges;        // polygon edges' half-planes
   std::vector<PolygonConstraint> polygons;
+  std::vector<TorqueConstraint> torque_constraints;  // both signs of each limit in limits.torque_max
   std::vector<ObstacleRecord> obstacles;
   CraneBodies bodies;
   bool body_images = true;  // compiled with the body families (compiler.body_images)

@@ -10,6 +10,7 @@
 #include "boomgov/runtime/artifact.hpp"
 #include "boomgov/runtime/constraint_set.hpp"
 #include "boomgov/runtime/reference_governor.hpp"
+#include "boomgov/runtime/torque_constraints.hpp"
 
 namespace boomgov {
 
@@ -23,8 +24,9 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   GovernorOutput reset(const Vector8& x0, const Vector2& v0) noexcept override;
   GovernorOutput step(const Vector8& x, const Vector2& requested) noexcept override;
 
-  // Dynamic safety margin Delta(x, v) = k min(min_i Delta_i, min_j max_l Delta_jl) (eqs 22, 24)
-  // and the constraint that sets it: 0..n-1 a stand-alone constraint, n + j polygon j.
+  // Dynamic safety margin Delta(x, v) = k min(min_i Delta_i, min_j max_l Delta_jl, min_t Delta_t)
+  // (eqs 22, 24; t the torque constraints) and the constraint that sets it: 0..n-1 a stand-alone
+  // constraint, n + j polygon j, n + polygons + t torque constraint t.
   double safety_margin(const Vector8& x, const Vector2& v, int& limiting) const noexcept;
   // Navigation field rho(r, v) = attraction + repulsion (eqs 25-28): one repulsion per
   // stand-alone constraint and one per obstacle group (docs/erg.md), and the term that repels
@@ -46,7 +48,12 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   // candidate stops there instead.
   Vector2 across_gap(const Vector8& x, const Vector2& from, const Vector2& candidate) const noexcept;
 
+  // The inner loop's torque as the plant's actuators deliver it: saturated at limits.torque_max.
+  Vector2 actuator_torque(const Vector8& x, const Vector2& v) const noexcept;
+
   ConstraintSet constraints_;
+  TorqueConstraintSet torque_;
+  Vector2 torque_max_;
   std::vector<std::string> names_;
   std::vector<std::array<double, 2>> certified_pitch_;
   Controller controller_;

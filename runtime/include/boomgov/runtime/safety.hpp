@@ -1,6 +1,8 @@
 #pragma once
 // What a run is checked against at every plant step: limits and the original obstacle boxes.
 
+#include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -38,6 +40,9 @@ struct SafetyLimits {
   double load_radius = 0.0;                   // [m]
   double ground_z = -1e9;                     // [m], the load may not go below it
   std::vector<Box> boxes;                     // original (not inflated) obstacles
+  // |u3|, |u4| <= torque_max [N m]: the actuators saturate there; infinity: no limit.
+  Vector2 torque_max = Vector2::Constant(std::numeric_limits<double>::infinity());
+  bool torque_limited() const { return std::isfinite(torque_max(0)) || std::isfinite(torque_max(1)); }
 };
 
 }  // namespace boomgov

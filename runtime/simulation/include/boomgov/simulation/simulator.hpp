@@ -28,7 +28,7 @@ struct SimulationSettings {
 struct TrajectorySample {
   double time = 0.0;
   Vector8 x = Vector8::Zero();
-  Vector2 u = Vector2::Zero();
+  Vector2 u = Vector2::Zero();  // as applied to the plant (saturated at limits.torque_max)
   Vector2 applied = Vector2::Zero(), requested = Vector2::Zero();
   Vector3 load = Vector3::Zero();
   GovernorStatus status = GovernorStatus::ok;
@@ -45,10 +45,10 @@ struct ReferenceOutcome {
 };
 
 struct ViolationEvent {
-  std::string kind;   // swing_radial, swing_tangential, pitch, ground, obstacle
-  std::string name;   // obstacle name, or the limit
+  std::string kind;   // swing_radial, swing_tangential, pitch, ground, obstacle, torque
+  std::string name;   // obstacle name, or the limit (torque: u3 or u4)
   double start = 0.0, end = 0.0;  // [s]
-  double worst = 0.0;             // largest excess over the limit [rad or m]
+  double worst = 0.0;             // largest excess over the limit [rad, m, or N m for torque]
 };
 
 struct SimulationResult {
@@ -57,7 +57,7 @@ struct SimulationResult {
   std::vector<ViolationEvent> violations;
   std::vector<double> min_clearance;  // per box: min signed distance minus load radius [m]
   double peak_theta1 = 0.0, peak_theta2 = 0.0;  // [rad]
-  double peak_u3 = 0.0, peak_u4 = 0.0;          // [N m]
+  double peak_u3 = 0.0, peak_u4 = 0.0;          // commanded (before the actuator saturates) [N m]
   double theta3_min = 0.0, theta3_max = 0.0;    // seen [rad]
   std::vector<double> governor_step_seconds;    // wall time of each governor step
   int governor_holding_steps = 0;               // steps whose candidate failed the check

@@ -40,6 +40,8 @@ struct CampaignSettings {
   // maneuvers also run untightened, for the cost in time to goal.
   double tighten_force = 0.0;      // wind bound [N] (mean + gust) the margin absorbs
   double tighten_noise = 0.0;      // angle noise bound [rad] it absorbs
+  // Actuator limits of every random site (limits.torque.u3, .u4) [N m]; 0: none.
+  double torque_u3 = 0.0, torque_u4 = 0.0;
 };
 
 // The margin for a disturbance and what it does to a site: the swing limit shrinks by the
@@ -80,6 +82,8 @@ struct ManeuverRecord {
   double worst_obstacle = 0, worst_ground = 0; // largest penetration [m]
   double min_clearance = 1e300;                // over the boxes [m]
   double peak_swing = 0;                       // [rad]
+  double peak_u3 = 0, peak_u4 = 0;             // commanded torque peaks [N m]
+  double worst_torque = 0;                     // largest excess over a torque limit [N m]
   // With tightening: the same maneuver on the untightened artifact.
   bool compared = false, reached_untightened = false;
   double time_to_goal_untightened = -1;
@@ -101,7 +105,8 @@ CampaignResult run_campaign(const CampaignSettings& settings, const CampaignProg
 
 struct CampaignTotals {
   int maneuvers = 0, ran = 0, reached = 0, stalled = 0, plant_failed = 0, with_violation = 0, violation_events = 0;
-  double worst_swing = 0, worst_pitch = 0, worst_obstacle = 0, worst_ground = 0;
+  double worst_swing = 0, worst_pitch = 0, worst_obstacle = 0, worst_ground = 0, worst_torque = 0;
+  double peak_u3 = 0, peak_u4 = 0;  // over every maneuver [N m]
   double mean_time_to_goal = 0, median_time_to_goal = 0;
   // Exact binomial bound on the rate of maneuvers with a violation, over the maneuvers that ran.
   double violation_rate_bound_95 = 1.0;

@@ -3,6 +3,7 @@
 // seeds) on the same site, scenario, controller and plant, measured the same way.
 
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,6 +46,7 @@ struct MethodMetrics {
   double path_length = 0.0;      // the crane's (theta3, theta4) trajectory [rad]
   double peak_swing = 0.0;       // max |theta1|, |theta2| [rad]
   double min_clearance = 0.0;    // true load to the original boxes [m]
+  double peak_u3 = 0.0, peak_u4 = 0.0;  // commanded torques [N m], against limits.torque
   int violations = 0;
   double online_median = 0.0, online_max = 0.0;  // per governor step [s]
   double offline = 0.0;          // planning + timing search + compile [s]
@@ -53,6 +55,7 @@ MethodMetrics metrics(const MethodResult& method);
 
 struct Comparison {
   std::string site, scenario;
+  Vector2 torque_max = Vector2::Constant(std::numeric_limits<double>::infinity());  // limits.torque [N m]
   double compile_seconds = 0.0;
   ComparisonSettings settings;
   std::vector<MethodResult> methods;

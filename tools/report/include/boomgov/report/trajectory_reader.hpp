@@ -20,15 +20,17 @@ struct TrajectoryRow {
   double time = 0.0;                        // t [s]
   Vector4 q = Vector4::Zero();              // theta1..theta4 [rad]
   Vector3 recorded_load = Vector3::Zero();  // load_x, load_y, load_z as the simulator wrote them [m]
+  Vector2 u = Vector2::Zero();              // u3, u4 as applied [N m]
 };
 
 struct TrajectoryTable {
   std::vector<TrajectoryRow> rows;
   bool has_recorded_load = false;  // the load_x/y/z columns are optional
+  bool has_torque = false;         // so are u3, u4
 };
 
 // Required columns: t, theta1, theta2, theta3, theta4 (any order, by header name); optional:
-// load_x, load_y, load_z (all three or none). Other columns are ignored but every row must have
+// load_x, load_y, load_z (all three or none); u3, u4 (both or none). Other columns are ignored but every row must have
 // as many cells as the header. The cells read must be finite numbers; t must increase.
 TrajectoryTable parse_trajectory_csv(const std::string& text, const std::string& source);
 

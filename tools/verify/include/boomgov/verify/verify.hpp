@@ -23,6 +23,8 @@ struct CraneGeometry {
   double boom_radius = 0.0;
   double ballast_length = 0.0, ballast_radius = 0.0;
   double hook_radius = 0.0;
+  // The actuators' limits |u3|, |u4| <= torque_max [N m] (limits.torque; infinity: none).
+  Vector2 torque_max = Vector2::Constant(std::numeric_limits<double>::infinity());
 };
 
 // Forward kinematics of the physical crane (exact pendulum, docs/model.md): the boom tip
@@ -118,6 +120,11 @@ struct Report {
   double min_between_clearance = kNever; // lower bound of the clearance between samples [m] (capped: kBetweenSamplesMargin)
   std::optional<Gap> first_gap;
   std::size_t uncovered_intervals = 0;
+  // The torques of the CSV's u3, u4 columns (as applied: the actuator saturates at its limit, so
+  // a sample at the limit is one where the loop asked for more) [N m]; -1 without the columns.
+  Vector2 peak_torque = Vector2::Constant(-1.0);
+  Vector2 torque_max = Vector2::Constant(std::numeric_limits<double>::infinity());
+  std::size_t samples_at_torque_limit = 0;
   bool clear() const { return !first_intrusion; }
   bool recorded_mismatch() const { return max_recorded_deviation > kRecordedLoadTolerance; }
   // Clear at the samples, between them, and consistent with its recorded load.

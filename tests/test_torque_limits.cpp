@@ -1,0 +1,185 @@
+// Actuator limits as governor constraints (docs/erg.md, "Torque limits"): the torque-limited
+// paper site runs with no torque violation at any plant step, while ungoverned it exceeds both
+// limits, and a limit the governed run would break holds only with the torque constraints; the margin's ellipsoid bound implies the
+// limit; the artifact round-trips and refuses a mangled torque constraint; the compiler refuses
+// a target the actuator cannot hold.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "boomgov/compiler/compile_site.hpp"
+#include "boomgov/compiler/site_loader.hpp"
+#include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "boomgov/runtime/torque_constraints.hpp"
+#include "boomgov/simulation/compiled_site.hpp"
+
+namespace boomgov {
+namespace {
+
+const std::string kSite = std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall_torque.yaml";
+
+const CompiledSite& torque_site() {
+  static const CompiledSite compiled = [] {
+    CompileReport report;
+    return compile_site(load_site(kSite), report);
+  }();
+  return compiled;
+}
+
+SimulationResult run(const Artifact& governed_by, bool governed) {
+  const CompiledSite& site = torque_site();
+  const Artifact& a = site.artifact;
+  ExplicitReferenceGovernor erg(governed_by);
+  return simulate(CraneModel{a.crane, PlantModel::exact}, a.controller(), *site.find_scenario("paper"), a.limits, site.simulation,
+                  governed ? &erg : nullptr);
+}
+
+int torque_violations(const SimulationResult& r) {
+  int n = 0;
+  for (const ViolationEvent& v : r.violations) n += v.kind == "torque";
+  return n;
+}
+
+TEST(TorqueLimits, TheSiteIsTorqueLimitedBetweenTheStaticNeedAndTheUngovernedPeak) {
+  const Artifact& a = torque_site().artifact;
+  ASSERT_TRUE(a.limits.torque_max.allFinite());
+  ASSERT_EQ(a.torque_constraints.size(), 4u);  // both signs of u3 and u4
+  // Above the static need everywhere in the pitch range (so that v may rest anywhere)...
+  const Controller c = a.controller();
+  for (double th = a.limits.theta3_min; th <= a.limits.theta3_max; th += 0.001)
+    EXPECT_LT(std::abs(c.torque(equilibrium_state(Vector2(th, 0.0)), Vector2(th, 0.0))(0)), a.limits.torque_max(0)) << th;
+  // ... and below what the ungoverned run commands; its actuators saturate there.
+  const SimulationResult ungoverned = run(a, false);
+  EXPECT_GT(ungoverned.peak_u3, a.limits.torque_max(0));
+  EXPECT_GT(ungoverned.peak_u4, a.limits.torque_max(1));
+  EXPECT_GT(torque_violations(ungoverned), 0);
+  for (const TrajectorySample& s : ungoverned.samples) ASSERT_LE((s.u.cwiseAbs() - a.limits.torque_max).maxCoeff(), 0.0) << s.time;
+}
+
+TEST(TorqueLimits, GovernedNoTorqueViolationAtAnyPlantStepAndBothReferencesReached) {
+  const Artifact& a = torque_site().artifact;
+  const SimulationResult r = run(a, true);
+  EXPECT_FALSE(r.plant_failed) << r.failure;
+  for (const ViolationEvent& v : r.violations)
+    ADD_FAILURE() << v.kind << " " << v.name << " violated from " << v.start << " to " << v.end << " s, worst " << v.worst;
+  EXPECT_LE(r.peak_u3, a.limits.torque_max(0));
+  EXPECT_LE(r.peak_u4, a.limits.torque_max(1));
+  ASSERT_EQ(r.references.size(), 2u);
+  for (const ReferenceOutcome& o : r.references) EXPECT_TRUE(o.reached) << o.target.transpose();
+}
+
+TEST(TorqueLimits, ABindingLimitHoldsOnlyWithTheGovernorsTorqueConstraints) {
+  // The site's yaw limit lowered to 1 N m, below the 1.2 N m the governed run commands: the
+  // governor built without the torque constraints (the geometric ones alone) exceeds it on the
+  // same plant; with them, no plant step does (v then moves far slower: docs/erg.md).
+  Site site = load_site(kSite);
+  site.limits.torque_u4 = 1.0;
+  CompileReport report;
+  const CompiledSite tight = compile_site(site, report);
+  const Artifact& a = tight.artifact;
+  auto governed = [&](const Artifact& by) {
+    ExplicitReferenceGovernor erg(by);
+    return simulate(CraneModel{a.crane, PlantModel::exact}, a.controller(), *tight.find_scenario("paper"), a.limits, tight.simulation, &erg);
+  };
+  Artifact blind = a;
+  blind.torque_constraints.clear();
+  const SimulationResult without = governed(blind);
+  EXPECT_GT(without.peak_u4, 1.0);
+  EXPECT_GT(torque_violations(without), 0);
+  const SimulationResult with = governed(a);
+  EXPECT_FALSE(with.plant_failed) << with.failure;
+  for (const ViolationEvent& v : with.violations)
+    ADD_FAILURE() << v.kind << " " << v.name << " violated from " << v.start << " to " << v.end << " s, worst " << v.worst;
+  EXPECT_LE(with.peak_u4, 1.0);
+  EXPECT_LE(with.peak_u3, a.limits.torque_max(0));
+}
+
+TEST(TorqueLimits, ANonNegativeMarginKeepsTheCommandedTorqueWithinTheLimit) {
+  // Delta_t >= 0 puts x in an ellipsoid inside the half-space of the limit, whatever v:
+  // sampled over pitch (both sides of 90 deg), yaw, swing and rates.
+  const Artifact& a = torque_site().artifact;
+  const TorqueConstraintSet set(a);
+  const Controller c = a.controller();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> pitch(a.limits.theta3_min, a.limits.theta3_max), unit(-1.0, 1.0);
+  int inside = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Vector2 v(pitch(rng), 3.0 * unit(rng));
+    Vector8 x = equilibrium_state(v);
+    const double scale = 0.5 * std::abs(unit(rng));
+    for (int i = 0; i < 8; ++i) x(i) += scale * unit(rng);
+    int limiting = -1;
+    if (set.margin(c, x, v, limiting) < 0.0) continue;
+    ++inside;
+    const Vector2 u = c.torque(x, v);
+    ASSERT_LE(std::abs(u(0)), a.limits.torque_max(0) * (1.0 + 1e-12)) << "v " << v.transpose() << " x " << x.transpose();
+    ASSERT_LE(std::abs(u(1)), a.limits.torque_max(1) * (1.0 + 1e-12)) << "v " << v.transpose() << " x " << x.transpose();
+  }
+  EXPECT_GT(inside, 1000);  // the test looked at states inside the sets, not only outside
+}
+
+TEST(TorqueLimits, TheMarginFollowsTheController) {
+  // Evaluated through the Controller: a heavier payload (more gravity torque to hold) leaves less
+  // slack at the same v, so the margin of the same state shrinks. Nothing was frozen at compile time.
+  const Artifact& a = torque_site().artifact;
+  const TorqueConstraintSet set(a);
+  Controller light = a.controller(), heavy = a.controller();
+  heavy.model.parameters.payload_mass *= 1.2;
+  const Vector2 v(80.0 * 3.14159265358979 / 180.0, 0.0);
+  const Vector8 x = equilibrium_state(v);
+  int l1 = -1, l2 = -1;
+  EXPECT_LT(set.margin(heavy, x, v, l1), set.margin(light, x, v, l2));
+}
+
+TEST(TorqueLimits, ArtifactRoundTripsAndRefusesAMangledTorqueConstraint) {
+  const CompiledSite& site = torque_site();
+  const std::string text = serialize_artifact(site.artifact, nlohmann::json::object());
+  Artifact back;
+  std::string error;
+  ASSERT_TRUE(parse_artifact(text, "t.json", back, error)) << error;
+  ASSERT_EQ(back.torque_constraints.size(), site.artifact.torque_constraints.size());
+  EXPECT_EQ(back.limits.torque_max, site.artifact.limits.torque_max);
+  for (std::size_t t = 0; t < back.torque_constraints.size(); ++t)
+    EXPECT_EQ(back.torque_constraints[t].P, site.artifact.torque_constraints[t].P);
+  // Validation runs after the hash: mangle, then re-serialise so that the hash matches.
+  auto refused = [&](auto mangle, const std::string& field) {
+    Artifact bad = site.artifact;
+    mangle(bad);
+    Artifact out;
+    std::string e;
+    EXPECT_FALSE(parse_artifact(serialize_artifact(bad, nlohmann::json::object()), "t.json", out, e)) << field;
+    EXPECT_NE(e.find(field), std::string::npos) << e;
+  };
+  refused([](Artifact& b) { b.torque_constraints.pop_back(); }, "torque_constraints");
+  refused([](Artifact& b) { b.torque_constraints[0].limit *= 2.0; }, "torque_constraints[0].limit");
+  refused([](Artifact& b) { b.torque_constraints[0].P *= 2.0; }, "torque_constraints[0].P");
+  refused([](Artifact& b) { b.torque_constraints[1].sign = b.torque_constraints[0].sign; }, "torque_constraints[1]");
+}
+
+TEST(TorqueLimits, ATargetTheActuatorCannotHoldIsRefused) {
+  std::ifstream in(kSite);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::size_t at = yaml.find("torque: {u3: ");
+  ASSERT_NE(at, std::string::npos);
+  yaml.replace(at, yaml.find('}', at) - at + 1, "torque: {u3: 70}");  // below the 75.8 N m at the start (105 deg)
+  const std::string path = ::testing::TempDir() + "/torque_refused.yaml";
+  std::ofstream(path) << yaml;
+  CompileReport report;
+  try {
+    compile_site(load_site(path), report);
+    ADD_FAILURE() << "compiled";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("limits.torque.u3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("scenarios[0]"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace boomgov
