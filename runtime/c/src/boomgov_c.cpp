@@ -2,6 +2,7 @@
 // C++ exception reaches a C caller; loading allocates, stepping does not.
 #include "boomgov/boomgov.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <new>
@@ -24,7 +25,8 @@ struct boomgov_governor {
       : artifact(std::move(a)),
         controller(artifact.controller()),
         governor(artifact) {
-    const std::size_t count = artifact.constraints.size() + artifact.polygons.size();
+    const std::size_t count = artifact.constraints.size() + artifact.polygons.size() +
+                              std::min(artifact.torque_constraints.size(), boomgov::TorqueConstraintSet::kMaxRows);
     for (std::size_t i = 0; i < count; ++i) names.push_back(governor.describe(static_cast<int>(i)));
   }
 };
