@@ -16,12 +16,16 @@
 #include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
 #include "boomgov/runtime/torque_constraints.hpp"
+#include "boomgov/report/run_report.hpp"
+#include "boomgov/report/trajectory_reader.hpp"
 #include "boomgov/simulation/compiled_site.hpp"
+#include "boomgov/verify/verify.hpp"
 
 namespace boomgov {
 namespace {
 
 const std::string kSite = std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall_torque.yaml";
+constexpr double kPi = 3.14159265358979323846, kHalfPi = kPi / 2.0;
 
 const CompiledSite& torque_site() {
   static const CompiledSite compiled = [] {
@@ -134,6 +138,60 @@ TEST(TorqueLimits, TheMarginFollowsTheController) {
   const Vector8 x = equilibrium_state(v);
   int l1 = -1, l2 = -1;
   EXPECT_LT(set.margin(heavy, x, v, l1), set.margin(light, x, v, l2));
+}
+
+TEST(TorqueLimits, TheFieldsStaticDistanceNeverExceedsTheTrueOneAndPointsAway) {
+  // u3 limited to 70 N m, below the 78.5 N m static need at 90 deg: v may rest below 63.1 deg
+  // or above 116.9 deg only. The field's distance (a Newton step) is at most the true distance to
+  // that boundary and repels towards smaller need; the yaw's static need is flat: no repulsion.
+  Artifact a = torque_site().artifact;
+  for (TorqueConstraint& t : a.torque_constraints)
+    if (t.input == 0) t.limit = 70.0;
+  const TorqueConstraintSet set(a);
+  const Controller c = a.controller();
+  const double need = std::abs(c.torque(equilibrium_state(Vector2(kHalfPi, 0.0)), Vector2(kHalfPi, 0.0))(0));
+  const double boundary = std::asin(70.0 / need);  // the gravity torque is need * sin v3
+  TorqueConstraintSet::StaticDistance d[TorqueConstraintSet::kMaxRows];
+  int checked = 0;
+  for (double th = 0.2; th < kHalfPi - 0.05; th += 0.01) {
+    const double truth = std::abs(boundary - th);  // from th, and from pi - th, to the nearer boundary
+    for (const double v3 : {th, kPi - th}) {
+      set.static_distances(c, Vector2(v3, 0.3), d);
+      for (std::size_t t = 0; t < set.size(); ++t) {
+        const TorqueConstraintSet::Row& r = set.rows()[t];
+        if (r.input == 1) {
+          EXPECT_FALSE(d[t].repels);
+          continue;
+        }
+        ASSERT_TRUE(d[t].repels);
+        if (r.sign > 0.0) continue;  // -u3 <= limit is the one the gravity torque approaches
+        EXPECT_LE(d[t].distance, truth + 1e-9) << v3;
+        EXPECT_GT(d[t].distance * (boundary - th), 0.0) << v3;  // the sign says which side v is on
+        EXPECT_LT(d[t].away(0) * (v3 < kHalfPi ? 1.0 : -1.0), 0.0) << v3;  // towards smaller need
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(TorqueLimits, VerifyReportsTheTorquePeaksAgainstTheLimits) {
+  const Artifact& a = torque_site().artifact;
+  const SimulationResult ungoverned = run(a, false);
+  const report::TrajectoryTable table = report::parse_trajectory_csv(report::trajectory_csv(ungoverned), "run");
+  ASSERT_TRUE(table.has_torque);
+  verify::CraneGeometry crane{a.crane.boom_length, a.crane.rope_length, 0.0};
+  crane.torque_max = a.limits.torque_max;
+  const verify::Report r = verify::verify_trajectory(table, "run", crane, verify::Geometry{});
+  EXPECT_EQ(r.peak_torque, a.limits.torque_max);  // the CSV holds the saturated torque
+  EXPECT_GT(r.samples_at_torque_limit, 0u);
+  EXPECT_NE(verify::summary_line(r).find("AT THE LIMIT"), std::string::npos);
+  const verify::Report governed = verify::verify_trajectory(
+      report::parse_trajectory_csv(report::trajectory_csv(run(a, true)), "run"), "run", crane, verify::Geometry{});
+  EXPECT_EQ(governed.samples_at_torque_limit, 0u);
+  EXPECT_LT(governed.peak_torque(0), a.limits.torque_max(0));
+  // Both columns or none.
+  EXPECT_THROW(report::parse_trajectory_csv("t,theta1,theta2,theta3,theta4,u3\n0,0,0,1,0,2\n", "s"), report::TrajectoryFormatError);
 }
 
 TEST(TorqueLimits, ArtifactRoundTripsAndRefusesAMangledTorqueConstraint) {
