@@ -21,6 +21,7 @@ add_library(boomgov_compiler STATIC
   src/compile_site.cpp
   src/site_loader.cpp
   src/site_setup.cpp
+  src/load_cases.cpp
   src/swing_margin.cpp
   src/obstacle_image.cpp
   src/image_columns.cpp

@@ -4,6 +4,7 @@
 add_library(boomgov_runtime STATIC
   src/artifact.cpp
   src/artifact_fields.cpp
+  src/artifact_payload.cpp
   src/artifact_validation.cpp
   src/constraint_set.cpp
   src/crane_model.cpp
@@ -11,6 +12,7 @@ add_library(boomgov_runtime STATIC
   src/files.cpp
   src/gain_schedule.cpp
   src/integrator.cpp
+  src/load_case.cpp
   src/planned_path_governors.cpp
   src/reference_governor.cpp
   src/reference_path.cpp

@@ -55,7 +55,14 @@ TEST(Artifact, RoundTripKeepsEveryConstraintExactly) {
   }
   EXPECT_EQ(a.bodies.boom_radius, b.bodies.boom_radius);
   EXPECT_EQ(a.body_images, b.body_images);
-  EXPECT_EQ(a.gain, b.gain);
+  ASSERT_EQ(a.load_cases.size(), b.load_cases.size());
+  for (std::size_t i = 0; i < a.load_cases.size(); ++i) {
+    EXPECT_EQ(a.load_cases[i].payload, b.load_cases[i].payload);
+    EXPECT_EQ(a.load_cases[i].gain, b.load_cases[i].gain);
+    EXPECT_EQ(a.load_cases[i].gain_schedule.gains, b.load_cases[i].gain_schedule.gains);
+    EXPECT_EQ(a.load_cases[i].certified_pitch, b.load_cases[i].certified_pitch);
+  }
+  EXPECT_EQ(a.payload_accuracy, b.payload_accuracy);
   EXPECT_EQ(a.site_hash, b.site_hash);
   EXPECT_EQ(site.scenarios.size(), parsed.scenarios.size());
   EXPECT_EQ(site.simulation.record_every, parsed.simulation.record_every);
@@ -135,13 +142,27 @@ TEST(Artifact, CorruptNumberIsRefused) {
 
 TEST(Artifact, NewerSchemaIsRefused) {
   std::string text = serialize_compiled_site(testing::paper_site());
-  const auto at = text.find("\"schema_version\": 2");
+  const auto at = text.find("\"schema_version\": 3");
   ASSERT_NE(at, std::string::npos);
-  text.replace(at, 19, "\"schema_version\": 3");
+  text.replace(at, 19, "\"schema_version\": 4");
   Artifact out;
   std::string error;
   EXPECT_FALSE(parse_artifact(text, "a.json", out, error));
-  EXPECT_NE(error.find("schema_version: 3 is newer"), std::string::npos) << error;
+  EXPECT_NE(error.find("schema_version: 4 is newer"), std::string::npos) << error;
+}
+
+// Schema 2 wrote one gain and one certified pitch range; schema 3 has load cases: an older file
+// is refused with a line that says to recompile, not read as if it had one case.
+TEST(Artifact, OlderSchemaIsRefused) {
+  std::string text = serialize_compiled_site(testing::paper_site());
+  const auto at = text.find("\"schema_version\": 3");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 19, "\"schema_version\": 2");
+  Artifact out;
+  std::string error;
+  EXPECT_FALSE(parse_artifact(text, "old.json", out, error));
+  EXPECT_NE(error.find("old.json: schema_version: 2 is older than this runtime supports (3): recompile the site"), std::string::npos)
+      << error;
 }
 
 TEST(Artifact, ForeignJsonIsRefused) {

@@ -106,9 +106,9 @@ TEST(ArtifactValidation, ADestabilisingGainIsRefused) {
     for (json& row : K)
       for (json& v : row) v = -v.get<double>();
   };
-  negate(j["controller"]["K"]);
-  for (json& node : j["controller"]["gain_schedule"]) negate(node["K"]);
-  EXPECT_REFUSED(reseal(j), "edited.json: controller.certified_pitch[0]: the gain does not stabilise the loop at pitch");
+  negate(j["controller"]["load_cases"][0]["K"]);
+  for (json& node : j["controller"]["load_cases"][0]["gain_schedule"]) negate(node["K"]);
+  EXPECT_REFUSED(reseal(j), "edited.json: controller.load_cases[0].certified_pitch[0]: the gain does not stabilise the loop at pitch");
 }
 
 TEST(ArtifactValidation, NumbersOutsideTheSiteRangesAreRefused) {

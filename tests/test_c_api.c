@@ -109,6 +109,19 @@ int main(int argc, char** argv) {
   CHECK(boomgov_governor_reset(g, swinging, v0, v, &margin) == BOOMGOV_INFEASIBLE_START);
   CHECK(boomgov_governor_step(g, x, r, v, &margin) == BOOMGOV_INFEASIBLE_START);
 
+  /* The payload of a lift: the paper's artifact covers its nominal 3.5 kg, measured exactly, only;
+   * a refusal keeps the payload, an accepted one asks for a reset before the next step. */
+  CHECK(boomgov_governor_set_payload(g, 4.0, 0.0) == BOOMGOV_PAYLOAD_REFUSED);
+  CHECK(boomgov_governor_set_payload(g, 3.5, 0.05) == BOOMGOV_PAYLOAD_REFUSED);
+  CHECK(boomgov_governor_set_payload(g, NAN, 0.0) == BOOMGOV_PAYLOAD_REFUSED);
+  CHECK(boomgov_governor_set_payload(NULL, 3.5, 0.0) == BOOMGOV_INVALID_INPUT);
+  CHECK(boomgov_governor_set_payload(g, 3.5, 0.0) == BOOMGOV_OK);
+  CHECK(boomgov_governor_step(g, x, r, v, &margin) == BOOMGOV_NOT_RESET);
+  const double rest[8] = {0, 0, 105 * kDeg, 90 * kDeg, 0, 0, 0, 0};
+  CHECK(boomgov_governor_reset(g, rest, v0, v, &margin) == BOOMGOV_OK);
+  CHECK(boomgov_governor_step(g, rest, r, v, &margin) == BOOMGOV_OK);
+  CHECK(strcmp(boomgov_status_string(BOOMGOV_PAYLOAD_REFUSED), "payload_refused") == 0);
+
   CHECK(strcmp(boomgov_status_string(BOOMGOV_HOLDING), "holding") == 0);
   CHECK(strcmp(boomgov_status_string(BOOMGOV_NOT_RESET), "not_reset") == 0);
   CHECK(strcmp(boomgov_status_string(42), "unknown") == 0);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <random>
@@ -10,6 +11,7 @@
 #include "boomgov/runtime/explicit_reference_governor.hpp"
 #include "boomgov/runtime/integrator.hpp"
 #include "paper_artifact.hpp"
+#include "payload_site.hpp"
 
 namespace boomgov {
 namespace {
@@ -64,6 +66,37 @@ TEST(NoAllocation, GovernorStep) {
     for (int i = 0; i < 10; ++i) ASSERT_TRUE(rk4_step(plant, x, controller.torque(x, out.applied), 1e-3));
   }
   EXPECT_EQ(allocations, 0u);
+}
+
+// A lift's payload switches the governor to its load case's precomputed controller and
+// certified range (docs/erg.md, "Payload"): set_payload allocates nothing, in either direction
+// and across many cases, and the governor steps on with the new case allocation-free.
+TEST(NoAllocation, PayloadCaseSwitch) {
+  const Artifact& artifact = testing::payload_paper_site().artifact;
+  ASSERT_GE(artifact.load_cases.size(), 3u);
+  ExplicitReferenceGovernor erg(artifact);
+  const Scenario& scenario = *testing::payload_paper_site().find_scenario("paper");
+  const Vector8 x = scenario.initial_state;
+  std::size_t allocations = 0, switched = 0;
+  for (int lift = 0; lift < 40; ++lift) {
+    // Down and up the range, every case visited.
+    const double mass = testing::kPayloadLo + (testing::kPayloadHi - testing::kPayloadLo) * std::abs(std::sin(0.37 * lift));
+    {
+      testing::CountAllocations guard;
+      const std::vector<std::array<double, 2>>* before = &erg.certified_pitch();
+      ASSERT_EQ(erg.set_payload(mass, testing::kPayloadAccuracy), PayloadStatus::ok);
+      switched += before != &erg.certified_pitch();
+      const GovernorOutput reset = erg.reset(x, Vector2(x(2), x(3)));
+      ASSERT_EQ(reset.status, GovernorStatus::ok);
+      for (int k = 0; k < 5; ++k) erg.step(x, scenario.references[0].target);
+      (void)erg.controller().torque(x, reset.applied);
+      allocations += guard.count();
+    }
+    EXPECT_EQ(erg.payload(), mass);
+    EXPECT_EQ(erg.controller().model.parameters.payload_mass, mass);
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_GE(switched, 10u) << "the lifts did not switch between load cases";
 }
 
 // Steps whose candidate the one-step check refuses (swinging starts beside the constraints):

@@ -32,7 +32,7 @@ SimulationResult run(PlantModel plant, bool governed, bool gain_schedule) {
   if (gain_schedule) {
     std::string error;
     EXPECT_TRUE(design_gain_schedule(a.design_model(), LqrWeights{}, a.limits.theta3_min, a.limits.theta3_max, 57,
-                                     2.0 * 3.14159265358979 / 180, a.gain_schedule, error))
+                                     2.0 * 3.14159265358979 / 180, a.load_cases.at(0).gain_schedule, error))
         << error;
   }
   const Controller controller = a.controller();
@@ -65,7 +65,7 @@ void expect_safe_and_reached(const SimulationResult& r) {
   // around 90 deg, which v crosses from 105 deg towards reference 1.
   for (const TrajectorySample& s : r.samples) {
     bool certified = false;
-    for (const auto& [lo, hi] : a.certified_pitch) certified |= s.applied(0) >= lo && s.applied(0) <= hi;
+    for (const auto& [lo, hi] : a.load_cases.at(0).certified_pitch) certified |= s.applied(0) >= lo && s.applied(0) <= hi;
     ASSERT_TRUE(certified) << "applied pitch " << s.applied(0) << " rad not certified at t = " << s.time;
   }
 }
@@ -87,12 +87,14 @@ TEST(PaperScenario, GovernedWithGainScheduling) { expect_safe_and_reached(run(Pl
 // by default and certifies everything but a gap around 90 deg, with the start at 105 deg inside.
 TEST(PaperScenario, DefaultGainIsScheduledAndCertifiesTheStart) {
   const Artifact& a = paper_artifact();
-  EXPECT_FALSE(a.gain_schedule.empty());
-  ASSERT_EQ(a.certified_pitch.size(), 2u);
+  ASSERT_EQ(a.load_cases.size(), 1u);  // no payload range declared: the nominal payload only
+  const LoadCase& c = a.load_cases[0];
+  EXPECT_FALSE(c.gain_schedule.empty());
+  ASSERT_EQ(c.certified_pitch.size(), 2u);
   const double deg = 3.14159265358979 / 180;
-  EXPECT_LT(a.certified_pitch[0][1], 90 * deg);
-  EXPECT_GT(a.certified_pitch[1][0], 90 * deg);
-  EXPECT_LE(a.certified_pitch[1][0], 105 * deg);
+  EXPECT_LT(c.certified_pitch[0][1], 90 * deg);
+  EXPECT_GT(c.certified_pitch[1][0], 90 * deg);
+  EXPECT_LE(c.certified_pitch[1][0], 105 * deg);
 }
 
 // Issue 15: the field repels once per obstacle (docs/erg.md), so the governed motion follows the

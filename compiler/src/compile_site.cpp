@@ -10,6 +10,7 @@
 #include <map>
 #include <numbers>
 
+#include "boomgov/compiler/load_cases.hpp"
 #include "boomgov/compiler/loop_certificate.hpp"
 #include "boomgov/compiler/lyapunov_design.hpp"
 #include "boomgov/compiler/obstacle_image.hpp"
@@ -150,46 +151,67 @@ Matrix8 closed_loop_at(const Controller& controller, double theta3) {
 }
 
 
-// The certified pitch range of the inner loop (docs/erg.md, "Certified pitch range"): the
-// sampled loop must hold wherever the continuous one does, the range becomes the artifact's
-// certified_pitch, its ends below the site's limits become constraints on theta3, and every
-// scenario point must lie inside it.
-void certify_inner_loop(const Site& site, const Controller& controller, Artifact& a) {
+std::string payloads_text(const CertifiedLoadCase& c) {
+  return number_text(c.true_payloads.front(), "%.4g") + " .. " + number_text(c.true_payloads.back(), "%.4g") + " kg";
+}
+
+// The certified pitch range of the inner loop (docs/erg.md, "Certified pitch range"), per load
+// case: the sampled loop must hold wherever the continuous one does, each case's range becomes
+// its certified_pitch, the ends of their hull below the site's limits become constraints on
+// theta3, and every scenario point must lie inside the range of the scenario payload's case.
+void certify_inner_loop(const Site& site, const std::vector<CertifiedLoadCase>& cases, Artifact& a) {
   const double period = control_period(site), margin = site.compiler.stability_margin;
-  const LoopCertificate loop = certify_loop(controller, site.limits.pitch_min, pitch_ceiling(site), period, margin);
-  const std::string gain = controller.schedule.empty() ? "fixed K" : "scheduled K";
-  if (loop.sampling_fails)
-    throw InputError(site.path + ": simulation.control_period: " + number_text(period, "%g") + " s is too long: the " +
-                     gain + " sampled at it decays at " + number_text(loop.sampling_worst_rate, "%.3g") +
-                     " 1/s at pitch " + number_text(loop.sampling_worst_theta3v / kDeg, "%.2f") +
-                     " deg, below compiler.stability_margin " + number_text(margin, "%g") + " 1/s");
-  if (loop.certified.empty())
-    throw InputError(site.path + ": controller: the inner loop (" + gain + ") decays at compiler.stability_margin " +
-                     number_text(margin, "%g") + " 1/s at no pitch inside limits.pitch");
-  std::string range;
-  for (const PitchInterval& i : loop.certified) {
-    a.certified_pitch.push_back({i.lo, i.hi});
-    range += (range.empty() ? "" : ", ") + number_text(i.lo / kDeg, "%.2f") + " .. " + number_text(i.hi / kDeg, "%.2f") + " deg";
+  const bool declared = site.payload.declared || cases.size() > 1;
+  double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const LoopCertificate& loop = cases[k].certificate;
+    const std::string gain = cases[k].load_case.gain_schedule.empty() ? "fixed K" : "scheduled K";
+    const std::string payload = declared ? " for true payloads " + payloads_text(cases[k]) : "";
+    if (loop.sampling_fails)
+      throw InputError(site.path + ": simulation.control_period: " + number_text(period, "%g") + " s is too long: the " +
+                       gain + " sampled at it decays at " + number_text(loop.sampling_worst_rate, "%.3g") +
+                       " 1/s at pitch " + number_text(loop.sampling_worst_theta3v / kDeg, "%.2f") +
+                       " deg" + payload + ", below compiler.stability_margin " + number_text(margin, "%g") + " 1/s");
+    if (loop.certified.empty())
+      throw InputError(site.path + (declared ? ": crane.payload_range: " : ": controller: ") + "the inner loop (" + gain +
+                       ") decays at compiler.stability_margin " + number_text(margin, "%g") + " 1/s at no pitch inside limits.pitch" +
+                       payload + (declared ? " (narrow the range, or measure the payload better: crane.payload_accuracy)" : ""));
+    a.load_cases[k].certified_pitch.clear();
+    for (const PitchInterval& i : loop.certified) a.load_cases[k].certified_pitch.push_back({i.lo, i.hi});
+    lowest = std::min(lowest, loop.certified.front().lo);
+    highest = std::max(highest, loop.certified.back().hi);
   }
   a.stability_margin = margin;
-  if (loop.certified.front().lo > site.limits.pitch_min)
-    a.constraints.push_back(state_constraint("stability_min", "theta3 >= certified pitch", 2, -1.0, -loop.certified.front().lo));
-  if (loop.certified.back().hi < site.limits.pitch_max && loop.certified.back().hi < pitch_ceiling(site))
-    a.constraints.push_back(state_constraint("stability_max", "theta3 <= certified pitch", 2, 1.0, loop.certified.back().hi));
-  const std::string remedy = controller.schedule.empty() && site.controller.gain_schedule.has_value()
+  if (lowest > site.limits.pitch_min)
+    a.constraints.push_back(state_constraint("stability_min", "theta3 >= certified pitch", 2, -1.0, -lowest));
+  if (highest < site.limits.pitch_max && highest < pitch_ceiling(site))
+    a.constraints.push_back(state_constraint("stability_max", "theta3 <= certified pitch", 2, 1.0, highest));
+  const bool fixed = cases.front().load_case.gain_schedule.empty();
+  const std::string remedy = fixed && site.controller.gain_schedule.has_value()
                                  ? " (remove controller.gain_schedule.enabled: false to let the compiler schedule K)"
-                             : controller.schedule.empty() && site.controller.gain ? " (remove controller.gain to let the compiler schedule K)"
-                                                                                   : "";
+                             : fixed && site.controller.gain ? " (remove controller.gain to let the compiler schedule K)"
+                                                             : "";
   for (std::size_t s = 0; s < site.scenarios.size(); ++s) {
     const Scenario& sc = site.scenarios[s];
+    const double mass = sc.payload > 0.0 ? sc.payload : site.crane.payload_mass;
+    const int k = find_load_case(a.load_cases, mass);
+    if (k < 0)
+      throw InputError(site.path + ": scenarios[" + std::to_string(s) + "].payload: " + number_text(mass, "%g") +
+                       " kg lies outside crane.payload_range");
+    const CertifiedLoadCase& c = cases[static_cast<std::size_t>(k)];
+    const std::string gain = c.load_case.gain_schedule.empty() ? "fixed K" : "scheduled K";
+    std::string range;
+    for (const PitchInterval& i : c.certificate.certified)
+      range += (range.empty() ? "" : ", ") + number_text(i.lo / kDeg, "%.2f") + " .. " + number_text(i.hi / kDeg, "%.2f") + " deg";
     std::vector<std::pair<std::string, double>> points{{"initial_state", sc.initial_state(2)}};
     for (std::size_t r = 0; r < sc.references.size(); ++r)
       points.push_back({"references[" + std::to_string(r) + "].target", sc.references[r].target(0)});
     for (const auto& [field, pitch] : points)
-      if (!loop.contains(pitch))
+      if (!c.certificate.contains(pitch))
         throw InputError(site.path + ": scenarios[" + std::to_string(s) + "]." + field + ": pitch " + number_text(pitch / kDeg, "%.2f") +
                          " deg lies where the inner loop is not certified stable (" + gain + " certified on " + range +
-                         " at compiler.stability_margin " + number_text(margin, "%g") + " 1/s)" + remedy);
+                         (declared ? " for true payloads " + payloads_text(c) : "") + " at compiler.stability_margin " +
+                         number_text(margin, "%g") + " 1/s)" + remedy);
   }
 }
 
@@ -219,9 +241,10 @@ CompiledSite compile_site(const Site& site, CompileReport& report, const Compile
   a.crane = site.crane;
   a.design_kinematics = site.design_kinematics;
   a.design_pitch = site.controller.design_pitch;
-  const Controller controller = design_controller(site);
-  a.gain = controller.gain;
-  a.gain_schedule = controller.schedule;
+  const std::vector<CertifiedLoadCase> cases = design_load_cases(site);
+  for (const CertifiedLoadCase& c : cases) a.load_cases.push_back(c.load_case);
+  a.payload_accuracy = site.payload.accuracy;
+  const Controller controller = a.controller();  // the nominal payload's: P's design point
   a.erg = site.erg;
   a.timing = site.simulation.timing;
   a.limits = safety_limits(site);
@@ -352,7 +375,7 @@ CompiledSite compile_site(const Site& site, CompileReport& report, const Compile
 
   // 4. Half-planes.
   a.constraints = linear_constraints(site);
-  certify_inner_loop(site, controller, a);
+  certify_inner_loop(site, cases, a);
   for (std::size_t p = 0; p < embedding.pieces.size(); ++p) add_polygon(embedding.pieces[p], p, "load", a);
   for (const BodyFamily& f : families)
     for (const ConvexPiece& piece : f.embedding.pieces) add_polygon(piece, a.polygons.size(), f.name, a);

@@ -71,30 +71,46 @@ bool LoopCertificate::contains(double theta3v) const {
 
 LoopCertificate certify_loop(const Controller& controller, double lo, double hi, double control_period, double margin,
                              double step) {
+  return certify_loop(std::vector<Controller>{controller}, lo, hi, control_period, margin, step);
+}
+
+LoopCertificate certify_loop(const std::vector<Controller>& loops, double lo, double hi, double control_period, double margin,
+                             double step) {
   LoopCertificate c;
   c.margin = margin;
   c.sampling_worst_rate = margin;
-  if (!(hi >= lo)) return c;
+  if (!(hi >= lo) || loops.empty()) return c;
   std::vector<double> grid;
   const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / step)));
   for (int i = 0; i <= n; ++i) grid.push_back(i == n ? hi : lo + (hi - lo) * i / n);
+  auto continuous_holds = [&](double t) {
+    return std::all_of(loops.begin(), loops.end(), [&](const Controller& l) { return continuous_decay_rate(l, t) >= margin; });
+  };
+  auto both_hold = [&](double t) {
+    return std::all_of(loops.begin(), loops.end(), [&](const Controller& l) {
+      return continuous_decay_rate(l, t) >= margin && sampled_decay_rate(l, t, control_period) >= margin;
+    });
+  };
   std::vector<char> continuous_ok, both_ok;
   for (const double t : grid) {
-    const bool continuous = continuous_decay_rate(controller, t) >= margin;
-    const double sampled = sampled_decay_rate(controller, t, control_period);
-    continuous_ok.push_back(continuous);
-    both_ok.push_back(continuous && sampled >= margin);
-    // Where the continuous loop holds and the sampled one does not, the control period is at fault.
-    if (continuous && sampled < c.sampling_worst_rate) {
-      c.sampling_fails = true;
-      c.sampling_worst_rate = sampled;
-      c.sampling_worst_theta3v = t;
+    bool continuous_all = true, both_all = true;
+    for (const Controller& l : loops) {
+      const bool continuous = continuous_decay_rate(l, t) >= margin;
+      const double sampled = sampled_decay_rate(l, t, control_period);
+      continuous_all = continuous_all && continuous;
+      both_all = both_all && continuous && sampled >= margin;
+      // Where the continuous loop holds and the sampled one does not, the control period is at fault.
+      if (continuous && sampled < c.sampling_worst_rate) {
+        c.sampling_fails = true;
+        c.sampling_worst_rate = sampled;
+        c.sampling_worst_theta3v = t;
+      }
     }
+    continuous_ok.push_back(continuous_all);
+    both_ok.push_back(both_all);
   }
-  c.continuous = intervals_where(grid, continuous_ok, [&](double t) { return continuous_decay_rate(controller, t) >= margin; });
-  c.certified = intervals_where(grid, both_ok, [&](double t) {
-    return continuous_decay_rate(controller, t) >= margin && sampled_decay_rate(controller, t, control_period) >= margin;
-  });
+  c.continuous = intervals_where(grid, continuous_ok, continuous_holds);
+  c.certified = intervals_where(grid, both_ok, both_hold);
   return c;
 }
 

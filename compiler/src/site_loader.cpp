@@ -165,7 +165,7 @@ std::pair<double, double> range(Mapping& m, const std::string& key, Unit unit, s
   return {v[0], v[1]};
 }
 
-CraneParameters read_crane(Mapping m) {
+CraneParameters read_crane(Mapping& m) {
   CraneParameters c;
   // Positive where the model divides by it; ranges wide enough for any boom crane.
   c.boom_mass = within(m, "boom_mass", Unit::plain, 0, 1e-6, 1e7, "kg", true);
@@ -180,6 +180,21 @@ CraneParameters read_crane(Mapping m) {
   c.inertia_z = within(m, "inertia_z", Unit::plain, c.inertia_z, 0, 1e12, "kg m^2");
   c.ballast_inertia = within(m, "ballast_inertia", Unit::plain, c.ballast_inertia, 0, 1e12, "kg m^2");
   return c;
+}
+
+// crane.payload_range [lo, hi] kg around crane.payload_mass, and the load cell's accuracy.
+PayloadRange read_payload(Mapping& m, double nominal) {
+  PayloadRange p{nominal, nominal, 0.0, false};
+  if (m.has("payload_range")) {
+    const auto v = numbers(m.context(), m.get("payload_range"), m.field("payload_range"), Unit::plain, 2);
+    if (!(v[0] > 0.0 && v[1] >= v[0] && v[1] <= 1e7))
+      fail(m.context(), m.get("payload_range"), m.field("payload_range"), "must be [lo, hi] kg with 0 < lo <= hi <= 1e7");
+    if (!(nominal >= v[0] && nominal <= v[1]))
+      fail(m.context(), m.get("payload_range"), m.field("payload_range"), "must contain crane.payload_mass (the nominal payload)");
+    p = {v[0], v[1], 0.05, true};
+  }
+  p.accuracy = within(m, "payload_accuracy", Unit::plain, p.accuracy, 0.0, 0.5, "(a fraction: 0.05 for +-5 %)");
+  return p;
 }
 
 PlantModel read_kinematics(const Context& ctx, const YAML::Node& node, const std::string& field) {
@@ -361,7 +376,7 @@ void read_simulation(Mapping m, SimulationSettings& s) {
 }
 
 Scenario read_scenario(const Context& ctx, const YAML::Node& node, const std::string& field, const SimulationSettings& simulation) {
-  Mapping m(ctx, node, field, {"name", "initial_state", "duration", "references"});
+  Mapping m(ctx, node, field, {"name", "initial_state", "duration", "references", "payload"});
   Scenario s;
   const YAML::Node name = m.required("name");
   s.name = name.IsScalar() ? name.Scalar() : "";
@@ -369,6 +384,7 @@ Scenario read_scenario(const Context& ctx, const YAML::Node& node, const std::st
   const auto x0 = numbers(ctx, m.required("initial_state"), m.field("initial_state"), Unit::angle, 8);
   for (int i = 0; i < 8; ++i) s.initial_state(i) = x0[static_cast<std::size_t>(i)];
   s.duration = positive(m, "duration", Unit::plain, 0, true);
+  if (m.has("payload")) s.payload = within(m, "payload", Unit::plain, 0.0, 1e-6, 1e7, "kg");
   if (const std::string too_long = simulation_size_problem(simulation, s.duration); !too_long.empty())
     fail(ctx, m.get("duration"), m.field("duration"), m.get("duration").Scalar() + " s " + too_long);
   const YAML::Node refs = m.required("references");
@@ -464,7 +480,9 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
     site.name = name.IsScalar() ? name.Scalar() : "";
     if (site.name.empty()) fail(ctx, name, "name", "must be a non-empty string");
     if (m.has("description")) site.description = text_field(ctx, m.get("description"), "description");
-    site.crane = read_crane(Mapping(ctx, m.required("crane"), "crane", {"boom_mass", "payload_mass", "ballast_mass", "boom_length", "rope_length", "ballast_length", "gravity", "inertia_x", "inertia_y", "inertia_z", "ballast_inertia"}));
+    Mapping crane(ctx, m.required("crane"), "crane", {"boom_mass", "payload_mass", "payload_range", "payload_accuracy", "ballast_mass", "boom_length", "rope_length", "ballast_length", "gravity", "inertia_x", "inertia_y", "inertia_z", "ballast_inertia"});
+    site.crane = read_crane(crane);
+    site.payload = read_payload(crane, site.crane.payload_mass);
     if (m.has("design_kinematics")) site.design_kinematics = read_kinematics(ctx, m.get("design_kinematics"), "design_kinematics");
     if (m.has("controller")) site.controller = read_controller(Mapping(ctx, m.get("controller"), "controller", {"design_pitch", "weights", "gain", "gain_schedule"}));
     if (m.has("limits")) site.limits = read_limits(Mapping(ctx, m.get("limits"), "limits", {"pitch", "swing", "yaw", "torque"}));

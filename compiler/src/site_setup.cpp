@@ -11,8 +11,23 @@ namespace boomgov {
 CraneModel crane_model(const Site& site, PlantModel kinematics) { return {site.crane, kinematics}; }
 
 Controller design_controller(const Site& site) {
+  return design_controller(site, site.crane.payload_mass, schedules_gain(site));
+}
+
+bool schedules_gain(const Site& site) {
+  // Unless the site chooses, K is scheduled when the fixed K leaves part of the pitch range
+  // uncertified (beyond 90 deg for a K designed below it, docs/model.md section 11).
+  if (site.controller.gain_schedule) return *site.controller.gain_schedule;
+  if (site.controller.gain) return false;
+  const Controller fixed = design_controller(site, site.crane.payload_mass, false);
+  return !covers(certify_loop(fixed, site.limits.pitch_min, pitch_ceiling(site), control_period(site), site.compiler.stability_margin),
+                 site.limits.pitch_min, pitch_ceiling(site));
+}
+
+Controller design_controller(const Site& site, double payload, bool schedule) {
   Controller c;
   c.model = crane_model(site, site.design_kinematics);
+  c.model.parameters.payload_mass = payload;
   if (site.controller.gain) {
     c.gain = *site.controller.gain;
   } else {
@@ -20,12 +35,6 @@ Controller design_controller(const Site& site) {
     if (!design.ok) throw InputError(site.path + ": controller: LQR design failed at design_pitch: " + design.message);
     c.gain = design.K;
   }
-  // Unless the site chooses, K is scheduled when the fixed K leaves part of the pitch range
-  // uncertified (beyond 90 deg for a K designed below it, docs/model.md section 11).
-  const bool schedule = site.controller.gain_schedule.value_or(
-      !site.controller.gain && !covers(certify_loop(c, site.limits.pitch_min, pitch_ceiling(site), control_period(site),
-                                                    site.compiler.stability_margin),
-                                       site.limits.pitch_min, pitch_ceiling(site)));
   if (schedule) {
     std::string error;
     if (!design_gain_schedule(c.model, site.controller.weights, site.limits.pitch_min, site.limits.pitch_max,

@@ -99,14 +99,22 @@ json to_json(const Artifact& a) {
                 {"gravity", c.gravity},           {"inertia_x", c.inertia_x},       {"inertia_y", c.inertia_y},
                 {"inertia_z", c.inertia_z},       {"ballast_inertia", c.ballast_inertia}};
   j["design_kinematics"] = a.design_kinematics == PlantModel::paper ? "paper" : "exact";
-  json schedule = json::array();
-  for (std::size_t i = 0; i < a.gain_schedule.theta3.size(); ++i)
-    schedule.push_back({{"theta3", a.gain_schedule.theta3[i]}, {"K", matrix_json<2, 8>(a.gain_schedule.gains[i])}});
-  j["controller"] = {{"design_pitch", a.design_pitch}, {"K", matrix_json<2, 8>(a.gain)}, {"gain_schedule", schedule}};
-  json certified = json::array();
-  for (const auto& [lo, hi] : a.certified_pitch) certified.push_back({lo, hi});
-  j["controller"]["certified_pitch"] = certified;
-  j["controller"]["stability_margin"] = a.stability_margin;
+  json cases = json::array();
+  for (const LoadCase& lc : a.load_cases) {
+    json schedule = json::array();
+    for (std::size_t i = 0; i < lc.gain_schedule.theta3.size(); ++i)
+      schedule.push_back({{"theta3", lc.gain_schedule.theta3[i]}, {"K", matrix_json<2, 8>(lc.gain_schedule.gains[i])}});
+    json certified = json::array();
+    for (const auto& [lo, hi] : lc.certified_pitch) certified.push_back({lo, hi});
+    cases.push_back({{"payload", {lc.payload[0], lc.payload[1]}},
+                     {"K", matrix_json<2, 8>(lc.gain)},
+                     {"gain_schedule", schedule},
+                     {"certified_pitch", certified}});
+  }
+  j["controller"] = {{"design_pitch", a.design_pitch},
+                     {"payload_accuracy", a.payload_accuracy},
+                     {"load_cases", cases},
+                     {"stability_margin", a.stability_margin}};
   const ErgParameters& e = a.erg;
   j["erg"] = {{"k", e.k}, {"eta", e.eta}, {"zeta", e.zeta}, {"delta", e.delta}, {"governor_period", a.timing.governor_period()},
               {"stall_time", e.stall_time}, {"stall_tolerance", e.stall_tolerance}};
@@ -177,24 +185,34 @@ Artifact from_json(const json& j, double& governor_period) {
   a.design_kinematics = kinematics == "paper" ? PlantModel::paper : PlantModel::exact;
   const json& ctl = at(j, "controller", "");
   a.design_pitch = number(ctl, "design_pitch", "controller");
-  a.gain = matrix<2, 8>(at(ctl, "K", "controller"), "controller.K");
-  const json& schedule = array(ctl, "gain_schedule", "controller");
-  for (std::size_t i = 0; i < schedule.size(); ++i) {
-    const std::string sp = "controller.gain_schedule[" + std::to_string(i) + "]";
-    a.gain_schedule.theta3.push_back(number(schedule[i], "theta3", sp));
-    a.gain_schedule.gains.push_back(matrix<2, 8>(at(schedule[i], "K", sp), sp + ".K"));
-    if (i > 0 && !(a.gain_schedule.theta3[i] > a.gain_schedule.theta3[i - 1])) throw FieldError{sp, "theta3 must increase"};
-  }
-  const json& certified = array(ctl, "certified_pitch", "controller");
-  if (certified.empty()) throw FieldError{"controller.certified_pitch", "must list at least one pitch interval"};
-  for (std::size_t i = 0; i < certified.size(); ++i) {
-    const std::string cp = "controller.certified_pitch[" + std::to_string(i) + "]";
-    if (!certified[i].is_array() || certified[i].size() != 2 || !certified[i][0].is_number() || !certified[i][1].is_number())
-      throw FieldError{cp, "must be [lo, hi] in rad"};
-    const double lo = certified[i][0].get<double>(), hi = certified[i][1].get<double>();
-    if (!(lo <= hi) || (i > 0 && !(lo > a.certified_pitch.back()[1])))
-      throw FieldError{cp, "intervals must be increasing and disjoint"};
-    a.certified_pitch.push_back({lo, hi});
+  a.payload_accuracy = number(ctl, "payload_accuracy", "controller");
+  const json& cases = array(ctl, "load_cases", "controller");
+  if (cases.empty()) throw FieldError{"controller.load_cases", "must list at least one load case"};
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const std::string cp = "controller.load_cases[" + std::to_string(k) + "]";
+    LoadCase lc;
+    const Vector2 payload = vector<2>(at(cases[k], "payload", cp), cp + ".payload");
+    lc.payload = {payload(0), payload(1)};
+    lc.gain = matrix<2, 8>(at(cases[k], "K", cp), cp + ".K");
+    const json& schedule = array(cases[k], "gain_schedule", cp);
+    for (std::size_t i = 0; i < schedule.size(); ++i) {
+      const std::string sp = cp + ".gain_schedule[" + std::to_string(i) + "]";
+      lc.gain_schedule.theta3.push_back(number(schedule[i], "theta3", sp));
+      lc.gain_schedule.gains.push_back(matrix<2, 8>(at(schedule[i], "K", sp), sp + ".K"));
+      if (i > 0 && !(lc.gain_schedule.theta3[i] > lc.gain_schedule.theta3[i - 1])) throw FieldError{sp, "theta3 must increase"};
+    }
+    const json& certified = array(cases[k], "certified_pitch", cp);
+    if (certified.empty()) throw FieldError{cp + ".certified_pitch", "must list at least one pitch interval"};
+    for (std::size_t i = 0; i < certified.size(); ++i) {
+      const std::string ip = cp + ".certified_pitch[" + std::to_string(i) + "]";
+      if (!certified[i].is_array() || certified[i].size() != 2 || !certified[i][0].is_number() || !certified[i][1].is_number())
+        throw FieldError{ip, "must be [lo, hi] in rad"};
+      const double lo = certified[i][0].get<double>(), hi = certified[i][1].get<double>();
+      if (!(lo <= hi) || (i > 0 && !(lo > lc.certified_pitch.back()[1])))
+        throw FieldError{ip, "intervals must be increasing and disjoint"};
+      lc.certified_pitch.push_back({lo, hi});
+    }
+    a.load_cases.push_back(std::move(lc));
   }
   a.stability_margin = number(ctl, "stability_margin", "controller");
   const json& e = at(j, "erg", "");

@@ -79,30 +79,46 @@ void check_timing(const ErgParameters& e, const LoopTiming& s, double governor_p
 void check_controller(const Artifact& a) {
   const SafetyLimits& l = a.limits;
   if (!within(a.design_pitch, l.theta3_min, l.theta3_max)) refuse("controller.design_pitch", "must lie inside the pitch limits");
-  if (a.gain_schedule.theta3.size() != a.gain_schedule.gains.size()) refuse("controller.gain_schedule", "one gain per theta3");
-  for (std::size_t i = 0; i < a.gain_schedule.theta3.size(); ++i)
-    if (!within(a.gain_schedule.theta3[i], l.theta3_min, l.theta3_max))
-      refuse(indexed("controller.gain_schedule", i) + ".theta3", "must lie inside the pitch limits");
-  // The certified pitch range (docs/erg.md): increasing, disjoint intervals inside the limits,
-  // over which the artifact's own gain does stabilise the linearised loop. Checked on a grid of
-  // each interval: a gain edited into a destabilising one (K negated, scaled down) is refused.
+  // The payload's load cases: increasing cells that adjoin, the nominal payload among them.
+  if (!(a.payload_accuracy >= 0.0 && a.payload_accuracy < 1.0)) refuse("controller.payload_accuracy", "must lie in [0, 1)");
+  if (a.load_cases.empty()) refuse("controller.load_cases", "must list at least one load case");
+  for (std::size_t k = 0; k < a.load_cases.size(); ++k) {
+    const LoadCase& lc = a.load_cases[k];
+    const std::string cp = indexed("controller.load_cases", k);
+    if (!(lc.payload[0] > 0.0 && lc.payload[0] <= lc.payload[1]) || (k > 0 && lc.payload[0] != a.load_cases[k - 1].payload[1]))
+      refuse(cp + ".payload", "must be increasing, positive cells [lo, hi] [kg], each starting where the previous one ends");
+  }
+  if (a.check_payload(a.crane.payload_mass, 0.0) != PayloadStatus::ok)
+    refuse("crane.payload_mass", "must lie inside the load cases' payload range");
   nonnegative(a.stability_margin, "controller.stability_margin");
-  double previous = -std::numeric_limits<double>::infinity();
-  const Controller controller = a.controller();
-  for (std::size_t i = 0; i < a.certified_pitch.size(); ++i) {
-    const auto [lo, hi] = a.certified_pitch[i];
-    const std::string field = indexed("controller.certified_pitch", i);
-    if (!(lo <= hi) || !(lo > previous) || !within(lo, l.theta3_min, l.theta3_max) || !within(hi, l.theta3_min, l.theta3_max))
-      refuse(field, "must be increasing, disjoint intervals inside the pitch limits");
-    previous = hi;
-    constexpr int kPoints = 16;
-    for (int k = 0; k <= kPoints; ++k) {
-      const double pitch = lo + (hi - lo) * k / kPoints;
-      const Linearization lin = linearize_at_equilibrium(controller.model, Vector2(pitch, 0.0));
-      const double rate = Eigen::EigenSolver<Matrix8>(lin.A - lin.B * controller.gain_at(pitch), false).eigenvalues().real().maxCoeff();
-      if (!(rate < 0.0))
-        refuse(field, "the gain does not stabilise the loop at pitch " + number_text(pitch) + " rad (largest real part of an eigenvalue " +
-                          number_text(rate) + " 1/s)");
+  for (std::size_t k = 0; k < a.load_cases.size(); ++k) {
+    const LoadCase& lc = a.load_cases[k];
+    const std::string cp = indexed("controller.load_cases", k);
+    if (lc.gain_schedule.theta3.size() != lc.gain_schedule.gains.size()) refuse(cp + ".gain_schedule", "one gain per theta3");
+    for (std::size_t i = 0; i < lc.gain_schedule.theta3.size(); ++i)
+      if (!within(lc.gain_schedule.theta3[i], l.theta3_min, l.theta3_max))
+        refuse(indexed(cp + ".gain_schedule", i) + ".theta3", "must lie inside the pitch limits");
+    // The certified pitch range (docs/erg.md): increasing, disjoint intervals inside the limits,
+    // over which the case's own gain does stabilise the linearised loop at its mid payload.
+    // Checked on a grid of each interval: a gain edited into a destabilising one (K negated,
+    // scaled down) is refused.
+    double previous = -std::numeric_limits<double>::infinity();
+    const Controller controller = a.controller(0.5 * (lc.payload[0] + lc.payload[1]));
+    for (std::size_t i = 0; i < lc.certified_pitch.size(); ++i) {
+      const auto [lo, hi] = lc.certified_pitch[i];
+      const std::string field = indexed(cp + ".certified_pitch", i);
+      if (!(lo <= hi) || !(lo > previous) || !within(lo, l.theta3_min, l.theta3_max) || !within(hi, l.theta3_min, l.theta3_max))
+        refuse(field, "must be increasing, disjoint intervals inside the pitch limits");
+      previous = hi;
+      constexpr int kPoints = 16;
+      for (int p = 0; p <= kPoints; ++p) {
+        const double pitch = lo + (hi - lo) * p / kPoints;
+        const Linearization lin = linearize_at_equilibrium(controller.model, Vector2(pitch, 0.0));
+        const double rate = Eigen::EigenSolver<Matrix8>(lin.A - lin.B * controller.gain_at(pitch), false).eigenvalues().real().maxCoeff();
+        if (!(rate < 0.0))
+          refuse(field, "the gain does not stabilise the loop at pitch " + number_text(pitch) + " rad (largest real part of an eigenvalue " +
+                            number_text(rate) + " 1/s)");
+      }
     }
   }
   positive(a.decay_rate, "lyapunov.decay_rate");

@@ -14,14 +14,26 @@ ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact)
 
 ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact, const CraneModel& prediction_model)
     : constraints_(artifact),
-      certified_pitch_(artifact.certified_pitch),
-      controller_(artifact.controller()),
+      payload_accuracy_(artifact.payload_accuracy),
+      payload_(artifact.crane.payload_mass),
       prediction_model_(prediction_model),
       erg_(artifact.erg),
       plant_step_(artifact.timing.plant_step),
       governor_period_(artifact.timing.governor_period()),
       prediction_steps_(artifact.timing.governor_every),
       control_every_(artifact.timing.control_every) {
+  for (const LoadCase& lc : artifact.load_cases) {
+    certified_pitch_.push_back(lc.certified_pitch);
+    controllers_.push_back(artifact.controller(std::clamp(payload_, lc.payload[0], lc.payload[1])));
+    LoadCase cell;
+    cell.payload = lc.payload;
+    cases_.push_back(std::move(cell));
+  }
+  if (controllers_.empty()) {  // built in code without load cases: zero gain, nothing restricted
+    certified_pitch_.emplace_back();
+    controllers_.push_back(artifact.controller());
+  }
+  if (set_payload(payload_, 0.0) != PayloadStatus::ok) case_ = 0;
   for (const LinearConstraint& c : artifact.constraints) names_.push_back(c.kind + " (" + c.name + ")");
   for (std::size_t j = 0; j < artifact.polygons.size(); ++j) {
     std::string label = "polygon " + std::to_string(j) + " of";
@@ -36,9 +48,22 @@ std::string ExplicitReferenceGovernor::describe(int limiting) const {
   return names_[static_cast<std::size_t>(limiting)];
 }
 
+PayloadStatus ExplicitReferenceGovernor::set_payload(double mass, double accuracy) noexcept {
+  PayloadStatus status = check_payload(cases_, payload_accuracy_, mass, accuracy);
+  if (cases_.empty() && status == PayloadStatus::outside_range && mass == payload_) status = PayloadStatus::ok;
+  if (status != PayloadStatus::ok) return status;
+  const int found = find_load_case(cases_, mass);
+  case_ = found < 0 ? 0 : static_cast<std::size_t>(found);
+  payload_ = mass;
+  controllers_[case_].model.parameters.payload_mass = mass;  // u_eq
+  prediction_model_.parameters.payload_mass = mass;          // the one-step prediction
+  return PayloadStatus::ok;
+}
+
 bool ExplicitReferenceGovernor::certified(double theta3v) const noexcept {
-  if (certified_pitch_.empty()) return true;
-  for (const auto& [lo, hi] : certified_pitch_)
+  const std::vector<std::array<double, 2>>& intervals = certified_pitch_[case_];
+  if (intervals.empty()) return true;
+  for (const auto& [lo, hi] : intervals)
     if (theta3v >= lo && theta3v <= hi) return true;
   return false;
 }
@@ -61,8 +86,9 @@ bool crossing_settled(const Vector8& x, double v3) noexcept {
 
 Vector2 ExplicitReferenceGovernor::across_gap(const Vector8& x, const Vector2& from, const Vector2& candidate) const noexcept {
   Vector2 out = candidate;
-  for (std::size_t i = 0; i + 1 < certified_pitch_.size(); ++i) {
-    const double gap_lo = certified_pitch_[i][1], gap_hi = certified_pitch_[i + 1][0];
+  const std::vector<std::array<double, 2>>& intervals = certified_pitch_[case_];
+  for (std::size_t i = 0; i + 1 < intervals.size(); ++i) {
+    const double gap_lo = intervals[i][1], gap_hi = intervals[i + 1][0];
     // Into the gap, or over it in one step (a large margin can leap a 2 deg gap): either way a
     // crossing.
     const bool upward = candidate(0) > from(0);
@@ -140,7 +166,7 @@ Vector2 ExplicitReferenceGovernor::navigation_field(const Vector2& requested, co
 bool ExplicitReferenceGovernor::predict(Vector8& x, const Vector2& v) const noexcept {
   Vector2 u = Vector2::Zero();
   for (int i = 0; i < prediction_steps_; ++i) {
-    if (i % control_every_ == 0) u = controller_.torque(x, v);
+    if (i % control_every_ == 0) u = controllers_[case_].torque(x, v);
     if (!rk4_step(prediction_model_, x, u, plant_step_)) return false;
   }
   return true;

@@ -85,6 +85,15 @@ def test_governor_steps_with_numpy_arrays(paper):
         g.step(np.zeros(7), r)  # wrong shape: refused by the binding, not read past its end
 
 
+def test_set_payload_refuses_what_the_artifact_does_not_cover(paper):
+    g = boomgov.Governor(paper)
+    g.set_payload(3.5)  # the paper's site declares no payload range: its nominal payload, exactly
+    with pytest.raises(boomgov.Error, match="payload 4 kg lies outside the range 3.5 .. 3.5 kg"):
+        g.set_payload(4.0)
+    with pytest.raises(boomgov.Error, match="payload accuracy 5 % is worse than the 0 %"):
+        g.set_payload(3.5, 0.05)
+
+
 def test_artifact_round_trip_and_properties(paper, tmp_path):
     path = str(tmp_path / "paper.artifact.json")
     paper.save(path)

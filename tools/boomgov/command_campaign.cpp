@@ -26,6 +26,7 @@ struct CampaignOptions {
   std::vector<double> mass_scale{1.0, 1.0}, rope_scale{1.0, 1.0};
   std::vector<double> pitch_deg;  // empty: the site's whole pitch range
   double noise_angle_deg = 0.0, noise_rate_deg = 0.0, tighten_noise_deg = 0.0;
+  double payload_accuracy_pct = 5.0;
   std::string output = "out/campaign";
   std::string shard;  // "K/N"
   bool mpi = false;
@@ -69,6 +70,7 @@ void run(CampaignOptions options) {
   s.min_boxes = options.boxes[0], s.max_boxes = options.boxes[1];
   s.mass_scale_min = options.mass_scale[0], s.mass_scale_max = options.mass_scale[1];
   s.rope_scale_min = options.rope_scale[0], s.rope_scale_max = options.rope_scale[1];
+  s.payload_accuracy = options.payload_accuracy_pct / 100.0;
   s.noise_angle = options.noise_angle_deg * deg;
   s.noise_rate = options.noise_rate_deg * deg;
   s.tighten_noise = options.tighten_noise_deg * deg;
@@ -150,6 +152,9 @@ void add_campaign_command(CLI::App& app) {
   cmd->add_option("--pitch", o->pitch_deg, "Draw start and goal pitch in LO HI only [deg] (default: the site's whole range, up to the ground)")->expected(2);
   cmd->add_option("--duration", s.duration, "Longest maneuver [s] (a run ends once the goal is reached)")->check(CLI::Range(1.0, 1e4))->capture_default_str();
   cmd->add_option("--mass-scale", o->mass_scale, "Plant payload mass / compiled one, uniform in LO HI")->expected(2)->capture_default_str();
+  cmd->add_option("--payload-accuracy", o->payload_accuracy_pct,
+                  "The runtime is told each payload as a load cell measures it, to +-PCT % (uniform); the sites are compiled for it [%]")
+      ->check(CLI::Range(0.0, 20.0))->capture_default_str();
   cmd->add_option("--rope-scale", o->rope_scale, "Plant rope length / compiled one, uniform in LO HI")->expected(2)->capture_default_str();
   cmd->add_option("--wind", s.wind, "Mean wind force on the payload, uniform in [0, F] per maneuver [N]")->check(CLI::Range(0.0, 1e3))->capture_default_str();
   cmd->add_option("--gust", s.gust, "Gust bound on top of the mean wind [N]")->check(CLI::Range(0.0, 1e3))->capture_default_str();

@@ -60,11 +60,16 @@ void print_report(const Artifact& a, const CompileReport& report) {
               report.worst_lyapunov_eigenvalue, report.worst_duality_gap);
   std::printf("  every P certifies applied pitch within [%.0f, %.0f] deg (design point %.0f deg)\n", hi * kDegPerRad, lo * kDegPerRad,
               a.design_pitch * kDegPerRad);
-  std::printf("  inner loop (%s K) certified to decay at >= %g 1/s for applied pitch in", a.gain_schedule.empty() ? "fixed" : "scheduled",
-              a.stability_margin);
-  for (std::size_t i = 0; i < a.certified_pitch.size(); ++i)
-    std::printf("%s [%.2f, %.2f]", i ? "," : "", a.certified_pitch[i][0] * kDegPerRad, a.certified_pitch[i][1] * kDegPerRad);
-  std::printf(" deg\n");
+  for (const LoadCase& c : a.load_cases) {
+    std::printf("  inner loop (%s K) certified to decay at >= %g 1/s for applied pitch in", c.gain_schedule.empty() ? "fixed" : "scheduled",
+                a.stability_margin);
+    for (std::size_t i = 0; i < c.certified_pitch.size(); ++i)
+      std::printf("%s [%.2f, %.2f]", i ? "," : "", c.certified_pitch[i][0] * kDegPerRad, c.certified_pitch[i][1] * kDegPerRad);
+    std::printf(" deg");
+    if (a.load_cases.size() > 1 || a.payload_accuracy > 0.0)
+      std::printf(" (payload measured %.4g .. %.4g kg to +-%g %%)", c.payload[0], c.payload[1], a.payload_accuracy * 100.0);
+    std::printf("\n");
+  }
   std::printf("  time %.0f ms (embedding %.0f, Lyapunov %.0f, certify %.0f)\n", report.seconds_total * 1e3,
               report.seconds_embedding * 1e3, report.seconds_lyapunov * 1e3, report.seconds_certify * 1e3);
 }

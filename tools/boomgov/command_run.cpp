@@ -25,6 +25,8 @@ struct RunOptions {
   std::string plant = "exact";
   std::string output = "out/run";
   bool gain_schedule = false;
+  std::optional<double> payload;           // [kg]
+  std::optional<double> payload_accuracy;  // [%]
   std::string assist_planner = "rrtstar";
   unsigned assist_seed = 1;
 };
@@ -35,7 +37,17 @@ void run(const RunOptions& options) {
   const Artifact& artifact = loaded.site.artifact;
   for (const std::string& w : loaded.report.warnings) std::cerr << "boomgov: warning: " << w << "\n";
   const Scenario* scenario = &find_scenario(loaded.site, options.scenario, options.input);
-  Controller controller = artifact.controller();
+  // The payload lifted (--payload, else the scenario's, else the nominal one): the plant carries
+  // it and the runtime is told it, with the accuracy the operator states (docs/erg.md, "Payload").
+  const double payload = options.payload.value_or(scenario->payload > 0.0 ? scenario->payload : artifact.crane.payload_mass);
+  const double accuracy = options.payload_accuracy.value_or(0.0) / 100.0;
+  if (const PayloadStatus status = artifact.check_payload(payload, accuracy); status != PayloadStatus::ok)
+    throw InputError(options.input + ": " +
+                     (status == PayloadStatus::accuracy_worse ? std::string("--payload-accuracy")
+                      : options.payload                       ? std::string("--payload")
+                                                              : "scenarios (" + scenario->name + ").payload") +
+                     ": " + artifact.payload_problem(payload, accuracy));
+  Controller controller = artifact.controller(payload);
   // The gain is the compiler's choice: a schedule made here would run a loop whose certified
   // pitch range and sampled stability nobody checked (issue 11's red team: a fixed-K artifact at
   // 26 ms run with --gain-schedule diverged). So the flag only asserts that there is a schedule.
@@ -43,11 +55,13 @@ void run(const RunOptions& options) {
     throw InputError(options.input + ": --gain-schedule: the artifact has a fixed K; compile the site with a schedule "
                      "(controller.gain_schedule, the default wherever the fixed K does not certify the pitch range)");
   const PlantModel plant_kinematics = options.plant == "paper" ? PlantModel::paper : PlantModel::exact;
-  const CraneModel plant{artifact.crane, plant_kinematics};
+  CraneModel plant{artifact.crane, plant_kinematics};
+  plant.parameters.payload_mass = payload;
   std::optional<ExplicitReferenceGovernor> erg;
   std::optional<AssistedGovernor> assisted;
   std::vector<report::JointSpacePath> paths;
-  if (options.governor == "erg") erg.emplace(artifact);
+  if (options.governor == "erg" && erg.emplace(artifact).set_payload(payload, accuracy) != PayloadStatus::ok)
+    throw std::logic_error("payload refused after its check");
   if (options.governor == "assisted") {
     // The path is planned once, before the run (offline), with the assist defaults.
     planner::AssistOptions assist = planner::default_assist(artifact);
@@ -57,7 +71,8 @@ void run(const RunOptions& options) {
     std::cout << "assist path (" << planner::ompl_planner_name(assist.plan.planner) << ", seed " << assist.plan.seed << "):\n"
               << planner::plan_summary(plan, nullptr);
     if (!plan.solved) throw std::runtime_error(options.input + ": no assist path found: " + plan.error);
-    assisted.emplace(artifact, planner::planned_legs(plan), assist.lookahead);
+    if (assisted.emplace(artifact, planner::planned_legs(plan), assist.lookahead).set_payload(payload, accuracy) != PayloadStatus::ok)
+      throw std::logic_error("payload refused after its check");
     for (std::size_t i = 0; i < plan.legs.size(); ++i)
       paths.push_back({"assist path, leg " + std::to_string(i + 1), plan.legs[i].waypoints, "#1f9e89", "2 3"});
   }
@@ -112,6 +127,12 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--assist-planner", options->assist_planner, "Planner of the assisted governor's path")
       ->check(CLI::IsMember({"rrtstar", "prmstar", "bitstar", "rrtconnect"}))->capture_default_str();
   cmd->add_option("--assist-seed", options->assist_seed, "Its seed")->check(whole_number(UINT32_MAX))->capture_default_str();
+  cmd->add_option("--payload", options->payload, "The payload lifted [kg] (the plant carries it, the runtime is told it; "
+                  "default the scenario's, else crane.payload_mass): must lie in the artifact's crane.payload_range")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--payload-accuracy", options->payload_accuracy,
+                  "The load cell's accuracy the runtime is told [%] (default 0): at most the artifact's crane.payload_accuracy")
+      ->check(CLI::Range(0.0, 100.0));
   cmd->add_flag("--gain-schedule", options->gain_schedule, "Require the artifact's gain schedule (K by LQR over theta3, chosen at compile time)");
   cmd->add_option("-o,--output", options->output, "Output directory")->capture_default_str();
   cmd->footer("Exit codes: 0 the run broke no limit; 2 bad input, or a start the governor refuses (nothing run);\n"

@@ -61,12 +61,16 @@ class PyGovernor {
  public:
   explicit PyGovernor(std::shared_ptr<PyArtifact> a)
       : artifact_(std::move(a)),
-        controller_(artifact_->site.artifact.controller()),
         erg_(artifact_->site.artifact) {}
 
   py::tuple reset(const Vector8& x0, const Vector2& v0) { return result(erg_.reset(x0, v0)); }
   py::tuple step(const Vector8& x, const Vector2& r) { return result(erg_.step(x, r)); }
-  Vector2 torque(const Vector8& x, const Vector2& v) const { return controller_.torque(x, v); }
+  Vector2 torque(const Vector8& x, const Vector2& v) const { return erg_.controller().torque(x, v); }
+  // The payload measured at the start of a lift (docs/erg.md, "Payload"); refused with InputError.
+  void set_payload(double mass, double accuracy) {
+    const Artifact& a = artifact_->site.artifact;
+    if (erg_.set_payload(mass, accuracy) != PayloadStatus::ok) throw InputError("set_payload: " + a.payload_problem(mass, accuracy));
+  }
   std::string describe(int limiting) const { return erg_.describe(limiting); }
 
  private:
@@ -74,7 +78,6 @@ class PyGovernor {
     return py::make_tuple(o.applied, to_string(o.status), o.safety_margin, o.limiting_constraint);
   }
   std::shared_ptr<PyArtifact> artifact_;
-  Controller controller_;
   ExplicitReferenceGovernor erg_;
 };
 
@@ -202,6 +205,8 @@ PYBIND11_MODULE(boomgov, m) {
       .def("step", &PyGovernor::step, py::arg("x"), py::arg("r"),
            "One governor period: (v, status, safety_margin, limiting_constraint)")
       .def("torque", &PyGovernor::torque, py::arg("x"), py::arg("v"), "The inner loop's torque u [2] (eq 20)")
+      .def("set_payload", &PyGovernor::set_payload, py::arg("mass"), py::arg("accuracy") = 0.0,
+           "The payload measured at the start of a lift [kg] and its relative accuracy (0.05 = 5 %); then reset")
       .def("describe", &PyGovernor::describe, py::arg("limiting_constraint"), "Name of a constraint index");
 
   m.def("simulate", &simulate_scenario, py::arg("artifact"), py::arg("scenario") = "paper", py::arg("governor") = "erg",

@@ -14,15 +14,13 @@
 
 struct boomgov_governor {
   boomgov::Artifact artifact;
-  boomgov::Controller controller;
-  boomgov::ExplicitReferenceGovernor governor;
+  boomgov::ExplicitReferenceGovernor governor;  // its controller() is the inner loop of the current payload
   std::vector<std::string> names;  // of every constraint index, made at load: limiting() allocates nothing
   int limiting = -1;
   bool reset = false;
 
   explicit boomgov_governor(boomgov::Artifact a)
       : artifact(std::move(a)),
-        controller(artifact.controller()),
         governor(artifact) {
     const std::size_t count = artifact.constraints.size() + artifact.polygons.size();
     for (std::size_t i = 0; i < count; ++i) names.push_back(governor.describe(static_cast<int>(i)));
@@ -124,6 +122,13 @@ boomgov_status boomgov_governor_reset(boomgov_governor* g, const double x0[8], c
   return finish(g, out, v, margin);
 }
 
+boomgov_status boomgov_governor_set_payload(boomgov_governor* g, double mass, double accuracy) {
+  if (!g) return BOOMGOV_INVALID_INPUT;
+  if (g->governor.set_payload(mass, accuracy) != boomgov::PayloadStatus::ok) return BOOMGOV_PAYLOAD_REFUSED;
+  g->reset = false;  // a new lift starts with a reset
+  return BOOMGOV_OK;
+}
+
 boomgov_status boomgov_governor_step(boomgov_governor* g, const double x_in[8], const double r[2], double v[2], double* margin) {
   if (!g) return BOOMGOV_INVALID_INPUT;
   if (!g->reset) return BOOMGOV_NOT_RESET;
@@ -138,7 +143,7 @@ boomgov_status boomgov_governor_torque(const boomgov_governor* g, const double x
   boomgov::Vector8 x;
   boomgov::Vector2 v;
   if (!read_finite(x_in, x) || !read_finite(v_in, v)) return BOOMGOV_INVALID_INPUT;
-  const boomgov::Vector2 torque = g->controller.torque(x, v);
+  const boomgov::Vector2 torque = g->governor.controller().torque(x, v);
   u[0] = torque(0), u[1] = torque(1);
   return BOOMGOV_OK;
 }
@@ -170,6 +175,7 @@ const char* boomgov_governor_limiting(const boomgov_governor* g) {
 // An int, not the enum: a value outside the enum's range would be undefined behaviour in C++.
 const char* boomgov_status_string(int status) {
   if (status == BOOMGOV_NOT_RESET) return "not_reset";
+  if (status == BOOMGOV_PAYLOAD_REFUSED) return "payload_refused";
   if (status < BOOMGOV_OK || status > BOOMGOV_INVALID_INPUT) return "unknown";
   return boomgov::to_string(static_cast<boomgov::GovernorStatus>(status));
 }

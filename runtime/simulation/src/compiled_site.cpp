@@ -23,7 +23,9 @@ json scenario_json(const Scenario& s) {
     else j["after_settled"] = true;
     refs.push_back(j);
   }
-  return {{"name", s.name}, {"initial_state", vector_json<8>(s.initial_state)}, {"references", refs}, {"duration", s.duration}};
+  json out = {{"name", s.name}, {"initial_state", vector_json<8>(s.initial_state)}, {"references", refs}, {"duration", s.duration}};
+  if (s.payload > 0.0) out["payload"] = s.payload;  // absent: the nominal payload
+  return out;
 }
 
 Scenario scenario(const json& j, const std::string& path) {
@@ -31,6 +33,7 @@ Scenario scenario(const json& j, const std::string& path) {
   s.name = text(j, "name", path);
   s.initial_state = vector<8>(at(j, "initial_state", path), join(path, "initial_state"));
   s.duration = number(j, "duration", path);
+  if (j.contains("payload")) s.payload = number(j, "payload", path);
   const json& refs = array(j, "references", path);
   for (std::size_t i = 0; i < refs.size(); ++i) {
     const std::string rp = join(path, "references[" + std::to_string(i) + "]");
@@ -73,6 +76,8 @@ void check_scenarios(const std::vector<Scenario>& scenarios, const Artifact& a) 
         refuse(field + where, "lies outside the pitch or yaw limits");
     if (sc.name.empty() || !names.insert(sc.name).second) refuse(field + ".name", "must be a non-empty, unique name");
     positive(sc.duration, field + ".duration");
+    if (sc.payload != 0.0 && a.check_payload(sc.payload, 0.0) != PayloadStatus::ok)
+      refuse(field + ".payload", "must lie inside the load cases' payload range");
     if (sc.references.empty() || sc.references.front().trigger != ReferenceTrigger::at_time)
       refuse(field + ".references", "must be a non-empty list whose first reference has a time");
     double last = 0.0;

@@ -70,8 +70,9 @@ std::string stall_reason(const Artifact& a, const ExplicitReferenceGovernor& erg
       holding += s.status == GovernorStatus::holding;
       v = s.applied, goal = s.requested;
     }
-  for (std::size_t i = 0; i + 1 < a.certified_pitch.size(); ++i) {
-    const double lo = a.certified_pitch[i][1], hi = a.certified_pitch[i + 1][0];
+  const std::vector<std::array<double, 2>>& certified = erg.certified_pitch();  // of the lift's payload
+  for (std::size_t i = 0; i + 1 < certified.size(); ++i) {
+    const double lo = certified[i][1], hi = certified[i + 1][0];
     if ((std::abs(v(0) - lo) < 1e-6 && goal(0) > hi) || (std::abs(v(0) - hi) < 1e-6 && goal(0) < lo))
       return "gap crossing (" + fixed(lo / kDeg, 2) + " .. " + fixed(hi / kDeg, 2) + " deg)";
   }
@@ -93,11 +94,19 @@ struct Pair {
   Vector2 start, goal;
 };
 
+bool certified_for_every_payload(const Artifact& a, double pitch) {
+  return std::all_of(a.load_cases.begin(), a.load_cases.end(), [&](const LoadCase& c) {
+    return std::any_of(c.certified_pitch.begin(), c.certified_pitch.end(),
+                       [&](const std::array<double, 2>& i) { return pitch >= i[0] && pitch <= i[1]; });
+  });
+}
+
 // Feasible pairs: the start at rest satisfies every constraint with a positive safety margin
 // (the governor accepts it), the goal lies farther than erg.delta from every constraint (else
 // the navigation field stops short of it, docs/erg.md) and the true load at both is clear of
-// every box; both at pitches where the inner loop is certified stable (the governor applies no
-// other), drawn over the site's whole pitch range up to the ground.
+// every box; both at pitches where the inner loop is certified stable for every payload the
+// site declares (the governor applies no other), drawn over the site's whole pitch range up to
+// the ground.
 std::vector<Pair> sample_pairs(const CampaignSettings& s, const Artifact& artifact, ExplicitReferenceGovernor& erg,
                                SplitMix64& random) {
   std::vector<Pair> pairs;
@@ -125,7 +134,7 @@ std::vector<Pair> sample_pairs(const CampaignSettings& s, const Artifact& artifa
     const Vector2 start = draw(), goal = draw();
     if (std::abs(goal(0) - start(0)) < 10 * kDeg && std::abs(wrap(goal(1) - start(1))) < 10 * kDeg) continue;
     if (!clear_of_boxes(start) || !clear_of_boxes(goal)) continue;
-    if (!erg.certified(start(0)) || !erg.certified(goal(0))) continue;
+    if (!certified_for_every_payload(artifact, start(0)) || !certified_for_every_payload(artifact, goal(0))) continue;
     if (reference_clearance(artifact, goal) < 1.2 * artifact.erg.delta) continue;
     if (reference_clearance(artifact, start) <= 0.0) continue;
     int limiting = -1;
@@ -139,10 +148,13 @@ struct StallNames {
   std::string constraint, reason;
 };
 
-SimulationResult run_one(const Artifact& artifact, const CraneModel& plant, const Scenario& scenario,
+// One lift: the runtime is told `measured` [kg] at `accuracy`.
+SimulationResult run_one(const Artifact& artifact, const CraneModel& plant, double measured, double accuracy, const Scenario& scenario,
                          const SimulationSettings& settings, const PlantConditions& conditions, StallNames& stalled_name) {
-  const Controller controller = artifact.controller();
+  const Controller controller = artifact.controller(measured);
   ExplicitReferenceGovernor erg(artifact);
+  if (erg.set_payload(measured, accuracy) != PayloadStatus::ok)
+    throw std::logic_error("campaign: " + artifact.payload_problem(measured, accuracy));
   SimulationResult r = simulate(plant, controller, scenario, artifact.limits, settings, &erg, conditions);
   stalled_name = {};
   if (r.stalled_at >= 0.0) stalled_name = {erg.describe(r.stalled_constraint), stall_reason(artifact, erg, r)};
@@ -182,7 +194,8 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
   const std::uint64_t site_seed = mix(s.seed, static_cast<std::uint64_t>(site_index));
   for (int attempt = 0; attempt < 20; ++attempt) {
     const std::uint64_t seed = mix(site_seed, static_cast<std::uint64_t>(attempt));
-    const Site site = random_site(seed, s.min_boxes, s.max_boxes);
+    Site site = random_site(seed, s.min_boxes, s.max_boxes);
+    site.payload = campaign_payload(s, site.crane.payload_mass);
     const bool tighten = s.tighten_force > 0.0 || s.tighten_noise > 0.0;
     Artifact nominal, governed;
     try {
@@ -224,6 +237,10 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
       conditions.noise = {s.noise_angle, s.noise_rate, g.next()};
       CraneParameters p = nominal.crane;
       p.payload_mass *= m.mass_scale;
+      // Drawn last, so that the earlier draws stay those of the campaigns before it.
+      const double error = s.payload_accuracy > 0.0 ? g.uniform(-s.payload_accuracy, s.payload_accuracy) : 0.0;
+      m.payload = p.payload_mass;
+      m.payload_measured = std::clamp(p.payload_mass * (1.0 + error), governed.payload_range()[0], governed.payload_range()[1]);
       p.rope_length *= m.rope_scale;
       const CraneModel plant{p, PlantModel::exact};
       Scenario scenario;
@@ -237,10 +254,10 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
       const double deflection = std::atan((s.wind + s.gust) / (p.payload_mass * p.gravity));
       settings.settle_swing = std::max(settings.settle_swing, 1.5 * deflection + 2.0 * s.noise_angle);
       StallNames stalled_name;
-      fill(m, run_one(governed, plant, scenario, settings, conditions, stalled_name), stalled_name);
+      fill(m, run_one(governed, plant, m.payload_measured, s.payload_accuracy, scenario, settings, conditions, stalled_name), stalled_name);
       if (tighten) {
         ManeuverRecord u;
-        fill(u, run_one(nominal, plant, scenario, settings, conditions, stalled_name), stalled_name);
+        fill(u, run_one(nominal, plant, m.payload_measured, s.payload_accuracy, scenario, settings, conditions, stalled_name), stalled_name);
         m.compared = true;
         m.reached_untightened = u.reached;
         m.time_to_goal_untightened = u.time_to_goal;
@@ -330,6 +347,12 @@ Tightening tighten_for(const Site& site, double force_bound, double noise_angle_
   if (2.0 * t.pitch >= site.limits.pitch_max - site.limits.pitch_min)
     throw std::invalid_argument("the disturbance's pitch margin leaves no pitch range");
   return t;
+}
+
+PayloadRange campaign_payload(const CampaignSettings& s, double nominal) {
+  const double a = s.payload_accuracy;
+  if (a == 0.0 && s.mass_scale_min == 1.0 && s.mass_scale_max == 1.0) return {nominal, nominal, 0.0, false};
+  return {std::min(nominal, nominal * s.mass_scale_min * (1.0 - a)), std::max(nominal, nominal * s.mass_scale_max * (1.0 + a)), a, true};
 }
 
 Site tightened(const Site& site, const Tightening& t) {
@@ -449,7 +472,7 @@ CampaignTotals totals(const CampaignResult& result) {
 
 std::string campaign_csv(const CampaignResult& result) {
   std::ostringstream out;
-  out << "site,maneuver,boxes,seed,start_pitch_rad,start_yaw_rad,goal_pitch_rad,goal_yaw_rad,mass_scale,rope_scale,"
+  out << "site,maneuver,boxes,seed,start_pitch_rad,start_yaw_rad,goal_pitch_rad,goal_yaw_rad,mass_scale,payload_kg,payload_measured_kg,rope_scale,"
          "wind_n,gust_n,wind_direction_rad,ran,reached,time_to_goal_s,time_to_settled_s,stalled,stalled_at_s,"
          "stalled_pitch_rad,stalled_yaw_rad,stalled_constraint,plant_failed,violations,violation_kinds,"
          "worst_swing_rad,worst_pitch_rad,worst_obstacle_m,worst_ground_m,min_clearance_m,peak_swing_rad,"
@@ -457,7 +480,7 @@ std::string campaign_csv(const CampaignResult& result) {
   for (const ManeuverRecord& m : result.maneuvers) {
     out << m.site << ',' << m.maneuver << ',' << m.boxes << ',' << m.seed << ',' << fixed(m.start_pitch, 5) << ','
         << fixed(m.start_yaw, 5) << ',' << fixed(m.goal_pitch, 5) << ',' << fixed(m.goal_yaw, 5) << ','
-        << fixed(m.mass_scale, 4) << ',' << fixed(m.rope_scale, 4) << ',' << fixed(m.wind, 4) << ',' << fixed(m.gust, 4) << ','
+        << fixed(m.mass_scale, 4) << ',' << fixed(m.payload, 5) << ',' << fixed(m.payload_measured, 5) << ',' << fixed(m.rope_scale, 4) << ',' << fixed(m.wind, 4) << ',' << fixed(m.gust, 4) << ','
         << fixed(m.wind_direction, 4) << ',' << m.ran << ',' << m.reached << ',' << fixed(m.time_to_goal, 3) << ','
         << fixed(m.time_to_settled, 3) << ',' << m.stalled << ',' << fixed(m.stalled_at, 3) << ','
         << fixed(m.stalled_pitch, 5) << ',' << fixed(m.stalled_yaw, 5) << ',' << csv_field(m.stalled_constraint) << ','
@@ -479,7 +502,7 @@ std::string campaign_json(const CampaignResult& result) {
   j["settings"] = {{"seed", s.seed}, {"sites", s.sites}, {"first_site", s.first_site}, {"maneuvers_per_site", s.maneuvers_per_site},
                    {"boxes", {s.min_boxes, s.max_boxes}}, {"duration_s", s.duration},
                    {"pitch_rad", {s.pitch_min, s.pitch_max}},
-                   {"mass_scale", {s.mass_scale_min, s.mass_scale_max}}, {"rope_scale", {s.rope_scale_min, s.rope_scale_max}},
+                   {"mass_scale", {s.mass_scale_min, s.mass_scale_max}}, {"payload_accuracy", s.payload_accuracy}, {"rope_scale", {s.rope_scale_min, s.rope_scale_max}},
                    {"wind_n", s.wind}, {"gust_n", s.gust}, {"noise_angle_rad", s.noise_angle},
                    {"noise_rate_rad_s", s.noise_rate}, {"tighten_force_n", s.tighten_force},
                    {"tighten_noise_rad", s.tighten_noise}};
@@ -517,7 +540,8 @@ std::string campaign_json(const CampaignResult& result) {
                         {"applied_rad", {m.stalled_pitch, m.stalled_yaw}}, {"constraint", m.stalled_constraint},
                         {"reason", m.stall_reason}});
     if (m.violations > 0)
-      violating.push_back({{"site", m.site}, {"maneuver", m.maneuver}, {"kinds", m.violation_kinds},
+      violating.push_back({{"site", m.site}, {"maneuver", m.maneuver}, {"payload_kg", m.payload}, {"payload_measured_kg", m.payload_measured},
+                           {"kinds", m.violation_kinds},
                            {"worst_swing_rad", m.worst_swing}, {"worst_obstacle_m", m.worst_obstacle}});
   }
   j["stalls"] = stalls;

@@ -16,7 +16,7 @@ json settings_json(const CampaignSettings& s) {
           {"pitch_min", s.pitch_min}, {"pitch_max", s.pitch_max}, {"mass_scale_min", s.mass_scale_min},
           {"mass_scale_max", s.mass_scale_max}, {"rope_scale_min", s.rope_scale_min}, {"rope_scale_max", s.rope_scale_max},
           {"wind", s.wind}, {"gust", s.gust}, {"noise_angle", s.noise_angle}, {"noise_rate", s.noise_rate},
-          {"tighten_force", s.tighten_force}, {"tighten_noise", s.tighten_noise}};
+          {"tighten_force", s.tighten_force}, {"tighten_noise", s.tighten_noise}, {"payload_accuracy", s.payload_accuracy}};
 }
 
 // Threads change nothing in the rows (tests/test_campaign.cpp), so shards may differ in them.
@@ -59,6 +59,7 @@ CampaignSettings parse_settings(const json& j) {
   s.noise_rate = field<double>(j, "noise_rate", w);
   s.tighten_force = field<double>(j, "tighten_force", w);
   s.tighten_noise = field<double>(j, "tighten_noise", w);
+  s.payload_accuracy = field<double>(j, "payload_accuracy", w);
   return s;
 }
 
@@ -68,6 +69,7 @@ void each_field(Record& m, Visit&& visit) {
   visit("site", m.site), visit("maneuver", m.maneuver), visit("boxes", m.boxes), visit("seed", m.seed);
   visit("start_pitch", m.start_pitch), visit("start_yaw", m.start_yaw), visit("goal_pitch", m.goal_pitch);
   visit("goal_yaw", m.goal_yaw), visit("mass_scale", m.mass_scale), visit("rope_scale", m.rope_scale);
+  visit("payload", m.payload), visit("payload_measured", m.payload_measured);
   visit("wind", m.wind), visit("gust", m.gust), visit("wind_direction", m.wind_direction), visit("ran", m.ran);
   visit("reached", m.reached), visit("time_to_goal", m.time_to_goal), visit("time_to_settled", m.time_to_settled);
   visit("stalled", m.stalled), visit("stalled_at", m.stalled_at), visit("stalled_pitch", m.stalled_pitch);

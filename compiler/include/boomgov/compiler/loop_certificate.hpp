@@ -41,5 +41,9 @@ struct LoopCertificate {
 // schedule's interpolation is piecewise linear, docs/model.md section 12).
 LoopCertificate certify_loop(const Controller& controller, double lo, double hi, double control_period, double margin,
                              double step = 0.05 * 3.14159265358979323846 / 180.0);
+// The same for one gain over several plants (each loop's model, e.g. every true payload a load
+// case can meet, docs/compiler.md "Load cases"): certified where every one of them is.
+LoopCertificate certify_loop(const std::vector<Controller>& loops, double lo, double hi, double control_period, double margin,
+                             double step = 0.05 * 3.14159265358979323846 / 180.0);
 
 }  // namespace boomgov

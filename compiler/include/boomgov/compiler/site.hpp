@@ -27,6 +27,15 @@ struct ControllerDesign {
   double schedule_exclusion = 0.0349065850398866;  // no design within this of pi/2 [rad] (2 deg)
 };
 
+// The payloads the artifact covers (docs/formats.md, crane.payload_range and payload_accuracy):
+// the runtime is told each lift's payload as a load cell measures it, measured = true (1 + e)
+// with |e| <= accuracy.
+struct PayloadRange {
+  double lo = 0.0, hi = 0.0;  // measured payloads [kg]; by default the nominal payload_mass alone
+  double accuracy = 0.0;      // a fraction: 0.05 for +-5 %; 0 by default without a range, 0.05 with one
+  bool declared = false;      // crane.payload_range given
+};
+
 struct SiteLimits {
   double pitch_min = 0.17453292519943295;  // pi/18 [rad]
   double pitch_max = 2.792526803190927;    // 8 pi/9 [rad]
@@ -63,6 +72,7 @@ struct Site {
   std::string name;
   std::string description;
   CraneParameters crane;
+  PayloadRange payload;
   PlantModel design_kinematics = PlantModel::exact;  // model of the governor's one-step prediction
   ControllerDesign controller;
   SiteLimits limits;

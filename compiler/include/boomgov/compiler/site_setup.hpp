@@ -15,6 +15,10 @@ CraneModel crane_model(const Site& site, PlantModel kinematics);
 // does not certify [pitch_min, pitch_ceiling] (loop_certificate.hpp). Throws InputError when a
 // design fails.
 Controller design_controller(const Site& site);
+// Whether that K is scheduled (the site's choice, or the nominal fixed K's certificate).
+bool schedules_gain(const Site& site);
+// The same design on the model with another payload [kg] (a load case), scheduled or not.
+Controller design_controller(const Site& site, double payload, bool schedule);
 // The highest pitch the load may take: limits.pitch's upper end, or lower where the load at rest
 // would reach ground_z (L cos theta3 - l - r >= ground_z) [rad].
 double pitch_ceiling(const Site& site);

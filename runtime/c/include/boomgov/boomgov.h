@@ -28,7 +28,8 @@ typedef enum boomgov_status {
   BOOMGOV_STALLED = 2,          /* r not reached and v has not moved for erg.stall_time */
   BOOMGOV_INFEASIBLE_START = 3, /* the state violates a constraint: v is held, nothing moves */
   BOOMGOV_INVALID_INPUT = 4,    /* a non-finite state or reference, or a null pointer */
-  BOOMGOV_NOT_RESET = 5         /* step before a successful reset */
+  BOOMGOV_NOT_RESET = 5,        /* step before a successful reset */
+  BOOMGOV_PAYLOAD_REFUSED = 6   /* set_payload: outside the compiled payload range, or accuracy worse than compiled */
 } boomgov_status;
 
 typedef struct boomgov_governor boomgov_governor; /* opaque */
@@ -58,6 +59,14 @@ void boomgov_governor_free(boomgov_governor* governor); /* NULL is allowed */
  * reference to v and the dynamic safety margin to margin (either may be NULL). */
 boomgov_status boomgov_governor_reset(boomgov_governor* governor, const double x0[8], const double v0[2], double v[2],
                                       double* margin);
+/* The payload measured at the start of a lift [kg] and the load cell's relative accuracy (0.05 for
+ * +-5 %), without recompiling: the inner loop's gravity feed-forward and the governor's prediction
+ * take this mass, the gain and the certified pitch range come from its compiled load case
+ * (docs/erg.md, "Payload"). Allocates nothing. BOOMGOV_PAYLOAD_REFUSED (previous payload kept)
+ * outside the artifact's payload range or with an accuracy worse than it was certified for;
+ * BOOMGOV_OK otherwise, after which the governor must be reset before it steps. Until called, the
+ * artifact's nominal payload (crane.payload_mass) measured exactly. */
+boomgov_status boomgov_governor_set_payload(boomgov_governor* governor, double mass, double accuracy);
 /* One governor period: x measured, r requested; v the reference to apply until the next step. */
 boomgov_status boomgov_governor_step(boomgov_governor* governor, const double x[8], const double r[2], double v[2],
                                      double* margin);

@@ -12,6 +12,7 @@
 
 #include "boomgov/runtime/controller.hpp"
 #include "boomgov/runtime/erg_parameters.hpp"
+#include "boomgov/runtime/load_case.hpp"
 #include "boomgov/runtime/loop_timing.hpp"
 #include "boomgov/runtime/safety.hpp"
 #include "boomgov/runtime/signature.hpp"
@@ -19,7 +20,8 @@
 namespace boomgov {
 
 // 2: the crane's bodies (boom, hook block, ballast arm) as constraint families (docs/formats.md).
-inline constexpr int kArtifactSchemaVersion = 2;
+// 3: the payload-dependent controller as load cases over crane.payload_range (controller.load_cases).
+inline constexpr int kArtifactSchemaVersion = 3;
 
 // beta^T x <= d, x the crane state (paper eqs 8-13 and the polygon edges' half-planes).
 struct LinearConstraint {
@@ -67,15 +69,14 @@ struct Artifact {
   int schema_version = kArtifactSchemaVersion;
   std::string compiler_version;
   std::string site_name, site_path, site_hash;
-  CraneParameters crane;
+  CraneParameters crane;  // payload_mass: the nominal payload (the design point of P, a lift's default)
   PlantModel design_kinematics = PlantModel::exact;
   double design_pitch = 0.0;
-  Matrix28 gain = Matrix28::Zero();
-  GainSchedule gain_schedule;
-  // Applied pitches [rad] where the inner loop, with this gain at the control period, is
-  // certified stable (compiler/.../loop_certificate.hpp): closed, increasing, disjoint. The
-  // governor never applies a v outside them (docs/erg.md, "Certified pitch range").
-  std::vector<std::array<double, 2>> certified_pitch;
+  // The inner loop per cell of the declared payload range, in increasing, adjoining payload
+  // cells (docs/erg.md, "Payload"); one case where the site declares no range. Each case's
+  // certified_pitch holds at the control period (compiler/.../loop_certificate.hpp).
+  std::vector<LoadCase> load_cases;
+  double payload_accuracy = 0.0;  // the load cell's relative accuracy the cases are certified for
   double stability_margin = 0.0;  // the decay rate certified [1/s]
   ErgParameters erg;
   LoopTiming timing;    // plant step, inner-loop and governor periods
@@ -90,15 +91,20 @@ struct Artifact {
   bool body_images = true;  // compiled with the body families (compiler.body_images)
   std::vector<BodyImageRecord> body_images_list;
 
-  // The model the controller and the governor's prediction are designed on.
+  // The model the controller and the governor's prediction are designed on (nominal payload).
   CraneModel design_model() const { return {crane, design_kinematics}; }
-  Controller controller() const {
-    Controller c;
-    c.model = design_model();
-    c.gain = gain;
-    c.schedule = gain_schedule;
-    return c;
-  }
+  // The declared payload range [kg]: the first case's lower end to the last one's upper end.
+  std::array<double, 2> payload_range() const;
+  // The load case of a measured payload [kg]; the nearest one outside the range (check first).
+  const LoadCase& load_case(double payload) const;
+  // Whether a lift with this measured payload [kg] and relative accuracy may be governed.
+  PayloadStatus check_payload(double payload, double accuracy) const noexcept;
+  // One line saying why not (empty when ok), for a message "<what>: <problem>".
+  std::string payload_problem(double payload, double accuracy) const;
+  // The inner loop for a measured payload [kg]: u_eq with that mass, the gain of its case.
+  Controller controller(double payload) const;
+  // The same at the nominal payload (crane.payload_mass).
+  Controller controller() const { return controller(crane.payload_mass); }
 };
 
 // JSON text <-> Artifact. serialize_artifact writes `other_sections` (a JSON object: the

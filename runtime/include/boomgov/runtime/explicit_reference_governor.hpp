@@ -17,8 +17,19 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
  public:
   // The artifact's controller, timing and design model (its one-step prediction); another
   // prediction model on request (e.g. the exact kinematics under an artifact designed on the paper's).
+  // It starts with the nominal payload (crane.payload_mass, measured exactly).
   explicit ExplicitReferenceGovernor(const Artifact& artifact);
   ExplicitReferenceGovernor(const Artifact& artifact, const CraneModel& prediction_model);
+
+  // The payload measured at the start of a lift [kg] and the load cell's relative accuracy: the
+  // inner loop's u_eq and the one-step prediction take this mass, the gain and the certified
+  // pitch range come from its load case (precomputed: nothing allocates). Refused (status other
+  // than ok, the previous payload kept) outside the artifact's payload range, or with an
+  // accuracy worse than it was certified for. Call before reset(), between lifts.
+  PayloadStatus set_payload(double mass, double accuracy) noexcept;
+  double payload() const noexcept { return payload_; }
+  // The inner loop of the current payload (the one the one-step prediction assumes).
+  const Controller& controller() const noexcept { return controllers_[case_]; }
 
   GovernorOutput reset(const Vector8& x0, const Vector2& v0) noexcept override;
   GovernorOutput step(const Vector8& x, const Vector2& requested) noexcept override;
@@ -35,6 +46,7 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   // Whether the inner loop is certified stable at applied pitch theta3v (the artifact's
   // certified_pitch; an artifact built in code without it restricts nothing).
   bool certified(double theta3v) const noexcept;
+  const std::vector<std::array<double, 2>>& certified_pitch() const noexcept { return certified_pitch_[case_]; }
 
  private:
   bool predict(Vector8& x, const Vector2& v) const noexcept;
@@ -48,8 +60,12 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
 
   ConstraintSet constraints_;
   std::vector<std::string> names_;
-  std::vector<std::array<double, 2>> certified_pitch_;
-  Controller controller_;
+  // One per load case (one with no restriction for an artifact built without cases).
+  std::vector<std::vector<std::array<double, 2>>> certified_pitch_;
+  std::vector<Controller> controllers_;
+  std::vector<LoadCase> cases_;  // their payload cells only (no gains)
+  double payload_accuracy_ = 0.0, payload_ = 0.0;
+  std::size_t case_ = 0;
   CraneModel prediction_model_;
   ErgParameters erg_;
   double plant_step_, governor_period_;  // [s]

@@ -43,6 +43,7 @@ class AssistedGovernor final : public ReferenceGovernor {
   GovernorOutput reset(const Vector8& x0, const Vector2& v0) noexcept override;
   GovernorOutput step(const Vector8& x, const Vector2& requested) noexcept override;
   std::string describe(int limiting) const { return erg_.describe(limiting); }
+  PayloadStatus set_payload(double mass, double accuracy) noexcept { return erg_.set_payload(mass, accuracy); }
 
  private:
   ExplicitReferenceGovernor erg_;

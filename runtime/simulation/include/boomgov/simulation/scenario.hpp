@@ -24,6 +24,9 @@ struct Scenario {
   Vector8 initial_state = Vector8::Zero();
   std::vector<ReferenceCommand> references;
   double duration = 0.0;  // [s]
+  // The payload lifted [kg]: the plant carries it and the runtime is told it, measured exactly;
+  // 0: the artifact's nominal crane.payload_mass.
+  double payload = 0.0;
 };
 
 }  // namespace boomgov

@@ -31,6 +31,11 @@ struct CampaignSettings {
   // Model mismatch: the plant's payload mass and rope length are the artifact's times a factor
   // drawn uniformly from [min, max] per maneuver.
   double mass_scale_min = 1.0, mass_scale_max = 1.0;
+  // The runtime is told the payload as a load cell measures it: true (1 + e), e uniform in
+  // [-payload_accuracy, payload_accuracy] per maneuver; every site declares a payload range
+  // covering those measurements and is certified for this accuracy (docs/robustness.md). With 0
+  // and no mass mismatch the sites declare no range (the nominal payload, exactly).
+  double payload_accuracy = 0.05;
   double rope_scale_min = 1.0, rope_scale_max = 1.0;
   // Disturbances, per maneuver: mean wind uniform in [0, wind] [N] towards a random azimuth, gust
   // bound `gust` [N]; noise bounds on the measured angles [rad] and rates [rad/s].
@@ -56,12 +61,16 @@ Site tightened(const Site& site, const Tightening& tightening);
 
 // A random site: 1..8 boxes around the crane on the paper's crane, limits and governor.
 Site random_site(std::uint64_t seed, int min_boxes, int max_boxes);
+// The payload range a campaign's sites declare: the measurements of every payload the mass
+// scales draw, and the nominal one.
+PayloadRange campaign_payload(const CampaignSettings& settings, double nominal);
 
 struct ManeuverRecord {
   int site = 0, maneuver = 0, boxes = 0;
   std::uint64_t seed = 0;
   double start_pitch = 0, start_yaw = 0, goal_pitch = 0, goal_yaw = 0;  // [rad]
   double mass_scale = 1, rope_scale = 1, wind = 0, gust = 0, wind_direction = 0;
+  double payload = 0, payload_measured = 0;  // the plant's payload and what the runtime was told [kg]
   bool ran = false;           // false: the start was refused (infeasible start)
   bool reached = false;
   double time_to_goal = -1;   // to within the reach tolerance [s]; -1 if never

@@ -1,0 +1,216 @@
+// The payload as a runtime input (docs/erg.md, "Payload"; docs/compiler.md, "Load cases"): the
+// site's declared range, the compiled load cases and their certificate, the governor's per-lift
+// payload and its refusals (API and CLI), and the steady pitch a measured payload removes.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "boomgov/campaign/campaign.hpp"
+#include "boomgov/compiler/load_cases.hpp"
+#include "boomgov/compiler/loop_certificate.hpp"
+#include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "boomgov/runtime/units.hpp"
+#include "cli_runner.hpp"
+#include "payload_site.hpp"
+
+namespace boomgov {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::kPayloadAccuracy;
+using testing::kPayloadHi;
+using testing::kPayloadLo;
+
+const Artifact& payload_artifact() { return testing::payload_paper_site().artifact; }
+
+std::string site_text() { return testing::read(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml"); }
+
+std::string with_crane_fields(const std::string& fields) {
+  std::string text = site_text();
+  const std::string anchor = "  payload_mass: 3.5\n";
+  text.replace(text.find(anchor), anchor.size(), anchor + fields);
+  return text;
+}
+
+void expect_refused(const std::string& yaml, const std::string& field, const std::string& problem) {
+  try {
+    parse_site(yaml, "s.yaml");
+    ADD_FAILURE() << "accepted; expected " << field;
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(field), std::string::npos) << what;
+    EXPECT_NE(what.find(problem), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+}
+
+TEST(Payload, SiteFieldsAreReadAndCheckedOneLineEach) {
+  const Site plain = parse_site(site_text(), "s.yaml");
+  EXPECT_FALSE(plain.payload.declared);
+  EXPECT_EQ(plain.payload.lo, 3.5);
+  EXPECT_EQ(plain.payload.hi, 3.5);
+  EXPECT_EQ(plain.payload.accuracy, 0.0);
+  const Site ranged = parse_site(with_crane_fields("  payload_range: [2, 5]\n"), "s.yaml");
+  EXPECT_TRUE(ranged.payload.declared);
+  EXPECT_EQ(ranged.payload.lo, 2.0);
+  EXPECT_EQ(ranged.payload.hi, 5.0);
+  EXPECT_EQ(ranged.payload.accuracy, 0.05);  // the default with a range
+  EXPECT_EQ(parse_site(with_crane_fields("  payload_range: [2, 5]\n  payload_accuracy: 0.02\n"), "s.yaml").payload.accuracy, 0.02);
+  expect_refused(with_crane_fields("  payload_range: [4, 5]\n"), "crane.payload_range", "must contain crane.payload_mass");
+  expect_refused(with_crane_fields("  payload_range: [5, 2]\n"), "crane.payload_range", "0 < lo <= hi");
+  expect_refused(with_crane_fields("  payload_range: [0, 5]\n"), "crane.payload_range", "0 < lo <= hi");
+  expect_refused(with_crane_fields("  payload_accuracy: 0.7\n"), "crane.payload_accuracy", "must lie in [0, 0.5]");
+  expect_refused(with_crane_fields("  payload_accuracy: -0.1\n"), "crane.payload_accuracy", "must not be negative");
+}
+
+// The cases adjoin and cover the range, and each case's gain is certified where the artifact
+// says for every true payload its measurements stand for: checked here at the true payloads'
+// ends and middle, on a grid of each certified interval, independently of how the compiler
+// sampled them.
+TEST(Payload, LoadCasesCoverTheRangeAndHoldForEveryTruePayload) {
+  const Artifact& a = payload_artifact();
+  ASSERT_GE(a.load_cases.size(), 2u);
+  EXPECT_EQ(a.payload_accuracy, kPayloadAccuracy);
+  EXPECT_EQ(a.payload_range()[0], kPayloadLo);
+  EXPECT_EQ(a.payload_range()[1], kPayloadHi);
+  const double period = a.timing.control_period();
+  for (std::size_t k = 0; k < a.load_cases.size(); ++k) {
+    const LoadCase& c = a.load_cases[k];
+    if (k > 0) EXPECT_EQ(c.payload[0], a.load_cases[k - 1].payload[1]);
+    EXPECT_LT(c.payload[0], c.payload[1]);
+    EXPECT_FALSE(c.gain_schedule.empty());  // the paper's range reaches past 90 deg
+    ASSERT_FALSE(c.certified_pitch.empty());
+    const double lightest = c.payload[0] / (1 + kPayloadAccuracy), heaviest = c.payload[1] / (1 - kPayloadAccuracy);
+    for (const double truth : {lightest, std::sqrt(lightest * heaviest), heaviest}) {
+      Controller loop = a.controller(c.payload[0]);
+      EXPECT_EQ(loop.gain, c.gain);
+      loop.model.parameters.payload_mass = truth;
+      for (const auto& [lo, hi] : c.certified_pitch)
+        for (int i = 0; i <= 20; ++i) {
+          const double pitch = lo + (hi - lo) * i / 20;
+          EXPECT_GE(continuous_decay_rate(loop, pitch), a.stability_margin) << "case " << k << " true " << truth << " kg at " << pitch / kDeg;
+          EXPECT_GE(sampled_decay_rate(loop, pitch, period), a.stability_margin) << "case " << k << " true " << truth << " kg";
+        }
+    }
+  }
+  // The compiler's samples of a cell's true payloads: both ends, at most 2 % apart.
+  const std::vector<double> samples = true_payloads(1.0, 1.1, 0.05);
+  EXPECT_EQ(samples.front(), 1.0 / 1.05);
+  EXPECT_EQ(samples.back(), 1.1 / 0.95);
+  for (std::size_t i = 1; i < samples.size(); ++i) EXPECT_LE(samples[i] - samples[i - 1], kPayloadSampleSpacing * samples.front() + 1e-12);
+}
+
+TEST(Payload, GovernorRefusesAPayloadOutsideTheRangeOrAWorseAccuracy) {
+  const Artifact& a = payload_artifact();
+  ExplicitReferenceGovernor erg(a);
+  EXPECT_EQ(erg.payload(), a.crane.payload_mass);  // until told: the nominal payload
+  EXPECT_EQ(erg.set_payload(4.0, 0.05), PayloadStatus::ok);
+  EXPECT_EQ(erg.controller().model.parameters.payload_mass, 4.0);
+  EXPECT_EQ(erg.set_payload(kPayloadHi * 1.01, 0.05), PayloadStatus::outside_range);
+  EXPECT_EQ(erg.set_payload(kPayloadLo * 0.99, 0.0), PayloadStatus::outside_range);
+  EXPECT_EQ(erg.set_payload(4.5, 0.06), PayloadStatus::accuracy_worse);
+  EXPECT_EQ(erg.set_payload(std::nan(""), 0.05), PayloadStatus::invalid);
+  EXPECT_EQ(erg.set_payload(-1.0, 0.05), PayloadStatus::invalid);
+  EXPECT_EQ(erg.set_payload(4.5, std::nan("")), PayloadStatus::invalid);
+  EXPECT_EQ(erg.payload(), 4.0);  // each refusal kept the payload it had
+  EXPECT_EQ(erg.controller().model.parameters.payload_mass, 4.0);
+  EXPECT_EQ(erg.set_payload(kPayloadHi, 0.0), PayloadStatus::ok);  // the range's ends are inside
+  EXPECT_EQ(erg.set_payload(kPayloadLo, 0.05), PayloadStatus::ok);
+  EXPECT_EQ(a.payload_problem(6.0, 0.05), "payload 6 kg lies outside the range 1.75 .. 5.25 kg this artifact was compiled for (crane.payload_range)");
+  EXPECT_EQ(a.payload_problem(4.0, 0.1), "payload accuracy 10 % is worse than the 5 % this artifact was certified for (crane.payload_accuracy)");
+  EXPECT_EQ(a.payload_problem(4.0, 0.05), "");
+}
+
+// Held at 60 deg with a payload 1.3 x the nominal one: told the payload, the inner loop's u_eq
+// holds the boom on v; told nothing (the nominal payload), the boom sags several degrees.
+double steady_pitch_offset(double plant_payload, double told) {
+  const Artifact& a = payload_artifact();
+  ExplicitReferenceGovernor erg(a);
+  EXPECT_EQ(erg.set_payload(told, 0.0), PayloadStatus::ok);
+  Scenario hold;
+  hold.name = "hold";
+  const Vector2 v(60 * kDeg, 0.0);
+  hold.initial_state = equilibrium_state(v);
+  hold.references = {{v, ReferenceTrigger::at_time, 0.0}};
+  hold.duration = 30.0;
+  CraneModel plant{a.crane, PlantModel::exact};
+  plant.parameters.payload_mass = plant_payload;
+  const SimulationResult r = simulate(plant, erg.controller(), hold, a.limits, testing::payload_paper_site().simulation, &erg);
+  EXPECT_FALSE(r.plant_failed);
+  const TrajectorySample& last = r.samples.back();
+  return last.x(2) - last.applied(0);
+}
+
+TEST(Payload, AHeavyPayloadMeasuredExactlyLeavesNoSteadyPitchOffset) {
+  const double heavy = 1.3 * 3.5;
+  const double told = steady_pitch_offset(heavy, heavy), untold = steady_pitch_offset(heavy, 3.5);
+  std::printf("steady pitch offset with 1.3 x payload: %.4f deg measured, %.2f deg at the nominal payload\n", told / kDeg, untold / kDeg);
+  EXPECT_LT(std::abs(told), 0.01 * kDeg);
+  EXPECT_GT(std::abs(untold), 2.0 * kDeg);
+}
+
+TEST(Payload, RunRefusesAPayloadOutsideTheRangeInOneLine) {
+  const fs::path dir = fs::temp_directory_path() / ("boomgov_payload_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path site = dir / "ranged.yaml";
+  std::ofstream(site) << with_crane_fields("  payload_range: [1.75, 5.25]\n");
+  auto refused = [&](const std::string& args, const std::string& line) {
+    const testing::Result r = testing::boomgov("run '" + site.string() + "' " + args + " -o '" + (dir / "out").string() + "'");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(line), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "out")) << "a refused run wrote its directory";
+  };
+  refused("--payload 9", "ranged.yaml: --payload: payload 9 kg lies outside the range 1.75 .. 5.25 kg this artifact was compiled for (crane.payload_range)");
+  refused("--payload 4 --payload-accuracy 8",
+          "--payload-accuracy: payload accuracy 8 % is worse than the 5 % this artifact was certified for (crane.payload_accuracy)");
+  // The paper's site declares no range: its nominal payload only.
+  const testing::Result paper =
+      testing::boomgov("run '" + std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml' --payload 3.6 -o '" + (dir / "out").string() + "'");
+  EXPECT_EQ(paper.exit_code, 2) << paper.output;
+  EXPECT_NE(paper.output.find("--payload: payload 3.6 kg lies outside the range 3.5 .. 3.5 kg"), std::string::npos) << paper.output;
+  // Inside the range, measured to the compiled accuracy: the paper's scenario with a 4.5 kg load.
+  const testing::Result ok = testing::boomgov("run '" + site.string() + "' --payload 4.5 --payload-accuracy 5 -o '" + (dir / "ok").string() + "'");
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  fs::remove_all(dir);
+}
+
+// Payloads drawn over 0.5 .. 1.5 x, told to the runtime as a 5 % load cell measures them, on
+// random sites declaring that range, starts and goals on both sides of 90 deg: no violation.
+TEST(Payload, CampaignOverHalfToOneAndAHalfTimesMeasuredToFivePercentIsSafe) {
+  campaign::CampaignSettings s;
+  s.seed = 14;
+  s.sites = 4;
+  s.maneuvers_per_site = 5;
+  s.duration = 30.0;
+  s.threads = 2;
+  s.mass_scale_min = 0.5, s.mass_scale_max = 1.5;
+  s.payload_accuracy = 0.05;
+  s.pitch_min = 70 * kDeg, s.pitch_max = 110 * kDeg;
+  const campaign::CampaignResult r = campaign::run_campaign(s);
+  const campaign::CampaignTotals t = campaign::totals(r);
+  EXPECT_EQ(t.maneuvers, s.sites * s.maneuvers_per_site) << campaign::campaign_table(r);
+  EXPECT_EQ(t.ran, t.maneuvers) << campaign::campaign_table(r);
+  EXPECT_EQ(t.with_violation, 0) << campaign::campaign_table(r);
+  EXPECT_EQ(t.plant_failed, 0) << campaign::campaign_table(r);
+  int below = 0, above = 0;
+  double lightest = 1e9, heaviest = 0.0;
+  for (const campaign::ManeuverRecord& m : r.maneuvers) {
+    below += m.start_pitch < 90 * kDeg || m.goal_pitch < 90 * kDeg;
+    above += m.start_pitch > 90 * kDeg || m.goal_pitch > 90 * kDeg;
+    EXPECT_NEAR(m.payload, 3.5 * m.mass_scale, 1e-12);
+    EXPECT_LE(std::abs(m.payload_measured / m.payload - 1.0), 0.05 + 1e-12);
+    EXPECT_NE(m.payload_measured, m.payload);  // measured, not handed over exactly
+    lightest = std::min(lightest, m.payload), heaviest = std::max(heaviest, m.payload);
+  }
+  EXPECT_GE(below, t.maneuvers / 4);
+  EXPECT_GE(above, t.maneuvers / 4);
+  EXPECT_LT(lightest, 0.7 * 3.5);
+  EXPECT_GT(heaviest, 1.3 * 3.5);
+  std::printf("%s", campaign::campaign_table(r).c_str());
+}
+
+}  // namespace
+}  // namespace boomgov
