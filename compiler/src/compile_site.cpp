@@ -517,6 +517,9 @@ CompiledSite compile_site(const Site& site, CompileReport& report, const Compile
     const std::string where = site.path + ": scenarios[" + std::to_string(s) + "].initial_state: ";
     if (!(x0(0) * x0(0) + x0(1) * x0(1) < 1.0))
       throw InputError(where + "theta1, theta2 lie outside the pendulum's domain (theta1^2 + theta2^2 < 1)");
+    const double payload = site.scenarios[s].payload > 0.0 ? site.scenarios[s].payload : site.crane.payload_mass;
+    if (governor.set_payload(payload, 0.0) != PayloadStatus::ok)
+      throw InputError(site.path + ": scenarios[" + std::to_string(s) + "].payload: " + a.payload_problem(payload, 0.0));
     const GovernorOutput out = governor.reset(x0, Vector2(x0(2), x0(3)));
     if (out.status == GovernorStatus::infeasible_start)
       throw InputError(where + "the governor refuses this start: " +

@@ -155,6 +155,8 @@ void add_campaign_command(CLI::App& app) {
   cmd->add_option("--payload-accuracy", o->payload_accuracy_pct,
                   "The runtime is told each payload as a load cell measures it, to +-PCT % (uniform); the sites are compiled for it [%]")
       ->check(CLI::Range(0.0, 20.0))->capture_default_str();
+  cmd->add_flag("--payload-nominal", s.payload_nominal,
+                "Tell the runtime the nominal payload whatever the plant carries (sites without a payload range): the baseline before the payload input");
   cmd->add_option("--rope-scale", o->rope_scale, "Plant rope length / compiled one, uniform in LO HI")->expected(2)->capture_default_str();
   cmd->add_option("--wind", s.wind, "Mean wind force on the payload, uniform in [0, F] per maneuver [N]")->check(CLI::Range(0.0, 1e3))->capture_default_str();
   cmd->add_option("--gust", s.gust, "Gust bound on top of the mean wind [N]")->check(CLI::Range(0.0, 1e3))->capture_default_str();

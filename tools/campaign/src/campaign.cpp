@@ -238,9 +238,11 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
       CraneParameters p = nominal.crane;
       p.payload_mass *= m.mass_scale;
       // Drawn last, so that the earlier draws stay those of the campaigns before it.
-      const double error = s.payload_accuracy > 0.0 ? g.uniform(-s.payload_accuracy, s.payload_accuracy) : 0.0;
+      const double error = s.payload_accuracy > 0.0 && !s.payload_nominal ? g.uniform(-s.payload_accuracy, s.payload_accuracy) : 0.0;
       m.payload = p.payload_mass;
-      m.payload_measured = std::clamp(p.payload_mass * (1.0 + error), governed.payload_range()[0], governed.payload_range()[1]);
+      m.payload_measured = s.payload_nominal ? nominal.crane.payload_mass
+                                             : std::clamp(p.payload_mass * (1.0 + error), governed.payload_range()[0], governed.payload_range()[1]);
+      const double told_accuracy = s.payload_nominal ? 0.0 : s.payload_accuracy;
       p.rope_length *= m.rope_scale;
       const CraneModel plant{p, PlantModel::exact};
       Scenario scenario;
@@ -254,10 +256,10 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
       const double deflection = std::atan((s.wind + s.gust) / (p.payload_mass * p.gravity));
       settings.settle_swing = std::max(settings.settle_swing, 1.5 * deflection + 2.0 * s.noise_angle);
       StallNames stalled_name;
-      fill(m, run_one(governed, plant, m.payload_measured, s.payload_accuracy, scenario, settings, conditions, stalled_name), stalled_name);
+      fill(m, run_one(governed, plant, m.payload_measured, told_accuracy, scenario, settings, conditions, stalled_name), stalled_name);
       if (tighten) {
         ManeuverRecord u;
-        fill(u, run_one(nominal, plant, m.payload_measured, s.payload_accuracy, scenario, settings, conditions, stalled_name), stalled_name);
+        fill(u, run_one(nominal, plant, m.payload_measured, told_accuracy, scenario, settings, conditions, stalled_name), stalled_name);
         m.compared = true;
         m.reached_untightened = u.reached;
         m.time_to_goal_untightened = u.time_to_goal;
@@ -351,7 +353,7 @@ Tightening tighten_for(const Site& site, double force_bound, double noise_angle_
 
 PayloadRange campaign_payload(const CampaignSettings& s, double nominal) {
   const double a = s.payload_accuracy;
-  if (a == 0.0 && s.mass_scale_min == 1.0 && s.mass_scale_max == 1.0) return {nominal, nominal, 0.0, false};
+  if (s.payload_nominal || (a == 0.0 && s.mass_scale_min == 1.0 && s.mass_scale_max == 1.0)) return {nominal, nominal, 0.0, false};
   return {std::min(nominal, nominal * s.mass_scale_min * (1.0 - a)), std::max(nominal, nominal * s.mass_scale_max * (1.0 + a)), a, true};
 }
 
@@ -502,7 +504,7 @@ std::string campaign_json(const CampaignResult& result) {
   j["settings"] = {{"seed", s.seed}, {"sites", s.sites}, {"first_site", s.first_site}, {"maneuvers_per_site", s.maneuvers_per_site},
                    {"boxes", {s.min_boxes, s.max_boxes}}, {"duration_s", s.duration},
                    {"pitch_rad", {s.pitch_min, s.pitch_max}},
-                   {"mass_scale", {s.mass_scale_min, s.mass_scale_max}}, {"payload_accuracy", s.payload_accuracy}, {"rope_scale", {s.rope_scale_min, s.rope_scale_max}},
+                   {"mass_scale", {s.mass_scale_min, s.mass_scale_max}}, {"payload_accuracy", s.payload_accuracy}, {"payload_nominal", s.payload_nominal}, {"rope_scale", {s.rope_scale_min, s.rope_scale_max}},
                    {"wind_n", s.wind}, {"gust_n", s.gust}, {"noise_angle_rad", s.noise_angle},
                    {"noise_rate_rad_s", s.noise_rate}, {"tighten_force_n", s.tighten_force},
                    {"tighten_noise_rad", s.tighten_noise}};

@@ -36,6 +36,9 @@ struct CampaignSettings {
   // covering those measurements and is certified for this accuracy (docs/robustness.md). With 0
   // and no mass mismatch the sites declare no range (the nominal payload, exactly).
   double payload_accuracy = 0.05;
+  // Instead, the runtime is told the nominal payload whatever the plant carries, on sites that
+  // declare no range: the campaign as it was before the payload input (a baseline).
+  bool payload_nominal = false;
   double rope_scale_min = 1.0, rope_scale_max = 1.0;
   // Disturbances, per maneuver: mean wind uniform in [0, wind] [N] towards a random azimuth, gust
   // bound `gust` [N]; noise bounds on the measured angles [rad] and rates [rad/s].
