@@ -28,8 +28,12 @@ const Artifact& payload_artifact() { return testing::payload_paper_site().artifa
 
 std::string site_text() { return testing::read(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml"); }
 
-std::string with_crane_fields(const std::string& fields) {
+std::string with_crane_fields(const std::string& fields, bool second_reference_at_80 = false) {
   std::string text = site_text();
+  if (second_reference_at_80) {  // as payload_site.hpp does
+    const std::string reference = "target: [88 deg, -58 deg]";
+    text.replace(text.find(reference), reference.size(), "target: [80 deg, -58 deg]");
+  }
   const std::string anchor = "  payload_mass: 3.5\n";
   text.replace(text.find(anchor), anchor.size(), anchor + fields);
   return text;
@@ -79,28 +83,56 @@ TEST(Payload, LoadCasesCoverTheRangeAndHoldForEveryTruePayload) {
   const double period = a.timing.control_period();
   for (std::size_t k = 0; k < a.load_cases.size(); ++k) {
     const LoadCase& c = a.load_cases[k];
-    if (k > 0) EXPECT_EQ(c.payload[0], a.load_cases[k - 1].payload[1]);
+    if (k > 0) {
+      EXPECT_EQ(c.payload[0], a.load_cases[k - 1].payload[1]);
+    }
     EXPECT_LT(c.payload[0], c.payload[1]);
     EXPECT_FALSE(c.gain_schedule.empty());  // the paper's range reaches past 90 deg
     ASSERT_FALSE(c.certified_pitch.empty());
-    const double lightest = c.payload[0] / (1 + kPayloadAccuracy), heaviest = c.payload[1] / (1 - kPayloadAccuracy);
-    for (const double truth : {lightest, std::sqrt(lightest * heaviest), heaviest}) {
-      Controller loop = a.controller(c.payload[0]);
-      EXPECT_EQ(loop.gain, c.gain);
-      loop.model.parameters.payload_mass = truth;
-      for (const auto& [lo, hi] : c.certified_pitch)
-        for (int i = 0; i <= 20; ++i) {
-          const double pitch = lo + (hi - lo) * i / 20;
-          EXPECT_GE(continuous_decay_rate(loop, pitch), a.stability_margin) << "case " << k << " true " << truth << " kg at " << pitch / kDeg;
-          EXPECT_GE(sampled_decay_rate(loop, pitch, period), a.stability_margin) << "case " << k << " true " << truth << " kg";
-        }
-    }
+    for (const double measured : {c.payload[0], 0.5 * (c.payload[0] + c.payload[1]), c.payload[1]})
+      for (const double e : {-kPayloadAccuracy, -0.3 * kPayloadAccuracy, 0.0, 0.7 * kPayloadAccuracy, kPayloadAccuracy}) {
+        const LoopPlant loop{a.controller(measured), measured / (1.0 + e)};
+        EXPECT_EQ(loop.controller.gain, c.gain);
+        for (const auto& [lo, hi] : c.certified_pitch)
+          for (int i = 0; i <= 40; ++i) {
+            const double pitch = lo + (hi - lo) * i / 40;
+            EXPECT_GE(continuous_decay_rate(loop, pitch), a.stability_margin)
+                << "case " << k << ", measured " << measured << " kg, error " << e << ", at " << pitch / kDeg << " deg";
+            EXPECT_GE(sampled_decay_rate(loop, pitch, period), a.stability_margin)
+                << "case " << k << ", measured " << measured << " kg, error " << e << ", at " << pitch / kDeg << " deg";
+          }
+      }
   }
-  // The compiler's samples of a cell's true payloads: both ends, at most 2 % apart.
-  const std::vector<double> samples = true_payloads(1.0, 1.1, 0.05);
-  EXPECT_EQ(samples.front(), 1.0 / 1.05);
-  EXPECT_EQ(samples.back(), 1.1 / 0.95);
-  for (std::size_t i = 1; i < samples.size(); ++i) EXPECT_LE(samples[i] - samples[i - 1], kPayloadSampleSpacing * samples.front() + 1e-12);
+  // The compiler's samples of a cell: measurements at most 10 % apart, errors 2.5 %, ends included.
+  const std::vector<Measurement> pairs = measurements(1.0, 1.1, 0.05);
+  double lightest = 1e9, heaviest = 0.0;
+  for (const Measurement& m : pairs) {
+    EXPECT_GE(m.measured, 1.0);
+    EXPECT_LE(m.measured, 1.1);
+    EXPECT_LE(std::abs(m.measured / m.truth - 1.0), 0.05 + 1e-12);
+    lightest = std::min(lightest, m.truth), heaviest = std::max(heaviest, m.truth);
+  }
+  EXPECT_EQ(pairs.size(), 10u);
+  EXPECT_DOUBLE_EQ(lightest, 1.0 / 1.05);
+  EXPECT_DOUBLE_EQ(heaviest, 1.1 / 0.95);
+}
+
+// Where the plant rests when told the wrong payload: the weight error over the pitch stiffness.
+TEST(Payload, RestingPitchBalancesTheWeightErrorAgainstThePitchGain) {
+  const Artifact& a = payload_artifact();
+  const Controller told = a.controller(3.5);
+  const double v = 60 * kDeg;
+  EXPECT_EQ(resting_pitch({told, 3.5}, v), v);
+  const double sag = resting_pitch({told, 3.5 * 1.05}, v) - v, lift = resting_pitch({told, 3.5 * 0.95}, v) - v;
+  EXPECT_GT(sag, 0.5 * kDeg);  // heavier than told: the boom sinks (theta3 grows)
+  EXPECT_LT(lift, -0.5 * kDeg);
+  // The static balance, to first order: delta m g L sin v / (K_pitch - G cos v), G sin v the
+  // true weight's moment.
+  CraneModel heavy = told.model;
+  heavy.parameters.payload_mass = 3.5 * 1.05;
+  const double k = told.gain_at(v)(0, 2), moment = -equilibrium_input(heavy, v)(0) / std::sin(v);
+  const double expected = 0.05 * 3.5 * a.crane.gravity * a.crane.boom_length * std::sin(v) / (k - moment * std::cos(v));
+  EXPECT_NEAR(sag, expected, 0.05 * expected);
 }
 
 TEST(Payload, GovernorRefusesAPayloadOutsideTheRangeOrAWorseAccuracy) {
@@ -156,7 +188,7 @@ TEST(Payload, RunRefusesAPayloadOutsideTheRangeInOneLine) {
   const fs::path dir = fs::temp_directory_path() / ("boomgov_payload_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path site = dir / "ranged.yaml";
-  std::ofstream(site) << with_crane_fields("  payload_range: [1.75, 5.25]\n");
+  std::ofstream(site) << with_crane_fields("  payload_range: [1.75, 5.25]\n", true);
   auto refused = [&](const std::string& args, const std::string& line) {
     const testing::Result r = testing::boomgov("run '" + site.string() + "' " + args + " -o '" + (dir / "out").string() + "'");
     EXPECT_EQ(r.exit_code, 2) << r.output;

@@ -152,7 +152,7 @@ Matrix8 closed_loop_at(const Controller& controller, double theta3) {
 
 
 std::string payloads_text(const CertifiedLoadCase& c) {
-  return number_text(c.true_payloads.front(), "%.4g") + " .. " + number_text(c.true_payloads.back(), "%.4g") + " kg";
+  return number_text(c.lightest, "%.4g") + " .. " + number_text(c.heaviest, "%.4g") + " kg";
 }
 
 // The certified pitch range of the inner loop (docs/erg.md, "Certified pitch range"), per load

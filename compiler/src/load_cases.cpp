@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "boomgov/compiler/site_setup.hpp"
 #include "boomgov/runtime/units.hpp"
@@ -28,39 +29,47 @@ struct Designer {
     CertifiedLoadCase out;
     out.load_case.payload = {lo, hi};
     // The nominal payload designs the gain of its own (degenerate) cell exactly as without a range.
-    out.design_payload = lo == hi ? lo : std::sqrt(lo * hi);
+    out.design_payload = lo == hi ? lo : std::sqrt(lo * hi);  // (lo == hi: the nominal payload's own cell)
     const Controller designed = design_controller(site, out.design_payload, schedule);
     out.load_case.gain = designed.gain;
     out.load_case.gain_schedule = designed.schedule;
-    out.true_payloads = true_payloads(lo, hi, site.payload.accuracy);
-    std::vector<Controller> plants;
-    for (const double m : out.true_payloads) {
-      Controller c = designed;
-      c.model.parameters.payload_mass = m;  // the plant linearised with the true payload
-      plants.push_back(std::move(c));
+    std::vector<LoopPlant> plants;
+    out.lightest = std::numeric_limits<double>::infinity();
+    for (const Measurement& m : measurements(lo, hi, site.payload.accuracy)) {
+      // u_eq from the measured payload, the plant linearised where it rests with the true one.
+      Controller told = designed;
+      told.model.parameters.payload_mass = m.measured;
+      plants.push_back({std::move(told), m.truth});
+      out.lightest = std::min(out.lightest, m.truth);
+      out.heaviest = std::max(out.heaviest, m.truth);
     }
     out.certificate = certify_loop(plants, site.limits.pitch_min, ceiling, period, margin, step);
     return out;
   }
-  // Whether halving the cell could certify more: its certificate is empty, or narrower by more
-  // than kMaxLoss than that of its design payload measured exactly (what the width costs).
+  // Whether halving the cell could certify more: its certificate is empty, or shorter by more
+  // than kMaxLoss than that of its design payload alone, measured to the same accuracy (what
+  // the width costs; what the accuracy costs no halving recovers).
   bool worth_splitting(const CertifiedLoadCase& c) const {
     const auto [lo, hi] = c.load_case.payload;
     if (!(hi > lo * (1.0 + kMinCellWidth))) return false;
     if (c.certificate.certified.empty()) return true;
-    const Controller exact = design_controller(site, c.design_payload, schedule);
-    return measure(certify_loop(exact, site.limits.pitch_min, ceiling, period, margin, step)) - measure(c.certificate) > kMaxLoss;
+    return measure(design(c.design_payload, c.design_payload).certificate) - measure(c.certificate) > kMaxLoss;
   }
 };
 
 }  // namespace
 
-std::vector<double> true_payloads(double lo, double hi, double accuracy) {
-  const double first = lo / (1.0 + accuracy), last = hi / (1.0 - accuracy);
-  if (!(last > first)) return {first};
-  const int n = std::max(1, static_cast<int>(std::ceil((last - first) / (kPayloadSampleSpacing * first))));
-  std::vector<double> out;
-  for (int i = 0; i <= n; ++i) out.push_back(i == n ? last : first + (last - first) * i / n);
+std::vector<Measurement> measurements(double lo, double hi, double accuracy) {
+  auto even = [](double a, double b, double spacing) {
+    const int n = b > a ? std::max(1, static_cast<int>(std::ceil((b - a) / spacing - 1e-9))) : 0;
+    std::vector<double> out;
+    for (int i = 0; i <= n; ++i) out.push_back(i == n ? b : a + (b - a) * i / n);
+    return out;
+  };
+  std::vector<Measurement> out;
+  const std::vector<double> errors = accuracy > 0.0 ? even(-accuracy, accuracy, kErrorSpacing) : std::vector<double>{0.0};
+  for (const double measured : even(lo, hi, kMeasuredSpacing * lo))
+    for (const double e : errors) out.push_back({measured, e == 0.0 ? measured : measured / (1.0 + e)});
   return out;
 }
 
@@ -74,8 +83,7 @@ std::vector<CertifiedLoadCase> design_load_cases(const Site& site) {
     c.load_case.payload = {site.crane.payload_mass, site.crane.payload_mass};
     c.load_case.gain = controller.gain;
     c.load_case.gain_schedule = controller.schedule;
-    c.design_payload = site.crane.payload_mass;
-    c.true_payloads = {site.crane.payload_mass};
+    c.design_payload = c.lightest = c.heaviest = site.crane.payload_mass;
     c.certificate = certify_loop(controller, site.limits.pitch_min, pitch_ceiling(site), control_period(site),
                                  site.compiler.stability_margin);
     return {std::move(c)};

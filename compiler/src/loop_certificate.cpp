@@ -20,6 +20,18 @@ Loop loop_at(const Controller& controller, double theta3v) {
   return {lin.A, lin.B, controller.gain_at(theta3v)};
 }
 
+CraneModel true_plant(const LoopPlant& loop) {
+  CraneModel plant = loop.controller.model;
+  plant.parameters.payload_mass = loop.true_payload;
+  return plant;
+}
+
+Loop loop_at(const LoopPlant& loop, double theta3v) {
+  if (loop.true_payload == loop.controller.model.parameters.payload_mass) return loop_at(loop.controller, theta3v);
+  const Linearization lin = linearize_at_equilibrium(true_plant(loop), Vector2(resting_pitch(loop, theta3v), 0.0));
+  return {lin.A, lin.B, loop.controller.gain_at(theta3v)};
+}
+
 // Closed intervals of [lo, hi] where ok(t) holds, given ok on the grid: each change between two
 // grid points is bisected to 1e-7 rad, keeping the side where ok holds (so the ends are
 // certified points themselves).
@@ -45,15 +57,11 @@ std::vector<PitchInterval> intervals_where(const std::vector<double>& grid, cons
   return out;
 }
 
-}  // namespace
-
-double continuous_decay_rate(const Controller& controller, double theta3v) {
-  const Loop l = loop_at(controller, theta3v);
+double continuous_rate(const Loop& l) {
   return -Eigen::EigenSolver<Matrix8>(l.A - l.B * l.K, false).eigenvalues().real().maxCoeff();
 }
 
-double sampled_decay_rate(const Controller& controller, double theta3v, double control_period) {
-  const Loop l = loop_at(controller, theta3v);
+double sampled_rate(const Loop& l, double control_period) {
   // exp([A B; 0 0] T) = [Phi Gamma; 0 I] (Van Loan).
   Eigen::Matrix<double, 10, 10> augmented = Eigen::Matrix<double, 10, 10>::Zero();
   augmented.topLeftCorner<8, 8>() = l.A * control_period;
@@ -64,6 +72,34 @@ double sampled_decay_rate(const Controller& controller, double theta3v, double c
   return -std::log(radius) / control_period;
 }
 
+}  // namespace
+
+double resting_pitch(const LoopPlant& loop, double theta3v) {
+  const CraneModel plant = true_plant(loop);
+  const double k = loop.controller.gain_at(theta3v)(0, 2);
+  const double held = equilibrium_input(loop.controller.model, theta3v)(0);
+  auto residual = [&](double t) { return equilibrium_input(plant, t)(0) + k * (t - theta3v) - held; };
+  double t = theta3v;
+  for (int i = 0; i < 30; ++i) {
+    constexpr double h = 1e-7;
+    const double r = residual(t), slope = (residual(t + h) - r) / h;
+    if (!(std::abs(slope) > 0.0)) break;
+    const double next = t - r / slope;
+    if (std::abs(next - t) < 1e-13) return next;
+    t = next;
+  }
+  return t;
+}
+
+double continuous_decay_rate(const Controller& controller, double theta3v) { return continuous_rate(loop_at(controller, theta3v)); }
+double continuous_decay_rate(const LoopPlant& loop, double theta3v) { return continuous_rate(loop_at(loop, theta3v)); }
+double sampled_decay_rate(const Controller& controller, double theta3v, double control_period) {
+  return sampled_rate(loop_at(controller, theta3v), control_period);
+}
+double sampled_decay_rate(const LoopPlant& loop, double theta3v, double control_period) {
+  return sampled_rate(loop_at(loop, theta3v), control_period);
+}
+
 bool LoopCertificate::contains(double theta3v) const {
   return std::any_of(certified.begin(), certified.end(),
                      [&](const PitchInterval& i) { return theta3v >= i.lo && theta3v <= i.hi; });
@@ -71,10 +107,10 @@ bool LoopCertificate::contains(double theta3v) const {
 
 LoopCertificate certify_loop(const Controller& controller, double lo, double hi, double control_period, double margin,
                              double step) {
-  return certify_loop(std::vector<Controller>{controller}, lo, hi, control_period, margin, step);
+  return certify_loop(std::vector<LoopPlant>{{controller, controller.model.parameters.payload_mass}}, lo, hi, control_period, margin, step);
 }
 
-LoopCertificate certify_loop(const std::vector<Controller>& loops, double lo, double hi, double control_period, double margin,
+LoopCertificate certify_loop(const std::vector<LoopPlant>& loops, double lo, double hi, double control_period, double margin,
                              double step) {
   LoopCertificate c;
   c.margin = margin;
@@ -84,18 +120,22 @@ LoopCertificate certify_loop(const std::vector<Controller>& loops, double lo, do
   const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / step)));
   for (int i = 0; i <= n; ++i) grid.push_back(i == n ? hi : lo + (hi - lo) * i / n);
   auto continuous_holds = [&](double t) {
-    return std::all_of(loops.begin(), loops.end(), [&](const Controller& l) { return continuous_decay_rate(l, t) >= margin; });
+    return std::all_of(loops.begin(), loops.end(), [&](const LoopPlant& l) { return continuous_decay_rate(l, t) >= margin; });
   };
   auto both_hold = [&](double t) {
-    return std::all_of(loops.begin(), loops.end(), [&](const Controller& l) {
+    return std::all_of(loops.begin(), loops.end(), [&](const LoopPlant& l) {
       return continuous_decay_rate(l, t) >= margin && sampled_decay_rate(l, t, control_period) >= margin;
     });
   };
   std::vector<char> continuous_ok, both_ok;
   for (const double t : grid) {
     bool continuous_all = true, both_all = true;
-    for (const Controller& l : loops) {
+    for (const LoopPlant& l : loops) {
       const bool continuous = continuous_decay_rate(l, t) >= margin;
+      if (!continuous) {  // then neither holds, and the period is not at fault
+        continuous_all = both_all = false;
+        continue;
+      }
       const double sampled = sampled_decay_rate(l, t, control_period);
       continuous_all = continuous_all && continuous;
       both_all = both_all && continuous && sampled >= margin;

@@ -14,19 +14,25 @@ namespace boomgov {
 struct CertifiedLoadCase {
   LoadCase load_case;           // payload cell and gain; certified_pitch left to the caller
   double design_payload = 0.0;  // the payload the gain was designed with [kg]
-  std::vector<double> true_payloads;  // the plants it was certified on [kg]
-  LoopCertificate certificate;  // where every one of them is certified
+  double lightest = 0.0, heaviest = 0.0;  // the true payloads it was certified for [kg]
+  LoopCertificate certificate;  // where every measured / true pair is certified
 };
 
-// Relative spacing of the true payloads sampled in a cell, and the pitch grid of a declared
-// range's certificates (a site without a range keeps certify_loop's default grid).
-inline constexpr double kPayloadSampleSpacing = 0.02;
-inline constexpr double kLoadCasePitchStep = 0.2 * 3.14159265358979323846 / 180.0;  // [rad]
+// How densely a cell is sampled (relative): its measured payloads at most kMeasuredSpacing apart,
+// and per measurement the errors e in [-a, a] at most kErrorSpacing apart.
+inline constexpr double kMeasuredSpacing = 0.1;
+inline constexpr double kErrorSpacing = 0.025;
+// The pitch grid of a declared range's certificates (a site without a range keeps
+// certify_loop's default grid).
+inline constexpr double kLoadCasePitchStep = 0.5 * 3.14159265358979323846 / 180.0;  // [rad]
 
-// The true payloads behind measurements in [lo, hi] [kg] with relative accuracy a (measured =
-// true (1 + e), |e| <= a): [lo / (1 + a), hi / (1 - a)], both ends included, evenly spaced at most
-// kPayloadSampleSpacing x lo / (1 + a) apart.
-std::vector<double> true_payloads(double lo, double hi, double accuracy);
+struct Measurement {
+  double measured = 0.0, truth = 0.0;  // [kg]
+};
+// The pairs a cell of measurements [lo, hi] [kg] with relative accuracy a is certified on:
+// measured = true (1 + e), |e| <= a, so true = measured / (1 + e) covers [lo / (1 + a), hi / (1 - a)];
+// measured and e evenly spaced as above, ends included (e = -a, 0, a always).
+std::vector<Measurement> measurements(double lo, double hi, double accuracy);
 
 // The cells, in increasing payload, adjoining: the declared range cut geometrically into cells
 // of relative width max(2 accuracy, 2 %), a cell halved (down to 1 %) while its certificate is

@@ -20,6 +20,21 @@ double continuous_decay_rate(const Controller& controller, double theta3v);
 // it compares with continuous_decay_rate (they agree as T -> 0). Negative: the samples grow.
 double sampled_decay_rate(const Controller& controller, double theta3v, double control_period);
 
+// The loop on a plant whose payload is not the one the controller was told (a load cell's
+// error): the controller's model gives u_eq (the measured payload), the plant carries
+// true_payload. Its boom comes to rest off v, where the true weight balances u_eq and the pitch
+// gain (resting_pitch); the loop is linearised there, with the gain of v (docs/compiler.md,
+// "Load cases"). With true_payload equal to the controller's, exactly the loop above.
+struct LoopPlant {
+  Controller controller;
+  double true_payload = 0.0;  // [kg]
+};
+// The pitch where that plant rests while v is applied (swing zero; the decoupled gain moves no
+// yaw): equilibrium_input(plant, theta3) = -K_pitch (theta3 - v3) + u_eq(v3), by Newton from v3.
+double resting_pitch(const LoopPlant& loop, double theta3v);
+double continuous_decay_rate(const LoopPlant& loop, double theta3v);
+double sampled_decay_rate(const LoopPlant& loop, double theta3v, double control_period);
+
 struct PitchInterval {
   double lo = 0.0, hi = 0.0;  // [rad], closed
 };
@@ -41,9 +56,9 @@ struct LoopCertificate {
 // schedule's interpolation is piecewise linear, docs/model.md section 12).
 LoopCertificate certify_loop(const Controller& controller, double lo, double hi, double control_period, double margin,
                              double step = 0.05 * 3.14159265358979323846 / 180.0);
-// The same for one gain over several plants (each loop's model, e.g. every true payload a load
-// case can meet, docs/compiler.md "Load cases"): certified where every one of them is.
-LoopCertificate certify_loop(const std::vector<Controller>& loops, double lo, double hi, double control_period, double margin,
+// The same over several plants (e.g. every pair of measured and true payload a load case can
+// meet, docs/compiler.md "Load cases"): certified where every one of them is.
+LoopCertificate certify_loop(const std::vector<LoopPlant>& loops, double lo, double hi, double control_period, double margin,
                              double step = 0.05 * 3.14159265358979323846 / 180.0);
 
 }  // namespace boomgov
