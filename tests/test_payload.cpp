@@ -83,6 +83,8 @@ TEST(Payload, LoadCasesCoverTheRangeAndHoldForEveryTruePayload) {
   const double period = a.timing.control_period();
   for (std::size_t k = 0; k < a.load_cases.size(); ++k) {
     const LoadCase& c = a.load_cases[k];
+    EXPECT_EQ(&a.load_case(0.5 * (c.payload[0] + c.payload[1])), &c);
+    EXPECT_EQ(a.controller(c.payload[1]).gain, c.gain);  // a cell serves its upper end
     if (k > 0) {
       EXPECT_EQ(c.payload[0], a.load_cases[k - 1].payload[1]);
     }
@@ -91,8 +93,11 @@ TEST(Payload, LoadCasesCoverTheRangeAndHoldForEveryTruePayload) {
     ASSERT_FALSE(c.certified_pitch.empty());
     for (const double measured : {c.payload[0], 0.5 * (c.payload[0] + c.payload[1]), c.payload[1]})
       for (const double e : {-kPayloadAccuracy, -0.3 * kPayloadAccuracy, 0.0, 0.7 * kPayloadAccuracy, kPayloadAccuracy}) {
-        const LoopPlant loop{a.controller(measured), measured / (1.0 + e)};
-        EXPECT_EQ(loop.controller.gain, c.gain);
+        // The case's own gain (a measurement on a cell's boundary is served by the cell below,
+        // which is certified for it too).
+        LoopPlant loop{a.controller(measured), measured / (1.0 + e)};
+        loop.controller.gain = c.gain;
+        loop.controller.schedule = c.gain_schedule;
         for (const auto& [lo, hi] : c.certified_pitch)
           for (int i = 0; i <= 40; ++i) {
             const double pitch = lo + (hi - lo) * i / 40;
