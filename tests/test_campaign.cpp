@@ -24,6 +24,7 @@ constexpr int kScale = 1;
 
 TEST(Campaign, BoundedRandomCampaignHasNoViolation) {
   CampaignSettings s;
+  s.payload_accuracy = 0.0;  // the payload measured exactly: what is reached here is the governor's doing (tests/test_payload.cpp measures it to 5 %)
   s.seed = 2026;
   s.sites = 40 / kScale;
   s.maneuvers_per_site = 6;
@@ -137,6 +138,7 @@ TEST(Tightening, PreventsTheViolationsTheNominalGovernorMakesInWind) {
   // the wind pushes the swing past its limit by more than a degree (a margin far above any
   // rounding difference between compilers); tightened for 1.4 N, nothing is broken.
   CampaignSettings s;
+  s.payload_accuracy = 0.0;  // the payload measured exactly: the wind alone
   s.seed = 3;
   s.first_site = 7;
   s.sites = 1;

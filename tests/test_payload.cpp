@@ -214,12 +214,19 @@ TEST(Payload, RunRefusesAPayloadOutsideTheRangeInOneLine) {
   fs::remove_all(dir);
 }
 
+// Sanitized builds run it smaller (docs/robustness.md, "Sanitizers").
+#ifdef BOOMGOV_SANITIZED
+constexpr int kSites = 2;
+#else
+constexpr int kSites = 4;
+#endif
+
 // Payloads drawn over 0.5 .. 1.5 x, told to the runtime as a 5 % load cell measures them, on
 // random sites declaring that range, starts and goals on both sides of 90 deg: no violation.
 TEST(Payload, CampaignOverHalfToOneAndAHalfTimesMeasuredToFivePercentIsSafe) {
   campaign::CampaignSettings s;
   s.seed = 14;
-  s.sites = 4;
+  s.sites = kSites;
   s.maneuvers_per_site = 5;
   s.duration = 30.0;
   s.threads = 2;
