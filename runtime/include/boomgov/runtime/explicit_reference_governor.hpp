@@ -43,8 +43,8 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   Vector2 navigation_field(const Vector2& requested, const Vector2& v, int& repelling) const noexcept;
   // Name of a constraint index as returned by safety_margin().
   std::string describe(int limiting) const;
-  // Whether the inner loop is certified stable at applied pitch theta3v (the artifact's
-  // certified_pitch; an artifact built in code without it restricts nothing).
+  // Whether the inner loop is certified stable at applied pitch theta3v (the current payload's
+  // load case's certified_pitch; an artifact built in code without cases restricts nothing).
   bool certified(double theta3v) const noexcept;
   const std::vector<std::array<double, 2>>& certified_pitch() const noexcept { return certified_pitch_[case_]; }
 
