@@ -29,7 +29,7 @@ typedef enum boomgov_status {
   BOOMGOV_INFEASIBLE_START = 3, /* the state violates a constraint: v is held, nothing moves */
   BOOMGOV_INVALID_INPUT = 4,    /* a non-finite state or reference, or a null pointer */
   BOOMGOV_NOT_RESET = 5,        /* step before a successful reset */
-  BOOMGOV_PAYLOAD_REFUSED = 6   /* set_payload: outside the compiled payload range, or accuracy worse than compiled */
+  BOOMGOV_PAYLOAD_REFUSED = 6   /* set_payload: outside the compiled payload range, accuracy worse than compiled, or not a measurement */
 } boomgov_status;
 
 typedef struct boomgov_governor boomgov_governor; /* opaque */
@@ -63,7 +63,8 @@ boomgov_status boomgov_governor_reset(boomgov_governor* governor, const double x
  * +-5 %), without recompiling: the inner loop's gravity feed-forward and the governor's prediction
  * take this mass, the gain and the certified pitch range come from its compiled load case
  * (docs/erg.md, "Payload"). Allocates nothing. BOOMGOV_PAYLOAD_REFUSED (previous payload kept)
- * outside the artifact's payload range or with an accuracy worse than it was certified for;
+ * outside the artifact's payload range, with an accuracy worse than it was certified for, or for
+ * a mass or accuracy that is not finite (or not positive, or negative);
  * BOOMGOV_OK otherwise, after which the governor must be reset before it steps. Until called, the
  * artifact's nominal payload (crane.payload_mass) measured exactly. */
 boomgov_status boomgov_governor_set_payload(boomgov_governor* governor, double mass, double accuracy);
