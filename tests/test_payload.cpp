@@ -214,6 +214,32 @@ TEST(Payload, RunRefusesAPayloadOutsideTheRangeInOneLine) {
   fs::remove_all(dir);
 }
 
+// A scenario's payload: the load lifted, inside the range (else refused at compile time), kept
+// through the artifact file.
+TEST(Payload, AScenarioPayloadIsCheckedAndKept) {
+  const std::string ranged = with_crane_fields("  payload_range: [1.75, 5.25]\n", true);
+  const std::string anchor = "    duration: 120";
+  auto with_payload = [&](const std::string& kg) {
+    std::string text = ranged;
+    text.replace(text.find(anchor), anchor.size(), anchor + "\n    payload: " + kg);
+    return text;
+  };
+  CompileReport report;
+  try {
+    compile_site(parse_site(with_payload("9"), "s.yaml"), report);
+    ADD_FAILURE() << "a scenario payload outside the range compiled";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.yaml: scenarios[0].payload: 9 kg lies outside crane.payload_range"), std::string::npos)
+        << e.what();
+  }
+  const CompiledSite compiled = compile_site(parse_site(with_payload("4.5"), "s.yaml"), report);
+  EXPECT_EQ(compiled.scenarios.at(0).payload, 4.5);
+  CompiledSite parsed;
+  std::string error;
+  ASSERT_TRUE(parse_compiled_site(serialize_compiled_site(compiled), "a.json", parsed, error)) << error;
+  EXPECT_EQ(parsed.scenarios.at(0).payload, 4.5);
+}
+
 // Sanitized builds run it smaller (docs/robustness.md, "Sanitizers").
 #ifdef BOOMGOV_SANITIZED
 constexpr int kSites = 2;
