@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <numbers>
 
@@ -50,6 +51,37 @@ TEST(Campaign, BoundedRandomCampaignHasNoViolation) {
     }
   }
   EXPECT_GE(beyond, t.maneuvers / 5) << campaign_table(r);
+}
+
+// Integral action (docs/erg.md): a payload off by up to 10 %, starts and goals on both sides of
+// 90 deg. Without it the boom settles degrees off its goal and the crossings of the gap go
+// wrong; with it the goals are reached and nothing breaks.
+TEST(Campaign, IntegralActionReachesGoalsWithAPayloadErrorAndBreaksNothing) {
+  CampaignSettings s;
+  s.seed = 5;
+  s.sites = 8 / kScale + 1;
+  s.maneuvers_per_site = 4;
+  s.duration = 60.0;
+  s.threads = 2;
+  s.pitch_min = 60 * kDeg, s.pitch_max = 120 * kDeg;
+  s.mass_scale_min = 0.9, s.mass_scale_max = 1.1;
+  const CampaignTotals off = totals(run_campaign(s));
+  s.integral = true;
+  const CampaignResult r = run_campaign(s);
+  const CampaignTotals on = totals(r);
+  std::printf("mass 0.9..1.1, pitch 60..120 deg: reached %d / %d without integral action (%d with a violation), %d / %d with (%d)\n",
+              off.reached, off.maneuvers, off.with_violation, on.reached, on.maneuvers, on.with_violation);
+  EXPECT_EQ(on.with_violation, 0) << campaign_table(r);
+  EXPECT_EQ(on.plant_failed, 0);
+  EXPECT_GE(on.reached, on.maneuvers * 3 / 4) << campaign_table(r);
+  EXPECT_GT(on.reached, off.reached);
+  int beyond = 0, below = 0;
+  for (const ManeuverRecord& m : r.maneuvers) {
+    beyond += m.start_pitch > 90 * kDeg || m.goal_pitch > 90 * kDeg;
+    below += m.start_pitch < 90 * kDeg || m.goal_pitch < 90 * kDeg;
+  }
+  EXPECT_GT(beyond, 0);
+  EXPECT_GT(below, 0);
 }
 
 TEST(Campaign, PitchOptionNarrowsTheDraw) {

@@ -9,6 +9,7 @@
 #include "allocation_counter.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
 #include "boomgov/runtime/integrator.hpp"
+#include "integral_site.hpp"
 #include "paper_artifact.hpp"
 
 namespace boomgov {
@@ -16,7 +17,7 @@ namespace {
 
 TEST(NoAllocation, PlantStepAndController) {
   const CraneModel model{CraneParameters{}, PlantModel::exact};
-  const Controller controller{model, design_lqr(model, std::numbers::pi / 3, LqrWeights{}).K, {}};
+  const Controller controller{model, design_lqr(model, std::numbers::pi / 3, LqrWeights{}).K, {}, {}};
   Vector8 x = equilibrium_state(Vector2(1.8, 1.5));
   const Vector2 v(1.0, -0.8);
   testing::CountAllocations guard;
@@ -29,7 +30,7 @@ TEST(NoAllocation, PlantStepAndController) {
 
 TEST(NoAllocation, PlantStepWithWindAndNoise) {
   const CraneModel model{CraneParameters{}, PlantModel::exact};
-  const Controller controller{model, design_lqr(model, std::numbers::pi / 3, LqrWeights{}).K, {}};
+  const Controller controller{model, design_lqr(model, std::numbers::pi / 3, LqrWeights{}).K, {}, {}};
   const WindField wind(WindSettings{1.0, 0.5, 0.3, 7});
   MeasurementNoise noise(NoiseSettings{1e-3, 1e-2, 8});
   Vector8 x = equilibrium_state(Vector2(1.8, 1.5));
@@ -64,6 +65,37 @@ TEST(NoAllocation, GovernorStep) {
     for (int i = 0; i < 10; ++i) ASSERT_TRUE(rk4_step(plant, x, controller.torque(x, out.applied), 1e-3));
   }
   EXPECT_EQ(allocations, 0u);
+}
+
+// With integral action: the controller's integrator, the augmented margin (blocks of 5) and the
+// prediction that carries xi allocate nothing either.
+TEST(NoAllocation, GovernorStepWithIntegralAction) {
+  const CompiledSite& site = testing::integral_site();
+  const Artifact& artifact = site.artifact;
+  ASSERT_TRUE(artifact.integral.enabled);
+  const Controller controller = artifact.controller();
+  ExplicitReferenceGovernor erg(artifact);
+  const Scenario& scenario = *site.find_scenario("paper");
+  Vector8 x = scenario.initial_state;
+  Vector2 xi = Vector2::Zero();
+  erg.reset(x, Vector2(x(2), x(3)));
+  CraneParameters heavier = artifact.crane;
+  heavier.payload_mass *= 1.2;  // so that xi grows
+  const CraneModel plant{heavier, PlantModel::exact};
+  std::size_t allocations = 0;
+  for (int k = 0; k < 500; ++k) {
+    testing::CountAllocations guard;
+    const GovernorOutput out = erg.step(x, xi, scenario.references[0].target);
+    ASSERT_NE(out.status, GovernorStatus::invalid_input);
+    for (int i = 0; i < 10; ++i) {
+      const Vector2 u = controller.torque(x, out.applied, xi);
+      xi = controller.integrate(xi, x, out.applied);
+      ASSERT_TRUE(rk4_step(plant, x, u, 1e-3));
+    }
+    allocations += guard.count();
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_GT(xi.norm(), 0.0);
 }
 
 // Steps whose candidate the one-step check refuses (swinging starts beside the constraints):

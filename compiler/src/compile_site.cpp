@@ -150,6 +150,101 @@ Matrix8 closed_loop_at(const Controller& controller, double theta3) {
 }
 
 
+// The closed loop linearised at applied pitch theta3: of x (N = 8), or of (x, xi) (N = 10).
+template <int N>
+Eigen::Matrix<double, N, N> loop_at(const Controller& controller, double theta3) {
+  if constexpr (N == 10) return augmented_closed_loop(controller, theta3);
+  else return closed_loop_at(controller, theta3);
+}
+template <int N>
+auto& P_of(LinearConstraint& c) {
+  if constexpr (N == 10) return c.P_augmented;
+  else return c.P;
+}
+
+// Sections 5 and 6 of docs/compiler.md: every constraint's P (max-det LMI at the design point),
+// then the applied pitch range over which it still certifies a decrease.
+template <int N>
+void lyapunov_matrices(const Site& site, const Controller& controller, Artifact& a, CompileReport& report,
+                       const CompileProgress& progress) {
+  using Matrix = Eigen::Matrix<double, N, N>;
+  using Vector = Eigen::Matrix<double, N, 1>;
+  // 5. Lyapunov matrices at the design point.
+  auto t = Clock::now();
+  const Matrix design_loop = loop_at<N>(controller, a.design_pitch);
+  if (Eigen::EigenSolver<Matrix>(design_loop).eigenvalues().real().maxCoeff() >= 0.0)
+    throw InputError(site.path + ": controller: the closed loop is not stable at design_pitch");
+  a.decay_rate = site.compiler.decay_rate > 0.0 ? site.compiler.decay_rate : default_decay_rate(design_loop);
+  a.q_max = site.compiler.q_max;
+  LyapunovDesignerN<N> designer(design_loop, a.decay_rate, a.q_max);
+  const std::size_t total = a.constraints.size() + a.edges.size();
+  std::size_t done = 0;
+  auto design = [&](LinearConstraint& c) {
+    LyapunovMatrixN<N> m;
+    std::string error;
+    Vector beta = Vector::Zero();
+    beta.template head<8>() = c.beta;
+    if (!designer.design(beta, m, error)) throw InputError(site.path + ": compiler: " + c.name + ": " + error);
+    P_of<N>(c) = m.P;
+    report.worst_lyapunov_eigenvalue = std::max(report.worst_lyapunov_eigenvalue, m.certificate.lyapunov_max_eigenvalue);
+    report.worst_duality_gap = std::max(report.worst_duality_gap, m.certificate.duality_gap);
+    if (progress && ++done % 64 == 0) progress("lyapunov", done, total);
+  };
+  for (LinearConstraint& c : a.constraints) design(c);
+  for (LinearConstraint& c : a.edges) design(c);
+  report.max_det_solves = designer.max_det_solves();
+  report.decoupled = designer.decoupled();
+  report.seconds_lyapunov = seconds_since(t);
+
+  // 6. Certify: the pitch range of applied references around the design point over which each
+  // P still proves a Lyapunov decrease of the closed loop linearised there (1 deg grid).
+  t = Clock::now();
+  std::vector<double> grid;
+  for (double th = site.limits.pitch_min; th <= site.limits.pitch_max + 1e-12; th += kDeg) grid.push_back(th);
+  std::vector<Matrix> loops;
+  for (const double th : grid) loops.push_back(loop_at<N>(controller, th));
+  std::size_t centre = 0;
+  while (centre + 1 < grid.size() && grid[centre + 1] <= a.design_pitch) ++centre;
+  // Whether A^T P + P A < 0 does not change when the decoupled blocks of P are scaled (A_cl is
+  // block diagonal at every theta3v), so the range is computed once per normalised P.
+  std::map<std::vector<double>, std::array<double, 2>> ranges;
+  auto certify = [&](LinearConstraint& c) {
+    const Matrix& P = P_of<N>(c);
+    Matrix shape = P;
+    if (report.decoupled) {
+      for (int b = 0; b < 2; ++b) {  // block b: the states 2 i + b
+        double norm = 0.0;
+        for (int i = b; i < N; i += 2)
+          for (int j = b; j < N; j += 2) norm += P(i, j) * P(i, j);
+        for (int i = b; i < N; i += 2)
+          for (int j = b; j < N; j += 2) shape(i, j) /= std::sqrt(norm);
+      }
+    } else {
+      shape /= P.norm();
+    }
+    std::vector<double> key(shape.data(), shape.data() + N * N);
+    for (double& k : key) k = std::round(k * 1e9);
+    const auto known = ranges.find(key);
+    if (known != ranges.end()) {
+      c.certified_pitch = known->second;
+      return;
+    }
+    if (!certifies(P, loops[centre])) {
+      c.certified_pitch = {a.design_pitch, a.design_pitch};
+    } else {
+      std::size_t lo = centre, hi = centre;
+      while (lo > 0 && certifies(P, loops[lo - 1])) --lo;
+      while (hi + 1 < grid.size() && certifies(P, loops[hi + 1])) ++hi;
+      c.certified_pitch = {grid[lo], grid[hi]};
+    }
+    ranges.emplace(std::move(key), c.certified_pitch);
+  };
+  for (LinearConstraint& c : a.constraints) certify(c);
+  for (LinearConstraint& c : a.edges) certify(c);
+  report.seconds_certify = seconds_since(t);
+
+}
+
 // The certified pitch range of the inner loop (docs/erg.md, "Certified pitch range"): the
 // sampled loop must hold wherever the continuous one does, the range becomes the artifact's
 // certified_pitch, its ends below the site's limits become constraints on theta3, and every
@@ -222,6 +317,7 @@ CompiledSite compile_site(const Site& site, CompileReport& report, const Compile
   const Controller controller = design_controller(site);
   a.gain = controller.gain;
   a.gain_schedule = controller.schedule;
+  a.integral = controller.integral;
   a.erg = site.erg;
   a.timing = site.simulation.timing;
   a.limits = safety_limits(site);
@@ -415,76 +511,12 @@ CompiledSite compile_site(const Site& site, CompileReport& report, const Compile
     }
   }
 
-  // 5. Lyapunov matrices at the design point.
-  t = Clock::now();
-  const Matrix8 design_loop = closed_loop_at(controller, a.design_pitch);
-  if (Eigen::EigenSolver<Matrix8>(design_loop).eigenvalues().real().maxCoeff() >= 0.0)
-    throw InputError(site.path + ": controller: the closed loop is not stable at design_pitch");
-  a.decay_rate = site.compiler.decay_rate > 0.0 ? site.compiler.decay_rate : default_decay_rate(design_loop);
-  a.q_max = site.compiler.q_max;
-  LyapunovDesigner designer(design_loop, a.decay_rate, a.q_max);
-  const std::size_t total = a.constraints.size() + a.edges.size();
-  std::size_t done = 0;
-  auto design = [&](LinearConstraint& c) {
-    LyapunovMatrix m;
-    std::string error;
-    if (!designer.design(c.beta, m, error)) throw InputError(site.path + ": compiler: " + c.name + ": " + error);
-    c.P = m.P;
-    report.worst_lyapunov_eigenvalue = std::max(report.worst_lyapunov_eigenvalue, m.certificate.lyapunov_max_eigenvalue);
-    report.worst_duality_gap = std::max(report.worst_duality_gap, m.certificate.duality_gap);
-    if (progress && ++done % 64 == 0) progress("lyapunov", done, total);
-  };
-  for (LinearConstraint& c : a.constraints) design(c);
-  for (LinearConstraint& c : a.edges) design(c);
-  report.max_det_solves = designer.max_det_solves();
-  report.decoupled = designer.decoupled();
-  report.seconds_lyapunov = seconds_since(t);
-
-  // 6. Certify: the pitch range of applied references around the design point over which each
-  // P still proves a Lyapunov decrease of the closed loop linearised there (1 deg grid).
-  t = Clock::now();
-  std::vector<double> grid;
-  for (double th = site.limits.pitch_min; th <= site.limits.pitch_max + 1e-12; th += kDeg) grid.push_back(th);
-  std::vector<Matrix8> loops;
-  for (const double th : grid) loops.push_back(closed_loop_at(controller, th));
-  std::size_t centre = 0;
-  while (centre + 1 < grid.size() && grid[centre + 1] <= a.design_pitch) ++centre;
-  // Whether A^T P + P A < 0 does not change when the decoupled blocks of P are scaled (A_cl is
-  // block diagonal at every theta3v), so the range is computed once per normalised P.
-  std::map<std::vector<double>, std::array<double, 2>> ranges;
-  auto certify = [&](LinearConstraint& c) {
-    Matrix8 shape = c.P;
-    if (report.decoupled) {
-      for (const auto& block : kBlockIndices) {
-        double norm = 0.0;
-        for (const int i : block)
-          for (const int j : block) norm += c.P(i, j) * c.P(i, j);
-        for (const int i : block)
-          for (const int j : block) shape(i, j) /= std::sqrt(norm);
-      }
-    } else {
-      shape /= c.P.norm();
-    }
-    std::vector<double> key(shape.data(), shape.data() + 64);
-    for (double& k : key) k = std::round(k * 1e9);
-    const auto known = ranges.find(key);
-    if (known != ranges.end()) {
-      c.certified_pitch = known->second;
-      return;
-    }
-    if (!certifies(c.P, loops[centre])) {
-      c.certified_pitch = {a.design_pitch, a.design_pitch};
-    } else {
-      std::size_t lo = centre, hi = centre;
-      while (lo > 0 && certifies(c.P, loops[lo - 1])) --lo;
-      while (hi + 1 < grid.size() && certifies(c.P, loops[hi + 1])) ++hi;
-      c.certified_pitch = {grid[lo], grid[hi]};
-    }
-    ranges.emplace(std::move(key), c.certified_pitch);
-  };
-  for (LinearConstraint& c : a.constraints) certify(c);
-  for (LinearConstraint& c : a.edges) certify(c);
-  report.seconds_certify = seconds_since(t);
+  // 5-6. Lyapunov matrices at the design point, and the pitch range each certifies: of the
+  // loop's state x, or with integral action of the augmented (x, xi) (docs/erg.md).
+  if (controller.integral.enabled)
+    lyapunov_matrices<10>(site, controller, a, report, progress);
+  else
+    lyapunov_matrices<8>(site, controller, a, report, progress);
 
   // Every start must pass the governor's own check (swing, rates, every constraint, a
   // non-negative margin, a certified pitch): else `boomgov run` would refuse it.

@@ -47,8 +47,18 @@ std::vector<PitchInterval> intervals_where(const std::vector<double>& grid, cons
 
 }  // namespace
 
+Matrix10 augmented_closed_loop(const Controller& controller, double theta3v) {
+  const Loop l = loop_at(controller, theta3v);
+  Matrix10 out = Matrix10::Zero();
+  out.topLeftCorner<8, 8>() = l.A - l.B * l.K;
+  out.topRightCorner<8, 2>() = -l.B * controller.integral_gain_at(theta3v);
+  out(8, 2) = out(9, 3) = 1.0;
+  return out;
+}
+
 double continuous_decay_rate(const Controller& controller, double theta3v) {
   const Loop l = loop_at(controller, theta3v);
+  if (controller.integral.enabled) return -Eigen::EigenSolver<Matrix10>(augmented_closed_loop(controller, theta3v), false).eigenvalues().real().maxCoeff();
   return -Eigen::EigenSolver<Matrix8>(l.A - l.B * l.K, false).eigenvalues().real().maxCoeff();
 }
 
@@ -60,6 +70,16 @@ double sampled_decay_rate(const Controller& controller, double theta3v, double c
   augmented.topRightCorner<8, 2>() = l.B * control_period;
   const Eigen::Matrix<double, 10, 10> e = augmented.exp();
   const Matrix8 sampled = e.topLeftCorner<8, 8>() - e.topRightCorner<8, 2>() * l.K;
+  if (controller.integral.enabled) {
+    // With the integrator as the controller runs it (Controller::integrate): u(k) uses xi(k),
+    // then xi(k+1) = xi(k) + T (theta(k) - v).
+    Matrix10 z = Matrix10::Zero();
+    z.topLeftCorner<8, 8>() = sampled;
+    z.topRightCorner<8, 2>() = -e.topRightCorner<8, 2>() * controller.integral_gain_at(theta3v);
+    z(8, 2) = z(9, 3) = control_period;
+    z(8, 8) = z(9, 9) = 1.0;
+    return -std::log(Eigen::EigenSolver<Matrix10>(z, false).eigenvalues().cwiseAbs().maxCoeff()) / control_period;
+  }
   const double radius = Eigen::EigenSolver<Matrix8>(sampled, false).eigenvalues().cwiseAbs().maxCoeff();
   return -std::log(radius) / control_period;
 }

@@ -8,7 +8,35 @@
 
 namespace boomgov {
 
+AugmentedLinearization augmented_linearization(const CraneModel& model, double theta3) {
+  const Linearization lin = linearize_at_equilibrium(model, Vector2(theta3, 0.0));
+  AugmentedLinearization out;
+  out.A.topLeftCorner<8, 8>() = lin.A;
+  out.A(8, 2) = 1.0;  // xi3' = theta3 - v3
+  out.A(9, 3) = 1.0;  // xi4' = theta4 - v4
+  out.B.topRows<8>() = lin.B;
+  return out;
+}
+
 LqrDesign design_lqr(const CraneModel& model, double theta3, const LqrWeights& weights) {
+  if (weights.integral) {
+    const AugmentedLinearization lin = augmented_linearization(model, theta3);
+    Eigen::Matrix<double, 10, 1> q;
+    q << weights.state, *weights.integral;
+    const Eigen::MatrixXd Q = q.asDiagonal();
+    const Eigen::MatrixXd R = weights.input.asDiagonal();
+    const RiccatiResult care = solve_care(lin.A, lin.B, Q, R);
+    LqrDesign design;
+    design.theta3 = theta3;
+    design.relative_residual = care.relative_residual;
+    design.ok = care.ok;
+    design.message = care.message;
+    if (care.ok) {
+      design.K = care.K.leftCols(8);
+      design.K_i = care.K.rightCols(2);
+    }
+    return design;
+  }
   const Linearization lin = linearize_at_equilibrium(model, Vector2(theta3, 0.0));
   const Eigen::MatrixXd Q = weights.state.asDiagonal();
   const Eigen::MatrixXd R = weights.input.asDiagonal();
@@ -50,6 +78,7 @@ bool design_gain_schedule(const CraneModel& model, const LqrWeights& weights, do
     }
     schedule.theta3.push_back(theta3);
     schedule.gains.push_back(design.K);
+    if (weights.integral) schedule.integral_gains.push_back(design.K_i);
   }
   return true;
 }

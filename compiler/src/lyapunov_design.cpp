@@ -8,16 +8,19 @@
 namespace boomgov {
 namespace {
 
-Eigen::Matrix4d block_of(const Matrix8& M, int a, int b) {
-  Eigen::Matrix4d out;
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) out(i, j) = M(kBlockIndices[a][i], kBlockIndices[b][j]);
+// Block b holds the states 2 i + b (kBlockIndices for N = 8).
+template <int N>
+Eigen::Matrix<double, N / 2, N / 2> block_of(const Eigen::Matrix<double, N, N>& M, int a, int b) {
+  Eigen::Matrix<double, N / 2, N / 2> out;
+  for (int i = 0; i < N / 2; ++i)
+    for (int j = 0; j < N / 2; ++j) out(i, j) = M(2 * i + a, 2 * j + b);
   return out;
 }
 
-Eigen::Vector4d block_vector(const Vector8& v, int block) {
-  Eigen::Vector4d out;
-  for (int i = 0; i < 4; ++i) out(i) = v(kBlockIndices[block][i]);
+template <int N>
+Eigen::Matrix<double, N / 2, 1> block_vector(const Eigen::Matrix<double, N, 1>& v, int block) {
+  Eigen::Matrix<double, N / 2, 1> out;
+  for (int i = 0; i < N / 2; ++i) out(i) = v(2 * i + block);
   return out;
 }
 
@@ -27,29 +30,41 @@ double default_decay_rate(const Matrix8& closed_loop) {
   return -0.25 * Eigen::EigenSolver<Matrix8>(closed_loop).eigenvalues().real().maxCoeff();
 }
 
+double default_decay_rate(const Eigen::Matrix<double, 10, 10>& closed_loop) {
+  return -0.25 * Eigen::EigenSolver<Eigen::Matrix<double, 10, 10>>(closed_loop).eigenvalues().real().maxCoeff();
+}
+
 bool certifies(const Matrix8& P, const Matrix8& closed_loop) {
   const Matrix8 L = closed_loop.transpose() * P + P * closed_loop;
   return Eigen::SelfAdjointEigenSolver<Matrix8>(0.5 * (L + L.transpose()), Eigen::EigenvaluesOnly).eigenvalues().maxCoeff() < 0.0;
 }
 
-LyapunovDesigner::LyapunovDesigner(const Matrix8& closed_loop, double alpha, double q_max)
-    : closed_loop_(closed_loop), alpha_(alpha), q_max_(q_max) {
-  const double scale = closed_loop.cwiseAbs().maxCoeff();
-  decoupled_ = block_of(closed_loop, 0, 1).cwiseAbs().maxCoeff() <= 1e-12 * scale &&
-               block_of(closed_loop, 1, 0).cwiseAbs().maxCoeff() <= 1e-12 * scale;
+bool certifies(const Eigen::Matrix<double, 10, 10>& P, const Eigen::Matrix<double, 10, 10>& closed_loop) {
+  using M = Eigen::Matrix<double, 10, 10>;
+  const M L = closed_loop.transpose() * P + P * closed_loop;
+  return Eigen::SelfAdjointEigenSolver<M>(0.5 * (L + L.transpose()), Eigen::EigenvaluesOnly).eigenvalues().maxCoeff() < 0.0;
 }
 
-bool LyapunovDesigner::shape(int block, const Eigen::Vector4d& direction, const Shape*& out, std::string& error) {
+template <int N>
+LyapunovDesignerN<N>::LyapunovDesignerN(const Matrix& closed_loop, double alpha, double q_max)
+    : closed_loop_(closed_loop), alpha_(alpha), q_max_(q_max) {
+  const double scale = closed_loop.cwiseAbs().maxCoeff();
+  decoupled_ = block_of<N>(closed_loop, 0, 1).cwiseAbs().maxCoeff() <= 1e-12 * scale &&
+               block_of<N>(closed_loop, 1, 0).cwiseAbs().maxCoeff() <= 1e-12 * scale;
+}
+
+template <int N>
+bool LyapunovDesignerN<N>::shape(int block, const BlockVector& direction, const Shape*& out, std::string& error) {
   // Key: the block and the unit direction rounded to 12 digits (zero vector = no direction).
   std::vector<double> key{static_cast<double>(block)};
-  for (int i = 0; i < 4; ++i) key.push_back(std::round(direction(i) * 1e12) / 1e12);
+  for (int i = 0; i < kBlock; ++i) key.push_back(std::round(direction(i) * 1e12) / 1e12);
   const auto found = shapes_.find(key);
   if (found != shapes_.end()) {
     out = &found->second;
     return true;
   }
   MaxDetProblem problem;
-  problem.A = block_of(closed_loop_, block, block);
+  problem.A = block_of<N>(closed_loop_, block, block);
   problem.alpha = alpha_;
   problem.q_max = q_max_;
   problem.bound = 1.0;
@@ -64,24 +79,25 @@ bool LyapunovDesigner::shape(int block, const Eigen::Vector4d& direction, const 
   return true;
 }
 
-bool LyapunovDesigner::design(const Vector8& beta, LyapunovMatrix& out, std::string& error) {
+template <int N>
+bool LyapunovDesignerN<N>::design(const Vector& beta, LyapunovMatrixN<N>& out, std::string& error) {
   const double beta_norm2 = beta.squaredNorm();
   if (!(beta_norm2 > 0.0)) {
     error = "constraint with a zero normal";
     return false;
   }
-  Matrix8 Q = Matrix8::Zero();
+  Matrix Q = Matrix::Zero();
   double gap = 0.0;
   if (decoupled_) {
     // Q = blockdiag(s1 Q1, s2 Q2), Qj the block's shape for the unit direction of beta's part
-    // in it (e^T Qj e <= 1). log det Q = 4 log s1 + 4 log s2 + const is maximised subject to
+    // in it (e^T Qj e <= 1). log det Q = n log s1 + n log s2 + const (n = N/2) is maximised subject to
     // s1 a1 + s2 a2 <= |beta|^2 (aj = |beta_j|^2 e^T Qj e) and sj <= 1 (keeps Q <= q_max I).
     const Shape* shapes[2];
     double a[2];
     for (int b = 0; b < 2; ++b) {
-      const Eigen::Vector4d part = block_vector(beta, b);
+      const BlockVector part = block_vector<N>(beta, b);
       const double norm = part.norm();
-      const Eigen::Vector4d direction = norm > 0.0 ? Eigen::Vector4d(part / norm) : Eigen::Vector4d::Zero();
+      const BlockVector direction = norm > 0.0 ? BlockVector(part / norm) : BlockVector::Zero();
       if (!shape(b, direction, shapes[b], error)) return false;
       a[b] = norm > 0.0 ? part.dot(shapes[b]->Q * part) : 0.0;
       gap = std::max(gap, shapes[b]->gap);
@@ -101,8 +117,8 @@ bool LyapunovDesigner::design(const Vector8& beta, LyapunovMatrix& out, std::str
         if (a[b] > 0.0) s[b] = std::min(1.0, beta_norm2 / a[b]);
     }
     for (int b = 0; b < 2; ++b)
-      for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) Q(kBlockIndices[b][i], kBlockIndices[b][j]) = s[b] * shapes[b]->Q(i, j);
+      for (int i = 0; i < kBlock; ++i)
+        for (int j = 0; j < kBlock; ++j) Q(2 * i + b, 2 * j + b) = s[b] * shapes[b]->Q(i, j);
   } else {
     MaxDetProblem problem;
     problem.A = closed_loop_;
@@ -124,13 +140,16 @@ bool LyapunovDesigner::design(const Vector8& beta, LyapunovMatrix& out, std::str
   Q /= level;
   out.P = Q.inverse();
   out.P = 0.5 * (out.P + out.P.transpose());
-  const Matrix8 L = closed_loop_ * Q + Q * closed_loop_.transpose() + 2.0 * alpha_ * Q;
+  const Matrix L = closed_loop_ * Q + Q * closed_loop_.transpose() + 2.0 * alpha_ * Q;
   out.certificate.lyapunov_max_eigenvalue =
-      Eigen::SelfAdjointEigenSolver<Matrix8>(0.5 * (L + L.transpose()), Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
-  out.certificate.q_min_eigenvalue = Eigen::SelfAdjointEigenSolver<Matrix8>(Q, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
+      Eigen::SelfAdjointEigenSolver<Matrix>(0.5 * (L + L.transpose()), Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+  out.certificate.q_min_eigenvalue = Eigen::SelfAdjointEigenSolver<Matrix>(Q, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
   out.certificate.duality_gap = gap;
   out.certificate.normalisation = beta.dot(out.P.ldlt().solve(beta));
   return true;
 }
+
+template class LyapunovDesignerN<8>;
+template class LyapunovDesignerN<10>;
 
 }  // namespace boomgov

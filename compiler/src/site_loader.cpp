@@ -233,6 +233,25 @@ ControllerDesign read_controller(Mapping m) {
     if (d.gain_schedule.value_or(false) && d.gain)
       fail(m.context(), m.get("gain"), m.field("gain"), "a fixed gain and gain_schedule.enabled exclude each other");
   }
+  if (m.has("integral")) {
+    Mapping i(m.context(), m.get("integral"), m.field("integral"), {"enabled", "weights", "limit"});
+    const bool enabled = i.has("enabled") && flag(m.context(), i.get("enabled"), i.field("enabled"));
+    Vector2 weights = kDefaultIntegralWeights;
+    if (i.has("weights")) {
+      const auto v = numbers(m.context(), i.get("weights"), i.field("weights"), Unit::plain, 2);
+      for (int k = 0; k < 2; ++k) {
+        if (!(v[static_cast<std::size_t>(k)] > 0)) fail(m.context(), i.get("weights"), i.field("weights"), "weights must be positive");
+        weights(k) = v[static_cast<std::size_t>(k)];
+      }
+    }
+    if (i.has("limit")) {
+      d.integral_limit = number(m.context(), i.get("limit"), i.field("limit"), Unit::plain);
+      if (!(d.integral_limit > 0.0)) fail(m.context(), i.get("limit"), i.field("limit"), "must be positive [rad s]");
+    }
+    if (enabled && d.gain)
+      fail(m.context(), m.get("gain"), m.field("gain"), "a fixed gain has no integral gain: remove it to let the compiler design K and K_i (controller.integral)");
+    if (enabled) d.weights.integral = weights;
+  }
   return d;
 }
 
@@ -466,7 +485,7 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
     if (m.has("description")) site.description = text_field(ctx, m.get("description"), "description");
     site.crane = read_crane(Mapping(ctx, m.required("crane"), "crane", {"boom_mass", "payload_mass", "ballast_mass", "boom_length", "rope_length", "ballast_length", "gravity", "inertia_x", "inertia_y", "inertia_z", "ballast_inertia"}));
     if (m.has("design_kinematics")) site.design_kinematics = read_kinematics(ctx, m.get("design_kinematics"), "design_kinematics");
-    if (m.has("controller")) site.controller = read_controller(Mapping(ctx, m.get("controller"), "controller", {"design_pitch", "weights", "gain", "gain_schedule"}));
+    if (m.has("controller")) site.controller = read_controller(Mapping(ctx, m.get("controller"), "controller", {"design_pitch", "weights", "gain", "gain_schedule", "integral"}));
     if (m.has("limits")) site.limits = read_limits(Mapping(ctx, m.get("limits"), "limits", {"pitch", "swing", "yaw", "torque"}));
     if (site.controller.design_pitch < site.limits.pitch_min || site.controller.design_pitch > site.limits.pitch_max)
       fail(ctx, root["controller"]["design_pitch"], "controller.design_pitch", "must lie inside limits.pitch");

@@ -19,6 +19,7 @@ Controller design_controller(const Site& site) {
     const LqrDesign design = design_lqr(c.model, site.controller.design_pitch, site.controller.weights);
     if (!design.ok) throw InputError(site.path + ": controller: LQR design failed at design_pitch: " + design.message);
     c.gain = design.K;
+    if (site.controller.weights.integral) c.integral = {true, design.K_i, site.controller.integral_limit, control_period(site)};
   }
   // Unless the site chooses, K is scheduled when the fixed K leaves part of the pitch range
   // uncertified (beyond 90 deg for a K designed below it, docs/model.md section 11).

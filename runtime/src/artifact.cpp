@@ -31,9 +31,10 @@ json points_json(const std::vector<Vector2>& points) {
 json box_json(const Box& b) {
   return {{"name", b.name}, {"min", vector_json<3>(b.min)}, {"max", vector_json<3>(b.max)}, {"yaw", b.yaw}};
 }
-json constraint_json(const LinearConstraint& c) {
+// With integral action P is the 10 x 10 of the augmented error (x - x_v, xi).
+json constraint_json(const LinearConstraint& c, bool integral) {
   return {{"kind", c.kind},     {"name", c.name}, {"beta", vector_json<8>(c.beta)},
-          {"d", c.d},           {"P", matrix_json<8, 8>(c.P)},
+          {"d", c.d},           {"P", integral ? matrix_json<10, 10>(c.P_augmented) : matrix_json<8, 8>(c.P)},
           {"certified_pitch", {c.certified_pitch[0], c.certified_pitch[1]}}};
 }
 json outline_json(const std::vector<ImageOutlineData>& rings) {
@@ -61,18 +62,22 @@ Box box(const json& j, const std::string& path) {
   b.yaw = number(j, "yaw", path);
   return b;
 }
-LinearConstraint constraint(const json& j, const std::string& path) {
+LinearConstraint constraint(const json& j, const std::string& path, bool integral) {
   LinearConstraint c;
   c.kind = text(j, "kind", path);
   c.name = text(j, "name", path);
   c.beta = vector<8>(at(j, "beta", path), join(path, "beta"));
   c.d = number(j, "d", path);
-  c.P = matrix<8, 8>(at(j, "P", path), join(path, "P"));
+  if (integral)
+    c.P_augmented = matrix<10, 10>(at(j, "P", path), join(path, "P"));
+  else
+    c.P = matrix<8, 8>(at(j, "P", path), join(path, "P"));
   const Vector2 range = vector<2>(at(j, "certified_pitch", path), join(path, "certified_pitch"));
   c.certified_pitch = {range(0), range(1)};
   if (c.beta.squaredNorm() == 0.0) throw FieldError{join(path, "beta"), "must not be zero"};
-  if ((c.P - c.P.transpose()).cwiseAbs().maxCoeff() > 1e-9 * c.P.cwiseAbs().maxCoeff())
-    throw FieldError{join(path, "P"), "must be symmetric"};
+  const bool symmetric = integral ? (c.P_augmented - c.P_augmented.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * c.P_augmented.cwiseAbs().maxCoeff()
+                                  : (c.P - c.P.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * c.P.cwiseAbs().maxCoeff();
+  if (!symmetric) throw FieldError{join(path, "P"), "must be symmetric"};
   return c;
 }
 std::vector<ImageOutlineData> outline(const json& j, const std::string& key, const std::string& path) {
@@ -100,9 +105,12 @@ json to_json(const Artifact& a) {
                 {"inertia_z", c.inertia_z},       {"ballast_inertia", c.ballast_inertia}};
   j["design_kinematics"] = a.design_kinematics == PlantModel::paper ? "paper" : "exact";
   json schedule = json::array();
-  for (std::size_t i = 0; i < a.gain_schedule.theta3.size(); ++i)
+  for (std::size_t i = 0; i < a.gain_schedule.theta3.size(); ++i) {
     schedule.push_back({{"theta3", a.gain_schedule.theta3[i]}, {"K", matrix_json<2, 8>(a.gain_schedule.gains[i])}});
+    if (a.integral.enabled) schedule.back()["K_i"] = matrix_json<2, 2>(a.gain_schedule.integral_gains[i]);
+  }
   j["controller"] = {{"design_pitch", a.design_pitch}, {"K", matrix_json<2, 8>(a.gain)}, {"gain_schedule", schedule}};
+  if (a.integral.enabled) j["controller"]["integral"] = {{"K_i", matrix_json<2, 2>(a.integral.gain)}, {"limit", a.integral.limit}};
   json certified = json::array();
   for (const auto& [lo, hi] : a.certified_pitch) certified.push_back({lo, hi});
   j["controller"]["certified_pitch"] = certified;
@@ -120,9 +128,9 @@ json to_json(const Artifact& a) {
   j["swing_margin"] = {{"horizontal", a.swing_margin_horizontal}, {"vertical", a.swing_margin_vertical}};
   j["lyapunov"] = {{"decay_rate", a.decay_rate}, {"q_max", a.q_max}};
   j["constraints"] = json::array();
-  for (const LinearConstraint& k : a.constraints) j["constraints"].push_back(constraint_json(k));
+  for (const LinearConstraint& k : a.constraints) j["constraints"].push_back(constraint_json(k, a.integral.enabled));
   j["edges"] = json::array();
-  for (const LinearConstraint& k : a.edges) j["edges"].push_back(constraint_json(k));
+  for (const LinearConstraint& k : a.edges) j["edges"].push_back(constraint_json(k, a.integral.enabled));
   j["polygons"] = json::array();
   for (const PolygonConstraint& p : a.polygons)
     j["polygons"].push_back({{"family", p.family}, {"obstacles", p.obstacles}, {"yaw_copy", p.yaw_copy}, {"vertices", points_json(p.vertices)}, {"edges", p.edges}});
@@ -178,11 +186,19 @@ Artifact from_json(const json& j, double& governor_period) {
   const json& ctl = at(j, "controller", "");
   a.design_pitch = number(ctl, "design_pitch", "controller");
   a.gain = matrix<2, 8>(at(ctl, "K", "controller"), "controller.K");
+  // Integral action: present only when the site turned it on (docs/formats.md).
+  if (ctl.contains("integral")) {
+    const json& integral = at(ctl, "integral", "controller");
+    a.integral.enabled = true;
+    a.integral.gain = matrix<2, 2>(at(integral, "K_i", "controller.integral"), "controller.integral.K_i");
+    a.integral.limit = number(integral, "limit", "controller.integral");
+  }
   const json& schedule = array(ctl, "gain_schedule", "controller");
   for (std::size_t i = 0; i < schedule.size(); ++i) {
     const std::string sp = "controller.gain_schedule[" + std::to_string(i) + "]";
     a.gain_schedule.theta3.push_back(number(schedule[i], "theta3", sp));
     a.gain_schedule.gains.push_back(matrix<2, 8>(at(schedule[i], "K", sp), sp + ".K"));
+    if (a.integral.enabled) a.gain_schedule.integral_gains.push_back(matrix<2, 2>(at(schedule[i], "K_i", sp), sp + ".K_i"));
     if (i > 0 && !(a.gain_schedule.theta3[i] > a.gain_schedule.theta3[i - 1])) throw FieldError{sp, "theta3 must increase"};
   }
   const json& certified = array(ctl, "certified_pitch", "controller");
@@ -225,9 +241,9 @@ Artifact from_json(const json& j, double& governor_period) {
   a.q_max = number(lyapunov, "q_max", "lyapunov");
   const json& constraints = array(j, "constraints", "");
   for (std::size_t i = 0; i < constraints.size(); ++i)
-    a.constraints.push_back(constraint(constraints[i], "constraints[" + std::to_string(i) + "]"));
+    a.constraints.push_back(constraint(constraints[i], "constraints[" + std::to_string(i) + "]", a.integral.enabled));
   const json& edges = array(j, "edges", "");
-  for (std::size_t i = 0; i < edges.size(); ++i) a.edges.push_back(constraint(edges[i], "edges[" + std::to_string(i) + "]"));
+  for (std::size_t i = 0; i < edges.size(); ++i) a.edges.push_back(constraint(edges[i], "edges[" + std::to_string(i) + "]", a.integral.enabled));
   const json& polygons = array(j, "polygons", "");
   for (std::size_t i = 0; i < polygons.size(); ++i) {
     const std::string pp = "polygons[" + std::to_string(i) + "]";

@@ -80,6 +80,11 @@ void check_controller(const Artifact& a) {
   const SafetyLimits& l = a.limits;
   if (!within(a.design_pitch, l.theta3_min, l.theta3_max)) refuse("controller.design_pitch", "must lie inside the pitch limits");
   if (a.gain_schedule.theta3.size() != a.gain_schedule.gains.size()) refuse("controller.gain_schedule", "one gain per theta3");
+  if (a.integral.enabled) {
+    positive(a.integral.limit, "controller.integral.limit");
+    if (a.gain_schedule.integral_gains.size() != a.gain_schedule.theta3.size())
+      refuse("controller.gain_schedule", "one K_i per theta3 with controller.integral");
+  }
   for (std::size_t i = 0; i < a.gain_schedule.theta3.size(); ++i)
     if (!within(a.gain_schedule.theta3[i], l.theta3_min, l.theta3_max))
       refuse(indexed("controller.gain_schedule", i) + ".theta3", "must lie inside the pitch limits");
@@ -99,7 +104,16 @@ void check_controller(const Artifact& a) {
     for (int k = 0; k <= kPoints; ++k) {
       const double pitch = lo + (hi - lo) * k / kPoints;
       const Linearization lin = linearize_at_equilibrium(controller.model, Vector2(pitch, 0.0));
-      const double rate = Eigen::EigenSolver<Matrix8>(lin.A - lin.B * controller.gain_at(pitch), false).eigenvalues().real().maxCoeff();
+      double rate = 0.0;
+      if (a.integral.enabled) {  // the augmented loop (x - x_v, xi): [A - B K, -B K_i; C, 0]
+        Matrix10 loop = Matrix10::Zero();
+        loop.topLeftCorner<8, 8>() = lin.A - lin.B * controller.gain_at(pitch);
+        loop.topRightCorner<8, 2>() = -lin.B * controller.integral_gain_at(pitch);
+        loop(8, 2) = loop(9, 3) = 1.0;
+        rate = Eigen::EigenSolver<Matrix10>(loop, false).eigenvalues().real().maxCoeff();
+      } else {
+        rate = Eigen::EigenSolver<Matrix8>(lin.A - lin.B * controller.gain_at(pitch), false).eigenvalues().real().maxCoeff();
+      }
       if (!(rate < 0.0))
         refuse(field, "the gain does not stabilise the loop at pitch " + number_text(pitch) + " rad (largest real part of an eigenvalue " +
                           number_text(rate) + " 1/s)");
@@ -113,10 +127,20 @@ void check_controller(const Artifact& a) {
 
 // Every constraint: P symmetric (checked while reading) positive definite, beta^T P^-1 beta = 1,
 // certified over a pitch range inside the limits.
-void check_lyapunov(const LinearConstraint& c, const SafetyLimits& l, const std::string& field) {
-  const Eigen::LLT<Matrix8> cholesky(c.P);
-  if (cholesky.info() != Eigen::Success) refuse(field + ".P", "must be positive definite (its Cholesky factorisation fails)");
-  const double level = c.beta.dot(cholesky.solve(c.beta));
+// With integral action the P is the augmented one, normalised on [beta; 0].
+void check_lyapunov(const LinearConstraint& c, const SafetyLimits& l, const std::string& field, bool integral) {
+  double level = 0.0;
+  if (integral) {
+    const Eigen::LLT<Matrix10> cholesky(c.P_augmented);
+    if (cholesky.info() != Eigen::Success) refuse(field + ".P", "must be positive definite (its Cholesky factorisation fails)");
+    Vector10 beta = Vector10::Zero();
+    beta.head<8>() = c.beta;
+    level = beta.dot(cholesky.solve(beta));
+  } else {
+    const Eigen::LLT<Matrix8> cholesky(c.P);
+    if (cholesky.info() != Eigen::Success) refuse(field + ".P", "must be positive definite (its Cholesky factorisation fails)");
+    level = c.beta.dot(cholesky.solve(c.beta));
+  }
   if (!(std::abs(level - 1.0) <= 1e-6)) refuse(field + ".P", "must be normalised, beta^T P^-1 beta = 1 (got " + number_text(level) + ")");
   if (!(c.certified_pitch[0] <= c.certified_pitch[1]) || !within(c.certified_pitch[0], l.theta3_min, l.theta3_max) ||
       !within(c.certified_pitch[1], l.theta3_min, l.theta3_max))
@@ -168,7 +192,7 @@ void check_standard_constraints(const Artifact& a) {
     if (++match->count > 1) refuse(field, "a second '" + c.kind + "' constraint with the same beta");
     if (c.kind == std::string("yaw_min")) yaw_min = -c.d;
     if (c.kind == std::string("yaw_max")) yaw_max = c.d;
-    check_lyapunov(c, l, field);
+    check_lyapunov(c, l, field, a.integral.enabled);
   }
   for (const Expected& e : expected)
     if (e.count == 0 && (std::string(e.kind) != "ground" || ground_needed))
@@ -261,7 +285,7 @@ std::optional<FieldError> validate_artifact(const Artifact& a, double governor_p
     check_standard_constraints(a);
     const std::set<std::string> kept = check_obstacles(a);
     check_polygons(a, kept);  // the shape first: an edge's P is normalised to its (checked) beta
-    for (std::size_t i = 0; i < a.edges.size(); ++i) check_lyapunov(a.edges[i], a.limits, indexed("edges", i));
+    for (std::size_t i = 0; i < a.edges.size(); ++i) check_lyapunov(a.edges[i], a.limits, indexed("edges", i), a.integral.enabled);
   } catch (const FieldError& problem) {
     return problem;
   }

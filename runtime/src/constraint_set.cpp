@@ -13,13 +13,6 @@ namespace {
 
 constexpr int kBlock[2][4] = {{0, 2, 4, 6}, {1, 3, 5, 7}};  // (theta1, theta3, ...), (theta2, theta4, ...)
 
-Eigen::Matrix4d block_of(const Matrix8& P, int a, int b) {
-  Eigen::Matrix4d out;
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) out(i, j) = P(kBlock[a][i], kBlock[b][j]);
-  return out;
-}
-
 }  // namespace
 
 ConstraintSet::HalfPlane ConstraintSet::make(const LinearConstraint& c) {
@@ -27,23 +20,50 @@ ConstraintSet::HalfPlane ConstraintSet::make(const LinearConstraint& c) {
   h.beta = c.beta;
   h.d = c.d;
   h.P = c.P;
+  h.P_augmented = c.P_augmented;
   h.beta_v = Vector2(c.beta(2), c.beta(3));
   h.beta_v_norm = h.beta_v.norm();
-  // Block structure P = blockdiag(a S1, b S2) with S from the shape list.
-  const double scale = c.P.cwiseAbs().maxCoeff();
-  if (block_of(c.P, 0, 1).cwiseAbs().maxCoeff() > 1e-12 * scale) return h;
+  if (integral_) {
+    find_shapes<10>(c.P_augmented, h);
+  } else {
+    find_shapes<8>(c.P, h);
+  }
+  return h;
+}
+
+// Block structure P = blockdiag(a S1, b S2) with S from the shape list (block b holds the
+// states 2 i + b); h keeps shape -1 (the full P) when P has another structure.
+template <int N>
+bool ConstraintSet::find_shapes(const Eigen::Matrix<double, N, N>& P, HalfPlane& h) {
+  constexpr int n = N / 2;
+  using Block = Eigen::Matrix<double, n, n>;
+  auto block_of = [&](int a, int b) {
+    Block out;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) out(i, j) = P(2 * i + a, 2 * j + b);
+    return out;
+  };
+  const double scale = P.cwiseAbs().maxCoeff();
+  if (block_of(0, 1).cwiseAbs().maxCoeff() > 1e-12 * scale) return false;
   int shape[2];
   double norm[2];
   for (int b = 0; b < 2; ++b) {
-    const Eigen::Matrix4d B = block_of(c.P, b, b);
+    const Block B = block_of(b, b);
     norm[b] = B.norm();
-    const Eigen::Matrix4d S = B / norm[b];
+    const Block S = B / norm[b];
     shape[b] = -1;
-    for (std::size_t s = 0; s < shapes_.size(); ++s)
-      if (shapes_[s].block == b && (shapes_[s].S - S).norm() <= 1e-9) shape[b] = static_cast<int>(s);
+    for (std::size_t s = 0; s < shapes_.size(); ++s) {
+      double distance = 0.0;
+      if constexpr (N == 10) distance = (shapes_[s].S5 - S).norm();
+      else distance = (shapes_[s].S - S).norm();
+      if (shapes_[s].block == b && distance <= 1e-9) shape[b] = static_cast<int>(s);
+    }
     if (shape[b] < 0) {
-      if (static_cast<int>(shapes_.size()) >= kMaxShapes) return h;
-      shapes_.push_back({b, S});
+      if (static_cast<int>(shapes_.size()) >= kMaxShapes) return false;
+      Shape added{b, Eigen::Matrix4d::Zero(), Eigen::Matrix<double, 5, 5>::Zero()};
+      if constexpr (N == 10) added.S5 = S;
+      else added.S = S;
+      shapes_.push_back(added);
       shape[b] = static_cast<int>(shapes_.size()) - 1;
     }
   }
@@ -51,10 +71,10 @@ ConstraintSet::HalfPlane ConstraintSet::make(const LinearConstraint& c) {
     h.shape[b] = shape[b];
     h.scale[b] = norm[b];
   }
-  return h;
+  return true;
 }
 
-ConstraintSet::ConstraintSet(const Artifact& artifact) {
+ConstraintSet::ConstraintSet(const Artifact& artifact) : integral_(artifact.integral.enabled) {
   for (const LinearConstraint& c : artifact.constraints) constraints_.push_back(make(c));
   for (const PolygonConstraint& p : artifact.polygons) {
     polygons_.push_back({static_cast<int>(edges_.size()), static_cast<int>(p.edges.size()), static_cast<int>(vertices_.size())});
@@ -64,7 +84,9 @@ ConstraintSet::ConstraintSet(const Artifact& artifact) {
   max_scale_.assign(shapes_.size(), 0.0);
   for (const HalfPlane& h : edges_) {
     if (h.shape[0] < 0) {
-      full_lambda_ = std::max(full_lambda_, Eigen::SelfAdjointEigenSolver<Matrix8>(h.P).eigenvalues().maxCoeff());
+      const double lambda = integral_ ? Eigen::SelfAdjointEigenSolver<Matrix10>(h.P_augmented).eigenvalues().maxCoeff()
+                                      : Eigen::SelfAdjointEigenSolver<Matrix8>(h.P).eigenvalues().maxCoeff();
+      full_lambda_ = std::max(full_lambda_, lambda);
       continue;
     }
     for (int b = 0; b < 2; ++b) {
@@ -201,21 +223,33 @@ int ConstraintSet::cell_of(const Vector2& v) const noexcept {
   return static_cast<int>(f3) * cells4_ + static_cast<int>(f4);
 }
 
-void ConstraintSet::shape_values(const Vector8& e, double* q) const noexcept {
+template <typename E>
+void ConstraintSet::shape_values(const E& e, double* q) const noexcept {
   for (std::size_t s = 0; s < shapes_.size(); ++s) {
-    const int* index = kBlock[shapes_[s].block];
-    const Eigen::Vector4d eb(e(index[0]), e(index[1]), e(index[2]), e(index[3]));
-    q[s] = eb.dot(shapes_[s].S * eb);
+    if constexpr (E::RowsAtCompileTime == 10) {
+      const int b = shapes_[s].block;
+      const Eigen::Matrix<double, 5, 1> eb(e(b), e(2 + b), e(4 + b), e(6 + b), e(8 + b));
+      q[s] = eb.dot(shapes_[s].S5 * eb);
+    } else {
+      const int* index = kBlock[shapes_[s].block];
+      const Eigen::Vector4d eb(e(index[0]), e(index[1]), e(index[2]), e(index[3]));
+      q[s] = eb.dot(shapes_[s].S * eb);
+    }
   }
 }
 
-double ConstraintSet::lyapunov(const HalfPlane& h, const Vector8& e, const double* q) const noexcept {
-  if (h.shape[0] < 0) return e.dot(h.P * e);
+template <typename E>
+double ConstraintSet::lyapunov(const HalfPlane& h, const E& e, const double* q) const noexcept {
+  if (h.shape[0] < 0) {
+    if constexpr (E::RowsAtCompileTime == 10) return e.dot(h.P_augmented * e);
+    else return e.dot(h.P * e);
+  }
   return h.scale[0] * q[h.shape[0]] + h.scale[1] * q[h.shape[1]];
 }
 
 // Delta_l = max(d - beta^T x_v, 0)^2 - V_l (eq 22, the sign kept; beta^T P^-1 beta = 1).
-double ConstraintSet::polygon_margin(std::size_t j, const Vector2& v, const Vector8& e, const double* q) const noexcept {
+template <typename E>
+double ConstraintSet::polygon_margin(std::size_t j, const Vector2& v, const E& e, const double* q) const noexcept {
   const Polygon& p = polygons_[j];
   double best = -std::numeric_limits<double>::infinity();
   for (int l = 0; l < p.edge_count; ++l) {
@@ -249,9 +283,21 @@ double ConstraintSet::polygon_distance(std::size_t j, const Vector2& v, Vector2&
 }
 
 double ConstraintSet::margin(const Vector8& x, const Vector2& v, int& limiting, Evaluated& evaluated) const noexcept {
+  return margin(x, Vector2::Zero(), v, limiting, evaluated);
+}
+
+double ConstraintSet::margin(const Vector8& x, const Vector2& xi, const Vector2& v, int& limiting, Evaluated& evaluated) const noexcept {
   Vector8 e = x;
   e(2) -= v(0);
   e(3) -= v(1);
+  if (!integral_) return margin_of(e, v, limiting, evaluated);
+  Vector10 augmented;
+  augmented << e, xi;
+  return margin_of(augmented, v, limiting, evaluated);
+}
+
+template <typename E>
+double ConstraintSet::margin_of(const E& e, const Vector2& v, int& limiting, Evaluated& evaluated) const noexcept {
   double q[kMaxShapes];
   shape_values(e, q);
   double best = std::numeric_limits<double>::infinity();

@@ -57,7 +57,19 @@ bool crossing_settled(const Vector8& x, double v3) noexcept {
          std::abs(x(4)) <= 2.0 * kRate && std::abs(x(5)) <= 2.0 * kRate && std::abs(x(6)) <= kRate;
 }
 
+// At rest at v, pitch and yaw: where the integrator holds the torque the model misses.
+bool at_rest(const Vector8& x, const Vector2& v) noexcept {
+  return crossing_settled(x, v(0)) && std::abs(x(3) - v(1)) <= 0.5 * kDeg && std::abs(x(7)) <= 1.0 * kDeg;
+}
+
 }  // namespace
+
+Vector2 ExplicitReferenceGovernor::integral_equilibrium(const Vector2& v) const noexcept {
+  if (!controller_.integral.enabled) return Vector2::Zero();
+  // K_i is diagonal and positive (docs/erg.md: K_i^T R K_i = Q_xi).
+  const Matrix2 gain = controller_.integral_gain_at(v(0));
+  return Vector2(disturbance_(0) / gain(0, 0), disturbance_(1) / gain(1, 1));
+}
 
 Vector2 ExplicitReferenceGovernor::across_gap(const Vector8& x, const Vector2& from, const Vector2& candidate) const noexcept {
   Vector2 out = candidate;
@@ -78,6 +90,11 @@ Vector2 ExplicitReferenceGovernor::across_gap(const Vector8& x, const Vector2& f
 double ExplicitReferenceGovernor::safety_margin(const Vector8& x, const Vector2& v, int& limiting) const noexcept {
   ConstraintSet::Evaluated evaluated;
   return erg_.k * constraints_.margin(x, v, limiting, evaluated);
+}
+
+double ExplicitReferenceGovernor::safety_margin(const Vector8& x, const Vector2& xi, const Vector2& v, int& limiting) const noexcept {
+  ConstraintSet::Evaluated evaluated;
+  return erg_.k * constraints_.margin(x, xi, v, limiting, evaluated);
 }
 
 Vector2 ExplicitReferenceGovernor::navigation_field(const Vector2& requested, const Vector2& v, int& repelling) const noexcept {
@@ -137,24 +154,33 @@ Vector2 ExplicitReferenceGovernor::navigation_field(const Vector2& requested, co
   return field;
 }
 
-bool ExplicitReferenceGovernor::predict(Vector8& x, const Vector2& v) const noexcept {
+bool ExplicitReferenceGovernor::predict(Vector8& x, Vector2& xi, const Vector2& v) const noexcept {
   Vector2 u = Vector2::Zero();
   for (int i = 0; i < prediction_steps_; ++i) {
-    if (i % control_every_ == 0) u = controller_.torque(x, v);
+    if (i % control_every_ == 0) {
+      // As the loop runs it: u from xi(k), then xi(k+1) from the same sample (Controller).
+      // With integral action the model also gets the estimated disturbance (0 without).
+      u = controller_.torque(x, v, xi) + disturbance_;
+      xi = controller_.integrate(xi, x, v);
+    }
     if (!rk4_step(prediction_model_, x, u, plant_step_)) return false;
   }
   return true;
 }
 
-bool ExplicitReferenceGovernor::one_step_safe(const Vector8& x, const Vector2& v) const noexcept {
+// With integral action the margin takes xi from the disturbance's equilibrium for v (eq I7).
+bool ExplicitReferenceGovernor::one_step_safe(const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept {
   int ignored = -1;
-  if (safety_margin(x, v, ignored) < 0.0) return false;
+  const Vector2 xi_w = integral_equilibrium(v);
+  if (safety_margin(x, xi - xi_w, v, ignored) < 0.0) return false;
   Vector8 predicted = x;
-  return predict(predicted, v) && safety_margin(predicted, v, ignored) >= 0.0;
+  Vector2 predicted_xi = xi;
+  return predict(predicted, predicted_xi, v) && safety_margin(predicted, predicted_xi - xi_w, v, ignored) >= 0.0;
 }
 
 GovernorOutput ExplicitReferenceGovernor::reset(const Vector8& x0, const Vector2& v0) noexcept {
   applied_ = v0;
+  disturbance_.setZero();
   still_time_ = 0.0;
   int limiting = -1;
   const bool finite = x0.allFinite() && v0.allFinite();
@@ -164,10 +190,16 @@ GovernorOutput ExplicitReferenceGovernor::reset(const Vector8& x0, const Vector2
 }
 
 GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& requested) noexcept {
+  return step(x, Vector2::Zero(), requested);
+}
+
+GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& xi, const Vector2& requested) noexcept {
   if (infeasible_) return {applied_, GovernorStatus::infeasible_start, 0.0, -1};
-  if (!x.allFinite() || !requested.allFinite()) return {applied_, GovernorStatus::invalid_input, 0.0, -1};
+  if (!x.allFinite() || !xi.allFinite() || !requested.allFinite()) return {applied_, GovernorStatus::invalid_input, 0.0, -1};
+  // At rest at v the integral torque is what the model misses: the disturbance estimate.
+  if (controller_.integral.enabled && at_rest(x, applied_)) disturbance_ = controller_.integral_gain_at(applied_(0)) * xi;
   int limiting = -1, repelling = -1;
-  const double margin = safety_margin(x, applied_, limiting);
+  const double margin = safety_margin(x, xi - integral_equilibrium(applied_), applied_, limiting);
   const Vector2 field = navigation_field(requested, applied_, repelling);
   const Vector2 before = applied_;
   const double remaining = (requested - applied_).norm();
@@ -178,7 +210,7 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
   // certified pitch range: a crossing goes through across_gap, from rest at the gap's edge (the
   // red team of issue 15: with eta = 1 rad, v leapt from 91.97 to 84 deg with the boom at 94.4).
   if (remaining > 0.0 && remaining <= erg_.eta && across_gap(x, applied_, requested)(0) == requested(0) &&
-      certified(requested(0)) && one_step_safe(x, requested)) {
+      certified(requested(0)) && one_step_safe(x, xi, requested)) {
     // Inside the eta-ball the attraction shrinks linearly while a nearby constraint's repulsion
     // does not, so the field's equilibrium lies short of r; apply r itself once it passes the
     // one-step check (docs/erg.md).
@@ -201,7 +233,7 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
       // (A halved jump across a gap is the same jump: checked once.)
       if (depth > 0 && candidate == refused) continue;
       refused = candidate;
-      if (certified(candidate(0)) && one_step_safe(x, candidate)) {
+      if (certified(candidate(0)) && one_step_safe(x, xi, candidate)) {
         applied_ = candidate;
         halvings = depth;
         break;

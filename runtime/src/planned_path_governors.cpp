@@ -63,6 +63,10 @@ GovernorOutput AssistedGovernor::reset(const Vector8& x0, const Vector2& v0) noe
 }
 
 GovernorOutput AssistedGovernor::step(const Vector8& x, const Vector2& requested) noexcept {
+  return step(x, Vector2::Zero(), requested);
+}
+
+GovernorOutput AssistedGovernor::step(const Vector8& x, const Vector2& xi, const Vector2& requested) noexcept {
   const bool on_current = leg_ >= 0 && (legs_[static_cast<std::size_t>(leg_)].target - requested).norm() <= kSameTarget;
   if (!on_current) {
     leg_ = leg_for(legs_, leg_, requested);
@@ -77,7 +81,7 @@ GovernorOutput AssistedGovernor::step(const Vector8& x, const Vector2& requested
     const double s = path.ahead(applied_, progress_, lookahead_);
     target = s >= path.length() ? requested : path.point_at(s);
   }
-  const GovernorOutput out = erg_.step(x, target);
+  const GovernorOutput out = erg_.step(x, xi, target);
   applied_ = out.applied;
   return out;
 }

@@ -46,6 +46,37 @@ void BM_GovernorStepWithPrediction(benchmark::State& state) {
 }
 BENCHMARK(BM_GovernorStepWithPrediction);
 
+// The same with integral action: the augmented margin (5 x 5 blocks) and the prediction of xi,
+// on the states of that site's own governed run.
+void BM_GovernorStepWithPredictionIntegral(benchmark::State& state) {
+  const Artifact& a = bench::integral_paper_site().artifact;
+  ExplicitReferenceGovernor erg(a);
+  const std::vector<Sample>& samples = bench::integral_samples();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Sample& s = samples[i++ % samples.size()];
+    state.PauseTiming();
+    erg.reset(s.x, s.v);
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(erg.step(s.x, s.xi, s.r));
+  }
+}
+BENCHMARK(BM_GovernorStepWithPredictionIntegral);
+
+void BM_SafetyMarginAndNavigationFieldIntegral(benchmark::State& state) {
+  const Artifact& a = bench::integral_paper_site().artifact;
+  ExplicitReferenceGovernor erg(a);
+  const std::vector<Sample>& samples = bench::integral_samples();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Sample& s = samples[i++ % samples.size()];
+    int limiting = -1, repelling = -1;
+    benchmark::DoNotOptimize(erg.safety_margin(s.x, s.xi, s.v, limiting));
+    benchmark::DoNotOptimize(erg.navigation_field(s.r, s.v, repelling));
+  }
+}
+BENCHMARK(BM_SafetyMarginAndNavigationFieldIntegral);
+
 // reset + step as one timed pair, without PauseTiming (which costs about a microsecond itself):
 // the C++ side of tools/bench/bench_python.py, which times the same pair through Python.
 void BM_GovernorResetAndStep(benchmark::State& state) {

@@ -157,6 +157,7 @@ void add_campaign_command(CLI::App& app) {
   cmd->add_option("--noise-rate", o->noise_rate_deg, "Measured rate noise bound (uniform) [deg/s]")->check(CLI::Range(0.0, 100.0))->capture_default_str();
   cmd->add_option("--tighten-wind", s.tighten_force, "Tighten the constraints for a wind bound (mean + gust) [N]")->check(CLI::Range(0.0, 1e3))->capture_default_str();
   cmd->add_option("--tighten-noise", o->tighten_noise_deg, "Tighten the constraints for an angle noise bound [deg]")->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  cmd->add_flag("--integral", s.integral, "Integral action (LQI) in every site's inner loop (controller.integral, docs/erg.md)");
   cmd->add_option("--shard", o->shard, "Run only shard K of N (sites i with i mod N = K); merge with 'campaign merge'");
   cmd->add_flag("--mpi", o->mpi, "Spread the sites over the MPI ranks (mpirun -n N boomgov campaign --mpi ...); rank 0 writes");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");

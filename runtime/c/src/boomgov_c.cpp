@@ -19,6 +19,9 @@ struct boomgov_governor {
   std::vector<std::string> names;  // of every constraint index, made at load: limiting() allocates nothing
   int limiting = -1;
   bool reset = false;
+  // The inner loop's integrator state with integral action (docs/api_c.md): reset to 0 with the
+  // governor, advanced by each torque call (one per control period), read by each step.
+  mutable boomgov::Vector2 xi = boomgov::Vector2::Zero();
 
   explicit boomgov_governor(boomgov::Artifact a)
       : artifact(std::move(a)),
@@ -120,6 +123,7 @@ boomgov_status boomgov_governor_reset(boomgov_governor* g, const double x0[8], c
   boomgov::Vector2 applied;
   if (!read_finite(x0, x) || !read_finite(v0, applied)) return BOOMGOV_INVALID_INPUT;
   const boomgov::GovernorOutput out = g->governor.reset(x, applied);
+  g->xi.setZero();
   g->reset = out.status != boomgov::GovernorStatus::invalid_input;
   return finish(g, out, v, margin);
 }
@@ -130,7 +134,7 @@ boomgov_status boomgov_governor_step(boomgov_governor* g, const double x_in[8], 
   boomgov::Vector8 x;
   boomgov::Vector2 requested;
   if (!read_finite(x_in, x) || !read_finite(r, requested)) return BOOMGOV_INVALID_INPUT;
-  return finish(g, g->governor.step(x, requested), v, margin);
+  return finish(g, g->governor.step(x, g->xi, requested), v, margin);
 }
 
 boomgov_status boomgov_governor_torque(const boomgov_governor* g, const double x_in[8], const double v_in[2], double u[2]) {
@@ -138,7 +142,8 @@ boomgov_status boomgov_governor_torque(const boomgov_governor* g, const double x
   boomgov::Vector8 x;
   boomgov::Vector2 v;
   if (!read_finite(x_in, x) || !read_finite(v_in, v)) return BOOMGOV_INVALID_INPUT;
-  const boomgov::Vector2 torque = g->controller.torque(x, v);
+  const boomgov::Vector2 torque = g->controller.torque(x, v, g->xi);
+  g->xi = g->controller.integrate(g->xi, x, v);
   u[0] = torque(0), u[1] = torque(1);
   return BOOMGOV_OK;
 }

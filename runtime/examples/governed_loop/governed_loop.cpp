@@ -43,11 +43,15 @@ int main(int argc, char** argv) {
     return 1;
   }
   Vector2 u = Vector2::Zero();
+  Vector2 xi = Vector2::Zero();  // the integrator (integral action; stays 0 without): 0 at reset
   double peak_swing = 0.0;
   const int steps = static_cast<int>(60.0 / timing.plant_step);  // at most 60 s
   for (int k = 0; k < steps; ++k) {
-    if (k % timing.governor_every == 0) out = governor.step(x, goal);                    // 100 Hz
-    if (k % timing.control_every == 0) u = controller.torque(x, out.applied);            // inner loop
+    if (k % timing.governor_every == 0) out = governor.step(x, xi, goal);                // 100 Hz
+    if (k % timing.control_every == 0) {                                                 // inner loop
+      u = controller.torque(x, out.applied, xi);
+      xi = controller.integrate(xi, x, out.applied);
+    }
     if (!rk4_step(crane, x, u, timing.plant_step) || !constraints.admissible(x)) {
       std::fprintf(stderr, "governed_loop: a constraint was broken at t = %.2f s\n", k * timing.plant_step);
       return 1;

@@ -160,6 +160,9 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
   }
   result.theta3_min = result.theta3_max = x(2);
   Vector2 u = Vector2::Zero();
+  // The inner loop's integrator state (integral action; stays 0 without): starts at 0 with the
+  // governor's reset, advanced at the control period from the sample the controller sees.
+  Vector2 xi = Vector2::Zero();
 
   for (long step = 0; step <= steps && !result.infeasible_start; ++step) {
     const double t = static_cast<double>(step) * h;
@@ -171,7 +174,7 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
     if (step % settings.timing.governor_every == 0) {
       if (governor != nullptr) {
         const auto begin = std::chrono::steady_clock::now();
-        governed = governor->step(measured, requested);
+        governed = governor->step(measured, xi, requested);
         result.governor_step_seconds.push_back(
             std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
         if (governed.status == GovernorStatus::holding) ++result.governor_holding_steps;
@@ -188,7 +191,10 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
       }
       applied = governed.applied;
     }
-    if (step % settings.timing.control_every == 0) u = controller.torque(measured, applied);
+    if (step % settings.timing.control_every == 0) {
+      u = controller.torque(measured, applied, xi);
+      xi = controller.integrate(xi, measured, applied);
+    }
 
     // Checks at every plant step.
     const Vector3 load = load_position(plant, x.head<4>());
@@ -209,7 +215,7 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
     }
     if (step % settings.record_every == 0 || step == steps) {
       result.samples.push_back({t, x, u, applied, requested, load, governed.status, governed.safety_margin,
-                                governed.limiting_constraint});
+                                governed.limiting_constraint, xi});
     }
     result.end_time = t;
     if (step == steps) break;

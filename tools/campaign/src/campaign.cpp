@@ -182,7 +182,8 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
   const std::uint64_t site_seed = mix(s.seed, static_cast<std::uint64_t>(site_index));
   for (int attempt = 0; attempt < 20; ++attempt) {
     const std::uint64_t seed = mix(site_seed, static_cast<std::uint64_t>(attempt));
-    const Site site = random_site(seed, s.min_boxes, s.max_boxes);
+    Site site = random_site(seed, s.min_boxes, s.max_boxes);
+    if (s.integral) site.controller.weights.integral = kDefaultIntegralWeights;
     const bool tighten = s.tighten_force > 0.0 || s.tighten_noise > 0.0;
     Artifact nominal, governed;
     try {
@@ -482,7 +483,7 @@ std::string campaign_json(const CampaignResult& result) {
                    {"mass_scale", {s.mass_scale_min, s.mass_scale_max}}, {"rope_scale", {s.rope_scale_min, s.rope_scale_max}},
                    {"wind_n", s.wind}, {"gust_n", s.gust}, {"noise_angle_rad", s.noise_angle},
                    {"noise_rate_rad_s", s.noise_rate}, {"tighten_force_n", s.tighten_force},
-                   {"tighten_noise_rad", s.tighten_noise}};
+                   {"tighten_noise_rad", s.tighten_noise}, {"integral", s.integral}};
   j["sites_compiled"] = result.sites_compiled;
   j["sites_rejected"] = result.sites_rejected;
   j["compile_warnings"] = result.compile_warnings;

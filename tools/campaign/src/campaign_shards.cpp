@@ -16,7 +16,7 @@ json settings_json(const CampaignSettings& s) {
           {"pitch_min", s.pitch_min}, {"pitch_max", s.pitch_max}, {"mass_scale_min", s.mass_scale_min},
           {"mass_scale_max", s.mass_scale_max}, {"rope_scale_min", s.rope_scale_min}, {"rope_scale_max", s.rope_scale_max},
           {"wind", s.wind}, {"gust", s.gust}, {"noise_angle", s.noise_angle}, {"noise_rate", s.noise_rate},
-          {"tighten_force", s.tighten_force}, {"tighten_noise", s.tighten_noise}};
+          {"tighten_force", s.tighten_force}, {"tighten_noise", s.tighten_noise}, {"integral", s.integral}};
 }
 
 // Threads change nothing in the rows (tests/test_campaign.cpp), so shards may differ in them.
@@ -59,6 +59,7 @@ CampaignSettings parse_settings(const json& j) {
   s.noise_rate = field<double>(j, "noise_rate", w);
   s.tighten_force = field<double>(j, "tighten_force", w);
   s.tighten_noise = field<double>(j, "tighten_noise", w);
+  s.integral = field<bool>(j, "integral", w);
   return s;
 }
 

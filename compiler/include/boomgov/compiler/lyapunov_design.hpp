@@ -25,42 +25,58 @@ struct LyapunovCertificate {
   double normalisation = 0.0;            // beta^T P^-1 beta (= 1)
 };
 
-struct LyapunovMatrix {
-  Matrix8 P = Matrix8::Identity();
+// N = 8: the loop's state x; N = 10: with integral action, the augmented (x, xi3, xi4), whose
+// loop decouples into the blocks (theta1, theta3, dtheta1, dtheta3, xi3) and (theta2, theta4,
+// dtheta2, dtheta4, xi4) (docs/erg.md, "Integral action"). Block b holds the states 2 i + b.
+template <int N>
+struct LyapunovMatrixN {
+  Eigen::Matrix<double, N, N> P = Eigen::Matrix<double, N, N>::Identity();
   LyapunovCertificate certificate;
 };
+using LyapunovMatrix = LyapunovMatrixN<8>;
 
-class LyapunovDesigner {
+template <int N>
+class LyapunovDesignerN {
  public:
+  static constexpr int kBlock = N / 2;
+  using Matrix = Eigen::Matrix<double, N, N>;
+  using Vector = Eigen::Matrix<double, N, 1>;
+  using BlockMatrix = Eigen::Matrix<double, kBlock, kBlock>;
+  using BlockVector = Eigen::Matrix<double, kBlock, 1>;
   // A_cl = A - B K at the design point; alpha > 0 the required decay rate.
-  LyapunovDesigner(const Matrix8& closed_loop, double alpha, double q_max);
+  LyapunovDesignerN(const Matrix& closed_loop, double alpha, double q_max);
   // False with a message if the max-det problem of a block has no solution.
-  bool design(const Vector8& beta, LyapunovMatrix& out, std::string& error);
+  bool design(const Vector& beta, LyapunovMatrixN<N>& out, std::string& error);
   bool decoupled() const { return decoupled_; }
   int max_det_solves() const { return solves_; }
 
  private:
   struct Shape {
-    Eigen::Matrix4d Q;
+    BlockMatrix Q;
     double gap;
   };
-  bool shape(int block, const Eigen::Vector4d& direction, const Shape*& out, std::string& error);
+  bool shape(int block, const BlockVector& direction, const Shape*& out, std::string& error);
 
-  Matrix8 closed_loop_;
+  Matrix closed_loop_;
   double alpha_, q_max_;
   bool decoupled_;
   int solves_ = 0;
   std::map<std::vector<double>, Shape> shapes_;  // by (block, rounded unit direction)
 };
+using LyapunovDesigner = LyapunovDesignerN<8>;
+extern template class LyapunovDesignerN<8>;
+extern template class LyapunovDesignerN<10>;
 
 // Largest max(real(eig(A_cl))) must be negative; the default decay rate is a quarter of the
 // slowest mode's decay: alpha = -0.25 * max real part.
 double default_decay_rate(const Matrix8& closed_loop);
+double default_decay_rate(const Eigen::Matrix<double, 10, 10>& closed_loop);
 
 // The block index sets: (theta1, theta3, dtheta1, dtheta3) and (theta2, theta4, dtheta2, dtheta4).
 inline constexpr int kBlockIndices[2][4] = {{0, 2, 4, 6}, {1, 3, 5, 7}};
 
 // Whether V = e^T P e still decreases for the closed loop A_cl: max eig(A^T P + P A) < 0.
 bool certifies(const Matrix8& P, const Matrix8& closed_loop);
+bool certifies(const Eigen::Matrix<double, 10, 10>& P, const Eigen::Matrix<double, 10, 10>& closed_loop);
 
 }  // namespace boomgov

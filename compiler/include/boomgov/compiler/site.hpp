@@ -25,7 +25,10 @@ struct ControllerDesign {
   std::optional<bool> gain_schedule;
   int schedule_points = 57;                  // grid over the pitch range
   double schedule_exclusion = 0.0349065850398866;  // no design within this of pi/2 [rad] (2 deg)
+  // controller.integral (LQI, docs/erg.md "Integral action"): on when weights.integral is set.
+  double integral_limit = 1.0;               // anti-windup clamp |xi_i| [rad s]
 };
+inline const Vector2 kDefaultIntegralWeights = Vector2(1e3, 1e3);  // of xi3, xi4
 
 struct SiteLimits {
   double pitch_min = 0.17453292519943295;  // pi/18 [rad]

@@ -62,7 +62,10 @@ boomgov_status boomgov_governor_reset(boomgov_governor* governor, const double x
 boomgov_status boomgov_governor_step(boomgov_governor* governor, const double x[8], const double r[2], double v[2],
                                      double* margin);
 /* The inner loop (paper eq 20): u = -K (x - x_v) + u_eq(v), with the artifact's gain (or its
- * schedule at v's pitch). Returns BOOMGOV_OK or BOOMGOV_INVALID_INPUT. */
+ * schedule at v's pitch). With integral action (an artifact compiled with controller.integral)
+ * u = -K (x - x_v) - K_i xi + u_eq(v), and the handle keeps xi: reset sets it to 0, each torque
+ * call advances it by one control period (call it exactly once per control period), each step
+ * reads it. Returns BOOMGOV_OK or BOOMGOV_INVALID_INPUT. */
 boomgov_status boomgov_governor_torque(const boomgov_governor* governor, const double x[8], const double v[2], double u[2]);
 
 /* The governor period Ts [s] and the inner loop's control period [s] the artifact was compiled for. */

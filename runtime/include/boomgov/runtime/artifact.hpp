@@ -28,6 +28,9 @@ struct LinearConstraint {
   Vector8 beta = Vector8::Zero();
   double d = 0.0;
   Matrix8 P = Matrix8::Identity();  // Lyapunov matrix, beta^T P^-1 beta = 1
+  // With integral action (Artifact::integral): the Lyapunov matrix of the augmented error
+  // (x - x_v, xi), [beta; 0]^T P^-1 [beta; 0] = 1, used instead of P (docs/erg.md, "Integral action").
+  Matrix10 P_augmented = Matrix10::Identity();
   std::array<double, 2> certified_pitch = {0.0, 0.0};  // applied theta3v over which P certifies decrease
 };
 
@@ -72,6 +75,7 @@ struct Artifact {
   double design_pitch = 0.0;
   Matrix28 gain = Matrix28::Zero();
   GainSchedule gain_schedule;
+  IntegralAction integral;  // LQI: K_i (fixed; the schedule's are in gain_schedule), limit; period unused
   // Applied pitches [rad] where the inner loop, with this gain at the control period, is
   // certified stable (compiler/.../loop_certificate.hpp): closed, increasing, disjoint. The
   // governor never applies a v outside them (docs/erg.md, "Certified pitch range").
@@ -97,6 +101,8 @@ struct Artifact {
     c.model = design_model();
     c.gain = gain;
     c.schedule = gain_schedule;
+    c.integral = integral;
+    c.integral.period = timing.control_period();
     return c;
   }
 };

@@ -5,7 +5,9 @@
 // Two structures make it fast without changing the result:
 //  - Lyapunov forms: the compiler's P are block scalings of a few block "shapes" (docs/erg.md),
 //    detected here, so V_i = a_i q_s1 + b_i q_s2 with q_s = e_b^T S e_b computed once per state;
-//    a P without that structure is evaluated in full.
+//    a P without that structure is evaluated in full. The blocks are 4 x 4 of the error
+//    e = x - x_v, or, with integral action, 5 x 5 of the augmented error (x - x_v, xi) (the
+//    integrator xi3 joins the (theta1, theta3) block, xi4 the (theta2, theta4) block).
 //  - A grid over v = (theta3, theta4) lists, per cell, the polygons that may come closer than
 //    `near_distance` to a reference in the cell. Every other polygon has a half-plane at least
 //    near_distance from v, so its margin is at least near_distance^2 - V_bound: when that exceeds
@@ -34,6 +36,7 @@ class ConstraintSet {
     int shape[2] = {-1, -1};           // block shapes, -1: use the full P
     double scale[2] = {0.0, 0.0};
     Matrix8 P = Matrix8::Identity();
+    Matrix10 P_augmented = Matrix10::Identity();  // with integral action, instead of P
   };
   struct Polygon {
     int first_edge = 0, edge_count = 0;  // edge l joins vertex l to vertex l + 1
@@ -50,6 +53,10 @@ class ConstraintSet {
   // min(min_i Delta_i, min_j max_l Delta_jl) without the gain k, the limiting constraint
   // (0..n-1 stand-alone, n + j polygon j), and which polygons it looked at.
   double margin(const Vector8& x, const Vector2& v, int& limiting, Evaluated& evaluated) const noexcept;
+  // The same on the augmented state with the inner loop's integrator xi (integral action; the
+  // first form is this one with xi = 0). Without integral action xi is ignored.
+  double margin(const Vector8& x, const Vector2& xi, const Vector2& v, int& limiting, Evaluated& evaluated) const noexcept;
+  bool integral() const noexcept { return integral_; }
   // Euclidean distance from v to convex polygon j (0 inside) and the unit direction from its
   // nearest point to v. Never below max_l of the edges' distances, so a polygon left out of an
   // evaluation is at least near_distance() away.
@@ -80,18 +87,28 @@ class ConstraintSet {
  private:
   struct Shape {
     int block;
-    Eigen::Matrix4d S;
+    Eigen::Matrix4d S;                    // without integral action
+    Eigen::Matrix<double, 5, 5> S5;       // with: the block's 5 x 5
   };
   static constexpr int kMaxShapes = 16;
 
   HalfPlane make(const LinearConstraint& c);
-  void shape_values(const Vector8& e, double* q) const noexcept;
-  double lyapunov(const HalfPlane& h, const Vector8& e, const double* q) const noexcept;
-  double polygon_margin(std::size_t j, const Vector2& v, const Vector8& e, const double* q) const noexcept;
+  template <int N>
+  bool find_shapes(const Eigen::Matrix<double, N, N>& P, HalfPlane& h);
+  // E: the error Vector8 e = x - x_v, or Vector10 (e, xi) with integral action.
+  template <typename E>
+  double margin_of(const E& e, const Vector2& v, int& limiting, Evaluated& evaluated) const noexcept;
+  template <typename E>
+  void shape_values(const E& e, double* q) const noexcept;
+  template <typename E>
+  double lyapunov(const HalfPlane& h, const E& e, const double* q) const noexcept;
+  template <typename E>
+  double polygon_margin(std::size_t j, const Vector2& v, const E& e, const double* q) const noexcept;
   int cell_of(const Vector2& v) const noexcept;
   void make_groups(const Artifact& artifact);
   bool touch(std::size_t a, std::size_t b) const noexcept;
 
+  bool integral_ = false;  // the artifact's P are the augmented ones (x - x_v, xi)
   std::vector<Shape> shapes_;
   std::vector<HalfPlane> constraints_, edges_;
   std::vector<Polygon> polygons_;

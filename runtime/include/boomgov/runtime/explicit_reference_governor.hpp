@@ -21,11 +21,17 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   ExplicitReferenceGovernor(const Artifact& artifact, const CraneModel& prediction_model);
 
   GovernorOutput reset(const Vector8& x0, const Vector2& v0) noexcept override;
+  // Without integral action; with it, the same as step(x, 0, requested).
   GovernorOutput step(const Vector8& x, const Vector2& requested) noexcept override;
+  // With integral action xi is the inner loop's integrator state at this step (the loop resets
+  // it to 0 with reset() and advances it at the control period: docs/api.md); without, ignored.
+  GovernorOutput step(const Vector8& x, const Vector2& xi, const Vector2& requested) noexcept override;
 
   // Dynamic safety margin Delta(x, v) = k min(min_i Delta_i, min_j max_l Delta_jl) (eqs 22, 24)
-  // and the constraint that sets it: 0..n-1 a stand-alone constraint, n + j polygon j.
+  // and the constraint that sets it: 0..n-1 a stand-alone constraint, n + j polygon j. With
+  // integral action, of the augmented state (x, xi) (the first form takes xi = 0).
   double safety_margin(const Vector8& x, const Vector2& v, int& limiting) const noexcept;
+  double safety_margin(const Vector8& x, const Vector2& xi, const Vector2& v, int& limiting) const noexcept;
   // Navigation field rho(r, v) = attraction + repulsion (eqs 25-28): one repulsion per
   // stand-alone constraint and one per obstacle group (docs/erg.md), and the term that repels
   // most (a constraint index, or n + j with j the group's piece nearest to v; -1 if none repels).
@@ -37,9 +43,14 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   bool certified(double theta3v) const noexcept;
 
  private:
-  bool predict(Vector8& x, const Vector2& v) const noexcept;
-  // The one-step check: Delta(x, v) >= 0 now and at the state predicted one period ahead.
-  bool one_step_safe(const Vector8& x, const Vector2& v) const noexcept;
+  // One governor period of the inner loop with v held: x and, with integral action, xi, on the
+  // design model plus the estimated disturbance torque.
+  bool predict(Vector8& x, Vector2& xi, const Vector2& v) const noexcept;
+  // With integral action: the integrator's value at the disturbance's equilibrium for v,
+  // K_i(v)^-1 w (w the disturbance estimate); 0 without, or before the crane was first at rest.
+  Vector2 integral_equilibrium(const Vector2& v) const noexcept;
+  // The one-step check: Delta(x, xi, v) >= 0 now and at the state predicted one period ahead.
+  bool one_step_safe(const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept;
   // A candidate in a gap between two certified intervals, or beyond it, moves to the gap's far end in the
   // direction of travel, so that v crosses the gap in one step and is never applied inside it;
   // but only from rest: until the crane x has settled at the near end (crossing_settled), the
@@ -55,6 +66,9 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   double plant_step_, governor_period_;  // [s]
   int prediction_steps_, control_every_;
   Vector2 applied_ = Vector2::Zero();
+  // With integral action: the torque the model misses, estimated as the integral torque K_i xi
+  // whenever the crane is at rest at v (docs/erg.md, "Integral action"); 0 from reset on.
+  Vector2 disturbance_ = Vector2::Zero();
   double still_time_ = 0.0;
   bool infeasible_ = false;
 };

@@ -23,6 +23,7 @@ struct PlannedLeg {
 
 class PathTracker final : public ReferenceGovernor {
  public:
+  using ReferenceGovernor::step;
   PathTracker(std::vector<PlannedLeg> legs, double governor_period);
   GovernorOutput reset(const Vector8& x0, const Vector2& v0) noexcept override;
   GovernorOutput step(const Vector8& x, const Vector2& requested) noexcept override;
@@ -42,6 +43,7 @@ class AssistedGovernor final : public ReferenceGovernor {
   AssistedGovernor(const Artifact& artifact, std::vector<PlannedLeg> legs, double lookahead);
   GovernorOutput reset(const Vector8& x0, const Vector2& v0) noexcept override;
   GovernorOutput step(const Vector8& x, const Vector2& requested) noexcept override;
+  GovernorOutput step(const Vector8& x, const Vector2& xi, const Vector2& requested) noexcept override;
   std::string describe(int limiting) const { return erg_.describe(limiting); }
 
  private:

@@ -41,6 +41,13 @@ class ReferenceGovernor {
   virtual GovernorOutput reset(const Vector8& x0, const Vector2& v0) noexcept = 0;
   // One governor period: must not allocate or throw.
   virtual GovernorOutput step(const Vector8& x, const Vector2& requested) noexcept = 0;
+  // The same for an inner loop with integral action, whose integrator state xi (Controller::
+  // integrate) the governor's margin and prediction include (docs/erg.md, "Integral action").
+  // A governor that predicts nothing ignores xi.
+  virtual GovernorOutput step(const Vector8& x, const Vector2& xi, const Vector2& requested) noexcept {
+    static_cast<void>(xi);
+    return step(x, requested);
+  }
 };
 
 }  // namespace boomgov

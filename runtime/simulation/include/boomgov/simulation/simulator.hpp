@@ -34,6 +34,7 @@ struct TrajectorySample {
   GovernorStatus status = GovernorStatus::ok;
   double safety_margin = 0.0;
   int limiting_constraint = -1;
+  Vector2 xi = Vector2::Zero();  // the inner loop's integrator state (integral action; else 0)
 };
 
 struct ReferenceOutcome {

@@ -40,6 +40,8 @@ struct CampaignSettings {
   // maneuvers also run untightened, for the cost in time to goal.
   double tighten_force = 0.0;      // wind bound [N] (mean + gust) the margin absorbs
   double tighten_noise = 0.0;      // angle noise bound [rad] it absorbs
+  // Every site with integral action in its inner loop (controller.integral, default weights).
+  bool integral = false;
 };
 
 // The margin for a disturbance and what it does to a site: the swing limit shrinks by the
