@@ -29,7 +29,8 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
 
   // Dynamic safety margin Delta(x, v) = k min(min_i Delta_i, min_j max_l Delta_jl) (eqs 22, 24)
   // and the constraint that sets it: 0..n-1 a stand-alone constraint, n + j polygon j. With
-  // integral action, of the augmented state (x, xi) (the first form takes xi = 0).
+  // integral action, of the augmented state (x, xi) with xi as given (the first form takes
+  // xi = 0); step() passes xi less the disturbance estimate's equilibrium (docs/erg.md, eq I7).
   double safety_margin(const Vector8& x, const Vector2& v, int& limiting) const noexcept;
   double safety_margin(const Vector8& x, const Vector2& xi, const Vector2& v, int& limiting) const noexcept;
   // Navigation field rho(r, v) = attraction + repulsion (eqs 25-28): one repulsion per
