@@ -22,6 +22,11 @@ struct CountAllocations {
 
 }  // namespace boomgov::testing
 
+// GCC 12 inlines std::string's sized delete into callers and then sees free() on what it takes
+// for operator new's pointer (-Wmismatched-new-delete): both are ours and pair malloc with free.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 void* operator new(std::size_t size) {
   if (boomgov::testing::counting) ++boomgov::testing::allocations;
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;

@@ -83,11 +83,11 @@ TEST(Tightening, UnderWindTheGovernorAppliesNoLightlyDampedPitch) {
   const Artifact calm = compile_site(site, report).artifact;
   site.uncertainty.wind_mean = 0.3;
   const Artifact windy = compile_site(site, report).artifact;
-  ASSERT_EQ(calm.certified_pitch.size(), 2u);
-  ASSERT_EQ(windy.certified_pitch.size(), 2u);
+  ASSERT_EQ(calm.load_cases.at(0).certified_pitch.size(), 2u);
+  ASSERT_EQ(windy.load_cases.at(0).certified_pitch.size(), 2u);
   // The gap around 90 deg widens, the margin certified is the raised one.
-  EXPECT_LT(windy.certified_pitch[0][1], calm.certified_pitch[0][1] - 1.0 * kDeg);
-  EXPECT_GT(windy.certified_pitch[1][0], calm.certified_pitch[1][0] + 1.0 * kDeg);
+  EXPECT_LT(windy.load_cases.at(0).certified_pitch[0][1], calm.load_cases.at(0).certified_pitch[0][1] - 1.0 * kDeg);
+  EXPECT_GT(windy.load_cases.at(0).certified_pitch[1][0], calm.load_cases.at(0).certified_pitch[1][0] + 1.0 * kDeg);
   EXPECT_DOUBLE_EQ(windy.stability_margin, windy.tightening.stability_margin);
   EXPECT_GT(windy.tightening.load_radius, 0.0);
 }

@@ -13,11 +13,13 @@ struct Loop {
   Matrix8 A;
   Matrix82 B;
   Matrix28 K;
+  bool integral = false;  // with integral action u also has -K_i xi, xi' = (theta3, theta4) - v
+  Matrix2 K_i = Matrix2::Zero();
 };
 
 Loop loop_at(const Controller& controller, double theta3v) {
   const Linearization lin = linearize_at_equilibrium(controller.model, Vector2(theta3v, 0.0));
-  return {lin.A, lin.B, controller.gain_at(theta3v)};
+  return {lin.A, lin.B, controller.gain_at(theta3v), controller.integral.enabled, controller.integral_gain_at(theta3v)};
 }
 
 CraneModel true_plant(const LoopPlant& loop) {
@@ -28,8 +30,19 @@ CraneModel true_plant(const LoopPlant& loop) {
 
 Loop loop_at(const LoopPlant& loop, double theta3v) {
   if (loop.true_payload == loop.controller.model.parameters.payload_mass) return loop_at(loop.controller, theta3v);
-  const Linearization lin = linearize_at_equilibrium(true_plant(loop), Vector2(resting_pitch(loop, theta3v), 0.0));
-  return {lin.A, lin.B, loop.controller.gain_at(theta3v)};
+  // Without integral action the boom comes to rest off v (resting_pitch); with it, at v.
+  const double rest = loop.controller.integral.enabled ? theta3v : resting_pitch(loop, theta3v);
+  const Linearization lin = linearize_at_equilibrium(true_plant(loop), Vector2(rest, 0.0));
+  return {lin.A, lin.B, loop.controller.gain_at(theta3v), loop.controller.integral.enabled, loop.controller.integral_gain_at(theta3v)};
+}
+
+// [A - B K, -B K_i; C, 0] over (x - x_v, xi), C picking theta3 and theta4.
+Matrix10 augmented(const Loop& l) {
+  Matrix10 out = Matrix10::Zero();
+  out.topLeftCorner<8, 8>() = l.A - l.B * l.K;
+  out.topRightCorner<8, 2>() = -l.B * l.K_i;
+  out(8, 2) = out(9, 3) = 1.0;
+  return out;
 }
 
 // Closed intervals of [lo, hi] where ok(t) holds, given ok on the grid: each change between two
@@ -58,6 +71,7 @@ std::vector<PitchInterval> intervals_where(const std::vector<double>& grid, cons
 }
 
 double continuous_rate(const Loop& l) {
+  if (l.integral) return -Eigen::EigenSolver<Matrix10>(augmented(l), false).eigenvalues().real().maxCoeff();
   return -Eigen::EigenSolver<Matrix8>(l.A - l.B * l.K, false).eigenvalues().real().maxCoeff();
 }
 
@@ -68,6 +82,16 @@ double sampled_rate(const Loop& l, double control_period) {
   augmented.topRightCorner<8, 2>() = l.B * control_period;
   const Eigen::Matrix<double, 10, 10> e = augmented.exp();
   const Matrix8 sampled = e.topLeftCorner<8, 8>() - e.topRightCorner<8, 2>() * l.K;
+  if (l.integral) {
+    // With the integrator as the controller runs it (Controller::integrate): u(k) uses xi(k),
+    // then xi(k+1) = xi(k) + T (theta(k) - v).
+    Matrix10 z = Matrix10::Zero();
+    z.topLeftCorner<8, 8>() = sampled;
+    z.topRightCorner<8, 2>() = -e.topRightCorner<8, 2>() * l.K_i;
+    z(8, 2) = z(9, 3) = control_period;
+    z(8, 8) = z(9, 9) = 1.0;
+    return -std::log(Eigen::EigenSolver<Matrix10>(z, false).eigenvalues().cwiseAbs().maxCoeff()) / control_period;
+  }
   const double radius = Eigen::EigenSolver<Matrix8>(sampled, false).eigenvalues().cwiseAbs().maxCoeff();
   return -std::log(radius) / control_period;
 }
@@ -90,6 +114,8 @@ double resting_pitch(const LoopPlant& loop, double theta3v) {
   }
   return t;
 }
+
+Matrix10 augmented_closed_loop(const Controller& controller, double theta3v) { return augmented(loop_at(controller, theta3v)); }
 
 double continuous_decay_rate(const Controller& controller, double theta3v) { return continuous_rate(loop_at(controller, theta3v)); }
 double continuous_decay_rate(const LoopPlant& loop, double theta3v) { return continuous_rate(loop_at(loop, theta3v)); }

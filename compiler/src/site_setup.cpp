@@ -34,6 +34,7 @@ Controller design_controller(const Site& site, double payload, bool schedule) {
     const LqrDesign design = design_lqr(c.model, site.controller.design_pitch, site.controller.weights);
     if (!design.ok) throw InputError(site.path + ": controller: LQR design failed at design_pitch: " + design.message);
     c.gain = design.K;
+    if (site.controller.weights.integral) c.integral = {true, design.K_i, site.controller.integral_limit, control_period(site)};
   }
   if (schedule) {
     std::string error;

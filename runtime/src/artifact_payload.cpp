@@ -57,6 +57,8 @@ Controller Artifact::controller(double payload) const {
   out.model.parameters.payload_mass = payload;  // u_eq (paper eq 18) with the measured mass
   out.gain = c.gain;
   out.schedule = c.gain_schedule;
+  out.integral = integral;
+  out.integral.period = timing.control_period();
   return out;
 }
 

@@ -117,10 +117,13 @@ void check_controller(const Artifact& a) {
   if (a.check_payload(a.crane.payload_mass, 0.0) != PayloadStatus::ok)
     refuse("crane.payload_mass", "must lie inside the load cases' payload range");
   nonnegative(a.stability_margin, "controller.stability_margin");
+  if (a.integral.enabled) positive(a.integral.limit, "controller.integral.limit");
   for (std::size_t k = 0; k < a.load_cases.size(); ++k) {
     const LoadCase& lc = a.load_cases[k];
     const std::string cp = indexed("controller.load_cases", k);
     if (lc.gain_schedule.theta3.size() != lc.gain_schedule.gains.size()) refuse(cp + ".gain_schedule", "one gain per theta3");
+    if (a.integral.enabled && lc.gain_schedule.integral_gains.size() != lc.gain_schedule.theta3.size())
+      refuse(cp + ".gain_schedule", "one K_i per theta3 with controller.integral");
     for (std::size_t i = 0; i < lc.gain_schedule.theta3.size(); ++i)
       if (!within(lc.gain_schedule.theta3[i], l.theta3_min, l.theta3_max))
         refuse(indexed(cp + ".gain_schedule", i) + ".theta3", "must lie inside the pitch limits");
@@ -140,7 +143,16 @@ void check_controller(const Artifact& a) {
       for (int p = 0; p <= kPoints; ++p) {
         const double pitch = lo + (hi - lo) * p / kPoints;
         const Linearization lin = linearize_at_equilibrium(controller.model, Vector2(pitch, 0.0));
-        const double rate = Eigen::EigenSolver<Matrix8>(lin.A - lin.B * controller.gain_at(pitch), false).eigenvalues().real().maxCoeff();
+        double rate = 0.0;
+        if (a.integral.enabled) {  // the augmented loop (x - x_v, xi): [A - B K, -B K_i; C, 0]
+          Matrix10 loop = Matrix10::Zero();
+          loop.topLeftCorner<8, 8>() = lin.A - lin.B * controller.gain_at(pitch);
+          loop.topRightCorner<8, 2>() = -lin.B * controller.integral_gain_at(pitch);
+          loop(8, 2) = loop(9, 3) = 1.0;
+          rate = Eigen::EigenSolver<Matrix10>(loop, false).eigenvalues().real().maxCoeff();
+        } else {
+          rate = Eigen::EigenSolver<Matrix8>(lin.A - lin.B * controller.gain_at(pitch), false).eigenvalues().real().maxCoeff();
+        }
         if (!(rate < 0.0))
           refuse(field, "the gain does not stabilise the loop at pitch " + number_text(pitch) + " rad (largest real part of an eigenvalue " +
                             number_text(rate) + " 1/s)");
@@ -155,10 +167,20 @@ void check_controller(const Artifact& a) {
 
 // Every constraint: P symmetric (checked while reading) positive definite, beta^T P^-1 beta = 1,
 // certified over a pitch range inside the limits.
-void check_lyapunov(const LinearConstraint& c, const SafetyLimits& l, const std::string& field) {
-  const Eigen::LLT<Matrix8> cholesky(c.P);
-  if (cholesky.info() != Eigen::Success) refuse(field + ".P", "must be positive definite (its Cholesky factorisation fails)");
-  const double level = c.beta.dot(cholesky.solve(c.beta));
+// With integral action the P is the augmented one, normalised on [beta; 0].
+void check_lyapunov(const LinearConstraint& c, const SafetyLimits& l, const std::string& field, bool integral) {
+  double level = 0.0;
+  if (integral) {
+    const Eigen::LLT<Matrix10> cholesky(c.P_augmented);
+    if (cholesky.info() != Eigen::Success) refuse(field + ".P", "must be positive definite (its Cholesky factorisation fails)");
+    Vector10 beta = Vector10::Zero();
+    beta.head<8>() = c.beta;
+    level = beta.dot(cholesky.solve(beta));
+  } else {
+    const Eigen::LLT<Matrix8> cholesky(c.P);
+    if (cholesky.info() != Eigen::Success) refuse(field + ".P", "must be positive definite (its Cholesky factorisation fails)");
+    level = c.beta.dot(cholesky.solve(c.beta));
+  }
   if (!(std::abs(level - 1.0) <= 1e-6)) refuse(field + ".P", "must be normalised, beta^T P^-1 beta = 1 (got " + number_text(level) + ")");
   if (!(c.certified_pitch[0] <= c.certified_pitch[1]) || !within(c.certified_pitch[0], l.theta3_min, l.theta3_max) ||
       !within(c.certified_pitch[1], l.theta3_min, l.theta3_max))
@@ -210,7 +232,7 @@ void check_standard_constraints(const Artifact& a) {
     if (++match->count > 1) refuse(field, "a second '" + c.kind + "' constraint with the same beta");
     if (c.kind == std::string("yaw_min")) yaw_min = -c.d;
     if (c.kind == std::string("yaw_max")) yaw_max = c.d;
-    check_lyapunov(c, l, field);
+    check_lyapunov(c, l, field, a.integral.enabled);
   }
   for (const Expected& e : expected)
     if (e.count == 0 && (std::string(e.kind) != "ground" || ground_needed))
@@ -273,6 +295,8 @@ void check_polygons(const Artifact& a, const std::set<std::string>& kept_obstacl
 // limit, once each, the limit copied; P positive definite and normalised for the unit direction
 // of -sign K_i at the design pitch (docs/erg.md, "Torque limits").
 void check_torque_constraints(const Artifact& a) {
+  // Their P is of x alone: with integral action u also depends on xi (not compiled yet).
+  if (a.integral.enabled && !a.torque_constraints.empty()) refuse("torque_constraints", "are not supported with controller.integral");
   int count[2][2] = {{0, 0}, {0, 0}};
   const Matrix28 K = a.controller().gain_at(a.design_pitch);
   for (std::size_t i = 0; i < a.torque_constraints.size(); ++i) {
@@ -288,7 +312,7 @@ void check_torque_constraints(const Artifact& a) {
     c.beta = b / b.norm();
     c.P = t.P;
     c.certified_pitch = t.certified_pitch;
-    check_lyapunov(c, a.limits, field);
+    check_lyapunov(c, a.limits, field, false);
   }
   for (int i = 0; i < 2; ++i)
     if (!std::isinf(a.limits.torque_max(i)) && (count[i][0] != 1 || count[i][1] != 1))
@@ -332,7 +356,7 @@ std::optional<FieldError> validate_artifact(const Artifact& a, double governor_p
     const std::set<std::string> kept = check_obstacles(a);
     check_polygons(a, kept);  // the shape first: an edge's P is normalised to its (checked) beta
     const SafetyLimits constrained = a.constrained_limits();
-    for (std::size_t i = 0; i < a.edges.size(); ++i) check_lyapunov(a.edges[i], constrained, indexed("edges", i));
+    for (std::size_t i = 0; i < a.edges.size(); ++i) check_lyapunov(a.edges[i], constrained, indexed("edges", i), a.integral.enabled);
     check_torque_constraints(a);
   } catch (const FieldError& problem) {
     return problem;

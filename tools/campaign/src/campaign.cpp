@@ -201,6 +201,7 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
     site.payload = campaign_payload(s, site.crane.payload_mass);
     if (s.torque_u3 > 0.0) site.limits.torque_u3 = s.torque_u3;
     if (s.torque_u4 > 0.0) site.limits.torque_u4 = s.torque_u4;
+    if (s.integral) site.controller.weights.integral = kDefaultIntegralWeights;
     const bool tighten = tightens(s);
     Artifact nominal, governed;
     try {
@@ -468,7 +469,8 @@ std::string campaign_json(const CampaignResult& result) {
                    {"noise_rate_rad_s", s.noise_rate}, {"tighten_force_n", s.tighten_force},
                    {"tighten_noise_rad", s.tighten_noise}, {"tighten_rope", s.tighten_rope},
                    {"torque_limit_nm", {{"u3", s.torque_u3 > 0.0 ? nlohmann::json(s.torque_u3) : nlohmann::json(nullptr)},
-                                        {"u4", s.torque_u4 > 0.0 ? nlohmann::json(s.torque_u4) : nlohmann::json(nullptr)}}}};
+                                        {"u4", s.torque_u4 > 0.0 ? nlohmann::json(s.torque_u4) : nlohmann::json(nullptr)}}},
+                   {"integral", s.integral}};
   j["sites_compiled"] = result.sites_compiled;
   j["sites_rejected"] = result.sites_rejected;
   j["compile_warnings"] = result.compile_warnings;

@@ -32,6 +32,9 @@ struct LinearConstraint {
   Vector8 beta = Vector8::Zero();
   double d = 0.0;
   Matrix8 P = Matrix8::Identity();  // Lyapunov matrix, beta^T P^-1 beta = 1
+  // With integral action (Artifact::integral): the Lyapunov matrix of the augmented error
+  // (x - x_v, xi), [beta; 0]^T P^-1 [beta; 0] = 1, used instead of P (docs/erg.md, "Integral action").
+  Matrix10 P_augmented = Matrix10::Identity();
   std::array<double, 2> certified_pitch = {0.0, 0.0};  // applied theta3v over which P certifies decrease
 };
 
@@ -93,6 +96,7 @@ struct Artifact {
   // certified_pitch holds at the control period (compiler/.../loop_certificate.hpp).
   std::vector<LoadCase> load_cases;
   double payload_accuracy = 0.0;  // the load cell's relative accuracy the cases are certified for
+  IntegralAction integral;  // LQI: K_i fixed (each case's schedule has its own), limit; period from the timing
   double stability_margin = 0.0;  // the decay rate certified [1/s]
   ErgParameters erg;
   LoopTiming timing;    // plant step, inner-loop and governor periods

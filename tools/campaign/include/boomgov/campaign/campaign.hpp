@@ -52,6 +52,8 @@ struct CampaignSettings {
   double tighten_rope = 0.0;       // rope length tolerance (fraction): uncertainty.rope_tolerance
   // Actuator limits of every random site (limits.torque.u3, .u4) [N m]; 0: none.
   double torque_u3 = 0.0, torque_u4 = 0.0;
+  // Every site with integral action in its inner loop (controller.integral, default weights).
+  bool integral = false;
 };
 
 // The site as the campaign's governed runs compile it: declaring the uncertainty the settings
