@@ -92,6 +92,16 @@ TEST(Tightening, UnderWindTheGovernorAppliesNoLightlyDampedPitch) {
   EXPECT_GT(windy.tightening.load_radius, 0.0);
 }
 
+TEST(Tightening, TheLightestDeclaredPayloadSetsTheSwingMargin) {
+  Site site = paper();
+  site.uncertainty.wind_mean = 0.3;
+  const double nominal = tightening_for(site).swing;
+  site.payload = {2.0, 5.0, 0.05, true};  // measured 2..5 kg to 5 %: the lightest true load 2 / 1.05 kg
+  const double lightest = tightening_for(site).swing;
+  EXPECT_NEAR(lightest, 2.0 * std::atan(0.3 / (2.0 / 1.05 * site.crane.gravity)), 1e-15);
+  EXPECT_GT(lightest, nominal);
+}
+
 TEST(Tightening, AMarginLargerThanALimitIsRefusedWithOneLine) {
   Site site = paper();
   site.uncertainty.wind_mean = 5.0;

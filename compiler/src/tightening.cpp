@@ -71,7 +71,9 @@ ConstraintTightening tightening_for(const Site& site) {
   // as a step to an undamped pendulum it swings to twice that, and the inner loop only damps the
   // swing, so 2 atan(F / (m g)) bounds the swing the model does not predict. Noise on the angles
   // adds its bound once: the governor may believe the swing is that much smaller.
-  t.swing = 2.0 * std::atan(force / (c.payload_mass * c.gravity)) + noise;
+  // The lightest true payload the site declares swings furthest: measured lo, true lo / (1 + a).
+  const double lightest = site.payload.declared ? site.payload.lo / (1.0 + site.payload.accuracy) : c.payload_mass;
+  t.swing = 2.0 * std::atan(force / (lightest * c.gravity)) + noise;
   if (t.swing >= site.limits.swing)
     throw InputError(site.path + ": uncertainty: the swing margin for the declared wind and noise (" + number_text(t.swing / kDeg, "%.3g") +
                      " deg) leaves nothing of limits.swing (" + number_text(site.limits.swing / kDeg, "%.3g") + " deg)");
@@ -111,6 +113,9 @@ ConstraintTightening tightening_for(const Site& site) {
         first = i + 1;
         break;
       }
+    if (first == samples.size())
+      throw InputError(site.path + ": uncertainty: the declared wind leaves no pitch where the inner loop damps it enough "
+                       "(the best damped pitch still moves the boom's tip more than twice the median)");
     if (first > 0) t.stability_margin = 0.5 * (samples[first - 1].decay + samples[first].decay);
     for (std::size_t i = first; i < samples.size(); ++i) {
       const Sample& s = samples[i];
