@@ -177,6 +177,12 @@ TEST_F(Cli, CampaignWritesItsFilesAndRefusesBadRanges) {
   r = boomgov("campaign --boxes 5 2 -o " + (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--boxes"), std::string::npos) << r.output;
+  // NaN passes CLI11's range checks: refused by the command, not a crash (red team, session 5).
+  for (const char* option : {"--mass-scale nan 1", "--payload-accuracy nan", "--duration nan", "--wind nan", "--torque-limit nan 5"}) {
+    r = boomgov(std::string("campaign ") + option + " -o " + (dir_ / "bad").string());
+    EXPECT_EQ(r.exit_code, 2) << option << ": " << r.output;
+    EXPECT_NE(r.output.find("must be a finite number"), std::string::npos) << option << ": " << r.output;
+  }
   r = boomgov("campaign --tighten-wind 5 -o " + (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("leaves nothing of limits.swing"), std::string::npos) << r.output;

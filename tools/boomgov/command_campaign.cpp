@@ -6,6 +6,9 @@
 #include <memory>
 #include <numbers>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "boomgov/campaign/campaign.hpp"
 #include "boomgov/campaign/campaign_shards.hpp"
@@ -57,6 +60,25 @@ void run(CampaignOptions options) {
   constexpr double deg = std::numbers::pi / 180.0;
   check_outputs({}, {}, {{"-o", options.output}});
   campaign::CampaignSettings& s = options.settings;
+  // CLI11's range checks let NaN through (every comparison with it is false): refuse it, and
+  // infinities, here, before any of it reaches a draw or a container size.
+  const std::pair<const char*, std::vector<double>> numbers[] = {
+      {"--mass-scale", options.mass_scale},
+      {"--rope-scale", options.rope_scale},
+      {"--pitch", options.pitch_deg},
+      {"--torque-limit", options.torque_limit},
+      {"--duration", {s.duration}},
+      {"--wind", {s.wind}},
+      {"--gust", {s.gust}},
+      {"--noise-angle", {options.noise_angle_deg}},
+      {"--noise-rate", {options.noise_rate_deg}},
+      {"--tighten-wind", {s.tighten_force}},
+      {"--tighten-noise", {options.tighten_noise_deg}},
+      {"--tighten-rope", {options.tighten_rope_pct}},
+      {"--payload-accuracy", {options.payload_accuracy_pct}}};
+  for (const auto& [name, values] : numbers)
+    for (const double v : values)
+      if (!std::isfinite(v)) throw InputError(std::string(name) + ": must be a finite number, got " + std::to_string(v));
   if (options.boxes.size() != 2 || options.boxes[0] < 0 || options.boxes[1] < options.boxes[0])
     throw InputError("--boxes: expected MIN MAX with 0 <= MIN <= MAX");
   if (options.mass_scale.size() != 2 || options.mass_scale[0] <= 0.0 || options.mass_scale[1] < options.mass_scale[0])
