@@ -61,7 +61,13 @@ class PyGovernor {
  public:
   explicit PyGovernor(std::shared_ptr<PyArtifact> a)
       : artifact_(std::move(a)),
-        erg_(artifact_->site.artifact) {}
+        erg_(artifact_->site.artifact) {
+    // step() and torque() here carry no integrator state: on an integral-action artifact the
+    // loop would run without it while the governor's margin assumes it (red team, session 5).
+    if (artifact_->site.artifact.integral.enabled)
+      throw InputError(artifact_->site.artifact.site_name +
+                       ": controller.integral: the Python Governor does not carry the integrator state yet; use simulate()");
+  }
 
   py::tuple reset(const Vector8& x0, const Vector2& v0) { return result(erg_.reset(x0, v0)); }
   py::tuple step(const Vector8& x, const Vector2& r) { return result(erg_.step(x, r)); }
