@@ -147,16 +147,19 @@ TEST(Campaign, RandomSitesCompileAndHoldTheirBoxCount) {
 }
 
 TEST(Tightening, AbsorbsTheWindItWasDerivedFor) {
-  // 0.3 N mean + 0.2 N gusts, tightened for 0.5 N: no violation, and a cost in time to goal.
+  // 0.2 N mean + 0.1 N gusts, declared 0.3 N: no violation, and a cost in time to goal. The
+  // payload is measured exactly: the wind alone (with the compiler's tightening since session 5,
+  // 0.5 N leaves too few goals reached on the sanitized run's 2 sites to compare).
   CampaignSettings s;
   s.seed = 3;
   s.sites = 16 / kScale;
   s.maneuvers_per_site = 4;
   s.duration = 60.0;
   s.threads = 2;
-  s.wind = 0.3;
-  s.gust = 0.2;
-  s.tighten_force = 0.5;
+  s.payload_accuracy = 0.0;
+  s.wind = 0.2;
+  s.gust = 0.1;
+  s.tighten_force = 0.3;
   const CampaignResult r = run_campaign(s);
   const CampaignTotals t = totals(r);
   ASSERT_GT(t.maneuvers, 0);
