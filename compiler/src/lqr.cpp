@@ -19,34 +19,29 @@ AugmentedLinearization augmented_linearization(const CraneModel& model, double t
 }
 
 LqrDesign design_lqr(const CraneModel& model, double theta3, const LqrWeights& weights) {
+  // With integral action the Riccati equation is that of the augmented (x, xi) linearisation,
+  // its gain [K K_i] (docs/erg.md eq I3); without, of x alone.
+  Eigen::MatrixXd A, B, Q;
   if (weights.integral) {
     const AugmentedLinearization lin = augmented_linearization(model, theta3);
     Eigen::Matrix<double, 10, 1> q;
     q << weights.state, *weights.integral;
-    const Eigen::MatrixXd Q = q.asDiagonal();
-    const Eigen::MatrixXd R = weights.input.asDiagonal();
-    const RiccatiResult care = solve_care(lin.A, lin.B, Q, R);
-    LqrDesign design;
-    design.theta3 = theta3;
-    design.relative_residual = care.relative_residual;
-    design.ok = care.ok;
-    design.message = care.message;
-    if (care.ok) {
-      design.K = care.K.leftCols(8);
-      design.K_i = care.K.rightCols(2);
-    }
-    return design;
+    A = lin.A, B = lin.B, Q = q.asDiagonal();
+  } else {
+    const Linearization lin = linearize_at_equilibrium(model, Vector2(theta3, 0.0));
+    A = lin.A, B = lin.B, Q = weights.state.asDiagonal();
   }
-  const Linearization lin = linearize_at_equilibrium(model, Vector2(theta3, 0.0));
-  const Eigen::MatrixXd Q = weights.state.asDiagonal();
   const Eigen::MatrixXd R = weights.input.asDiagonal();
-  const RiccatiResult care = solve_care(lin.A, lin.B, Q, R);
+  const RiccatiResult care = solve_care(A, B, Q, R);
   LqrDesign design;
   design.theta3 = theta3;
   design.relative_residual = care.relative_residual;
   design.ok = care.ok;
   design.message = care.message;
-  if (care.ok) design.K = care.K;
+  if (care.ok) {
+    design.K = care.K.leftCols(8);
+    if (weights.integral) design.K_i = care.K.rightCols(2);
+  }
   return design;
 }
 
