@@ -157,13 +157,13 @@ TEST(Artifact, NewerSchemaIsRefused) {
 // is refused with a line that says to recompile, not read as if it had one case.
 TEST(Artifact, OlderSchemaIsRefused) {
   std::string text = serialize_compiled_site(testing::paper_site());
-  const auto at = text.find("\"schema_version\": 3");
+  const auto at = text.find("\"schema_version\": 4");
   ASSERT_NE(at, std::string::npos);
-  text.replace(at, 19, "\"schema_version\": 2");
+  text.replace(at, 19, "\"schema_version\": 3");
   Artifact out;
   std::string error;
   EXPECT_FALSE(parse_artifact(text, "old.json", out, error));
-  EXPECT_NE(error.find("old.json: schema_version: 2 is older than this runtime supports (3): recompile the site"), std::string::npos)
+  EXPECT_NE(error.find("old.json: schema_version: 3 is older than this runtime supports (4): recompile the site"), std::string::npos)
       << error;
 }
 

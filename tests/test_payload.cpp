@@ -28,11 +28,11 @@ const Artifact& payload_artifact() { return testing::payload_paper_site().artifa
 
 std::string site_text() { return testing::read(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml"); }
 
-std::string with_crane_fields(const std::string& fields, bool second_reference_at_80 = false) {
+std::string with_crane_fields(const std::string& fields, bool second_reference_moved = false) {
   std::string text = site_text();
-  if (second_reference_at_80) {  // as payload_site.hpp does
+  if (second_reference_moved) {  // as payload_site.hpp does
     const std::string reference = "target: [88 deg, -58 deg]";
-    text.replace(text.find(reference), reference.size(), "target: [80 deg, -58 deg]");
+    text.replace(text.find(reference), reference.size(), "target: [76 deg, -66 deg]");
   }
   const std::string anchor = "  payload_mass: 3.5\n";
   text.replace(text.find(anchor), anchor.size(), anchor + fields);

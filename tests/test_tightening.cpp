@@ -4,13 +4,17 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "boomgov/compiler/compile_site.hpp"
 #include "boomgov/compiler/site_loader.hpp"
+#include "boomgov/compiler/site_setup.hpp"
 #include "boomgov/compiler/swing_margin.hpp"
 #include "boomgov/compiler/tightening.hpp"
+#include "boomgov/runtime/integrator.hpp"
 #include "boomgov/runtime/units.hpp"
 
 namespace boomgov {
@@ -33,15 +37,22 @@ TEST(Tightening, NothingDeclaredTightensNothing) {
   EXPECT_EQ(t.load_radius, 0.0);
 }
 
-TEST(Tightening, NoiseTakesItsBoundOffEveryAngleAndMovesTheLoad) {
+TEST(Tightening, NoiseTakesItsBoundOffEveryAngleAndWhatTheGainMakesOfIt) {
   Site site = paper();
   site.uncertainty.noise_angle = 0.2 * kDeg;
   const ConstraintTightening t = tightening_for(site);
-  EXPECT_DOUBLE_EQ(t.swing, 0.2 * kDeg);
-  EXPECT_DOUBLE_EQ(t.pitch, 0.2 * kDeg);
-  // The tip L sqrt(2) noise, the load l sqrt(2) noise more, and the reach lost to the swing margin.
+  // The bound itself (the governor sees the measured angles) and the loop's answer to -K n.
+  EXPECT_GT(t.swing, 0.2 * kDeg);
+  EXPECT_GT(t.pitch, 0.2 * kDeg);
+  // The tip L sqrt(2) noise, the load l sqrt(2) noise more, the reach lost to the swing margin,
+  // and the tip's offset from the loop's answer.
   const double l = site.crane.rope_length, L = site.crane.boom_length;
-  EXPECT_NEAR(t.load_radius, reach_difference(site, t.swing) + std::numbers::sqrt2 * (L + l) * 0.2 * kDeg, 1e-12);
+  EXPECT_GT(t.load_radius, reach_difference(site, t.swing) + std::numbers::sqrt2 * (L + l) * 0.2 * kDeg);
+  // The loop's answer is linear in the bound: twice the noise, twice the part beyond the bound.
+  site.uncertainty.noise_angle = 0.4 * kDeg;
+  const ConstraintTightening twice = tightening_for(site);
+  EXPECT_NEAR(twice.swing - 0.4 * kDeg, 2.0 * (t.swing - 0.2 * kDeg), 1e-9);
+  EXPECT_NEAR(twice.pitch - 0.4 * kDeg, 2.0 * (t.pitch - 0.2 * kDeg), 1e-9);
 }
 
 TEST(Tightening, RopeToleranceGrowsTheLoadByItsShare) {
@@ -92,14 +103,104 @@ TEST(Tightening, UnderWindTheGovernorAppliesNoLightlyDampedPitch) {
   EXPECT_GT(windy.tightening.load_radius, 0.0);
 }
 
-TEST(Tightening, TheLightestDeclaredPayloadSetsTheSwingMargin) {
+TEST(Tightening, TheLightestDeclaredPayloadSetsTheWindsSwingMargin) {
   Site site = paper();
   site.uncertainty.wind_mean = 0.3;
   const double nominal = tightening_for(site).swing;
   site.payload = {2.0, 5.0, 0.05, true};  // measured 2..5 kg to 5 %: the lightest true load 2 / 1.05 kg
-  const double lightest = tightening_for(site).swing;
-  EXPECT_NEAR(lightest, 2.0 * std::atan(0.3 / (2.0 / 1.05 * site.crane.gravity)), 1e-15);
-  EXPECT_GT(lightest, nominal);
+  const double with_wind = tightening_for(site).swing;
+  site.uncertainty.wind_mean = 0.0;
+  const double without = tightening_for(site).swing;  // the payload error's own swing
+  EXPECT_NEAR(with_wind - without, 2.0 * std::atan(0.3 / (2.0 / 1.05 * site.crane.gravity)), 1e-12);
+  EXPECT_GT(with_wind - without, nominal);
+}
+
+// A payload measured to +-a is declared uncertainty: the feed-forward holds the measured weight,
+// the plant carries the true one. Measured exactly, a range tightens nothing.
+TEST(Tightening, APayloadMeasuredToAnAccuracyIsDeclaredUncertainty) {
+  Site site = paper();
+  site.payload = {1.75, 5.25, 0.0, true};
+  const ConstraintTightening exact = tightening_for(site);
+  EXPECT_EQ(exact.swing, 0.0);
+  EXPECT_EQ(exact.load_radius, 0.0);
+  site.payload.accuracy = 0.05;
+  const ConstraintTightening t = tightening_for(site);
+  EXPECT_GT(t.swing, 0.0);
+  EXPECT_GT(t.pitch, 0.0);
+  EXPECT_GT(t.load_radius, 0.0);
+  EXPECT_EQ(t.torque_u3, 0.0);  // no torque limit declared
+  // Integral action leaves no offset at rest: a smaller margin for the same error.
+  site.controller.weights.integral = kDefaultIntegralWeights;
+  const ConstraintTightening integral = tightening_for(site);
+  EXPECT_LT(integral.pitch, t.pitch);
+  EXPECT_LT(integral.load_radius, t.load_radius);
+}
+
+// The offsets the compiler tightens by are those of the nonlinear crane: the heaviest measured
+// payload 5.25 kg whose true weight is 5 % more, released at x_v (the load taken up at once), the
+// loop closed at its control period. The bound (the linear loop's step response with 10 % for
+// the nonlinearity, compiler/src/tightening.cpp) holds and is nearly attained.
+TEST(Tightening, APayloadErrorMovesTheNonlinearCraneAsItsOffsetsSay) {
+  Site site = paper();
+  site.payload = {1.75, 5.25, 0.05, true};
+  const Controller controller = design_controller(site, 5.25, schedules_gain(site));
+  const double truth = 5.25 / 0.95;
+  CraneModel plant = controller.model;
+  plant.parameters.payload_mass = truth;
+  for (const double pitch : {15.0 * kDeg, 30.0 * kDeg, 60.0 * kDeg, 75.0 * kDeg, 105.0 * kDeg, 110.0 * kDeg}) {
+    const DisturbanceOffsets bound = disturbance_offsets(site, controller, truth, pitch);
+    const Vector2 v(pitch, 0.0);
+    Vector8 x = equilibrium_state(v);
+    Vector2 u = Vector2::Zero();
+    double pitch_peak = 0.0, swing_peak = 0.0, torque_peak = 0.0;
+    constexpr double h = 1e-3;
+    for (int k = 0; k < 60000; ++k) {
+      if (k % 10 == 0) u = controller.torque(x, v);  // the 10 ms control period
+      pitch_peak = std::max(pitch_peak, std::abs(x(2) - pitch));
+      swing_peak = std::max({swing_peak, std::abs(x(0)), std::abs(x(1))});
+      torque_peak = std::max(torque_peak, std::abs(u(0) - equilibrium_input(controller.model, pitch)(0)));
+      ASSERT_TRUE(rk4_step(plant, x, u, h));
+    }
+    std::printf("pitch %.0f deg: pitch offset %.3f deg (bound %.3f), swing %.3f deg (bound %.3f), u3 %.2f N m (bound %.2f)\n", pitch / kDeg,
+                pitch_peak / kDeg, bound.angles(2) / kDeg, swing_peak / kDeg, bound.angles.head<2>().maxCoeff() / kDeg, torque_peak,
+                bound.torque(0));
+    EXPECT_LE(pitch_peak, bound.angles(2));
+    EXPECT_GE(pitch_peak, 0.75 * bound.angles(2));
+    EXPECT_LE(swing_peak, bound.angles.head<2>().maxCoeff());
+    EXPECT_GE(swing_peak, 0.75 * bound.angles.head<2>().maxCoeff());
+    EXPECT_LE(torque_peak, bound.torque(0));
+  }
+}
+
+// Torque limits lose what the loop can add to the commanded torque: the noise through the gain
+// (angles and rates), the wind and the payload error. The artifact's torque constraints hold the
+// tightened limit; a run is judged against the declared one.
+TEST(Tightening, TorqueLimitsLoseWhatTheUncertaintyAddsToTheCommandedTorque) {
+  Site site = paper();
+  site.limits.torque_u3 = 100.0;
+  site.limits.torque_u4 = 20.0;
+  site.uncertainty.noise_rate = 1.0 * kDeg;
+  const ConstraintTightening t = tightening_for(site);
+  EXPECT_GT(t.torque_u3, 0.0);
+  EXPECT_GT(t.torque_u4, 0.0);
+  const Controller controller = design_controller(site);
+  const Matrix28 K = controller.gain_at(site.controller.design_pitch);
+  EXPECT_GT(t.torque_u3, K.row(0).tail<4>().cwiseAbs().sum() * 1.0 * kDeg);  // -K n itself, and the loop's answer
+  const Site s = tightened(site, t);
+  EXPECT_DOUBLE_EQ(*s.limits.torque_u3, 100.0 - t.torque_u3);
+  CompileReport report;
+  const Artifact a = compile_site(site, report).artifact;
+  EXPECT_DOUBLE_EQ(a.limits.torque_max(0), 100.0);
+  ASSERT_FALSE(a.torque_constraints.empty());
+  for (const TorqueConstraint& c : a.torque_constraints)
+    EXPECT_DOUBLE_EQ(c.limit, (c.input == 0 ? 100.0 - a.tightening.torque_u3 : 20.0 - a.tightening.torque_u4));
+  site.limits.torque_u4 = 0.5 * t.torque_u4;
+  try {
+    tightening_for(site);
+    ADD_FAILURE() << "a torque margin beyond the limit was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("uncertainty: the torque margin"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Tightening, AMarginLargerThanALimitIsRefusedWithOneLine) {

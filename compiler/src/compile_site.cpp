@@ -249,6 +249,7 @@ void lyapunov_matrices(const Site& site, const Controller& controller, Artifact&
   // integral action u also depends on xi, and the site is refused before this.)
   if constexpr (N == 8) {
     const Matrix28 design_gain = controller.gain_at(a.design_pitch);
+    const Vector2 torque_max = a.constrained_limits().torque_max;  // less the tightening
     for (int input = 0; input < 2; ++input) {
       if (!std::isfinite(a.limits.torque_max(input))) continue;
       const std::string field = site.path + ": limits.torque." + (input == 0 ? "u3" : "u4") + ": ";
@@ -263,7 +264,7 @@ void lyapunov_matrices(const Site& site, const Controller& controller, Artifact&
         TorqueConstraint tc;
         tc.input = input;
         tc.sign = sign;
-        tc.limit = a.limits.torque_max(input);
+        tc.limit = torque_max(input);
         tc.P = c.P;
         tc.certified_pitch = c.certified_pitch;
         a.torque_constraints.push_back(tc);
@@ -338,12 +339,16 @@ void certify_inner_loop(const Site& site, const std::vector<CertifiedLoadCase>& 
   }
 }
 
-// The torque that holds the crane at rest at v (u_eq, eq 18) must lie within the limits at every
-// scenario point, else v could never rest there: refused. Where it exceeds a limit elsewhere in
-// the pitch range, v cannot pass that pitch: a warning (docs/erg.md, "Torque limits").
+// The torque that holds the crane at rest at v (u_eq, eq 18) must lie within the limits (less
+// their tightening) at every scenario point, else v could never rest there: refused. Where it
+// exceeds a limit elsewhere in the pitch range, v cannot pass that pitch: a warning (docs/erg.md,
+// "Torque limits"). Checked for the heaviest payload the site declares, which needs the most.
 void check_static_torque(const Site& site, const Controller& controller, const Artifact& a, CompileReport& report) {
   if (!a.limits.torque_limited()) return;
-  auto need = [&](const Vector2& v) -> Vector2 { return controller.torque(equilibrium_state(v), v).cwiseAbs(); };
+  CraneModel heaviest = controller.model;
+  heaviest.parameters.payload_mass = site.payload.declared ? site.payload.hi : site.crane.payload_mass;
+  auto need = [&](const Vector2& v) -> Vector2 { return equilibrium_input(heaviest, v(0)).cwiseAbs(); };
+  const Vector2 torque_max = a.constrained_limits().torque_max;
   for (std::size_t s = 0; s < site.scenarios.size(); ++s) {
     const Scenario& sc = site.scenarios[s];
     std::vector<std::pair<std::string, Vector2>> points{{"initial_state", Vector2(sc.initial_state(2), sc.initial_state(3))}};
@@ -351,15 +356,15 @@ void check_static_torque(const Site& site, const Controller& controller, const A
       points.push_back({"references[" + std::to_string(r) + "].target", sc.references[r].target});
     for (const auto& [field, p] : points)
       for (int i = 0; i < 2; ++i)
-        if (need(p)(i) >= a.limits.torque_max(i))
+        if (need(p)(i) >= torque_max(i))
           throw InputError(site.path + ": scenarios[" + std::to_string(s) + "]." + field + ": holding the crane at rest there takes " +
                            number_text(need(p)(i), "%.2f") + " N m of " + (i == 0 ? "u3" : "u4") + ", not below limits.torque." +
-                           (i == 0 ? "u3" : "u4") + " (" + number_text(a.limits.torque_max(i), "%g") + " N m)");
+                           (i == 0 ? "u3" : "u4") + " less its tightening (" + number_text(torque_max(i), "%g") + " N m)");
   }
   double worst = 0.0, at = 0.0;
   for (double th = site.limits.pitch_min; th <= pitch_ceiling(site) + 1e-12; th += 0.1 * kDeg)
     if (need(Vector2(th, 0.0))(0) > worst) worst = need(Vector2(th, 0.0))(0), at = th;
-  if (worst >= a.limits.torque_max(0))
+  if (worst >= torque_max(0))
     report.warnings.push_back(site.path + ": limits.torque.u3: holding the crane at rest at pitch " + number_text(at / kDeg, "%.1f") +
                               " deg takes " + number_text(worst, "%.2f") + " N m, above the limit: the governor cannot take v across the pitches where it exceeds it");
 }

@@ -117,6 +117,20 @@ double resting_pitch(const LoopPlant& loop, double theta3v) {
 
 Matrix10 augmented_closed_loop(const Controller& controller, double theta3v) { return augmented(loop_at(controller, theta3v)); }
 
+ReferenceLoop reference_loop(const LoopPlant& loop, double theta3v) {
+  ReferenceLoop out;
+  out.plant = true_plant(loop);
+  const Linearization lin = linearize_at_equilibrium(out.plant, Vector2(theta3v, 0.0));
+  const Controller& k = loop.controller;
+  const Loop l{lin.A, lin.B, k.gain_at(theta3v), k.integral.enabled, k.integral_gain_at(theta3v)};
+  if (l.integral) out.closed = augmented(l);
+  else out.closed.topLeftCorner<8, 8>() = l.A - l.B * l.K;
+  out.input.topRows<8>() = lin.B;
+  out.gain.leftCols<8>() = l.K;
+  if (l.integral) out.gain.rightCols<2>() = l.K_i;
+  return out;
+}
+
 double continuous_decay_rate(const Controller& controller, double theta3v) { return continuous_rate(loop_at(controller, theta3v)); }
 double continuous_decay_rate(const LoopPlant& loop, double theta3v) { return continuous_rate(loop_at(loop, theta3v)); }
 double sampled_decay_rate(const Controller& controller, double theta3v, double control_period) {

@@ -3,6 +3,9 @@
 #include <Eigen/Cholesky>
 #include <unsupported/Eigen/MatrixFunctions>
 #include <algorithm>
+#include <array>
+#include <limits>
+#include <optional>
 #include <cmath>
 #include <vector>
 
@@ -15,91 +18,172 @@
 namespace boomgov {
 namespace {
 
-// The L1 norms of the pitch and yaw impulse responses of the closed loop linearised at x_v from
-// a state-derivative input b: for e' = A_cl e + b w(t), |e_i(t)| <= ||h_i||_1 sup|w| (the
-// peak-to-peak gain of a linear system, which covers a step's overshoot and every gust).
-// Integrated with the exact discrete propagator e^{A_cl h} at h = 10 ms (the loop's fastest
-// modes are slower) until the response has decayed to 1e-6 of its peak.
-struct Offset {
-  double pitch = 0.0, yaw = 0.0;
-};
-Offset peak_gain(const Matrix8& closed, const Vector8& input) {
-  constexpr double kStep = 0.01, kLongest = 2000.0;  // [s]
-  const Matrix8 propagator = (closed * kStep).exp();
-  Vector8 e = input;
-  double peak = e.norm(), pitch = 0.5 * std::abs(e(2)), yaw = 0.5 * std::abs(e(3));  // trapezoid
-  for (double t = 0.0; t < kLongest && e.norm() > 1e-6 * peak; t += kStep) {
-    e = propagator * e;
-    peak = std::max(peak, e.norm());
-    pitch += std::abs(e(2));
-    yaw += std::abs(e(3));
+// How far a bounded input w(t) of the closed loop linearised at x_v, z' = A_cl z + b w(t), can
+// move the four angles (swing theta1, theta2, pitch, yaw) and the two torques the loop commands
+// (u = -[K K_i] z), per unit of w:
+//  - for any time course with |w(t)| <= 1 (`any`): |z_i(t)| <= ||h_i||_1, the L1 norm of the
+//    impulse response (the peak-to-peak gain; it covers a step, a constant and every gust);
+//  - for a step (`step`): max_t |s_i(t)|, s the step response (it covers the constant input
+//    appearing at once and the offset it leaves at rest).
+struct Response {
+  Vector4 angles = Vector4::Zero();  // [rad per unit of w]
+  Vector2 torque = Vector2::Zero();  // [N m per unit of w]
+  Response& operator+=(const Response& o) {
+    angles += o.angles;
+    torque += o.torque;
+    return *this;
   }
-  if (!std::isfinite(pitch) || !std::isfinite(yaw)) return {};
-  return {pitch * kStep, yaw * kStep};
+  Response scaled(double w) const { return {angles * w, torque * w}; }
+  void take_max(const Response& o) {
+    angles = angles.cwiseMax(o.angles);
+    torque = torque.cwiseMax(o.torque);
+  }
+};
+struct Gains {
+  Response any, step;
+};
+
+// Integrated with the exact discrete propagator e^{A_cl h} at h = 10 ms (the loop's fastest
+// modes are slower; trapezoid rule) until every response has decayed to 1e-6 of its peak.
+constexpr double kResponseStep = 0.01, kResponseLongest = 2000.0;  // [s]
+constexpr int kInputs = 5;  // force along x, y, z on the load; torque u3, u4
+using Inputs = Eigen::Matrix<double, 10, kInputs>;
+
+std::array<Gains, kInputs> peak_gains(const ReferenceLoop& loop, const Inputs& inputs) {
+  const Matrix10 propagator = (loop.closed * kResponseStep).exp();
+  std::array<Gains, kInputs> out;
+  Inputs impulse = inputs, step = 0.5 * kResponseStep * inputs;
+  auto add = [&](double weight) {
+    for (int k = 0; k < kInputs; ++k) {
+      out[k].any.angles += weight * kResponseStep * impulse.col(k).head<4>().cwiseAbs();
+      out[k].any.torque += weight * kResponseStep * (loop.gain * impulse.col(k)).cwiseAbs();
+      out[k].step.take_max({step.col(k).head<4>().cwiseAbs(), (loop.gain * step.col(k)).cwiseAbs()});
+    }
+  };
+  const double peak = impulse.colwise().norm().maxCoeff();
+  add(0.5);
+  for (double t = 0.0; t < kResponseLongest && impulse.colwise().norm().maxCoeff() > 1e-6 * peak; t += kResponseStep) {
+    const Inputs next = propagator * impulse;
+    step += 0.5 * kResponseStep * (impulse + next);
+    impulse = next;
+    add(1.0);
+  }
+  return out;
 }
 
-// How far a horizontal force of at most `force` on the load, in any direction and with any time
-// course, can push the boom's pitch and yaw off the reference the loop holds at `pitch`: the
-// force enters as [0; M^-1 J^T F]; over the two horizontal axes, |e_i| <= force (g_ix + g_iy).
-Offset wind_offset(const Controller& controller, double pitch, double force) {
-  const Linearization lin = linearize_at_equilibrium(controller.model, Vector2(pitch, 0.0));
-  const Matrix8 closed = lin.A - lin.B * controller.gain_at(pitch);
+// The payload error's step response is the linear loop's at x_v, while the true crane comes to
+// rest off x_v by the offset itself (6 deg of pitch at 110 deg for 5 % of 5.25 kg) and its loop
+// is sampled: the nonlinear crane's peaks came within 6 % of the linear ones over the certified
+// pitch range (tests/test_tightening.cpp, APayloadErrorMovesTheNonlinearCrane...); 10 % is added.
+constexpr double kNonlinearAllowance = 0.1;
+
+// What the declared uncertainty can do to that loop at applied pitch v3 (yaw 0), every source at
+// its bound, through the loop linearised at x_v with the true payload (reference_loop; with
+// integral action the augmented loop, which leaves no offset at rest):
+//  - a horizontal force F = wind mean + gust on the load, in any direction and with any time
+//    course: [0; M^-1 J^T F] per horizontal axis;
+//  - angle and rate noise, of any time course: u = -K (x + n - x_v) + u_eq, the loop sees the
+//    input -K n, each |(K n)_j| <= sum_k |K_jk| n_k, through the input's column of B (the
+//    integrator's share of the noise is not counted);
+//  - the payload's measurement error, constant through a lift: the feed-forward u_eq holds the
+//    measured weight, the plant carries the true one, so the loop sees a vertical force
+//    (true - measured) g on the load, a step when the load is taken up.
+Response disturbed(const Controller& controller, double truth, const DeclaredUncertainty& u, double pitch) {
+  const ReferenceLoop loop = reference_loop(LoopPlant{controller, truth}, pitch);
   const Vector4 q(0.0, 0.0, pitch, 0.0);
-  const Matrix4 M = mass_matrix(controller.model, q);
-  const Matrix34 J = load_jacobian(controller.model, q);
-  Offset out;
-  for (int axis = 0; axis < 2; ++axis) {
-    Vector8 input = Vector8::Zero();
-    input.tail<4>() = M.llt().solve(J.transpose() * (force * Vector3::Unit(axis)));
-    const Offset g = peak_gain(closed, input);
-    out.pitch += g.pitch;
-    out.yaw += g.yaw;
-  }
+  const Eigen::LLT<Matrix4> M(mass_matrix(loop.plant, q));
+  const Matrix34 J = load_jacobian(loop.plant, q);
+  Inputs inputs = Inputs::Zero();
+  for (int axis = 0; axis < 3; ++axis) inputs.col(axis).segment<4>(4) = M.solve(J.transpose() * Vector3::Unit(axis));
+  inputs.rightCols<2>() = loop.input;
+  const std::array<Gains, kInputs> g = peak_gains(loop, inputs);
+  Vector8 noise;
+  noise << Vector4::Constant(u.noise_angle), Vector4::Constant(u.noise_rate);
+  const Vector2 noise_input = loop.gain.leftCols<8>().cwiseAbs() * noise;
+  const double force = u.wind_mean + u.wind_gust, payload_force = std::abs(truth - controller.model.parameters.payload_mass) * loop.plant.parameters.gravity;
+  Response r = g[0].any.scaled(force);
+  r += g[1].any.scaled(force);
+  r.angles.head<2>().setZero();  // the wind's swing is bounded apart (tightening_for)
+  r += g[3].any.scaled(noise_input(0));
+  r += g[4].any.scaled(noise_input(1));
+  r += g[2].step.scaled((1.0 + kNonlinearAllowance) * payload_force);
+  // The commanded torque also carries -K n itself, beyond the loop's response to it.
+  r.torque += noise_input;
+  return r;
+}
+
+// The measured payloads the runtime may be told, a geometric grid over the declared range (ends
+// included, neighbours at most 25 % apart; the nominal payload alone without a range), and per
+// measurement the true payloads at the ends of its error, measured = true (1 + e), |e| <= a.
+std::vector<double> measured_payloads(const Site& site) {
+  if (!site.payload.declared) return {site.crane.payload_mass};
+  const double lo = site.payload.lo, hi = site.payload.hi;
+  const int cells = hi > lo ? static_cast<int>(std::ceil(std::log(hi / lo) / std::log(1.25))) : 0;
+  std::vector<double> out;
+  for (int i = 0; i <= cells; ++i) out.push_back(cells == 0 ? lo : lo * std::pow(hi / lo, static_cast<double>(i) / cells));
   return out;
 }
 
 }  // namespace
 
+DisturbanceOffsets disturbance_offsets(const Site& site, const Controller& controller, double truth, double theta3v) {
+  const Response r = disturbed(controller, truth, site.uncertainty, theta3v);
+  return {r.angles, r.torque};
+}
+
 ConstraintTightening tightening_for(const Site& site) {
   ConstraintTightening t;
   const DeclaredUncertainty& u = site.uncertainty;
-  if (!u.declared()) return t;
+  const double accuracy = site.payload.declared ? site.payload.accuracy : 0.0;
+  if (!u.declared() && accuracy == 0.0) return t;
   const CraneParameters& c = site.crane;
   const double force = u.wind_mean + u.wind_gust, noise = u.noise_angle;
+
+  // The loops the runtime may close: per measured payload its controller, on the plants with the
+  // lightest and the heaviest true payload the measurement stands for.
+  const bool schedule = schedules_gain(site);
+  std::vector<LoopPlant> loops;
+  for (const double measured : measured_payloads(site)) {
+    const Controller k = design_controller(site, measured, schedule);
+    if (accuracy == 0.0) loops.push_back({k, measured});
+    else
+      for (const double e : {accuracy, -accuracy}) loops.push_back({k, measured / (1.0 + e)});
+  }
 
   // Swing. A force F on the load of a pendulum at rest deflects it by atan(F / (m g)); applied
   // as a step to an undamped pendulum it swings to twice that, and the inner loop only damps the
   // swing, so 2 atan(F / (m g)) bounds the swing the model does not predict. Noise on the angles
-  // adds its bound once: the governor may believe the swing is that much smaller.
+  // adds its bound once: the governor may believe the swing is that much smaller. The payload
+  // error and the noise fed through the gain swing the load as the loop's response says (below).
   // The lightest true payload the site declares swings furthest: measured lo, true lo / (1 + a).
-  const double lightest = site.payload.declared ? site.payload.lo / (1.0 + site.payload.accuracy) : c.payload_mass;
-  t.swing = 2.0 * std::atan(force / (lightest * c.gravity)) + noise;
-  if (t.swing >= site.limits.swing)
-    throw InputError(site.path + ": uncertainty: the swing margin for the declared wind and noise (" + number_text(t.swing / kDeg, "%.3g") +
-                     " deg) leaves nothing of limits.swing (" + number_text(site.limits.swing / kDeg, "%.3g") + " deg)");
+  const double lightest = site.payload.declared ? site.payload.lo / (1.0 + accuracy) : c.payload_mass;
+  const double wind_swing = 2.0 * std::atan(force / (lightest * c.gravity)) + noise;
 
-  // Pitch and yaw: the peak offset the force can cause (wind_offset), at every pitch where the
-  // loop is certified (the governor applies no other, docs/erg.md). The pitch limits see it near
-  // the ends of the range (within 20 deg), a yaw range and the obstacles anywhere in it.
+  // Pitch, yaw and torque: the peak offsets of the loop's response (disturbed), the largest over
+  // the loops, at every pitch where the loop is certified (the governor applies no other,
+  // docs/erg.md). The pitch limits see it near the ends of the range (within 20 deg), a yaw range,
+  // the obstacles and the torque limits anywhere in it.
   // Near 90 deg the loop is barely damped (the certified gap) and the gain grows without bound
   // as the decay rate falls: there the stability margin is raised until the largest tip offset
   // is at most twice the median one, which leaves the lightly damped pitches out of the
   // certified range (the governor crosses them as it crosses the gap).
   struct Sample {
-    double pitch, decay, pitch_gain, yaw_gain, tip;
+    double pitch, decay, tip;
+    Response response;
   };
   std::vector<Sample> samples;
-  if (force > 0.0) {
-    const Controller controller = design_controller(site);
-    for (double pitch = site.limits.pitch_min; pitch <= pitch_ceiling(site) + 1e-12; pitch += kDeg) {
-      const double decay = continuous_decay_rate(controller, pitch);
-      if (decay < site.compiler.stability_margin) continue;
-      const Offset o = wind_offset(controller, pitch, force);
-      // The tip moves L dp along the boom's pitch circle and L sin(theta3) dy around the mast.
-      samples.push_back({pitch, decay, o.pitch, o.yaw, c.boom_length * std::hypot(o.pitch, std::sin(pitch) * o.yaw)});
-    }
+  for (double pitch = site.limits.pitch_min; pitch <= pitch_ceiling(site) + 1e-12; pitch += kDeg) {
+    double decay = std::numeric_limits<double>::infinity();
+    for (const LoopPlant& l : loops) decay = std::min(decay, continuous_decay_rate(l, pitch));
+    if (decay < site.compiler.stability_margin) continue;
+    Sample s{pitch, decay, 0.0, {}};
+    for (const LoopPlant& l : loops) s.response.take_max(disturbed(l.controller, l.true_payload, u, pitch));
+    // The tip moves L dp along the boom's pitch circle and L sin(theta3) dy around the mast.
+    s.tip = c.boom_length * std::hypot(s.response.angles(2), std::sin(pitch) * s.response.angles(3));
+    samples.push_back(s);
   }
-  double pitch_end = 0.0, yaw_any = 0.0, tip_any = 0.0;
+  double pitch_end = 0.0, yaw_any = 0.0, tip_any = 0.0, swing_any = 0.0;
+  Vector2 torque_any = Vector2::Zero();
   if (!samples.empty()) {
     std::vector<double> tips;
     for (const Sample& s : samples) tips.push_back(s.tip);
@@ -114,25 +198,39 @@ ConstraintTightening tightening_for(const Site& site) {
         break;
       }
     if (first == samples.size())
-      throw InputError(site.path + ": uncertainty: the declared wind leaves no pitch where the inner loop damps it enough "
+      throw InputError(site.path + ": uncertainty: the declared uncertainty leaves no pitch where the inner loop damps it enough "
                        "(the best damped pitch still moves the boom's tip more than twice the median)");
     if (first > 0) t.stability_margin = 0.5 * (samples[first - 1].decay + samples[first].decay);
     for (std::size_t i = first; i < samples.size(); ++i) {
       const Sample& s = samples[i];
       if (s.pitch - site.limits.pitch_min <= 20.0 * kDeg || site.limits.pitch_max - s.pitch <= 20.0 * kDeg)
-        pitch_end = std::max(pitch_end, s.pitch_gain);
-      yaw_any = std::max(yaw_any, s.yaw_gain);
+        pitch_end = std::max(pitch_end, s.response.angles(2));
+      yaw_any = std::max(yaw_any, s.response.angles(3));
       tip_any = std::max(tip_any, s.tip);
+      swing_any = std::max(swing_any, s.response.angles.head<2>().maxCoeff());
+      torque_any = torque_any.cwiseMax(s.response.torque);
     }
   }
+  t.swing = wind_swing + swing_any;
+  if (t.swing >= site.limits.swing)
+    throw InputError(site.path + ": uncertainty: the swing margin for the declared uncertainty (" + number_text(t.swing / kDeg, "%.3g") +
+                     " deg) leaves nothing of limits.swing (" + number_text(site.limits.swing / kDeg, "%.3g") + " deg)");
   t.pitch = pitch_end + noise;
   t.yaw = site.limits.yaw_min ? yaw_any + noise : 0.0;
   if (2.0 * t.pitch >= site.limits.pitch_max - site.limits.pitch_min)
-    throw InputError(site.path + ": uncertainty: the pitch margin for the declared wind and noise (" + number_text(t.pitch / kDeg, "%.3g") +
+    throw InputError(site.path + ": uncertainty: the pitch margin for the declared uncertainty (" + number_text(t.pitch / kDeg, "%.3g") +
                      " deg off each end) leaves no pitch range");
   if (site.limits.yaw_min && 2.0 * t.yaw >= *site.limits.yaw_max - *site.limits.yaw_min)
-    throw InputError(site.path + ": uncertainty: the yaw margin for the declared wind and noise (" + number_text(t.yaw / kDeg, "%.3g") +
+    throw InputError(site.path + ": uncertainty: the yaw margin for the declared uncertainty (" + number_text(t.yaw / kDeg, "%.3g") +
                      " deg off each end) leaves no yaw range");
+  const std::optional<double> torque_limits[2] = {site.limits.torque_u3, site.limits.torque_u4};
+  for (int i = 0; i < 2; ++i) {
+    if (!torque_limits[i]) continue;
+    (i == 0 ? t.torque_u3 : t.torque_u4) = torque_any(i);
+    if (torque_any(i) >= *torque_limits[i])
+      throw InputError(site.path + ": uncertainty: the torque margin for the declared uncertainty (" + number_text(torque_any(i), "%.3g") +
+                       " N m) leaves nothing of limits.torque." + (i == 0 ? "u3" : "u4") + " (" + number_text(*torque_limits[i], "%g") + " N m)");
+  }
 
   // The load's radius grows by how far the load can be from where the constraints place it:
   //  - the compiler inflates the boxes by the reach under the tightened swing limit, the true
@@ -161,6 +259,8 @@ Site tightened(const Site& site, const ConstraintTightening& t) {
     *s.limits.yaw_max -= t.yaw;
   }
   s.load_radius += t.load_radius;
+  if (s.limits.torque_u3) *s.limits.torque_u3 -= t.torque_u3;
+  if (s.limits.torque_u4) *s.limits.torque_u4 -= t.torque_u4;
   s.compiler.stability_margin = std::max(s.compiler.stability_margin, t.stability_margin);
   // The LQR design point must stay inside the range it is designed for.
   s.controller.design_pitch = std::clamp(s.controller.design_pitch, s.limits.pitch_min, s.limits.pitch_max);

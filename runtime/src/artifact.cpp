@@ -138,7 +138,7 @@ json to_json(const Artifact& a) {
                       {"noise_rate", u.noise_rate},   {"rope_tolerance", u.rope_tolerance}};
   const ConstraintTightening& tt = a.tightening;
   j["tightening"] = {{"swing", tt.swing}, {"pitch", tt.pitch}, {"yaw", tt.yaw}, {"load_radius", tt.load_radius},
-                     {"stability_margin", tt.stability_margin}};
+                     {"stability_margin", tt.stability_margin}, {"torque_u3", tt.torque_u3}, {"torque_u4", tt.torque_u4}};
   // Written only for a torque-limited site: absent means none.
   if (a.limits.torque_limited()) {
     json torque = json::object();
@@ -192,6 +192,7 @@ SafetyLimits Artifact::constrained_limits() const {
   l.theta3_max -= tightening.pitch;
   l.swing_limit -= tightening.swing;
   l.load_radius += tightening.load_radius;
+  l.torque_max -= Vector2(tightening.torque_u3, tightening.torque_u4);  // infinity stays infinity
   return l;
 }
 
@@ -301,6 +302,8 @@ Artifact from_json(const json& j, double& governor_period) {
   a.tightening.yaw = number(tt, "yaw", "tightening");
   a.tightening.load_radius = number(tt, "load_radius", "tightening");
   a.tightening.stability_margin = number(tt, "stability_margin", "tightening");
+  a.tightening.torque_u3 = number(tt, "torque_u3", "tightening");
+  a.tightening.torque_u4 = number(tt, "torque_u4", "tightening");
   const json& margin = at(j, "swing_margin", "");
   a.swing_margin_horizontal = number(margin, "horizontal", "swing_margin");
   a.swing_margin_vertical = number(margin, "vertical", "swing_margin");

@@ -72,13 +72,22 @@ void check_uncertainty(const Artifact& a) {
   nonnegative(t.yaw, "tightening.yaw");
   nonnegative(t.load_radius, "tightening.load_radius");
   nonnegative(t.stability_margin, "tightening.stability_margin");
+  nonnegative(t.torque_u3, "tightening.torque_u3");
+  nonnegative(t.torque_u4, "tightening.torque_u4");
+  for (int i = 0; i < 2; ++i)
+    if (std::isinf(a.limits.torque_max(i)) && (i == 0 ? t.torque_u3 : t.torque_u4) > 0.0)
+      refuse(i == 0 ? "tightening.torque_u3" : "tightening.torque_u4", "must be zero without that torque limit");
   if (t.stability_margin > a.stability_margin)
     refuse("tightening.stability_margin", "exceeds controller.stability_margin, which it raises");
-  if (!u.declared() && (t.swing > 0.0 || t.pitch > 0.0 || t.yaw > 0.0 || t.load_radius > 0.0 || t.stability_margin > 0.0))
+  // The payload's measurement error is declared uncertainty too (payload_accuracy).
+  if (!u.declared() && a.payload_accuracy == 0.0 &&
+      (t.swing > 0.0 || t.pitch > 0.0 || t.yaw > 0.0 || t.load_radius > 0.0 || t.stability_margin > 0.0 || t.torque_u3 > 0.0 || t.torque_u4 > 0.0))
     refuse("tightening", "must be zero where no uncertainty is declared");
   const SafetyLimits l = a.constrained_limits();
   if (!(l.swing_limit > 0.0)) refuse("tightening.swing", "leaves no swing range (limits.swing " + number_text(a.limits.swing_limit) + " rad)");
   if (!(l.theta3_min < l.theta3_max)) refuse("tightening.pitch", "leaves no pitch range");
+  for (int i = 0; i < 2; ++i)
+    if (!(l.torque_max(i) > 0.0)) refuse(i == 0 ? "tightening.torque_u3" : "tightening.torque_u4", "leaves no torque range");
 }
 
 void check_timing(const ErgParameters& e, const LoopTiming& s, double governor_period) {
@@ -304,7 +313,8 @@ void check_torque_constraints(const Artifact& a) {
     const std::string field = indexed("torque_constraints", i);
     if (t.sign != 1.0 && t.sign != -1.0) refuse(field + ".sign", "must be 1 or -1");
     if (std::isinf(a.limits.torque_max(t.input))) refuse(field + ".input", "has no limit in limits.torque");
-    if (!same(t.limit, a.limits.torque_max(t.input))) refuse(field + ".limit", "must be limits.torque's (" + number_text(a.limits.torque_max(t.input)) + ")");
+    const double limit = a.constrained_limits().torque_max(t.input);  // less the tightening
+    if (!same(t.limit, limit)) refuse(field + ".limit", "must be limits.torque's less tightening's (" + number_text(limit) + ")");
     if (++count[t.input][t.sign > 0.0] > 1) refuse(field, "a second constraint with the same input and sign");
     const Vector8 b = -t.sign * K.row(t.input).transpose();
     if (!(b.norm() > 0.0)) refuse(field, "the gain at design_pitch does not act on this input");

@@ -70,10 +70,17 @@ void print_report(const Artifact& a, const CompileReport& report) {
       std::printf(" (payload measured %.4g .. %.4g kg to +-%g %%)", c.payload[0], c.payload[1], a.payload_accuracy * 100.0);
     std::printf("\n");
   }
-  if (a.uncertainty.declared()) {
+  if (a.uncertainty.declared() || a.payload_accuracy > 0.0) {
     const ConstraintTightening& t = a.tightening;
-    std::printf("  tightened for the declared uncertainty: swing -%.2f deg, pitch -%.2f deg each end, yaw -%.2f deg each end, load radius +%.3f m%s\n",
-                t.swing * kDegPerRad, t.pitch * kDegPerRad, t.yaw * kDegPerRad, t.load_radius,
+    std::string torque;
+    if (t.torque_u3 > 0.0 || t.torque_u4 > 0.0)
+      torque = ", torque -" + number_text(t.torque_u3, "%.2f") + " / -" + number_text(t.torque_u4, "%.2f") + " N m (u3 / u4)";
+    const char* what = !a.uncertainty.declared() ? "the payload's accuracy"
+                       : a.payload_accuracy > 0.0    ? "the declared uncertainty and the payload's accuracy"
+                                                     : "the declared uncertainty";
+    std::printf("  tightened for %s: swing -%.2f deg, pitch -%.2f deg each end, yaw -%.2f deg each end, load radius +%.3f m%s%s\n",
+                what, t.swing * kDegPerRad, t.pitch * kDegPerRad,
+                t.yaw * kDegPerRad, t.load_radius, torque.c_str(),
                 t.stability_margin > 0.0 ? (", stability margin raised to " + number_text(t.stability_margin, "%.3g") + " 1/s").c_str() : "");
   }
   std::printf("  time %.0f ms (embedding %.0f, Lyapunov %.0f, certify %.0f)\n", report.seconds_total * 1e3,

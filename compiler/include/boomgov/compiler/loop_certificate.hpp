@@ -40,6 +40,18 @@ double resting_pitch(const LoopPlant& loop, double theta3v);
 double continuous_decay_rate(const LoopPlant& loop, double theta3v);
 double sampled_decay_rate(const LoopPlant& loop, double theta3v, double control_period);
 
+// The loop of a LoopPlant linearised at x_v itself, v = (theta3v, 0), over z = (x - x_v, xi): a
+// payload error is then an input the loop answers (a vertical force (true - measured) g on the
+// load, compiler/src/tightening.cpp), its rest offset part of the response. Without integral
+// action xi's rows and columns are zero (xi stays 0). u = -gain z + u_eq(v).
+struct ReferenceLoop {
+  CraneModel plant;                  // the controller's model with the true payload
+  Matrix10 closed = Matrix10::Zero();  // [A - B K, -B K_i; C, 0]
+  Eigen::Matrix<double, 10, 2> input = Eigen::Matrix<double, 10, 2>::Zero();  // [B; 0]
+  Eigen::Matrix<double, 2, 10> gain = Eigen::Matrix<double, 2, 10>::Zero();   // [K K_i]
+};
+ReferenceLoop reference_loop(const LoopPlant& loop, double theta3v);
+
 struct PitchInterval {
   double lo = 0.0, hi = 0.0;  // [rad], closed
 };

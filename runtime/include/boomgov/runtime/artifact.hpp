@@ -23,7 +23,7 @@ namespace boomgov {
 // 2: the crane's bodies (boom, hook block, ballast arm) as constraint families (docs/formats.md).
 // 3: the payload-dependent controller as load cases over crane.payload_range (controller.load_cases);
 //    the declared uncertainty and the tightening compiled for it.
-inline constexpr int kArtifactSchemaVersion = 3;
+inline constexpr int kArtifactSchemaVersion = 4;
 
 // beta^T x <= d, x the crane state (paper eqs 8-13 and the polygon edges' half-planes).
 struct LinearConstraint {
