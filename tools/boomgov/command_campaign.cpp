@@ -30,7 +30,7 @@ struct CampaignOptions {
   std::vector<double> mass_scale{1.0, 1.0}, rope_scale{1.0, 1.0};
   std::vector<double> pitch_deg;  // empty: the site's whole pitch range
   std::vector<double> torque_limit;  // U3 U4 [N m], empty: none
-  double noise_angle_deg = 0.0, noise_rate_deg = 0.0, tighten_noise_deg = 0.0, tighten_rope_pct = 0.0;
+  double noise_angle_deg = 0.0, noise_rate_deg = 0.0, tighten_noise_deg = 0.0, tighten_noise_rate_deg = 0.0, tighten_rope_pct = 0.0;
   double payload_accuracy_pct = 5.0;
   std::string output = "out/campaign";
   std::string shard;  // "K/N"
@@ -74,6 +74,7 @@ void run(CampaignOptions options) {
       {"--noise-rate", {options.noise_rate_deg}},
       {"--tighten-wind", {s.tighten_force}},
       {"--tighten-noise", {options.tighten_noise_deg}},
+      {"--tighten-noise-rate", {options.tighten_noise_rate_deg}},
       {"--tighten-rope", {options.tighten_rope_pct}},
       {"--payload-accuracy", {options.payload_accuracy_pct}}};
   for (const auto& [name, values] : numbers)
@@ -103,6 +104,7 @@ void run(CampaignOptions options) {
   s.noise_angle = options.noise_angle_deg * deg;
   s.noise_rate = options.noise_rate_deg * deg;
   s.tighten_noise = options.tighten_noise_deg * deg;
+  s.tighten_noise_rate = options.tighten_noise_rate_deg * deg;
   s.tighten_rope = options.tighten_rope_pct / 100.0;
   if (campaign::tightens(s)) {
     try {
@@ -110,7 +112,7 @@ void run(CampaignOptions options) {
     } catch (const InputError& e) {
       // "campaign site 1: uncertainty: ..." names no file: say which options it comes from.
       const std::string line = e.what();
-      throw InputError("--tighten-wind/--tighten-noise/--tighten-rope: " + line.substr(line.find("uncertainty: ") + 13));
+      throw InputError("--tighten-wind/--tighten-noise/--tighten-noise-rate/--tighten-rope: " + line.substr(line.find("uncertainty: ") + 13));
     }
   }
   if (!options.shard.empty()) parse_shard(options.shard, s);
@@ -196,6 +198,7 @@ void add_campaign_command(CLI::App& app) {
   cmd->add_option("--noise-rate", o->noise_rate_deg, "Measured rate noise bound (uniform) [deg/s]")->check(CLI::Range(0.0, 100.0))->capture_default_str();
   cmd->add_option("--tighten-wind", s.tighten_force, "The sites declare this wind bound (mean + gust) [N]: the compiler tightens for it")->check(CLI::Range(0.0, 1e3))->capture_default_str();
   cmd->add_option("--tighten-noise", o->tighten_noise_deg, "Tighten the constraints for an angle noise bound [deg]")->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  cmd->add_option("--tighten-noise-rate", o->tighten_noise_rate_deg, "The sites declare this rate noise bound [deg/s] (uncertainty.noise.rate): tightened through the loop's gain")->check(CLI::Range(0.0, 100.0))->capture_default_str();
   cmd->add_option("--tighten-rope", o->tighten_rope_pct, "Tighten the constraints for a rope length tolerance [%]")->check(CLI::Range(0.0, 50.0))->capture_default_str();
   cmd->add_option("--torque-limit", o->torque_limit, "Actuator limits |u3| <= U3, |u4| <= U4 of every random site [N m] (0: none)")->expected(2);
   cmd->add_flag("--integral", s.integral, "Integral action (LQI) in every site's inner loop (controller.integral, docs/erg.md)");

@@ -306,12 +306,15 @@ std::string confidence_statement(const CampaignTotals& t) {
 
 }  // namespace
 
-bool tightens(const CampaignSettings& s) { return s.tighten_force > 0.0 || s.tighten_noise > 0.0 || s.tighten_rope > 0.0; }
+bool tightens(const CampaignSettings& s) {
+  return s.tighten_force > 0.0 || s.tighten_noise > 0.0 || s.tighten_noise_rate > 0.0 || s.tighten_rope > 0.0;
+}
 
 Site declaring(const Site& site, const CampaignSettings& s) {
   Site out = site;
   out.uncertainty.wind_mean = s.tighten_force;
   out.uncertainty.noise_angle = s.tighten_noise;
+  out.uncertainty.noise_rate = s.tighten_noise_rate;
   out.uncertainty.rope_tolerance = s.tighten_rope;
   return out;
 }
@@ -467,7 +470,7 @@ std::string campaign_json(const CampaignResult& result) {
                    {"mass_scale", {s.mass_scale_min, s.mass_scale_max}}, {"payload_accuracy", s.payload_accuracy}, {"payload_nominal", s.payload_nominal}, {"rope_scale", {s.rope_scale_min, s.rope_scale_max}},
                    {"wind_n", s.wind}, {"gust_n", s.gust}, {"noise_angle_rad", s.noise_angle},
                    {"noise_rate_rad_s", s.noise_rate}, {"tighten_force_n", s.tighten_force},
-                   {"tighten_noise_rad", s.tighten_noise}, {"tighten_rope", s.tighten_rope},
+                   {"tighten_noise_rad", s.tighten_noise}, {"tighten_noise_rate_rad_s", s.tighten_noise_rate}, {"tighten_rope", s.tighten_rope},
                    {"torque_limit_nm", {{"u3", s.torque_u3 > 0.0 ? nlohmann::json(s.torque_u3) : nlohmann::json(nullptr)},
                                         {"u4", s.torque_u4 > 0.0 ? nlohmann::json(s.torque_u4) : nlohmann::json(nullptr)}}},
                    {"integral", s.integral}};

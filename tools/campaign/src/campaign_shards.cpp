@@ -16,7 +16,7 @@ json settings_json(const CampaignSettings& s) {
           {"pitch_min", s.pitch_min}, {"pitch_max", s.pitch_max}, {"mass_scale_min", s.mass_scale_min},
           {"mass_scale_max", s.mass_scale_max}, {"rope_scale_min", s.rope_scale_min}, {"rope_scale_max", s.rope_scale_max},
           {"wind", s.wind}, {"gust", s.gust}, {"noise_angle", s.noise_angle}, {"noise_rate", s.noise_rate},
-          {"tighten_force", s.tighten_force}, {"tighten_noise", s.tighten_noise}, {"tighten_rope", s.tighten_rope},
+          {"tighten_force", s.tighten_force}, {"tighten_noise", s.tighten_noise}, {"tighten_noise_rate", s.tighten_noise_rate}, {"tighten_rope", s.tighten_rope},
           {"torque_u3", s.torque_u3}, {"torque_u4", s.torque_u4},
           {"payload_accuracy", s.payload_accuracy}, {"payload_nominal", s.payload_nominal},
           {"integral", s.integral}};
@@ -62,6 +62,7 @@ CampaignSettings parse_settings(const json& j) {
   s.noise_rate = field<double>(j, "noise_rate", w);
   s.tighten_force = field<double>(j, "tighten_force", w);
   s.tighten_noise = field<double>(j, "tighten_noise", w);
+  s.tighten_noise_rate = field<double>(j, "tighten_noise_rate", w);
   s.tighten_rope = field<double>(j, "tighten_rope", w);
   s.torque_u3 = field<double>(j, "torque_u3", w);
   s.torque_u4 = field<double>(j, "torque_u4", w);

@@ -49,6 +49,7 @@ struct CampaignSettings {
   // site compiled without it, for the cost in time to goal.
   double tighten_force = 0.0;      // wind bound [N] (mean + gust): uncertainty.wind.mean
   double tighten_noise = 0.0;      // angle noise bound [rad]: uncertainty.noise.angle
+  double tighten_noise_rate = 0.0; // rate noise bound [rad/s]: uncertainty.noise.rate
   double tighten_rope = 0.0;       // rope length tolerance (fraction): uncertainty.rope_tolerance
   // Actuator limits of every random site (limits.torque.u3, .u4) [N m]; 0: none.
   double torque_u3 = 0.0, torque_u4 = 0.0;
