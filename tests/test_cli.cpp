@@ -186,6 +186,14 @@ TEST_F(Cli, CampaignWritesItsFilesAndRefusesBadRanges) {
   r = boomgov("campaign --tighten-wind 5 -o " + (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("leaves nothing of limits.swing"), std::string::npos) << r.output;
+  // A campaign that runs nothing proves nothing (red team F5, session 5): below every site's
+  // pitch range no start and goal is feasible.
+  r = boomgov("campaign --sites 2 --maneuvers-per-site 2 --pitch 0 5 -q -o " + (dir_ / "bad").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("campaign: no maneuver ran (0 sites compiled, "), std::string::npos) << r.output;
+  r = boomgov("campaign --payload-nominal --payload-accuracy 5 -o " + (dir_ / "bad").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("excludes"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "bad"));
 }
 

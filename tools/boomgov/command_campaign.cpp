@@ -47,6 +47,14 @@ void parse_shard(const std::string& text, campaign::CampaignSettings& s) {
   s.shard_index = k, s.shard_count = n;
 }
 
+void refuse_empty(const campaign::CampaignResult& result) {
+  const campaign::CampaignTotals t = campaign::totals(result);
+  if (t.ran > 0) return;
+  throw InputError("campaign: no maneuver ran (" + std::to_string(result.sites_compiled) + " sites compiled, " +
+                   std::to_string(result.sites_rejected) + " drawn and rejected, " + std::to_string(t.maneuvers) +
+                   " maneuvers drawn): the options leave no feasible site or start and goal; nothing written");
+}
+
 void write_campaign(const std::string& output, const campaign::CampaignResult& result, bool with_shard) {
   std::vector<std::pair<std::string, std::string>> files = {{"maneuvers.csv", campaign::campaign_csv(result)},
                                                             {"summary.json", campaign::campaign_json(result)}};
@@ -127,6 +135,7 @@ void run(CampaignOptions options) {
     if (!mpi.root) return;  // rank 0 writes
     if (!quiet) std::cerr << "\n";
     std::cout << "  MPI: " << mpi.ranks << (mpi.ranks == 1 ? " rank" : " ranks") << ", each a shard of the sites\n";
+    refuse_empty(mpi.result);
     write_campaign(options.output, mpi.result, false);
     return;
 #else
@@ -135,6 +144,9 @@ void run(CampaignOptions options) {
   }
   const campaign::CampaignResult result = campaign::run_campaign(s, progress);
   if (!quiet) std::cerr << "\n";
+  // A campaign that ran nothing proves nothing: refused, nothing written (a shard may run
+  // nothing, its merge may not).
+  if (s.shard_count <= 1) refuse_empty(result);
   write_campaign(options.output, result, s.shard_count > 1);
 }
 
@@ -168,6 +180,7 @@ void merge(const MergeOptions& options) {
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("campaign merge: ") + e.what());
   }
+  refuse_empty(merged);
   write_campaign(options.output, merged, false);
 }
 
@@ -186,11 +199,12 @@ void add_campaign_command(CLI::App& app) {
   cmd->add_option("--pitch", o->pitch_deg, "Draw start and goal pitch in LO HI only [deg] (default: the site's whole range, up to the ground)")->expected(2);
   cmd->add_option("--duration", s.duration, "Longest maneuver [s] (a run ends once the goal is reached)")->check(CLI::Range(1.0, 1e4))->capture_default_str();
   cmd->add_option("--mass-scale", o->mass_scale, "Plant payload mass / compiled one, uniform in LO HI")->expected(2)->capture_default_str();
-  cmd->add_option("--payload-accuracy", o->payload_accuracy_pct,
+  CLI::Option* accuracy = cmd->add_option("--payload-accuracy", o->payload_accuracy_pct,
                   "The runtime is told each payload as a load cell measures it, to +-PCT % (uniform); the sites are compiled for it [%]")
       ->check(CLI::Range(0.0, 20.0))->capture_default_str();
   cmd->add_flag("--payload-nominal", s.payload_nominal,
-                "Tell the runtime the nominal payload whatever the plant carries (sites without a payload range): the baseline before the payload input");
+                "Tell the runtime the nominal payload whatever the plant carries (sites without a payload range): the baseline before the payload input")
+      ->excludes(accuracy);
   cmd->add_option("--rope-scale", o->rope_scale, "Plant rope length / compiled one, uniform in LO HI")->expected(2)->capture_default_str();
   cmd->add_option("--wind", s.wind, "Mean wind force on the payload, uniform in [0, F] per maneuver [N]")->check(CLI::Range(0.0, 1e3))->capture_default_str();
   cmd->add_option("--gust", s.gust, "Gust bound on top of the mean wind [N]")->check(CLI::Range(0.0, 1e3))->capture_default_str();
