@@ -191,6 +191,13 @@ TEST_F(Cli, CampaignWritesItsFilesAndRefusesBadRanges) {
   r = boomgov("campaign --sites 2 --maneuvers-per-site 2 --pitch 0 5 -q -o " + (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("campaign: no maneuver ran (0 sites compiled, "), std::string::npos) << r.output;
+  // Robust mode over 0.5 .. 1.5 x: one measurement to +-50 % leaves no swing range.
+  r = boomgov("campaign --payload-unknown --mass-scale 0.5 1.5 --integral -o " + (dir_ / "bad").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--payload-unknown with --mass-scale: the swing margin for the declared uncertainty"), std::string::npos) << r.output;
+  r = boomgov("campaign --payload-unknown --mass-scale 0.4 1.5 -o " + (dir_ / "bad").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--payload-unknown: --mass-scale HI may be at most 3 LO"), std::string::npos) << r.output;
   r = boomgov("campaign --payload-nominal --payload-accuracy 5 -o " + (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("excludes"), std::string::npos) << r.output;

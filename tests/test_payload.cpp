@@ -282,5 +282,34 @@ TEST(Payload, CampaignOverHalfToOneAndAHalfTimesMeasuredToFivePercentIsSafe) {
   std::printf("%s", campaign::campaign_table(r).c_str());
 }
 
+// Robust mode (campaign --payload-unknown): no measurement; 0.9 .. 1.1 x is one measurement, the
+// harmonic mean 0.99 x to +-10 %, which every lift is told; with integral action nothing breaks.
+TEST(Payload, UnknownWithinTheDeclaredRangeIsSafeWithIntegralAction) {
+  campaign::CampaignSettings s;
+  s.seed = 15;
+  s.sites = kSites / 2;
+  s.maneuvers_per_site = 4;
+  s.duration = 30.0;
+  s.threads = 2;
+  s.mass_scale_min = 0.9, s.mass_scale_max = 1.1;
+  s.payload_unknown = true;
+  s.integral = true;
+  const PayloadRange declared = campaign::campaign_payload(s, 3.5);
+  EXPECT_NEAR(declared.lo, 2.0 * 0.9 * 1.1 / 2.0 * 3.5, 1e-12);
+  EXPECT_EQ(declared.lo, declared.hi);
+  EXPECT_NEAR(declared.accuracy, 0.1, 1e-12);
+  const campaign::CampaignResult r = campaign::run_campaign(s);
+  const campaign::CampaignTotals t = campaign::totals(r);
+  EXPECT_EQ(t.ran, s.sites * s.maneuvers_per_site) << campaign::campaign_table(r);
+  EXPECT_EQ(t.with_violation, 0) << campaign::campaign_table(r);
+  EXPECT_EQ(t.plant_failed, 0) << campaign::campaign_table(r);
+  for (const campaign::ManeuverRecord& m : r.maneuvers) {
+    EXPECT_NEAR(m.payload, 3.5 * m.mass_scale, 1e-12);  // the true payload is drawn as ever
+    EXPECT_EQ(m.payload_measured, declared.lo);        // the runtime is told the one measurement
+    EXPECT_LE(std::abs(m.payload_measured / m.payload - 1.0), 0.1 + 1e-12);
+  }
+  std::printf("%s", campaign::campaign_table(r).c_str());
+}
+
 }  // namespace
 }  // namespace boomgov

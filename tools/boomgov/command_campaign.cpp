@@ -18,6 +18,7 @@
 #include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/compiler/tightening.hpp"
 #include "boomgov/runtime/files.hpp"
+#include "boomgov/runtime/units.hpp"
 #include "commands.hpp"
 #include "output_directory.hpp"
 
@@ -114,13 +115,19 @@ void run(CampaignOptions options) {
   s.tighten_noise = options.tighten_noise_deg * deg;
   s.tighten_noise_rate = options.tighten_noise_rate_deg * deg;
   s.tighten_rope = options.tighten_rope_pct / 100.0;
-  if (campaign::tightens(s)) {
+  if (s.payload_unknown && !(s.mass_scale_max <= 3.0 * s.mass_scale_min))
+    throw InputError("--payload-unknown: --mass-scale HI may be at most 3 LO (one measurement to +-50 %), got " + number_text(s.mass_scale_min) +
+                     " " + number_text(s.mass_scale_max));
+  if (campaign::tightens(s) || s.payload_unknown) {
     try {
-      tightening_for(campaign::declaring(campaign::random_site(1, 1, 1), s));
+      tightening_for(campaign::declaring(campaign::campaign_site(s, 1), s));
     } catch (const InputError& e) {
       // "campaign site 1: uncertainty: ..." names no file: say which options it comes from.
       const std::string line = e.what();
-      throw InputError("--tighten-wind/--tighten-noise/--tighten-noise-rate/--tighten-rope: " + line.substr(line.find("uncertainty: ") + 13));
+      const std::string options = std::string(s.payload_unknown ? "--payload-unknown with --mass-scale" : "") +
+                                  (s.payload_unknown && campaign::tightens(s) ? " and " : "") +
+                                  (campaign::tightens(s) ? "--tighten-wind/--tighten-noise/--tighten-noise-rate/--tighten-rope" : "");
+      throw InputError(options + ": " + line.substr(line.find("uncertainty: ") + 13));
     }
   }
   if (!options.shard.empty()) parse_shard(options.shard, s);
@@ -205,6 +212,10 @@ void add_campaign_command(CLI::App& app) {
   cmd->add_flag("--payload-nominal", s.payload_nominal,
                 "Tell the runtime the nominal payload whatever the plant carries (sites without a payload range): the baseline before the payload input")
       ->excludes(accuracy);
+  cmd->add_flag("--payload-unknown", s.payload_unknown,
+                "Robust mode: no measurement; the sites declare the --mass-scale range as one measurement, its harmonic mean to +-(HI - LO) / (HI + LO), which every lift is told")
+      ->excludes(accuracy)
+      ->excludes("--payload-nominal");
   cmd->add_option("--rope-scale", o->rope_scale, "Plant rope length / compiled one, uniform in LO HI")->expected(2)->capture_default_str();
   cmd->add_option("--wind", s.wind, "Mean wind force on the payload, uniform in [0, F] per maneuver [N]")->check(CLI::Range(0.0, 1e3))->capture_default_str();
   cmd->add_option("--gust", s.gust, "Gust bound on top of the mean wind [N]")->check(CLI::Range(0.0, 1e3))->capture_default_str();

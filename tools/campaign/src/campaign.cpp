@@ -197,11 +197,9 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
   const std::uint64_t site_seed = mix(s.seed, static_cast<std::uint64_t>(site_index));
   for (int attempt = 0; attempt < 20; ++attempt) {
     const std::uint64_t seed = mix(site_seed, static_cast<std::uint64_t>(attempt));
-    Site site = random_site(seed, s.min_boxes, s.max_boxes);
-    site.payload = campaign_payload(s, site.crane.payload_mass);
-    if (s.torque_u3 > 0.0) site.limits.torque_u3 = s.torque_u3;
-    if (s.torque_u4 > 0.0) site.limits.torque_u4 = s.torque_u4;
-    if (s.integral) site.controller.weights.integral = kDefaultIntegralWeights;
+    const Site site = campaign_site(s, seed);
+    // What mass_scale multiplies: the random site's payload (in robust mode not the compiled one).
+    const double nominal_payload = random_site(seed, s.min_boxes, s.max_boxes).crane.payload_mass;
     const bool tighten = tightens(s);
     Artifact nominal, governed;
     try {
@@ -239,13 +237,14 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
       conditions.wind = {m.wind, m.gust, m.wind_direction, g.next()};
       conditions.noise = {s.noise_angle, s.noise_rate, g.next()};
       CraneParameters p = nominal.crane;
-      p.payload_mass *= m.mass_scale;
+      p.payload_mass = nominal_payload * m.mass_scale;
       // Drawn last, so that the earlier draws stay those of the campaigns before it.
       const double error = s.payload_accuracy > 0.0 && !s.payload_nominal ? g.uniform(-s.payload_accuracy, s.payload_accuracy) : 0.0;
       m.payload = p.payload_mass;
-      m.payload_measured = s.payload_nominal ? nominal.crane.payload_mass
-                                             : std::clamp(p.payload_mass * (1.0 + error), governed.payload_range()[0], governed.payload_range()[1]);
-      const double told_accuracy = s.payload_nominal ? 0.0 : s.payload_accuracy;
+      m.payload_measured = s.payload_nominal || s.payload_unknown
+                               ? nominal.crane.payload_mass
+                               : std::clamp(p.payload_mass * (1.0 + error), governed.payload_range()[0], governed.payload_range()[1]);
+      const double told_accuracy = s.payload_nominal ? 0.0 : s.payload_unknown ? site.payload.accuracy : s.payload_accuracy;
       p.rope_length *= m.rope_scale;
       const CraneModel plant{p, PlantModel::exact};
       Scenario scenario;
@@ -320,9 +319,24 @@ Site declaring(const Site& site, const CampaignSettings& s) {
 }
 
 PayloadRange campaign_payload(const CampaignSettings& s, double nominal) {
+  if (s.payload_unknown) {
+    const double lo = nominal * s.mass_scale_min, hi = nominal * s.mass_scale_max;
+    const double measured = 2.0 * lo * hi / (lo + hi);
+    return {measured, measured, (hi - lo) / (hi + lo), true};
+  }
   const double a = s.payload_accuracy;
   if (s.payload_nominal || (a == 0.0 && s.mass_scale_min == 1.0 && s.mass_scale_max == 1.0)) return {nominal, nominal, 0.0, false};
   return {std::min(nominal, nominal * s.mass_scale_min * (1.0 - a)), std::max(nominal, nominal * s.mass_scale_max * (1.0 + a)), a, true};
+}
+
+Site campaign_site(const CampaignSettings& s, std::uint64_t seed) {
+  Site site = random_site(seed, s.min_boxes, s.max_boxes);
+  site.payload = campaign_payload(s, site.crane.payload_mass);
+  if (s.payload_unknown) site.crane.payload_mass = site.payload.lo;  // the nominal is what it is told
+  if (s.torque_u3 > 0.0) site.limits.torque_u3 = s.torque_u3;
+  if (s.torque_u4 > 0.0) site.limits.torque_u4 = s.torque_u4;
+  if (s.integral) site.controller.weights.integral = kDefaultIntegralWeights;
+  return site;
 }
 
 Site random_site(std::uint64_t seed, int min_boxes, int max_boxes) {
@@ -354,7 +368,7 @@ CampaignResult run_campaign(const CampaignSettings& settings, const CampaignProg
   const auto begin = std::chrono::steady_clock::now();
   CampaignResult result;
   result.settings = settings;
-  if (tightens(settings)) result.tightening = tightening_for(declaring(random_site(settings.seed, 1, 1), settings));
+  if (tightens(settings)) result.tightening = tightening_for(declaring(campaign_site(settings, settings.seed), settings));
   if (settings.shard_count < 1 || settings.shard_index < 0 || settings.shard_index >= settings.shard_count)
     throw std::invalid_argument("shard " + std::to_string(settings.shard_index) + " of " + std::to_string(settings.shard_count));
   std::vector<int> mine;  // this shard's sites, in campaign order
@@ -467,7 +481,7 @@ std::string campaign_json(const CampaignResult& result) {
   j["settings"] = {{"seed", s.seed}, {"sites", s.sites}, {"first_site", s.first_site}, {"maneuvers_per_site", s.maneuvers_per_site},
                    {"boxes", {s.min_boxes, s.max_boxes}}, {"duration_s", s.duration},
                    {"pitch_rad", {s.pitch_min, s.pitch_max}},
-                   {"mass_scale", {s.mass_scale_min, s.mass_scale_max}}, {"payload_accuracy", s.payload_accuracy}, {"payload_nominal", s.payload_nominal}, {"rope_scale", {s.rope_scale_min, s.rope_scale_max}},
+                   {"mass_scale", {s.mass_scale_min, s.mass_scale_max}}, {"payload_accuracy", s.payload_accuracy}, {"payload_nominal", s.payload_nominal}, {"payload_unknown", s.payload_unknown}, {"rope_scale", {s.rope_scale_min, s.rope_scale_max}},
                    {"wind_n", s.wind}, {"gust_n", s.gust}, {"noise_angle_rad", s.noise_angle},
                    {"noise_rate_rad_s", s.noise_rate}, {"tighten_force_n", s.tighten_force},
                    {"tighten_noise_rad", s.tighten_noise}, {"tighten_noise_rate_rad_s", s.tighten_noise_rate}, {"tighten_rope", s.tighten_rope},

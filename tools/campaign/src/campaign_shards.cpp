@@ -18,7 +18,7 @@ json settings_json(const CampaignSettings& s) {
           {"wind", s.wind}, {"gust", s.gust}, {"noise_angle", s.noise_angle}, {"noise_rate", s.noise_rate},
           {"tighten_force", s.tighten_force}, {"tighten_noise", s.tighten_noise}, {"tighten_noise_rate", s.tighten_noise_rate}, {"tighten_rope", s.tighten_rope},
           {"torque_u3", s.torque_u3}, {"torque_u4", s.torque_u4},
-          {"payload_accuracy", s.payload_accuracy}, {"payload_nominal", s.payload_nominal},
+          {"payload_accuracy", s.payload_accuracy}, {"payload_nominal", s.payload_nominal}, {"payload_unknown", s.payload_unknown},
           {"integral", s.integral}};
 }
 
@@ -68,6 +68,7 @@ CampaignSettings parse_settings(const json& j) {
   s.torque_u4 = field<double>(j, "torque_u4", w);
   s.payload_accuracy = field<double>(j, "payload_accuracy", w);
   s.payload_nominal = field<bool>(j, "payload_nominal", w);
+  s.payload_unknown = field<bool>(j, "payload_unknown", w);
   s.integral = field<bool>(j, "integral", w);
   return s;
 }

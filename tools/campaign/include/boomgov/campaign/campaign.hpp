@@ -39,6 +39,10 @@ struct CampaignSettings {
   // Instead, the runtime is told the nominal payload whatever the plant carries, on sites that
   // declare no range: the campaign as it was before the payload input (a baseline).
   bool payload_nominal = false;
+  // Or robust mode: no measurement. The true payloads nominal x [mass_scale_min, mass_scale_max]
+  // are one measurement, their harmonic mean m = 2 lo hi / (lo + hi) to +-(hi - lo) / (hi + lo)
+  // (measured = true (1 + e) covers them all), which every site declares and every lift is told.
+  bool payload_unknown = false;
   double rope_scale_min = 1.0, rope_scale_max = 1.0;
   // Disturbances, per maneuver: mean wind uniform in [0, wind] [N] towards a random azimuth, gust
   // bound `gust` [N]; noise bounds on the measured angles [rad] and rates [rad/s].
@@ -65,8 +69,11 @@ bool tightens(const CampaignSettings& settings);
 // A random site: 1..8 boxes around the crane on the paper's crane, limits and governor.
 Site random_site(std::uint64_t seed, int min_boxes, int max_boxes);
 // The payload range a campaign's sites declare: the measurements of every payload the mass
-// scales draw, and the nominal one.
+// scales draw, and the nominal one (with payload_unknown: the one measurement above).
 PayloadRange campaign_payload(const CampaignSettings& settings, double nominal);
+// The random site of `seed` as the campaign compiles it untightened: its payload range (and, in
+// robust mode, crane.payload_mass the one measurement), torque limits, integral action.
+Site campaign_site(const CampaignSettings& settings, std::uint64_t seed);
 
 struct ManeuverRecord {
   int site = 0, maneuver = 0, boxes = 0;
