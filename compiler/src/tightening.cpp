@@ -3,7 +3,6 @@
 #include <Eigen/Cholesky>
 #include <unsupported/Eigen/MatrixFunctions>
 #include <algorithm>
-#include <array>
 #include <limits>
 #include <optional>
 #include <cmath>
@@ -44,25 +43,26 @@ struct Gains {
 };
 
 // Integrated with the exact discrete propagator e^{A_cl h} at h = 10 ms (the loop's fastest
-// modes are slower; trapezoid rule) until every response has decayed to 1e-6 of its peak.
+// modes are slower; trapezoid rule) until every response has decayed to 1e-5 of its peak (the
+// L1 norm's tail left out is then below 1e-5 of it; a step response's peak comes before).
 constexpr double kResponseStep = 0.01, kResponseLongest = 2000.0;  // [s]
-constexpr int kInputs = 5;  // force along x, y, z on the load; torque u3, u4
-using Inputs = Eigen::Matrix<double, 10, kInputs>;
+using Inputs = Eigen::Matrix<double, 10, Eigen::Dynamic, 0, 10, 5>;  // one column per input
 
-std::array<Gains, kInputs> peak_gains(const ReferenceLoop& loop, const Inputs& inputs) {
+std::vector<Gains> peak_gains(const ReferenceLoop& loop, const Inputs& inputs) {
   const Matrix10 propagator = (loop.closed * kResponseStep).exp();
-  std::array<Gains, kInputs> out;
+  std::vector<Gains> out(static_cast<std::size_t>(inputs.cols()));
   Inputs impulse = inputs, step = 0.5 * kResponseStep * inputs;
   auto add = [&](double weight) {
-    for (int k = 0; k < kInputs; ++k) {
-      out[k].any.angles += weight * kResponseStep * impulse.col(k).head<4>().cwiseAbs();
-      out[k].any.torque += weight * kResponseStep * (loop.gain * impulse.col(k)).cwiseAbs();
-      out[k].step.take_max({step.col(k).head<4>().cwiseAbs(), (loop.gain * step.col(k)).cwiseAbs()});
+    for (Eigen::Index k = 0; k < inputs.cols(); ++k) {
+      Gains& g = out[static_cast<std::size_t>(k)];
+      g.any.angles += weight * kResponseStep * impulse.col(k).head<4>().cwiseAbs();
+      g.any.torque += weight * kResponseStep * (loop.gain * impulse.col(k)).cwiseAbs();
+      g.step.take_max({step.col(k).head<4>().cwiseAbs(), (loop.gain * step.col(k)).cwiseAbs()});
     }
   };
   const double peak = impulse.colwise().norm().maxCoeff();
   add(0.5);
-  for (double t = 0.0; t < kResponseLongest && impulse.colwise().norm().maxCoeff() > 1e-6 * peak; t += kResponseStep) {
+  for (double t = 0.0; t < kResponseLongest && impulse.colwise().norm().maxCoeff() > 1e-5 * peak; t += kResponseStep) {
     const Inputs next = propagator * impulse;
     step += 0.5 * kResponseStep * (impulse + next);
     impulse = next;
@@ -93,20 +93,42 @@ Response disturbed(const Controller& controller, double truth, const DeclaredUnc
   const Vector4 q(0.0, 0.0, pitch, 0.0);
   const Eigen::LLT<Matrix4> M(mass_matrix(loop.plant, q));
   const Matrix34 J = load_jacobian(loop.plant, q);
-  Inputs inputs = Inputs::Zero();
-  for (int axis = 0; axis < 3; ++axis) inputs.col(axis).segment<4>(4) = M.solve(J.transpose() * Vector3::Unit(axis));
-  inputs.rightCols<2>() = loop.input;
-  const std::array<Gains, kInputs> g = peak_gains(loop, inputs);
   Vector8 noise;
   noise << Vector4::Constant(u.noise_angle), Vector4::Constant(u.noise_rate);
   const Vector2 noise_input = loop.gain.leftCols<8>().cwiseAbs() * noise;
-  const double force = u.wind_mean + u.wind_gust, payload_force = std::abs(truth - controller.model.parameters.payload_mass) * loop.plant.parameters.gravity;
-  Response r = g[0].any.scaled(force);
-  r += g[1].any.scaled(force);
-  r.angles.head<2>().setZero();  // the wind's swing is bounded apart (tightening_for)
-  r += g[3].any.scaled(noise_input(0));
-  r += g[4].any.scaled(noise_input(1));
-  r += g[2].step.scaled((1.0 + kNonlinearAllowance) * payload_force);
+  const double force = u.wind_mean + u.wind_gust;
+  const double payload_force = (1.0 + kNonlinearAllowance) * std::abs(truth - controller.model.parameters.payload_mass) * loop.plant.parameters.gravity;
+  // Each source at its bound, one column each; only those the site declares.
+  enum Kind { wind, noise_through_gain, payload };
+  std::vector<Kind> kinds;
+  Inputs inputs(10, 0);
+  auto add = [&](Kind kind, const Eigen::Matrix<double, 10, 1>& column) {
+    inputs.conservativeResize(Eigen::NoChange, inputs.cols() + 1);
+    inputs.rightCols<1>() = column;
+    kinds.push_back(kind);
+  };
+  auto load_force = [&](int axis, double bound) {
+    Eigen::Matrix<double, 10, 1> column = Eigen::Matrix<double, 10, 1>::Zero();
+    column.segment<4>(4) = M.solve(J.transpose() * (bound * Vector3::Unit(axis)));
+    return column;
+  };
+  if (force > 0.0)
+    for (int axis = 0; axis < 2; ++axis) add(wind, load_force(axis, force));
+  for (int i = 0; i < 2; ++i)
+    if (noise_input(i) > 0.0) add(noise_through_gain, loop.input.col(i) * noise_input(i));
+  if (payload_force > 0.0) add(payload, load_force(2, payload_force));
+  Response r;
+  if (inputs.cols() == 0) return r;
+  const std::vector<Gains> g = peak_gains(loop, inputs);
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    if (kinds[k] == payload) {
+      r += g[k].step;
+    } else {
+      Response any = g[k].any;
+      if (kinds[k] == wind) any.angles.head<2>().setZero();  // the wind's swing is bounded apart (tightening_for)
+      r += any;
+    }
+  }
   // The commanded torque also carries -K n itself, beyond the loop's response to it.
   r.torque += noise_input;
   return r;
