@@ -5,13 +5,18 @@
 // BOOMGOV_PAPER_ARTIFACT). The file is used only when it is newer than this program and the
 // site (else this program compiles the site itself, as before); the round trip through the file
 // is exact (tests/test_artifact.cpp, RoundTripKeepsEveryConstraintExactly, compiles in-process).
+// A program that does not link the compiler (BOOMGOV_PAPER_ARTIFACT_ONLY: a runtime or simulator
+// test, tests/CMakeLists.txt) has the file only: run outside ctest, it asks for the fixture first.
 
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 
+#ifndef BOOMGOV_PAPER_ARTIFACT_ONLY
 #include "boomgov/compiler/compile_site.hpp"
 #include "boomgov/compiler/site_loader.hpp"
+#endif
 #include "boomgov/simulation/compiled_site.hpp"
 
 namespace boomgov::testing {
@@ -28,8 +33,14 @@ inline const CompiledSite& paper_site() {
     std::string error;
     if (fresh && !e2 && !e3 && load_compiled_site(BOOMGOV_PAPER_ARTIFACT, loaded, error)) return loaded;
 #endif
+#ifdef BOOMGOV_PAPER_ARTIFACT_ONLY
+    throw std::runtime_error(std::string(BOOMGOV_PAPER_ARTIFACT) + ": missing, unreadable or older than this program or the site (" +
+                             (error.empty() ? "not read" : error) + "): run the test through ctest, whose fixture " +
+                             "PaperArtifact.Compile writes it, or `ctest -R PaperArtifact.Compile` first");
+#else
     CompileReport report;
     return compile_site(load_site(site), report);
+#endif
   }();
   return compiled;
 }
