@@ -207,7 +207,7 @@ TEST(Artifact, PitchLimitLyapunovMatrixFollowsTheDecoupling) {
   ASSERT_NE(swing, nullptr);
   int checked = 0;
   for (const LinearConstraint& c : a.constraints) {
-    if (c.kind != "pitch_min" && c.kind != "pitch_max") continue;
+    if (c.kind != ConstraintKind::pitch_min && c.kind != ConstraintKind::pitch_max) continue;
     for (const int i : block1)
       for (const int j : block2) EXPECT_EQ(c.P(i, j), 0.0) << c.name;
     EXPECT_LT((second_block(c) - second_block(*swing)).norm(), 1e-9) << c.name;

@@ -146,6 +146,24 @@ TEST(ArtifactValidation, StandardConstraintsMustMatchTheLimits) {
   EXPECT_REFUSED(reseal(g), "must be");
 }
 
+// The file spells a constraint's kind, the runtime reads it into ConstraintKind: a name it does not
+// know is refused where it is read, with the field; one it knows in the wrong list is refused too.
+TEST(ArtifactValidation, UnknownConstraintKindsAreRefused) {
+  json j = paper_json();
+  j["constraints"][2]["kind"] = "stability";
+  EXPECT_REFUSED(reseal(j), "edited.json: constraints[2].kind: 'stability' is not a constraint kind (pitch_min, pitch_max, ground, "
+                            "ballast_ground, yaw_min, yaw_max, swing, stability_min, stability_max, edge)");
+  json e = paper_json();
+  e["edges"][0]["kind"] = "Edge";
+  EXPECT_REFUSED(reseal(e), "edited.json: edges[0].kind: 'Edge' is not a constraint kind");
+  json w = paper_json();
+  w["edges"][0]["kind"] = "swing";
+  EXPECT_REFUSED(reseal(w), "edited.json: edges[0].kind: must be 'edge'");
+  json s = paper_json();
+  s["constraints"][0]["kind"] = "edge";
+  EXPECT_REFUSED(reseal(s), "edited.json: constraints[0]: kind 'edge' with this beta is not a constraint the compiler writes");
+}
+
 TEST(ArtifactValidation, StrippedPolygonsAndBoxesAreRefused) {
   json j = paper_json();
   j["polygons"] = json::array();

@@ -125,10 +125,10 @@ TEST(Tightening, TheArtifactEmbedsTheTightenedSiteAndJudgesByTheDeclaredOne) {
   const SafetyLimits constrained = a.constrained_limits();
   EXPECT_DOUBLE_EQ(constrained.swing_limit, site.limits.swing - a.tightening.swing);
   for (const LinearConstraint& c : a.constraints) {
-    if (c.kind == "swing") {
+    if (c.kind == ConstraintKind::swing) {
       EXPECT_DOUBLE_EQ(c.d, constrained.swing_limit);
     }
-    if (c.kind == "pitch_max") {
+    if (c.kind == ConstraintKind::pitch_max) {
       EXPECT_DOUBLE_EQ(c.d, site.limits.pitch_max - a.tightening.pitch);
     }
   }

@@ -29,9 +29,9 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 
-LinearConstraint state_constraint(std::string kind, std::string name, int index, double sign, double d) {
+LinearConstraint state_constraint(ConstraintKind kind, std::string name, int index, double sign, double d) {
   LinearConstraint c;
-  c.kind = std::move(kind);
+  c.kind = kind;
   c.name = std::move(name);
   c.beta(index) = sign;
   c.d = d;
@@ -42,8 +42,8 @@ LinearConstraint state_constraint(std::string kind, std::string name, int index,
 std::vector<LinearConstraint> linear_constraints(const Site& site) {
   std::vector<LinearConstraint> out;
   const SiteLimits& l = site.limits;
-  out.push_back(state_constraint("pitch_min", "theta3 >= pitch_min", 2, -1.0, -l.pitch_min));
-  out.push_back(state_constraint("pitch_max", "theta3 <= pitch_max", 2, 1.0, l.pitch_max));
+  out.push_back(state_constraint(ConstraintKind::pitch_min, "theta3 >= pitch_min", 2, -1.0, -l.pitch_min));
+  out.push_back(state_constraint(ConstraintKind::pitch_max, "theta3 <= pitch_max", 2, 1.0, l.pitch_max));
   if (site.ground_z) {
     // The load is lowest at rest (a swing only lifts it): L cos theta3 - l - r >= ground_z. The
     // boom's lowest point is its tip (the pivot is above ground), L cos theta3 - r_boom, and the
@@ -56,26 +56,26 @@ std::vector<LinearConstraint> linear_constraints(const Site& site) {
     const double c = (*site.ground_z + below_tip) / site.crane.boom_length;
     if (c >= std::cos(l.pitch_min))
       throw InputError(site.path + ": ground_z: the load hits the ground at every pitch inside the limits");
-    if (c > -1.0 && std::acos(c) < l.pitch_max) out.push_back(state_constraint("ground", "load above ground_z", 2, 1.0, std::acos(c)));
+    if (c > -1.0 && std::acos(c) < l.pitch_max) out.push_back(state_constraint(ConstraintKind::ground, "load above ground_z", 2, 1.0, std::acos(c)));
     // The ballast arm's end, L1 behind the pivot, is lowest at the smallest pitch:
     // -L1 cos theta3 - r_ballast >= ground_z. On most sites it never binds (docs/compiler.md s.1b).
     const double cb = (-*site.ground_z - site.bodies.ballast_growth()) / site.crane.ballast_length;
     if (site.compiler.body_images && cb < std::cos(l.pitch_min)) {
       if (cb <= -1.0 || std::acos(cb) >= l.pitch_max)
         throw InputError(site.path + ": ground_z: the ballast arm hits the ground at every pitch inside the limits");
-      out.push_back(state_constraint("ballast_ground", "ballast arm above ground_z", 2, -1.0, -std::acos(cb)));
+      out.push_back(state_constraint(ConstraintKind::ballast_ground, "ballast arm above ground_z", 2, -1.0, -std::acos(cb)));
     }
   }
   // The obstacles are embedded over the yaw span only, so v must stay inside it: the site's yaw
   // limits where it has them, the span otherwise.
-  out.push_back(state_constraint("yaw_min", l.yaw_min ? "theta4 >= yaw_min" : "theta4 >= yaw span", 3, -1.0,
+  out.push_back(state_constraint(ConstraintKind::yaw_min, l.yaw_min ? "theta4 >= yaw_min" : "theta4 >= yaw span", 3, -1.0,
                                  -l.yaw_min.value_or(site.compiler.yaw_span_min)));
-  out.push_back(state_constraint("yaw_max", l.yaw_max ? "theta4 <= yaw_max" : "theta4 <= yaw span", 3, 1.0,
+  out.push_back(state_constraint(ConstraintKind::yaw_max, l.yaw_max ? "theta4 <= yaw_max" : "theta4 <= yaw span", 3, 1.0,
                                  l.yaw_max.value_or(site.compiler.yaw_span_max)));
-  out.push_back(state_constraint("swing", "theta1 <= swing", 0, 1.0, l.swing));
-  out.push_back(state_constraint("swing", "-theta1 <= swing", 0, -1.0, l.swing));
-  out.push_back(state_constraint("swing", "theta2 <= swing", 1, 1.0, l.swing));
-  out.push_back(state_constraint("swing", "-theta2 <= swing", 1, -1.0, l.swing));
+  out.push_back(state_constraint(ConstraintKind::swing, "theta1 <= swing", 0, 1.0, l.swing));
+  out.push_back(state_constraint(ConstraintKind::swing, "-theta1 <= swing", 0, -1.0, l.swing));
+  out.push_back(state_constraint(ConstraintKind::swing, "theta2 <= swing", 1, 1.0, l.swing));
+  out.push_back(state_constraint(ConstraintKind::swing, "-theta2 <= swing", 1, -1.0, l.swing));
   return out;
 }
 
@@ -94,7 +94,7 @@ void add_polygon(const ConvexPiece& piece, std::size_t piece_index, const std::s
     const Vector2 outward(t(1), -t(0));
     const Vector2 beta_v = -outward / outward.norm();
     LinearConstraint c;
-    c.kind = "edge";
+    c.kind = ConstraintKind::edge;
     c.name = "polygon " + std::to_string(piece_index) + " edge " + std::to_string(i);
     c.beta(2) = beta_v(0);
     c.beta(3) = beta_v(1);
@@ -306,9 +306,9 @@ void certify_inner_loop(const Site& site, const std::vector<CertifiedLoadCase>& 
   }
   a.stability_margin = margin;
   if (lowest > site.limits.pitch_min)
-    a.constraints.push_back(state_constraint("stability_min", "theta3 >= certified pitch", 2, -1.0, -lowest));
+    a.constraints.push_back(state_constraint(ConstraintKind::stability_min, "theta3 >= certified pitch", 2, -1.0, -lowest));
   if (highest < site.limits.pitch_max && highest < pitch_ceiling(site))
-    a.constraints.push_back(state_constraint("stability_max", "theta3 <= certified pitch", 2, 1.0, highest));
+    a.constraints.push_back(state_constraint(ConstraintKind::stability_max, "theta3 <= certified pitch", 2, 1.0, highest));
   const bool fixed = cases.front().load_case.gain_schedule.empty();
   const std::string remedy = fixed && site.controller.gain_schedule.has_value()
                                  ? " (remove controller.gain_schedule.enabled: false to let the compiler schedule K)"
@@ -535,13 +535,13 @@ CompiledSite compile_site(const Site& declared, CompileReport& report, const Com
   for (const BodyFamily& f : families)
     for (const ConvexPiece& piece : f.embedding.pieces) add_polygon(piece, a.polygons.size(), f.name, a);
   for (const LinearConstraint& c : a.constraints)
-    if (c.kind == "ground")
+    if (c.kind == ConstraintKind::ground)
       for (const auto& sc : site.scenarios)
         for (const auto& r : sc.references)
           if (r.target(0) > c.d)
             throw InputError(site.path + ": scenarios (" + sc.name + "): a reference puts the load below ground_z");
   for (const LinearConstraint& c : a.constraints)
-    if (c.kind == "ballast_ground")
+    if (c.kind == ConstraintKind::ballast_ground)
       for (const auto& sc : site.scenarios)
         for (const auto& r : sc.references)
           if (-r.target(0) > c.d)
@@ -558,7 +558,7 @@ CompiledSite compile_site(const Site& declared, CompileReport& report, const Com
         const Vector2 beta_v(c.beta(2), c.beta(3));
         if (beta_v.norm() == 0.0) continue;
         const double distance = (c.d - beta_v.dot(target)) / beta_v.norm();
-        if (distance < nearest) nearest = distance, what = c.kind;
+        if (distance < nearest) nearest = distance, what = to_string(c.kind);
       }
       for (const PolygonConstraint& p : a.polygons) {
         double distance = -std::numeric_limits<double>::infinity();

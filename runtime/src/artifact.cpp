@@ -33,7 +33,7 @@ json box_json(const Box& b) {
 }
 // With integral action P is the 10 x 10 of the augmented error (x - x_v, xi).
 json constraint_json(const LinearConstraint& c, bool integral) {
-  return {{"kind", c.kind},     {"name", c.name}, {"beta", vector_json<8>(c.beta)},
+  return {{"kind", to_string(c.kind)},     {"name", c.name}, {"beta", vector_json<8>(c.beta)},
           {"d", c.d},           {"P", integral ? matrix_json<10, 10>(c.P_augmented) : matrix_json<8, 8>(c.P)},
           {"certified_pitch", {c.certified_pitch[0], c.certified_pitch[1]}}};
 }
@@ -64,7 +64,8 @@ Box box(const json& j, const std::string& path) {
 }
 LinearConstraint constraint(const json& j, const std::string& path, bool integral) {
   LinearConstraint c;
-  c.kind = text(j, "kind", path);
+  if (const std::string kind = text(j, "kind", path); !parse_constraint_kind(kind, c.kind))
+    throw FieldError{join(path, "kind"), "'" + kind + "' is not a constraint kind (" + constraint_kind_names() + ")"};
   c.name = text(j, "name", path);
   c.beta = vector<8>(at(j, "beta", path), join(path, "beta"));
   c.d = number(j, "d", path);

@@ -203,21 +203,21 @@ void check_standard_constraints(const Artifact& a) {
   if (ground_c >= std::cos(l.theta3_min)) refuse("limits.ground_z", "the load would hit the ground at every pitch inside the limits");
   const bool ground_needed = ground_c > -1.0 && std::acos(ground_c) < l.theta3_max;
   struct Expected {
-    const char* kind;
+    ConstraintKind kind;
     Vector8 beta;
     double d;  // NaN: not fixed by the limits (the yaw range)
     int count = 0;
   };
   const double free = std::numeric_limits<double>::quiet_NaN();
-  Expected expected[] = {{"pitch_min", unit(2, -1.0), -l.theta3_min},
-                         {"pitch_max", unit(2, 1.0), l.theta3_max},
-                         {"ground", unit(2, 1.0), ground_needed ? std::acos(ground_c) : free},
-                         {"yaw_min", unit(3, -1.0), free},
-                         {"yaw_max", unit(3, 1.0), free},
-                         {"swing", unit(0, 1.0), l.swing_limit},
-                         {"swing", unit(0, -1.0), l.swing_limit},
-                         {"swing", unit(1, 1.0), l.swing_limit},
-                         {"swing", unit(1, -1.0), l.swing_limit}};
+  Expected expected[] = {{ConstraintKind::pitch_min, unit(2, -1.0), -l.theta3_min},
+                         {ConstraintKind::pitch_max, unit(2, 1.0), l.theta3_max},
+                         {ConstraintKind::ground, unit(2, 1.0), ground_needed ? std::acos(ground_c) : free},
+                         {ConstraintKind::yaw_min, unit(3, -1.0), free},
+                         {ConstraintKind::yaw_max, unit(3, 1.0), free},
+                         {ConstraintKind::swing, unit(0, 1.0), l.swing_limit},
+                         {ConstraintKind::swing, unit(0, -1.0), l.swing_limit},
+                         {ConstraintKind::swing, unit(1, 1.0), l.swing_limit},
+                         {ConstraintKind::swing, unit(1, -1.0), l.swing_limit}};
   double yaw_min = free, yaw_max = free;
   for (std::size_t i = 0; i < a.constraints.size(); ++i) {
     const LinearConstraint& c = a.constraints[i];
@@ -225,18 +225,18 @@ void check_standard_constraints(const Artifact& a) {
     Expected* match = nullptr;
     for (Expected& e : expected)
       if (c.kind == e.kind && c.beta == e.beta) match = &e;
-    if (match == nullptr) refuse(field, "kind '" + c.kind + "' with this beta is not a constraint the compiler writes");
-    if (c.kind == std::string("ground") && !ground_needed) refuse(field, "a ground constraint where limits.ground_z makes none");
+    if (match == nullptr) refuse(field, std::string("kind '") + to_string(c.kind) + "' with this beta is not a constraint the compiler writes");
+    if (c.kind == ConstraintKind::ground && !ground_needed) refuse(field, "a ground constraint where limits.ground_z makes none");
     if (!std::isnan(match->d) && !same(c.d, match->d))
       refuse(field + ".d", "must be " + number_text(match->d) + " (from limits), got " + number_text(c.d));
-    if (++match->count > 1) refuse(field, "a second '" + c.kind + "' constraint with the same beta");
-    if (c.kind == std::string("yaw_min")) yaw_min = -c.d;
-    if (c.kind == std::string("yaw_max")) yaw_max = c.d;
+    if (++match->count > 1) refuse(field, std::string("a second '") + to_string(c.kind) + "' constraint with the same beta");
+    if (c.kind == ConstraintKind::yaw_min) yaw_min = -c.d;
+    if (c.kind == ConstraintKind::yaw_max) yaw_max = c.d;
     check_lyapunov(c, l, field, a.integral.enabled);
   }
   for (const Expected& e : expected)
-    if (e.count == 0 && (std::string(e.kind) != "ground" || ground_needed))
-      refuse("constraints", std::string("the '") + e.kind + "' constraint is missing");
+    if (e.count == 0 && (e.kind != ConstraintKind::ground || ground_needed))
+      refuse("constraints", std::string("the '") + to_string(e.kind) + "' constraint is missing");
   if (!(yaw_min < yaw_max)) refuse("constraints", "yaw_min must lie below yaw_max");
 }
 
@@ -277,7 +277,7 @@ void check_polygons(const Artifact& a, const std::set<std::string>& kept_obstacl
       const Vector2 outward(t(1), -t(0));
       const Vector2 beta_v = -outward / outward.norm();
       const std::string edge_field = indexed("edges", static_cast<std::size_t>(e));
-      if (c.kind != "edge") refuse(edge_field + ".kind", "must be 'edge'");
+      if (c.kind != ConstraintKind::edge) refuse(edge_field + ".kind", "must be 'edge'");
       const bool only_v = c.beta(0) == 0 && c.beta(1) == 0 && c.beta.tail<4>().isZero(0.0);
       if (!only_v || !same(c.beta(2), beta_v(0)) || !same(c.beta(3), beta_v(1)) || !same(c.d, beta_v.dot(poly.vertices[i])))
         refuse(edge_field, "is not the half-plane of " + field + "'s edge " + std::to_string(i));

@@ -36,7 +36,7 @@ ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact, c
     controllers_.push_back(artifact.controller());
   }
   if (set_payload(payload_, 0.0) != PayloadStatus::ok) case_ = 0;
-  for (const LinearConstraint& c : artifact.constraints) names_.push_back(c.kind + " (" + c.name + ")");
+  for (const LinearConstraint& c : artifact.constraints) names_.push_back(std::string(to_string(c.kind)) + " (" + c.name + ")");
   for (std::size_t j = 0; j < artifact.polygons.size(); ++j) {
     std::string label = "polygon " + std::to_string(j) + " of";
     for (const std::string& o : artifact.polygons[j].obstacles) label += " " + o;

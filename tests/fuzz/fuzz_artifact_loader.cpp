@@ -43,9 +43,9 @@ void require_semantically_valid(const Artifact& a) {
   // The limits' constraints: pitch both ways, yaw both ways, swing four ways.
   int pitch = 0, yaw = 0, swing = 0;
   for (const LinearConstraint& c : a.constraints) {
-    pitch += (c.kind == "pitch_min" && c.beta(2) == -1.0 && c.d == -l.theta3_min) + (c.kind == "pitch_max" && c.beta(2) == 1.0 && c.d == l.theta3_max);
-    yaw += c.kind == "yaw_min" || c.kind == "yaw_max";
-    swing += c.kind == "swing" && std::abs(c.d - l.swing_limit) <= 1e-9;
+    pitch += (c.kind == ConstraintKind::pitch_min && c.beta(2) == -1.0 && c.d == -l.theta3_min) + (c.kind == ConstraintKind::pitch_max && c.beta(2) == 1.0 && c.d == l.theta3_max);
+    yaw += c.kind == ConstraintKind::yaw_min || c.kind == ConstraintKind::yaw_max;
+    swing += c.kind == ConstraintKind::swing && std::abs(c.d - l.swing_limit) <= 1e-9;
   }
   require(pitch == 2 && yaw == 2 && swing == 4);
   // A convex polygon lies on the inner side of each of its edges' lines: beta . v_j >= d.

@@ -62,8 +62,8 @@ void check_settings(const SimulationSettings& s) {
 void check_scenarios(const std::vector<Scenario>& scenarios, const Artifact& a) {
   double yaw_min = -1e300, yaw_max = 1e300;
   for (const LinearConstraint& c : a.constraints) {
-    if (c.kind == "yaw_min") yaw_min = -c.d;
-    if (c.kind == "yaw_max") yaw_max = c.d;
+    if (c.kind == ConstraintKind::yaw_min) yaw_min = -c.d;
+    if (c.kind == ConstraintKind::yaw_max) yaw_max = c.d;
   }
   const SafetyLimits constrained = a.constrained_limits();  // the compiler admits no point outside them
   std::set<std::string> names;

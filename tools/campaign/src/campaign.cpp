@@ -123,7 +123,7 @@ std::vector<Pair> sample_pairs(const CampaignSettings& s, const Artifact& artifa
   double pitch_lo = std::max(s.pitch_min, artifact.limits.theta3_min);
   double pitch_hi = std::min(s.pitch_max, artifact.limits.theta3_max);
   for (const LinearConstraint& c : artifact.constraints)
-    if (c.kind == "ground") pitch_hi = std::min(pitch_hi, c.d);
+    if (c.kind == ConstraintKind::ground) pitch_hi = std::min(pitch_hi, c.d);
   if (!(pitch_hi > pitch_lo)) return pairs;
   auto draw = [&] {
     const double yaw = random.uniform(-std::numbers::pi, std::numbers::pi);

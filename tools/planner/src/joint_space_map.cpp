@@ -63,8 +63,8 @@ JointSpaceMap::JointSpaceMap(const Artifact& artifact, const JointSpaceOptions& 
     const double norm = beta_v.norm();
     if (norm <= 0.0) continue;
     half_planes_.push_back({beta_v / norm, c.d / norm});
-    if (c.kind == "yaw_min") bounds_.theta4_min = -c.d;
-    if (c.kind == "yaw_max") bounds_.theta4_max = c.d;
+    if (c.kind == ConstraintKind::yaw_min) bounds_.theta4_min = -c.d;
+    if (c.kind == ConstraintKind::yaw_max) bounds_.theta4_max = c.d;
   }
   for (const PolygonConstraint& p : artifact.polygons) {
     Polygon poly;

@@ -14,9 +14,9 @@ EmbeddingFigureData embedding_view(const Artifact& artifact, const std::vector<S
   data.pitch_min = artifact.limits.theta3_min;
   data.pitch_max = artifact.limits.theta3_max;
   for (const LinearConstraint& c : artifact.constraints) {
-    if (c.kind == "yaw_min") data.yaw_min = -c.d;
-    if (c.kind == "yaw_max") data.yaw_max = c.d;
-    if (c.kind == "ground" || c.kind == "pitch_max") data.pitch_max = std::min(data.pitch_max, c.d);
+    if (c.kind == ConstraintKind::yaw_min) data.yaw_min = -c.d;
+    if (c.kind == ConstraintKind::yaw_max) data.yaw_max = c.d;
+    if (c.kind == ConstraintKind::ground || c.kind == ConstraintKind::pitch_max) data.pitch_max = std::min(data.pitch_max, c.d);
   }
   if (artifact.limits.ground_z > -1e8) data.ground_z = artifact.limits.ground_z;
   for (const ObstacleRecord& o : artifact.obstacles) {

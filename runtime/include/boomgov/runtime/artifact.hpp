@@ -10,6 +10,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "boomgov/runtime/constraint_kind.hpp"
 #include "boomgov/runtime/controller.hpp"
 #include "boomgov/runtime/erg_parameters.hpp"
 #include "boomgov/runtime/load_case.hpp"
@@ -27,7 +28,7 @@ inline constexpr int kArtifactSchemaVersion = 3;
 
 // beta^T x <= d, x the crane state (paper eqs 8-13 and the polygon edges' half-planes).
 struct LinearConstraint {
-  std::string kind;  // pitch_min, pitch_max, ground, yaw_min, yaw_max, swing_radial_max, ..., edge
+  ConstraintKind kind = ConstraintKind::edge;  // the file's "kind": pitch_min, ..., swing, edge
   std::string name;
   Vector8 beta = Vector8::Zero();
   double d = 0.0;
