@@ -6,6 +6,7 @@ add_library(boomgov_runtime STATIC
   src/artifact_fields.cpp
   src/artifact_payload.cpp
   src/artifact_validation.cpp
+  src/closed_loop.cpp
   src/constraint_set.cpp
   src/crane_model.cpp
   src/explicit_reference_governor.cpp
@@ -15,6 +16,7 @@ add_library(boomgov_runtime STATIC
   src/load_case.cpp
   src/planned_path_governors.cpp
   src/reference_governor.cpp
+  src/reference_clearance.cpp
   src/reference_path.cpp
   src/safety.cpp
   src/torque_constraints.cpp

@@ -1,6 +1,5 @@
 #include "boomgov/compiler/compile_site.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <chrono>
 #include <cstdio>
 #include <cmath>
@@ -19,7 +18,9 @@
 #include "boomgov/compiler/site_setup.hpp"
 #include "boomgov/compiler/swing_margin.hpp"
 #include "boomgov/compiler/tangent_embedding.hpp"
+#include "boomgov/runtime/closed_loop.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "boomgov/runtime/reference_clearance.hpp"
 #include "boomgov/runtime/units.hpp"
 
 namespace boomgov {
@@ -146,17 +147,12 @@ bool family_contains(const BodyFamily& f, std::size_t i, const Vector2& v) {
   return image_contains(f.settings.boom_length, f.settings.rope_length, f.boxes[i], v(0), v(1));
 }
 
-Matrix8 closed_loop_at(const Controller& controller, double theta3) {
-  const Linearization lin = linearize_at_equilibrium(controller.model, Vector2(theta3, 0.0));
-  return lin.A - lin.B * controller.gain_at(theta3);
-}
-
 
 // The closed loop linearised at applied pitch theta3: of x (N = 8), or of (x, xi) (N = 10).
 template <int N>
 Eigen::Matrix<double, N, N> loop_at(const Controller& controller, double theta3) {
   if constexpr (N == 10) return augmented_closed_loop(controller, theta3);
-  else return closed_loop_at(controller, theta3);
+  else return closed_loop(controller, theta3);
 }
 template <int N>
 auto& P_of(LinearConstraint& c) {
@@ -174,7 +170,7 @@ void lyapunov_matrices(const Site& site, const Controller& controller, Artifact&
   // 5. Lyapunov matrices at the design point.
   auto t = Clock::now();
   const Matrix design_loop = loop_at<N>(controller, a.design_pitch);
-  if (Eigen::EigenSolver<Matrix>(design_loop).eigenvalues().real().maxCoeff() >= 0.0)
+  if (largest_real_part(design_loop) >= 0.0)
     throw InputError(site.path + ": controller: the closed loop is not stable at design_pitch");
   a.decay_rate = site.compiler.decay_rate > 0.0 ? site.compiler.decay_rate : default_decay_rate(design_loop);
   a.q_max = site.compiler.q_max;
@@ -551,28 +547,19 @@ CompiledSite compile_site(const Site& declared, CompileReport& report, const Com
   // repulsion balances the attraction at distance delta (docs/erg.md).
   for (std::size_t s = 0; s < site.scenarios.size(); ++s)
     for (std::size_t r = 0; r < site.scenarios[s].references.size(); ++r) {
-      const Vector2 target = site.scenarios[s].references[r].target;
-      double nearest = std::numeric_limits<double>::infinity();
+      const ReferenceClearance clearance = reference_clearance(a, site.scenarios[s].references[r].target);
+      if (!(clearance.distance < site.erg.delta)) continue;
+      const std::size_t nearest = static_cast<std::size_t>(clearance.nearest), n = a.constraints.size();
       std::string what;
-      for (const LinearConstraint& c : a.constraints) {
-        const Vector2 beta_v(c.beta(2), c.beta(3));
-        if (beta_v.norm() == 0.0) continue;
-        const double distance = (c.d - beta_v.dot(target)) / beta_v.norm();
-        if (distance < nearest) nearest = distance, what = to_string(c.kind);
+      if (nearest < n) {
+        what = to_string(a.constraints[nearest].kind);
+      } else {
+        const PolygonConstraint& p = a.polygons[nearest - n];
+        what = (p.family == "load" ? "the embedding of " : "the " + p.family + " embedding of ") + p.obstacles.front();
       }
-      for (const PolygonConstraint& p : a.polygons) {
-        double distance = -std::numeric_limits<double>::infinity();
-        for (const int e : p.edges) {
-          const LinearConstraint& c = a.edges[static_cast<std::size_t>(e)];
-          distance = std::max(distance, c.d - c.beta(2) * target(0) - c.beta(3) * target(1));
-        }
-        if (distance < nearest)
-          nearest = distance, what = (p.family == "load" ? "the embedding of " : "the " + p.family + " embedding of ") + p.obstacles.front();
-      }
-      if (nearest < site.erg.delta)
-        report.warnings.push_back(site.path + ": scenarios[" + std::to_string(s) + "].references[" + std::to_string(r) +
-                                  "].target: lies " + std::to_string(nearest / kDeg) + " deg from " + what +
-                                  ", closer than erg.delta: the governor will stop short of it");
+      report.warnings.push_back(site.path + ": scenarios[" + std::to_string(s) + "].references[" + std::to_string(r) +
+                                "].target: lies " + std::to_string(clearance.distance / kDeg) + " deg from " + what +
+                                ", closer than erg.delta: the governor will stop short of it");
     }
 
   // Period check (docs/performance.md, "Constraint set size and the governor period"): at worst

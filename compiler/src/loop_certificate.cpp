@@ -37,13 +37,7 @@ Loop loop_at(const LoopPlant& loop, double theta3v) {
 }
 
 // [A - B K, -B K_i; C, 0] over (x - x_v, xi), C picking theta3 and theta4.
-Matrix10 augmented(const Loop& l) {
-  Matrix10 out = Matrix10::Zero();
-  out.topLeftCorner<8, 8>() = l.A - l.B * l.K;
-  out.topRightCorner<8, 2>() = -l.B * l.K_i;
-  out(8, 2) = out(9, 3) = 1.0;
-  return out;
-}
+Matrix10 augmented(const Loop& l) { return augmented_closed_loop(l.A, l.B, l.K, l.K_i); }
 
 // Closed intervals of [lo, hi] where ok(t) holds, given ok on the grid: each change between two
 // grid points is bisected to 1e-7 rad, keeping the side where ok holds (so the ends are
@@ -71,8 +65,8 @@ std::vector<PitchInterval> intervals_where(const std::vector<double>& grid, cons
 }
 
 double continuous_rate(const Loop& l) {
-  if (l.integral) return -Eigen::EigenSolver<Matrix10>(augmented(l), false).eigenvalues().real().maxCoeff();
-  return -Eigen::EigenSolver<Matrix8>(l.A - l.B * l.K, false).eigenvalues().real().maxCoeff();
+  if (l.integral) return -largest_real_part(augmented(l));
+  return -largest_real_part(closed_loop(l.A, l.B, l.K));
 }
 
 double sampled_rate(const Loop& l, double control_period) {
@@ -114,8 +108,6 @@ double resting_pitch(const LoopPlant& loop, double theta3v) {
   }
   return t;
 }
-
-Matrix10 augmented_closed_loop(const Controller& controller, double theta3v) { return augmented(loop_at(controller, theta3v)); }
 
 double continuous_decay_rate(const Controller& controller, double theta3v) { return continuous_rate(loop_at(controller, theta3v)); }
 double continuous_decay_rate(const LoopPlant& loop, double theta3v) { return continuous_rate(loop_at(loop, theta3v)); }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "boomgov/compiler/maxdet_lmi.hpp"
+#include "boomgov/runtime/closed_loop.hpp"
 
 namespace boomgov {
 namespace {
@@ -27,11 +28,11 @@ Eigen::Matrix<double, N / 2, 1> block_vector(const Eigen::Matrix<double, N, 1>& 
 }  // namespace
 
 double default_decay_rate(const Matrix8& closed_loop) {
-  return -0.25 * Eigen::EigenSolver<Matrix8>(closed_loop).eigenvalues().real().maxCoeff();
+  return -0.25 * largest_real_part(closed_loop);
 }
 
 double default_decay_rate(const Eigen::Matrix<double, 10, 10>& closed_loop) {
-  return -0.25 * Eigen::EigenSolver<Eigen::Matrix<double, 10, 10>>(closed_loop).eigenvalues().real().maxCoeff();
+  return -0.25 * largest_real_part(closed_loop);
 }
 
 bool certifies(const Matrix8& P, const Matrix8& closed_loop) {

@@ -1,7 +1,6 @@
 #include "artifact_validation.hpp"
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +10,7 @@
 #include <set>
 #include <vector>
 
+#include "boomgov/runtime/closed_loop.hpp"
 #include "boomgov/runtime/parameter_ranges.hpp"
 #include "boomgov/runtime/units.hpp"
 
@@ -142,17 +142,9 @@ void check_controller(const Artifact& a) {
       constexpr int kPoints = 16;
       for (int p = 0; p <= kPoints; ++p) {
         const double pitch = lo + (hi - lo) * p / kPoints;
-        const Linearization lin = linearize_at_equilibrium(controller.model, Vector2(pitch, 0.0));
-        double rate = 0.0;
-        if (a.integral.enabled) {  // the augmented loop (x - x_v, xi): [A - B K, -B K_i; C, 0]
-          Matrix10 loop = Matrix10::Zero();
-          loop.topLeftCorner<8, 8>() = lin.A - lin.B * controller.gain_at(pitch);
-          loop.topRightCorner<8, 2>() = -lin.B * controller.integral_gain_at(pitch);
-          loop(8, 2) = loop(9, 3) = 1.0;
-          rate = Eigen::EigenSolver<Matrix10>(loop, false).eigenvalues().real().maxCoeff();
-        } else {
-          rate = Eigen::EigenSolver<Matrix8>(lin.A - lin.B * controller.gain_at(pitch), false).eigenvalues().real().maxCoeff();
-        }
+        // With integral action the augmented loop (x - x_v, xi).
+        const double rate = a.integral.enabled ? largest_real_part(augmented_closed_loop(controller, pitch))
+                                               : largest_real_part(closed_loop(controller, pitch));
         if (!(rate < 0.0))
           refuse(field, "the gain does not stabilise the loop at pitch " + number_text(pitch) + " rad (largest real part of an eigenvalue " +
                             number_text(rate) + " 1/s)");

@@ -9,11 +9,6 @@
 #include <numeric>
 
 namespace boomgov {
-namespace {
-
-constexpr int kBlock[2][4] = {{0, 2, 4, 6}, {1, 3, 5, 7}};  // (theta1, theta3, ...), (theta2, theta4, ...)
-
-}  // namespace
 
 ConstraintSet::HalfPlane ConstraintSet::make(const LinearConstraint& c) {
   HalfPlane h;
@@ -231,7 +226,7 @@ void ConstraintSet::shape_values(const E& e, double* q) const noexcept {
       const Eigen::Matrix<double, 5, 1> eb(e(b), e(2 + b), e(4 + b), e(6 + b), e(8 + b));
       q[s] = eb.dot(shapes_[s].S5 * eb);
     } else {
-      const int* index = kBlock[shapes_[s].block];
+      const int* index = kBlockIndices[shapes_[s].block];
       const Eigen::Vector4d eb(e(index[0]), e(index[1]), e(index[2]), e(index[3]));
       q[s] = eb.dot(shapes_[s].S * eb);
     }

@@ -22,6 +22,7 @@
 #include "boomgov/compiler/swing_margin.hpp"
 #include "boomgov/compiler/tightening.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "boomgov/runtime/reference_clearance.hpp"
 #include "boomgov/runtime/units.hpp"
 
 namespace boomgov::campaign {
@@ -34,31 +35,6 @@ std::string fixed(double v, int digits);
 std::uint64_t mix(std::uint64_t seed, std::uint64_t index) {
   SplitMix64 g(seed ^ (0xD1B54A32D192ED03ull * (index + 1)));
   return g.next();
-}
-
-// Distance in v = (theta3, theta4) from v to the nearest constraint: the quantity the compiler
-// compares with erg.delta (compile_site.cpp), positive inside the admissible set. `which` gets
-// its index as the governor numbers them (stand-alone i, polygon n + j).
-double reference_clearance(const Artifact& a, const Vector2& v, int* which = nullptr) {
-  double nearest = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < a.constraints.size(); ++i) {
-    const LinearConstraint& c = a.constraints[i];
-    const Vector2 beta_v(c.beta(2), c.beta(3));
-    if (beta_v.norm() == 0.0) continue;
-    const double distance = (c.d - beta_v.dot(v)) / beta_v.norm();
-    if (distance < nearest && which) *which = static_cast<int>(i);
-    nearest = std::min(nearest, distance);
-  }
-  for (std::size_t j = 0; j < a.polygons.size(); ++j) {
-    double distance = -std::numeric_limits<double>::infinity();
-    for (const int e : a.polygons[j].edges) {
-      const LinearConstraint& c = a.edges[static_cast<std::size_t>(e)];
-      distance = std::max(distance, c.d - c.beta(2) * v(0) - c.beta(3) * v(1));
-    }
-    if (distance < nearest && which) *which = static_cast<int>(a.constraints.size() + j);
-    nearest = std::min(nearest, distance);
-  }
-  return nearest;
 }
 
 // Why a stalled run stopped, from the samples of its last stall_time before the stall.
@@ -77,9 +53,8 @@ std::string stall_reason(const Artifact& a, const ExplicitReferenceGovernor& erg
     if ((std::abs(v(0) - lo) < 1e-6 && goal(0) > hi) || (std::abs(v(0) - hi) < 1e-6 && goal(0) < lo))
       return "gap crossing (" + fixed(lo / kDeg, 2) + " .. " + fixed(hi / kDeg, 2) + " deg)";
   }
-  int nearest = -1;
-  const double distance = reference_clearance(a, v, &nearest);
-  const std::string near = erg.describe(nearest) + " at " + fixed(distance / kDeg, 2) + " deg";
+  const ReferenceClearance clearance = reference_clearance(a, v);
+  const std::string near = erg.describe(clearance.nearest) + " at " + fixed(clearance.distance / kDeg, 2) + " deg";
   if (2 * holding > samples) return "one-step check (nearest: " + near + ")";
   return "field at rest (nearest: " + near + ")";
 }
@@ -136,8 +111,8 @@ std::vector<Pair> sample_pairs(const CampaignSettings& s, const Artifact& artifa
     if (std::abs(goal(0) - start(0)) < 10 * kDeg && std::abs(wrap(goal(1) - start(1))) < 10 * kDeg) continue;
     if (!clear_of_boxes(start) || !clear_of_boxes(goal)) continue;
     if (!certified_for_every_payload(artifact, start(0)) || !certified_for_every_payload(artifact, goal(0))) continue;
-    if (reference_clearance(artifact, goal) < 1.2 * artifact.erg.delta) continue;
-    if (reference_clearance(artifact, start) <= 0.0) continue;
+    if (reference_clearance(artifact, goal).distance < 1.2 * artifact.erg.delta) continue;
+    if (reference_clearance(artifact, start).distance <= 0.0) continue;
     int limiting = -1;
     if (erg.safety_margin(equilibrium_state(start), start, limiting) <= 0.0) continue;
     pairs.push_back({start, goal});

@@ -8,13 +8,10 @@
 
 #include <vector>
 
+#include "boomgov/runtime/closed_loop.hpp"  // the loop itself, also checked by the runtime
 #include "boomgov/runtime/controller.hpp"
 
 namespace boomgov {
-
-// With integral action: the closed loop of the augmented error (x - x_v, xi) linearised at
-// applied pitch theta3v, [A - B K, -B K_i; C, 0] (docs/erg.md, "Integral action").
-Matrix10 augmented_closed_loop(const Controller& controller, double theta3v);
 
 // With integral action the rates below are those of the augmented loop (x, xi).
 // -max Re eig(A(theta3v) - B(theta3v) K(theta3v)) [1/s]: positive when the continuous loop is stable.

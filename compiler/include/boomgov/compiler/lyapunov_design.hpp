@@ -72,9 +72,6 @@ extern template class LyapunovDesignerN<10>;
 double default_decay_rate(const Matrix8& closed_loop);
 double default_decay_rate(const Eigen::Matrix<double, 10, 10>& closed_loop);
 
-// The block index sets: (theta1, theta3, dtheta1, dtheta3) and (theta2, theta4, dtheta2, dtheta4).
-inline constexpr int kBlockIndices[2][4] = {{0, 2, 4, 6}, {1, 3, 5, 7}};
-
 // Whether V = e^T P e still decreases for the closed loop A_cl: max eig(A^T P + P A) < 0.
 bool certifies(const Matrix8& P, const Matrix8& closed_loop);
 bool certifies(const Eigen::Matrix<double, 10, 10>& P, const Eigen::Matrix<double, 10, 10>& closed_loop);

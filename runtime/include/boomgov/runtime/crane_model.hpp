@@ -60,4 +60,9 @@ struct Linearization {
 };
 Linearization linearize_at_equilibrium(const CraneModel& model, const Vector2& reference);
 
+// Linearised at rest the crane decouples (docs/model.md) into the blocks (theta1, theta3,
+// dtheta1, dtheta3) and (theta2, theta4, dtheta2, dtheta4): their indices in x. The compiler's
+// Lyapunov matrices are block scalings over them, which the runtime's margin exploits.
+inline constexpr int kBlockIndices[2][4] = {{0, 2, 4, 6}, {1, 3, 5, 7}};
+
 }  // namespace boomgov

@@ -1,0 +1,30 @@
+#include "boomgov/runtime/closed_loop.hpp"
+
+#include <Eigen/Eigenvalues>
+
+namespace boomgov {
+
+Matrix8 closed_loop(const Matrix8& A, const Matrix82& B, const Matrix28& K) { return A - B * K; }
+
+Matrix10 augmented_closed_loop(const Matrix8& A, const Matrix82& B, const Matrix28& K, const Matrix2& K_i) {
+  Matrix10 out = Matrix10::Zero();
+  out.topLeftCorner<8, 8>() = A - B * K;
+  out.topRightCorner<8, 2>() = -B * K_i;
+  out(8, 2) = out(9, 3) = 1.0;
+  return out;
+}
+
+Matrix8 closed_loop(const Controller& controller, double theta3v) {
+  const Linearization lin = linearize_at_equilibrium(controller.model, Vector2(theta3v, 0.0));
+  return closed_loop(lin.A, lin.B, controller.gain_at(theta3v));
+}
+
+Matrix10 augmented_closed_loop(const Controller& controller, double theta3v) {
+  const Linearization lin = linearize_at_equilibrium(controller.model, Vector2(theta3v, 0.0));
+  return augmented_closed_loop(lin.A, lin.B, controller.gain_at(theta3v), controller.integral_gain_at(theta3v));
+}
+
+double largest_real_part(const Matrix8& loop) { return Eigen::EigenSolver<Matrix8>(loop, false).eigenvalues().real().maxCoeff(); }
+double largest_real_part(const Matrix10& loop) { return Eigen::EigenSolver<Matrix10>(loop, false).eigenvalues().real().maxCoeff(); }
+
+}  // namespace boomgov
