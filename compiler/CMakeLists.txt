@@ -7,6 +7,7 @@ find_package(octomap REQUIRED)
 add_library(boomgov_design STATIC
   src/lqr.cpp
   src/loop_certificate.cpp
+  src/loop_sweep.cpp
   src/lyapunov_design.cpp
   src/maxdet_lmi.cpp
   src/riccati.cpp

@@ -1,7 +1,7 @@
 // boomgov design: the inner loop of a site before it is compiled. Designs the LQR, then sweeps
 // the closed loop linearised at every theta3v of the pitch range (1 deg steps) with the fixed K
 // and with K recomputed by LQR at theta3v (docs/model.md, "Closed loop over the pitch range").
-#include <Eigen/Eigenvalues>
+// The analysis is the design library's (boomgov/compiler/loop_sweep.hpp); this file formats it.
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "boomgov/compiler/loop_certificate.hpp"
+#include "boomgov/compiler/loop_sweep.hpp"
 #include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/compiler/site_setup.hpp"
 #include "boomgov/report/plot.hpp"
@@ -27,113 +28,10 @@
 namespace boomgov::cli {
 namespace {
 
-// |max Re lambda| below this [1/s] is "marginal": at theta3v = pi/2 the radial swing is an
-// undamped pendulum whatever K is, and rounding leaves a real part of order 1e-16 either sign.
-constexpr double kMarginal = 1e-9;
-
 struct DesignOptions {
   std::string site;
   std::string output = "out/design";
 };
-
-enum class LoopStatus { stable, marginal, unstable, no_lqr };
-
-const char* to_string(LoopStatus s) {
-  switch (s) {
-    case LoopStatus::stable: return "stable";
-    case LoopStatus::marginal: return "marginal";
-    case LoopStatus::unstable: return "unstable";
-    case LoopStatus::no_lqr: return "no LQR";
-  }
-  return "?";
-}
-
-// The closed loop A(theta3v) - B(theta3v) K summarised by its slowest mode (largest real part).
-struct ClosedLoop {
-  LoopStatus status = LoopStatus::no_lqr;
-  std::complex<double> slowest{std::nan(""), std::nan("")};
-  std::string message;  // why there is no LQR
-  double max_real() const { return slowest.real(); }
-  // zeta = -Re / |lambda|: 1 for a real stable mode, negative when it grows.
-  double damping() const {
-    if (!std::isfinite(slowest.real())) return std::nan("");
-    return std::abs(slowest) > 0.0 ? -slowest.real() / std::abs(slowest) : 0.0;
-  }
-  bool stable() const { return status == LoopStatus::stable; }
-};
-
-ClosedLoop closed_loop(const CraneModel& model, double theta3, const Matrix28& K) {
-  const Linearization lin = linearize_at_equilibrium(model, Vector2(theta3, 0.0));
-  const Matrix8 A_cl = lin.A - lin.B * K;
-  const Eigen::EigenSolver<Matrix8> eig(A_cl, false);
-  ClosedLoop c;
-  c.slowest = eig.eigenvalues()(0);
-  for (int i = 1; i < 8; ++i)
-    if (eig.eigenvalues()(i).real() > c.slowest.real()) c.slowest = eig.eigenvalues()(i);
-  // Report the upper one of a complex pair.
-  c.slowest = {c.slowest.real(), std::abs(c.slowest.imag())};
-  c.status = c.max_real() < -kMarginal  ? LoopStatus::stable
-             : c.max_real() <= kMarginal ? LoopStatus::marginal
-                                         : LoopStatus::unstable;
-  return c;
-}
-
-struct SweepPoint {
-  double theta3 = 0.0;  // theta3v [rad]
-  ClosedLoop fixed;      // the design-point K
-  ClosedLoop scheduled;  // K by LQR at theta3v
-  std::optional<ClosedLoop> table;  // the interpolated schedule table (design_gain_schedule)
-};
-
-// theta3v over [lo, hi]: every whole degree, plus the ends when they are not whole degrees.
-std::vector<double> pitch_grid(double lo, double hi) {
-  std::vector<double> grid;
-  const double lo_deg = lo / kDeg, hi_deg = hi / kDeg;
-  const long first = std::lround(std::ceil(lo_deg - 1e-9)), last = std::lround(std::floor(hi_deg + 1e-9));
-  if (std::abs(lo_deg - static_cast<double>(first)) > 1e-9) grid.push_back(lo);
-  for (long d = first; d <= last; ++d) grid.push_back(static_cast<double>(d) * kDeg);
-  if (std::abs(hi_deg - static_cast<double>(last)) > 1e-9) grid.push_back(hi);
-  return grid;
-}
-
-// The pitch between a and b where the stability of the loop with K changes (bisection to 1e-9 rad).
-double stability_boundary(const CraneModel& model, const Matrix28& K, double a, double b) {
-  const bool stable_at_a = closed_loop(model, a, K).stable();
-  for (int i = 0; i < 60 && std::abs(b - a) > 1e-9; ++i) {
-    const double mid = 0.5 * (a + b);
-    (closed_loop(model, mid, K).stable() == stable_at_a ? a : b) = mid;
-  }
-  return 0.5 * (a + b);
-}
-
-// The interpolated table between its nodes: a 1 deg sweep can miss where it goes wrong (the
-// interpolated theta1 gain changes sign where the table says, not where m l L cos theta3 does).
-constexpr double kFineStep = 0.01 * kDeg;
-struct FineCheck {
-  std::vector<std::pair<double, double>> unstable;  // ranges of fine grid points with max Re > kMarginal
-  double worst_theta3 = 0.0, worst_max_real = -1e300;
-};
-FineCheck fine_check(const CraneModel& model, const GainSchedule& table, double lo, double hi) {
-  FineCheck f;
-  bool open = false;
-  const long steps = std::lround(std::floor((hi - lo) / kFineStep + 1e-9));
-  for (long i = 0; i <= steps; ++i) {
-    const double theta3 = lo + static_cast<double>(i) * kFineStep;
-    const ClosedLoop c = closed_loop(model, theta3, interpolate_gain(table, theta3));
-    if (c.max_real() > f.worst_max_real && c.status != LoopStatus::marginal) {
-      f.worst_max_real = c.max_real();
-      f.worst_theta3 = theta3;
-    }
-    if (c.status == LoopStatus::unstable) {
-      if (!open) f.unstable.emplace_back(theta3, theta3);
-      f.unstable.back().second = theta3;
-      open = true;
-    } else {
-      open = false;
-    }
-  }
-  return f;
-}
 
 // printf of one number, never "-0.0000": a value that rounds to zero prints without its sign.
 std::string fmt(const char* format, double v) {
@@ -158,7 +56,7 @@ std::string eigenvalue_text(std::complex<double> z) {
   return fmt("%.4f", z.real()) + " +/- " + fmt("%.4f", z.imag()) + "i";
 }
 
-nlohmann::json loop_json(const ClosedLoop& c) {
+nlohmann::json loop_json(const SlowestMode& c) {
   nlohmann::json j;
   j["status"] = c.status == LoopStatus::no_lqr ? "no_lqr" : to_string(c.status);
   j["stable"] = c.stable();
@@ -175,23 +73,6 @@ nlohmann::json loop_json(const ClosedLoop& c) {
   return j;
 }
 
-// Intervals [theta3 first, theta3 last] of consecutive grid points where `pick` is stable.
-template <class Pick>
-std::vector<std::pair<double, double>> stable_ranges(const std::vector<SweepPoint>& sweep, Pick pick) {
-  std::vector<std::pair<double, double>> ranges;
-  bool open = false;
-  for (const SweepPoint& p : sweep) {
-    if (pick(p).stable()) {
-      if (!open) ranges.emplace_back(p.theta3, p.theta3);
-      ranges.back().second = p.theta3;
-      open = true;
-    } else {
-      open = false;
-    }
-  }
-  return ranges;
-}
-
 std::string ranges_text(const std::vector<std::pair<double, double>>& ranges) {
   if (ranges.empty()) return "nowhere";
   std::string s;
@@ -199,20 +80,11 @@ std::string ranges_text(const std::vector<std::pair<double, double>>& ranges) {
   return s;
 }
 
-// The stable grid point whose slowest mode is least damped.
-template <class Pick>
-const SweepPoint* weakest_damped(const std::vector<SweepPoint>& sweep, Pick pick) {
-  const SweepPoint* weakest = nullptr;
-  for (const SweepPoint& p : sweep)
-    if (pick(p).stable() && (weakest == nullptr || pick(p).damping() < pick(*weakest).damping())) weakest = &p;
-  return weakest;
-}
-
 // Both panels share the x axis and the colours; the legend sits in the first one, above the data.
 std::string plot_svg(const Site& site, const std::vector<SweepPoint>& sweep, double design_pitch) {
   using report::Panel;
   const bool with_table = !sweep.empty() && sweep.front().table.has_value();
-  using Value = double (*)(const ClosedLoop&);
+  using Value = double (*)(const SlowestMode&);
   auto add_series = [&](Panel& panel, Value value) {
     // Drawn bottom to top: the table (dashed) only shows where it departs from the pointwise LQR.
     if (with_table) {
@@ -239,7 +111,7 @@ std::string plot_svg(const Site& site, const std::vector<SweepPoint>& sweep, dou
   real_part.title = "Slowest closed-loop eigenvalue of A(theta3v) - B(theta3v) K";
   real_part.x_label = "theta3v [deg]";
   real_part.y_label = "max Re lambda [1/s]";
-  const auto [lo, hi] = add_series(real_part, [](const ClosedLoop& c) { return c.max_real(); });
+  const auto [lo, hi] = add_series(real_part, [](const SlowestMode& c) { return c.max_real(); });
   const double span = std::max(hi - lo, 1e-3);
   real_part.y_range = std::pair{lo - 0.05 * span, hi + 0.8 * span};  // head room for the legend
 
@@ -248,7 +120,7 @@ std::string plot_svg(const Site& site, const std::vector<SweepPoint>& sweep, dou
   damping.x_label = real_part.x_label;
   damping.y_label = "zeta [-]";
   damping.legend = false;
-  add_series(damping, [](const ClosedLoop& c) { return c.damping(); });
+  add_series(damping, [](const SlowestMode& c) { return c.damping(); });
 
   report::Figure figure;
   figure.title = "boomgov design " + site.name + ": closed loop linearised at the equilibrium theta3v";
@@ -275,39 +147,16 @@ void design(const DesignOptions& options) {
                             site.controller.schedule_points, site.controller.schedule_exclusion, table, table_error))
     table = {};
 
-  std::vector<SweepPoint> sweep;
-  for (const double theta3 : pitch_grid(site.limits.pitch_min, site.limits.pitch_max)) {
-    SweepPoint p;
-    p.theta3 = theta3;
-    p.fixed = closed_loop(model, theta3, K);
-    const LqrDesign local = design_lqr(model, theta3, site.controller.weights);
-    if (local.ok) {
-      p.scheduled = closed_loop(model, theta3, local.K);
-    } else {
-      p.scheduled.status = LoopStatus::no_lqr;
-      p.scheduled.message = local.message;
-    }
-    if (!table.empty()) p.table = closed_loop(model, theta3, interpolate_gain(table, theta3));
-    sweep.push_back(p);
-  }
-
-  std::optional<FineCheck> table_fine;
-  if (!table.empty()) table_fine = fine_check(model, table, site.limits.pitch_min, site.limits.pitch_max);
-
-  // Where the fixed K's stability changes between neighbouring grid points, refined by bisection.
-  std::vector<double> boundaries;
-  for (std::size_t i = 1; i < sweep.size(); ++i)
-    if (sweep[i].fixed.stable() != sweep[i - 1].fixed.stable())
-      boundaries.push_back(stability_boundary(model, K, sweep[i - 1].theta3, sweep[i].theta3));
-  auto fixed_of = [](const SweepPoint& p) -> const ClosedLoop& { return p.fixed; };
-  auto scheduled_of = [](const SweepPoint& p) -> const ClosedLoop& { return p.scheduled; };
-  const auto fixed_ranges = stable_ranges(sweep, fixed_of);
-  const auto scheduled_ranges = stable_ranges(sweep, scheduled_of);
-  const SweepPoint* weakest_fixed = weakest_damped(sweep, fixed_of);
-  const SweepPoint* weakest_scheduled = weakest_damped(sweep, scheduled_of);
-  const ClosedLoop at_design = closed_loop(model, design_pitch, K);
-  const Linearization design_lin = linearize_at_equilibrium(model, Vector2(design_pitch, 0.0));
-  const Eigen::EigenSolver<Matrix8> design_eig(design_lin.A - design_lin.B * K, false);
+  const LoopSweep analysis = sweep_closed_loop(model, K, site.controller.weights, table, site.limits.pitch_min, site.limits.pitch_max);
+  const std::vector<SweepPoint>& sweep = analysis.points;
+  const std::optional<FineCheck>& table_fine = analysis.table_fine;
+  const std::vector<double>& boundaries = analysis.fixed_boundaries;  // where the fixed K's stability changes
+  const auto fixed_ranges = stable_ranges(sweep, SweepGain::fixed);
+  const auto scheduled_ranges = stable_ranges(sweep, SweepGain::scheduled);
+  const SweepPoint* weakest_fixed = weakest_damped(sweep, SweepGain::fixed);
+  const SweepPoint* weakest_scheduled = weakest_damped(sweep, SweepGain::scheduled);
+  const SlowestMode at_design = slowest_mode(model, design_pitch, K);
+  const std::vector<std::complex<double>> at_design_eigenvalues = closed_loop_eigenvalues(model, design_pitch, K);
 
   // ---- design.json (SI units: rad, 1/s)
   nlohmann::json j;
@@ -328,9 +177,9 @@ void design(const DesignOptions& options) {
   j["weights"] = {{"state", std::vector<double>(site.controller.weights.state.data(), site.controller.weights.state.data() + 8)},
                   {"input", std::vector<double>(site.controller.weights.input.data(), site.controller.weights.input.data() + 2)}};
   nlohmann::json design_eigenvalues = nlohmann::json::array();
-  for (int i = 0; i < 8; ++i) design_eigenvalues.push_back({design_eig.eigenvalues()(i).real(), design_eig.eigenvalues()(i).imag()});
+  for (const std::complex<double> z : at_design_eigenvalues) design_eigenvalues.push_back({z.real(), z.imag()});
   j["design_point_eigenvalues"] = design_eigenvalues;
-  j["marginal_tolerance"] = kMarginal;
+  j["marginal_tolerance"] = kMarginalRealPart;
   nlohmann::json points = nlohmann::json::array();
   for (const SweepPoint& p : sweep) {
     nlohmann::json e;
@@ -394,8 +243,7 @@ void design(const DesignOptions& options) {
     out << "\n";
   }
   out << "  closed-loop eigenvalues at the design point:";
-  for (int i = 0; i < 8; ++i) {
-    const std::complex<double> z = design_eig.eigenvalues()(i);
+  for (const std::complex<double> z : at_design_eigenvalues) {
     if (z.imag() < -1e-12) continue;
     out << " " << eigenvalue_text(z);
   }
@@ -409,13 +257,13 @@ void design(const DesignOptions& options) {
     const SweepPoint& p = sweep[i];
     const double deg = p.theta3 / kDeg;
     const bool every_five = std::abs(deg / 5.0 - std::round(deg / 5.0)) < 1e-9;
-    auto changes = [&](auto pick) {
-      return (i > 0 && pick(sweep[i - 1]).status != pick(p).status) ||
-             (i + 1 < sweep.size() && pick(sweep[i + 1]).status != pick(p).status);
+    auto changes = [&](SweepGain gain) {
+      return (i > 0 && mode(sweep[i - 1], gain).status != mode(p, gain).status) ||
+             (i + 1 < sweep.size() && mode(sweep[i + 1], gain).status != mode(p, gain).status);
     };
-    const bool boundary = changes(fixed_of) || changes(scheduled_of);
+    const bool boundary = changes(SweepGain::fixed) || changes(SweepGain::scheduled);
     if (!(every_five || boundary || i == 0 || i + 1 == sweep.size())) continue;
-    auto cell = [](const ClosedLoop& c) {
+    auto cell = [](const SlowestMode& c) {
       std::string status = to_string(c.status);
       status.resize(9, ' ');
       if (c.status == LoopStatus::no_lqr) return std::string("        -        -  ") + status;
@@ -425,7 +273,7 @@ void design(const DesignOptions& options) {
     row.erase(row.find_last_not_of(' ') + 1);
     out << row << "\n";
   }
-  out << "  (< marks a change of status; marginal: |max Re| <= " << fmt("%.0e", kMarginal) << " 1/s)\n\n";
+  out << "  (< marks a change of status; marginal: |max Re| <= " << fmt("%.0e", kMarginalRealPart) << " 1/s)\n\n";
 
   out << "  fixed K stable for theta3v in " << ranges_text(fixed_ranges) << " (1 deg grid)\n";
   for (const double b : boundaries)
@@ -444,7 +292,7 @@ void design(const DesignOptions& options) {
         << eigenvalue_text(weakest_scheduled->scheduled.slowest) << "\n";
   if (!table.empty()) {
     const auto table_ranges =
-        stable_ranges(sweep, [](const SweepPoint& p) -> const ClosedLoop& { return *p.table; });
+        stable_ranges(sweep, SweepGain::table);
     out << "  schedule table (" << table.theta3.size() << " points, none within "
         << fmt("%.1f", site.controller.schedule_exclusion / kDeg) << " deg of 90 deg, interpolated) stable for "
         << ranges_text(table_ranges) << " (1 deg grid)\n";
@@ -477,7 +325,7 @@ void design(const DesignOptions& options) {
       pitches.emplace_back("reference " + std::to_string(r + 1), s.references[r].target(0));
     out << "  scenario " << s.name << ":\n";
     for (const auto& [what, theta3] : pitches) {
-      const ClosedLoop f = closed_loop(model, theta3, K);
+      const SlowestMode f = slowest_mode(model, theta3, K);
       out << "    " << what << " at " << fmt("%.1f", theta3 / kDeg) << " deg: fixed K " << to_string(f.status)
           << ", max Re " << fmt("%.4f", f.max_real()) << " 1/s, zeta " << fmt("%.4f", f.damping()) << "\n";
     }
