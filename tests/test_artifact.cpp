@@ -77,12 +77,12 @@ TEST(Artifact, RoundTripKeepsEveryConstraintExactly) {
 TEST(Artifact, PaperSiteHasTheBoomFamily) {
   const Artifact& a = paper_artifact();
   std::size_t load = 0, boom = 0;
-  for (const PolygonConstraint& p : a.polygons) (p.family == "load" ? load : boom) += 1;
+  for (const PolygonConstraint& p : a.polygons) (p.family == ImageFamily::load ? load : boom) += 1;
   EXPECT_EQ(load, 56u);
   EXPECT_GT(boom, 0u);
-  for (const PolygonConstraint& p : a.polygons) EXPECT_TRUE(p.family == "load" || p.family == "boom") << p.family;
+  for (const PolygonConstraint& p : a.polygons) EXPECT_TRUE(p.family == ImageFamily::load || p.family == ImageFamily::boom) << to_string(p.family);
   std::vector<std::string> reached;
-  for (const BodyImageRecord& r : a.body_images_list) reached.push_back(r.family + " " + r.obstacle);
+  for (const BodyImageRecord& r : a.body_images_list) reached.push_back(to_string(r.family) + (" " + r.obstacle));
   EXPECT_EQ(reached, (std::vector<std::string>{"boom wall", "boom mason"}));
 }
 

@@ -82,7 +82,7 @@ std::vector<LinearConstraint> linear_constraints(const Site& site) {
 
 // Half-planes of a counter-clockwise convex polygon in (theta3, theta4): edge p_i -> p_i+1 has the
 // outward normal n = (t_y, -t_x); outside the polygon across it means -n^T v <= -n^T p_i.
-void add_polygon(const ConvexPiece& piece, std::size_t piece_index, const std::string& family, Artifact& a) {
+void add_polygon(const ConvexPiece& piece, std::size_t piece_index, ImageFamily family, Artifact& a) {
   PolygonConstraint polygon;
   polygon.family = family;
   polygon.obstacles = piece.obstacles;
@@ -109,8 +109,8 @@ void add_polygon(const ConvexPiece& piece, std::size_t piece_index, const std::s
 // A family of images other than the load's (docs/compiler.md s.1b): a body of the crane and the
 // obstacle boxes as that body's embedding sees them.
 struct BodyFamily {
-  std::string name;   // boom, hook_block, ballast_arm
-  std::string words;  // for messages
+  ImageFamily family;  // boom, hook_block, ballast_arm
+  std::string words;   // for messages
   EmbeddingSettings settings;
   std::vector<Box> boxes;
   TangentEmbedding embedding;
@@ -125,16 +125,16 @@ std::vector<BodyFamily> body_families(const Site& site, const EmbeddingSettings&
     for (const Box& box : site.obstacles) boxes.push_back(inflate(box, by, by));
     return boxes;
   };
-  BodyFamily boom{"boom", "the boom", load, grown(b.boom_growth()), {}};
+  BodyFamily boom{ImageFamily::boom, "the boom", load, grown(b.boom_growth()), {}};
   boom.settings.body = ImageBody::segment;
   out.push_back(std::move(boom));
   // A hook block no larger than the boom's radius lies inside the boom's capsule at the tip.
   if (b.hook_block && b.hook_growth() > b.boom_growth()) {
-    BodyFamily hook{"hook_block", "the hook block", load, grown(b.hook_growth()), {}};
+    BodyFamily hook{ImageFamily::hook_block, "the hook block", load, grown(b.hook_growth()), {}};
     hook.settings.rope_length = 0.0;  // a point at the tip, grown by the block's radius
     out.push_back(std::move(hook));
   }
-  BodyFamily ballast{"ballast_arm", "the ballast arm", load, grown(b.ballast_growth()), {}};
+  BodyFamily ballast{ImageFamily::ballast_arm, "the ballast arm", load, grown(b.ballast_growth()), {}};
   ballast.settings.body = ImageBody::segment;
   ballast.settings.boom_length = site.crane.ballast_length;
   for (Box& box : ballast.boxes) box = reflect_through_pivot(box);
@@ -433,7 +433,7 @@ CompiledSite compile_site(const Site& declared, CompileReport& report, const Com
                          f.words + " it contains the crane's pivot");
   for (BodyFamily& f : families)
     f.embedding = embed_obstacles(f.settings, f.boxes, [&](std::size_t done, std::size_t total) {
-      if (progress) progress("embedding " + f.name, done, total);
+      if (progress) progress(std::string("embedding ") + to_string(f.family), done, total);
     });
   a.bodies = site.bodies;
   a.body_images = site.compiler.body_images;
@@ -444,7 +444,7 @@ CompiledSite compile_site(const Site& declared, CompileReport& report, const Com
       if (image.dropped) continue;
       reached_by[i] += (reached_by[i].empty() ? "" : ", ") + f.words;
       BodyImageRecord record;
-      record.family = f.name;
+      record.family = f.family;
       record.obstacle = site.obstacles[i].name;
       record.grown = image.inflated;
       for (const ImageOutline& o : image.outline) record.outline.push_back({o.outer, o.holes});
@@ -527,9 +527,9 @@ CompiledSite compile_site(const Site& declared, CompileReport& report, const Com
   // 4. Half-planes.
   a.constraints = linear_constraints(site);
   certify_inner_loop(site, cases, a);
-  for (std::size_t p = 0; p < embedding.pieces.size(); ++p) add_polygon(embedding.pieces[p], p, "load", a);
+  for (std::size_t p = 0; p < embedding.pieces.size(); ++p) add_polygon(embedding.pieces[p], p, ImageFamily::load, a);
   for (const BodyFamily& f : families)
-    for (const ConvexPiece& piece : f.embedding.pieces) add_polygon(piece, a.polygons.size(), f.name, a);
+    for (const ConvexPiece& piece : f.embedding.pieces) add_polygon(piece, a.polygons.size(), f.family, a);
   for (const LinearConstraint& c : a.constraints)
     if (c.kind == ConstraintKind::ground)
       for (const auto& sc : site.scenarios)
@@ -555,7 +555,8 @@ CompiledSite compile_site(const Site& declared, CompileReport& report, const Com
         what = to_string(a.constraints[nearest].kind);
       } else {
         const PolygonConstraint& p = a.polygons[nearest - n];
-        what = (p.family == "load" ? "the embedding of " : "the " + p.family + " embedding of ") + p.obstacles.front();
+        what = (p.family == ImageFamily::load ? "the embedding of " : "the " + std::string(to_string(p.family)) + " embedding of ") +
+               p.obstacles.front();
       }
       report.warnings.push_back(site.path + ": scenarios[" + std::to_string(s) + "].references[" + std::to_string(r) +
                                 "].target: lies " + std::to_string(clearance.distance / kDeg) + " deg from " + what +

@@ -91,7 +91,6 @@ std::vector<ImageOutlineData> outline(const json& j, const std::string& key, con
   }
   return rings;
 }
-bool body_family(const std::string& f) { return f == "boom" || f == "hook_block" || f == "ballast_arm"; }
 
 json to_json(const Artifact& a) {
   json j;
@@ -159,7 +158,7 @@ json to_json(const Artifact& a) {
   for (const LinearConstraint& k : a.edges) j["edges"].push_back(constraint_json(k, a.integral.enabled));
   j["polygons"] = json::array();
   for (const PolygonConstraint& p : a.polygons)
-    j["polygons"].push_back({{"family", p.family}, {"obstacles", p.obstacles}, {"yaw_copy", p.yaw_copy}, {"vertices", points_json(p.vertices)}, {"edges", p.edges}});
+    j["polygons"].push_back({{"family", to_string(p.family)}, {"obstacles", p.obstacles}, {"yaw_copy", p.yaw_copy}, {"vertices", points_json(p.vertices)}, {"edges", p.edges}});
   j["obstacles"] = json::array();
   for (const ObstacleRecord& o : a.obstacles) {
     json outline = json::array();
@@ -179,7 +178,7 @@ json to_json(const Artifact& a) {
                  {"ballast_clearance", b.ballast_clearance}, {"embedded", a.body_images}};
   j["body_images"] = json::array();
   for (const BodyImageRecord& r : a.body_images_list)
-    j["body_images"].push_back({{"family", r.family}, {"obstacle", r.obstacle}, {"grown", box_json(r.grown)},
+    j["body_images"].push_back({{"family", to_string(r.family)}, {"obstacle", r.obstacle}, {"grown", box_json(r.grown)},
                                 {"outline", outline_json(r.outline)}, {"image_area", r.image_area},
                                 {"polygon_area", r.polygon_area}, {"max_excess", r.max_excess}});
   return j;
@@ -317,8 +316,7 @@ Artifact from_json(const json& j, double& governor_period) {
   for (std::size_t i = 0; i < polygons.size(); ++i) {
     const std::string pp = "polygons[" + std::to_string(i) + "]";
     PolygonConstraint poly;
-    poly.family = text(polygons[i], "family", pp);
-    if (poly.family != "load" && !body_family(poly.family))
+    if (!parse_image_family(text(polygons[i], "family", pp), poly.family))
       throw FieldError{pp + ".family", "must be load, boom, hook_block or ballast_arm"};
     const json& names = array(polygons[i], "obstacles", pp);
     for (const json& n : names) {
@@ -387,8 +385,8 @@ Artifact from_json(const json& j, double& governor_period) {
   for (std::size_t i = 0; i < body_images.size(); ++i) {
     const std::string bp = "body_images[" + std::to_string(i) + "]";
     BodyImageRecord r;
-    r.family = text(body_images[i], "family", bp);
-    if (!body_family(r.family)) throw FieldError{bp + ".family", "must be boom, hook_block or ballast_arm"};
+    if (!parse_image_family(text(body_images[i], "family", bp), r.family) || r.family == ImageFamily::load)
+      throw FieldError{bp + ".family", "must be boom, hook_block or ballast_arm"};
     r.obstacle = text(body_images[i], "obstacle", bp);
     r.grown = box(at(body_images[i], "grown", bp), bp + ".grown");
     r.outline = outline(body_images[i], "outline", bp);

@@ -244,15 +244,13 @@ void check_polygons(const Artifact& a, const std::set<std::string>& kept_obstacl
     const std::size_t n = poly.vertices.size();
     if (n < 3 || poly.edges.size() != n) refuse(field + ".vertices", "a polygon needs n >= 3 vertices and as many edges");
     if (poly.obstacles.empty()) refuse(field + ".obstacles", "must name the obstacles it embeds");
-    if (poly.family != "load" && poly.family != "boom" && poly.family != "hook_block" && poly.family != "ballast_arm")
-      refuse(field + ".family", "must be load, boom, hook_block or ballast_arm");
     for (const std::string& name : poly.obstacles) {
       // A body's polygon may embed an obstacle out of the load's reach (dropped for the load only).
-      const bool known = poly.family == "load" ? kept_obstacles.count(name) > 0
+      const bool known = poly.family == ImageFamily::load ? kept_obstacles.count(name) > 0
                                                : std::any_of(a.limits.boxes.begin(), a.limits.boxes.end(),
                                                              [&](const Box& b) { return b.name == name; });
       if (!known) refuse(field + ".obstacles", "'" + name + "' is not an obstacle of this artifact within reach");
-      if (poly.family == "load") covered.insert(name);
+      if (poly.family == ImageFamily::load) covered.insert(name);
     }
     double turning = 0.0;
     for (std::size_t i = 0; i < n; ++i) {

@@ -40,7 +40,7 @@ ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact, c
   for (std::size_t j = 0; j < artifact.polygons.size(); ++j) {
     std::string label = "polygon " + std::to_string(j) + " of";
     for (const std::string& o : artifact.polygons[j].obstacles) label += " " + o;
-    if (artifact.polygons[j].family != "load") label += " (" + artifact.polygons[j].family + ")";
+    if (artifact.polygons[j].family != ImageFamily::load) label += std::string(" (") + to_string(artifact.polygons[j].family) + ")";
     names_.push_back(label);
   }
   for (std::size_t i = 0; i < torque_.size(); ++i) {

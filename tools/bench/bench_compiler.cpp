@@ -25,7 +25,7 @@ BENCHMARK(BM_CompilePaperSite)->Unit(benchmark::kMillisecond);
 
 std::size_t body_pieces(const Artifact& a) {
   std::size_t n = 0;
-  for (const PolygonConstraint& p : a.polygons) n += p.family != "load" ? 1 : 0;
+  for (const PolygonConstraint& p : a.polygons) n += p.family != ImageFamily::load ? 1 : 0;
   return n;
 }
 

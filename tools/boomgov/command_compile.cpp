@@ -32,7 +32,7 @@ void print_report(const Artifact& a, const CompileReport& report) {
   for (const ObstacleRecord& o : a.obstacles) {
     std::size_t pieces = 0;
     for (const PolygonConstraint& p : a.polygons)
-      for (const std::string& n : p.obstacles) pieces += p.family == "load" && n == o.box.name;
+      for (const std::string& n : p.obstacles) pieces += p.family == ImageFamily::load && n == o.box.name;
     if (o.dropped) {
       std::printf("  %-20s  no load image (out of the load's reach)\n", o.box.name.c_str());
       continue;
@@ -45,7 +45,7 @@ void print_report(const Artifact& a, const CompileReport& report) {
     std::size_t pieces = 0;
     for (const PolygonConstraint& p : a.polygons)
       for (const std::string& n : p.obstacles) pieces += p.family == b.family && n == b.obstacle;
-    const std::string label = b.obstacle + " (" + b.family + ")";
+    const std::string label = b.obstacle + " (" + to_string(b.family) + ")";
     std::printf("  %-20s  %6zu  %18.3f  %16.3f\n", label.c_str(), pieces, b.image_area > 0 ? b.polygon_area / b.image_area : 0.0,
                 b.max_excess * kDegPerRad);
   }

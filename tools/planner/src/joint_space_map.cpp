@@ -79,7 +79,8 @@ JointSpaceMap::JointSpaceMap(const Artifact& artifact, const JointSpaceOptions& 
   for (const ObstacleRecord& o : artifact.obstacles)
     if (!o.dropped) inflated_.push_back(o.inflated);
   for (const BodyImageRecord& b : artifact.body_images_list)
-    body_boxes_.push_back({b.grown, b.family == "ballast_arm" ? artifact.crane.ballast_length : boom_length_, b.family != "hook_block"});
+    body_boxes_.push_back({b.grown, b.family == ImageFamily::ballast_arm ? artifact.crane.ballast_length : boom_length_,
+                           b.family != ImageFamily::hook_block});
 }
 
 double JointSpaceMap::clearance(const Vector2& v) const noexcept { return segment_clearance(v, v); }

@@ -31,9 +31,9 @@ EmbeddingFigureData embedding_view(const Artifact& artifact, const std::vector<S
     }
     data.obstacles.push_back(std::move(f));
   }
-  for (const PolygonConstraint& p : artifact.polygons) data.pieces.push_back({p.obstacles, p.family, p.vertices});
+  for (const PolygonConstraint& p : artifact.polygons) data.pieces.push_back({p.obstacles, to_string(p.family), p.vertices});
   for (const BodyImageRecord& b : artifact.body_images_list) {
-    EmbeddingFigureBodyImage f{b.family, b.obstacle, {}};
+    EmbeddingFigureBodyImage f{to_string(b.family), b.obstacle, {}};
     for (const ImageOutlineData& ring : b.outline) {
       f.boundary.push_back(ring.outer);
       for (const auto& hole : ring.holes) f.boundary.push_back(hole);

@@ -13,6 +13,7 @@
 #include "boomgov/runtime/constraint_kind.hpp"
 #include "boomgov/runtime/controller.hpp"
 #include "boomgov/runtime/erg_parameters.hpp"
+#include "boomgov/runtime/image_family.hpp"
 #include "boomgov/runtime/load_case.hpp"
 #include "boomgov/runtime/loop_timing.hpp"
 #include "boomgov/runtime/safety.hpp"
@@ -56,7 +57,7 @@ struct TorqueConstraint {
 // One convex polygon of a tangent embedding: the load is safe while the reference lies in the
 // union of its edges' outer half-planes.
 struct PolygonConstraint {
-  std::string family = "load";  // whose image: load (rope and load), boom, hook_block, ballast_arm
+  ImageFamily family = ImageFamily::load;  // whose image: the rope and load's, or a body's
   std::vector<std::string> obstacles;
   int yaw_copy = 0;
   std::vector<Vector2> vertices;  // (theta3, theta4), counter-clockwise
@@ -78,7 +79,7 @@ struct ObstacleRecord {
 // One obstacle's image for one of the crane's bodies (a family other than the load's): only those
 // that are embedded (reached within the limits) are listed.
 struct BodyImageRecord {
-  std::string family;  // boom, hook_block, ballast_arm
+  ImageFamily family = ImageFamily::boom;  // a body: boom, hook_block, ballast_arm (never load)
   std::string obstacle;
   Box grown;           // the box grown by the body's radius and clearance (reflected for the ballast arm)
   std::vector<ImageOutlineData> outline;

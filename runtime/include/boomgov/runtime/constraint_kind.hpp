@@ -3,9 +3,9 @@
 // tangent embedding). The code dispatches on the enum; the artifact file keeps the names below
 // (docs/formats.md, "constraints[]"), mapped where it is read and written.
 
-#include <array>
 #include <string>
-#include <utility>
+
+#include "boomgov/runtime/enum_names.hpp"
 
 namespace boomgov {
 
@@ -15,7 +15,7 @@ enum class ConstraintKind {
   edge
 };
 
-inline constexpr std::array<std::pair<ConstraintKind, const char*>, 10> kConstraintKindNames = {{
+inline constexpr EnumNames<ConstraintKind, 10> kConstraintKindNames = {{
     {ConstraintKind::pitch_min, "pitch_min"},
     {ConstraintKind::pitch_max, "pitch_max"},
     {ConstraintKind::ground, "ground"},
@@ -29,27 +29,12 @@ inline constexpr std::array<std::pair<ConstraintKind, const char*>, 10> kConstra
 }};
 
 // The name the artifact file gives the kind.
-inline const char* to_string(ConstraintKind kind) {
-  for (const auto& [k, name] : kConstraintKindNames)
-    if (k == kind) return name;
-  return "?";  // not reached: every enumerator is in the table
-}
-
+inline const char* to_string(ConstraintKind kind) { return enum_name(kConstraintKindNames, kind); }
 // False, and `out` as it was, when `text` is no kind's name.
 inline bool parse_constraint_kind(const std::string& text, ConstraintKind& out) {
-  for (const auto& [k, name] : kConstraintKindNames)
-    if (text == name) {
-      out = k;
-      return true;
-    }
-  return false;
+  return parse_enum_name(kConstraintKindNames, text, out);
 }
-
 // "pitch_min, pitch_max, ..., edge": the names, for an error message.
-inline std::string constraint_kind_names() {
-  std::string out;
-  for (const auto& [k, name] : kConstraintKindNames) out += (out.empty() ? "" : ", ") + std::string(name);
-  return out;
-}
+inline std::string constraint_kind_names() { return enum_name_list(kConstraintKindNames); }
 
 }  // namespace boomgov
