@@ -12,7 +12,7 @@ status=0
 for target in "$@"; do
   case "$generator" in
     *Makefiles*) line=$(cat "$dir/CMakeFiles/$target.dir/link.txt" 2>/dev/null) ;;
-    Ninja*) line=$(awk -v t="$target" '$1 == "build" && $2 ~ ("/" t ":$|^" t ":$") { on = 1; next }
+    Ninja*) line=$(awk -v t="$target" '$1 == "build" && $0 ~ (": CXX_EXECUTABLE_LINKER__" t "_[A-Za-z]*( |$)") { on = 1; next }
                                        on && /^build / { exit } on && /LINK_LIBRARIES/ { print }' "$top/build.ninja") ;;
     *) echo "generator $generator: its link lines are not read by this check"; exit 1 ;;
   esac
