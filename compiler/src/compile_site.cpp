@@ -1,6 +1,5 @@
 #include "boomgov/compiler/compile_site.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <chrono>
 #include <cstdio>
 #include <cmath>
@@ -19,7 +18,9 @@
 #include "boomgov/compiler/site_setup.hpp"
 #include "boomgov/compiler/swing_margin.hpp"
 #include "boomgov/compiler/tangent_embedding.hpp"
+#include "boomgov/runtime/closed_loop.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "boomgov/runtime/reference_clearance.hpp"
 #include "boomgov/runtime/units.hpp"
 
 namespace boomgov {
@@ -29,9 +30,9 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 
-LinearConstraint state_constraint(std::string kind, std::string name, int index, double sign, double d) {
+LinearConstraint state_constraint(ConstraintKind kind, std::string name, int index, double sign, double d) {
   LinearConstraint c;
-  c.kind = std::move(kind);
+  c.kind = kind;
   c.name = std::move(name);
   c.beta(index) = sign;
   c.d = d;
@@ -42,8 +43,8 @@ LinearConstraint state_constraint(std::string kind, std::string name, int index,
 std::vector<LinearConstraint> linear_constraints(const Site& site) {
   std::vector<LinearConstraint> out;
   const SiteLimits& l = site.limits;
-  out.push_back(state_constraint("pitch_min", "theta3 >= pitch_min", 2, -1.0, -l.pitch_min));
-  out.push_back(state_constraint("pitch_max", "theta3 <= pitch_max", 2, 1.0, l.pitch_max));
+  out.push_back(state_constraint(ConstraintKind::pitch_min, "theta3 >= pitch_min", 2, -1.0, -l.pitch_min));
+  out.push_back(state_constraint(ConstraintKind::pitch_max, "theta3 <= pitch_max", 2, 1.0, l.pitch_max));
   if (site.ground_z) {
     // The load is lowest at rest (a swing only lifts it): L cos theta3 - l - r >= ground_z. The
     // boom's lowest point is its tip (the pivot is above ground), L cos theta3 - r_boom, and the
@@ -56,32 +57,32 @@ std::vector<LinearConstraint> linear_constraints(const Site& site) {
     const double c = (*site.ground_z + below_tip) / site.crane.boom_length;
     if (c >= std::cos(l.pitch_min))
       throw InputError(site.path + ": ground_z: the load hits the ground at every pitch inside the limits");
-    if (c > -1.0 && std::acos(c) < l.pitch_max) out.push_back(state_constraint("ground", "load above ground_z", 2, 1.0, std::acos(c)));
+    if (c > -1.0 && std::acos(c) < l.pitch_max) out.push_back(state_constraint(ConstraintKind::ground, "load above ground_z", 2, 1.0, std::acos(c)));
     // The ballast arm's end, L1 behind the pivot, is lowest at the smallest pitch:
     // -L1 cos theta3 - r_ballast >= ground_z. On most sites it never binds (docs/compiler.md s.1b).
     const double cb = (-*site.ground_z - site.bodies.ballast_growth()) / site.crane.ballast_length;
     if (site.compiler.body_images && cb < std::cos(l.pitch_min)) {
       if (cb <= -1.0 || std::acos(cb) >= l.pitch_max)
         throw InputError(site.path + ": ground_z: the ballast arm hits the ground at every pitch inside the limits");
-      out.push_back(state_constraint("ballast_ground", "ballast arm above ground_z", 2, -1.0, -std::acos(cb)));
+      out.push_back(state_constraint(ConstraintKind::ballast_ground, "ballast arm above ground_z", 2, -1.0, -std::acos(cb)));
     }
   }
   // The obstacles are embedded over the yaw span only, so v must stay inside it: the site's yaw
   // limits where it has them, the span otherwise.
-  out.push_back(state_constraint("yaw_min", l.yaw_min ? "theta4 >= yaw_min" : "theta4 >= yaw span", 3, -1.0,
+  out.push_back(state_constraint(ConstraintKind::yaw_min, l.yaw_min ? "theta4 >= yaw_min" : "theta4 >= yaw span", 3, -1.0,
                                  -l.yaw_min.value_or(site.compiler.yaw_span_min)));
-  out.push_back(state_constraint("yaw_max", l.yaw_max ? "theta4 <= yaw_max" : "theta4 <= yaw span", 3, 1.0,
+  out.push_back(state_constraint(ConstraintKind::yaw_max, l.yaw_max ? "theta4 <= yaw_max" : "theta4 <= yaw span", 3, 1.0,
                                  l.yaw_max.value_or(site.compiler.yaw_span_max)));
-  out.push_back(state_constraint("swing", "theta1 <= swing", 0, 1.0, l.swing));
-  out.push_back(state_constraint("swing", "-theta1 <= swing", 0, -1.0, l.swing));
-  out.push_back(state_constraint("swing", "theta2 <= swing", 1, 1.0, l.swing));
-  out.push_back(state_constraint("swing", "-theta2 <= swing", 1, -1.0, l.swing));
+  out.push_back(state_constraint(ConstraintKind::swing, "theta1 <= swing", 0, 1.0, l.swing));
+  out.push_back(state_constraint(ConstraintKind::swing, "-theta1 <= swing", 0, -1.0, l.swing));
+  out.push_back(state_constraint(ConstraintKind::swing, "theta2 <= swing", 1, 1.0, l.swing));
+  out.push_back(state_constraint(ConstraintKind::swing, "-theta2 <= swing", 1, -1.0, l.swing));
   return out;
 }
 
 // Half-planes of a counter-clockwise convex polygon in (theta3, theta4): edge p_i -> p_i+1 has the
 // outward normal n = (t_y, -t_x); outside the polygon across it means -n^T v <= -n^T p_i.
-void add_polygon(const ConvexPiece& piece, std::size_t piece_index, const std::string& family, Artifact& a) {
+void add_polygon(const ConvexPiece& piece, std::size_t piece_index, ImageFamily family, Artifact& a) {
   PolygonConstraint polygon;
   polygon.family = family;
   polygon.obstacles = piece.obstacles;
@@ -94,7 +95,7 @@ void add_polygon(const ConvexPiece& piece, std::size_t piece_index, const std::s
     const Vector2 outward(t(1), -t(0));
     const Vector2 beta_v = -outward / outward.norm();
     LinearConstraint c;
-    c.kind = "edge";
+    c.kind = ConstraintKind::edge;
     c.name = "polygon " + std::to_string(piece_index) + " edge " + std::to_string(i);
     c.beta(2) = beta_v(0);
     c.beta(3) = beta_v(1);
@@ -108,8 +109,8 @@ void add_polygon(const ConvexPiece& piece, std::size_t piece_index, const std::s
 // A family of images other than the load's (docs/compiler.md s.1b): a body of the crane and the
 // obstacle boxes as that body's embedding sees them.
 struct BodyFamily {
-  std::string name;   // boom, hook_block, ballast_arm
-  std::string words;  // for messages
+  ImageFamily family;  // boom, hook_block, ballast_arm
+  std::string words;   // for messages
   EmbeddingSettings settings;
   std::vector<Box> boxes;
   TangentEmbedding embedding;
@@ -124,16 +125,16 @@ std::vector<BodyFamily> body_families(const Site& site, const EmbeddingSettings&
     for (const Box& box : site.obstacles) boxes.push_back(inflate(box, by, by));
     return boxes;
   };
-  BodyFamily boom{"boom", "the boom", load, grown(b.boom_growth()), {}};
+  BodyFamily boom{ImageFamily::boom, "the boom", load, grown(b.boom_growth()), {}};
   boom.settings.body = ImageBody::segment;
   out.push_back(std::move(boom));
   // A hook block no larger than the boom's radius lies inside the boom's capsule at the tip.
   if (b.hook_block && b.hook_growth() > b.boom_growth()) {
-    BodyFamily hook{"hook_block", "the hook block", load, grown(b.hook_growth()), {}};
+    BodyFamily hook{ImageFamily::hook_block, "the hook block", load, grown(b.hook_growth()), {}};
     hook.settings.rope_length = 0.0;  // a point at the tip, grown by the block's radius
     out.push_back(std::move(hook));
   }
-  BodyFamily ballast{"ballast_arm", "the ballast arm", load, grown(b.ballast_growth()), {}};
+  BodyFamily ballast{ImageFamily::ballast_arm, "the ballast arm", load, grown(b.ballast_growth()), {}};
   ballast.settings.body = ImageBody::segment;
   ballast.settings.boom_length = site.crane.ballast_length;
   for (Box& box : ballast.boxes) box = reflect_through_pivot(box);
@@ -146,17 +147,12 @@ bool family_contains(const BodyFamily& f, std::size_t i, const Vector2& v) {
   return image_contains(f.settings.boom_length, f.settings.rope_length, f.boxes[i], v(0), v(1));
 }
 
-Matrix8 closed_loop_at(const Controller& controller, double theta3) {
-  const Linearization lin = linearize_at_equilibrium(controller.model, Vector2(theta3, 0.0));
-  return lin.A - lin.B * controller.gain_at(theta3);
-}
-
 
 // The closed loop linearised at applied pitch theta3: of x (N = 8), or of (x, xi) (N = 10).
 template <int N>
 Eigen::Matrix<double, N, N> loop_at(const Controller& controller, double theta3) {
   if constexpr (N == 10) return augmented_closed_loop(controller, theta3);
-  else return closed_loop_at(controller, theta3);
+  else return closed_loop(controller, theta3);
 }
 template <int N>
 auto& P_of(LinearConstraint& c) {
@@ -174,7 +170,7 @@ void lyapunov_matrices(const Site& site, const Controller& controller, Artifact&
   // 5. Lyapunov matrices at the design point.
   auto t = Clock::now();
   const Matrix design_loop = loop_at<N>(controller, a.design_pitch);
-  if (Eigen::EigenSolver<Matrix>(design_loop).eigenvalues().real().maxCoeff() >= 0.0)
+  if (largest_real_part(design_loop) >= 0.0)
     throw InputError(site.path + ": controller: the closed loop is not stable at design_pitch");
   a.decay_rate = site.compiler.decay_rate > 0.0 ? site.compiler.decay_rate : default_decay_rate(design_loop);
   a.q_max = site.compiler.q_max;
@@ -307,9 +303,9 @@ void certify_inner_loop(const Site& site, const std::vector<CertifiedLoadCase>& 
   }
   a.stability_margin = margin;
   if (lowest > site.limits.pitch_min)
-    a.constraints.push_back(state_constraint("stability_min", "theta3 >= certified pitch", 2, -1.0, -lowest));
+    a.constraints.push_back(state_constraint(ConstraintKind::stability_min, "theta3 >= certified pitch", 2, -1.0, -lowest));
   if (highest < site.limits.pitch_max && highest < pitch_ceiling(site))
-    a.constraints.push_back(state_constraint("stability_max", "theta3 <= certified pitch", 2, 1.0, highest));
+    a.constraints.push_back(state_constraint(ConstraintKind::stability_max, "theta3 <= certified pitch", 2, 1.0, highest));
   const bool fixed = cases.front().load_case.gain_schedule.empty();
   const std::string remedy = fixed && site.controller.gain_schedule.has_value()
                                  ? " (remove controller.gain_schedule.enabled: false to let the compiler schedule K)"
@@ -442,7 +438,7 @@ CompiledSite compile_site(const Site& declared, CompileReport& report, const Com
                          f.words + " it contains the crane's pivot");
   for (BodyFamily& f : families)
     f.embedding = embed_obstacles(f.settings, f.boxes, [&](std::size_t done, std::size_t total) {
-      if (progress) progress("embedding " + f.name, done, total);
+      if (progress) progress(std::string("embedding ") + to_string(f.family), done, total);
     });
   a.bodies = site.bodies;
   a.body_images = site.compiler.body_images;
@@ -453,7 +449,7 @@ CompiledSite compile_site(const Site& declared, CompileReport& report, const Com
       if (image.dropped) continue;
       reached_by[i] += (reached_by[i].empty() ? "" : ", ") + f.words;
       BodyImageRecord record;
-      record.family = f.name;
+      record.family = f.family;
       record.obstacle = site.obstacles[i].name;
       record.grown = image.inflated;
       for (const ImageOutline& o : image.outline) record.outline.push_back({o.outer, o.holes});
@@ -536,17 +532,17 @@ CompiledSite compile_site(const Site& declared, CompileReport& report, const Com
   // 4. Half-planes.
   a.constraints = linear_constraints(site);
   certify_inner_loop(site, cases, a);
-  for (std::size_t p = 0; p < embedding.pieces.size(); ++p) add_polygon(embedding.pieces[p], p, "load", a);
+  for (std::size_t p = 0; p < embedding.pieces.size(); ++p) add_polygon(embedding.pieces[p], p, ImageFamily::load, a);
   for (const BodyFamily& f : families)
-    for (const ConvexPiece& piece : f.embedding.pieces) add_polygon(piece, a.polygons.size(), f.name, a);
+    for (const ConvexPiece& piece : f.embedding.pieces) add_polygon(piece, a.polygons.size(), f.family, a);
   for (const LinearConstraint& c : a.constraints)
-    if (c.kind == "ground")
+    if (c.kind == ConstraintKind::ground)
       for (const auto& sc : site.scenarios)
         for (const auto& r : sc.references)
           if (r.target(0) > c.d)
             throw InputError(site.path + ": scenarios (" + sc.name + "): a reference puts the load below ground_z");
   for (const LinearConstraint& c : a.constraints)
-    if (c.kind == "ballast_ground")
+    if (c.kind == ConstraintKind::ballast_ground)
       for (const auto& sc : site.scenarios)
         for (const auto& r : sc.references)
           if (-r.target(0) > c.d)
@@ -556,28 +552,20 @@ CompiledSite compile_site(const Site& declared, CompileReport& report, const Com
   // repulsion balances the attraction at distance delta (docs/erg.md).
   for (std::size_t s = 0; s < site.scenarios.size(); ++s)
     for (std::size_t r = 0; r < site.scenarios[s].references.size(); ++r) {
-      const Vector2 target = site.scenarios[s].references[r].target;
-      double nearest = std::numeric_limits<double>::infinity();
+      const ReferenceClearance clearance = reference_clearance(a, site.scenarios[s].references[r].target);
+      if (!(clearance.distance < site.erg.delta)) continue;
+      const std::size_t nearest = static_cast<std::size_t>(clearance.nearest), n = a.constraints.size();
       std::string what;
-      for (const LinearConstraint& c : a.constraints) {
-        const Vector2 beta_v(c.beta(2), c.beta(3));
-        if (beta_v.norm() == 0.0) continue;
-        const double distance = (c.d - beta_v.dot(target)) / beta_v.norm();
-        if (distance < nearest) nearest = distance, what = c.kind;
+      if (nearest < n) {
+        what = to_string(a.constraints[nearest].kind);
+      } else {
+        const PolygonConstraint& p = a.polygons[nearest - n];
+        what = (p.family == ImageFamily::load ? "the embedding of " : "the " + std::string(to_string(p.family)) + " embedding of ") +
+               p.obstacles.front();
       }
-      for (const PolygonConstraint& p : a.polygons) {
-        double distance = -std::numeric_limits<double>::infinity();
-        for (const int e : p.edges) {
-          const LinearConstraint& c = a.edges[static_cast<std::size_t>(e)];
-          distance = std::max(distance, c.d - c.beta(2) * target(0) - c.beta(3) * target(1));
-        }
-        if (distance < nearest)
-          nearest = distance, what = (p.family == "load" ? "the embedding of " : "the " + p.family + " embedding of ") + p.obstacles.front();
-      }
-      if (nearest < site.erg.delta)
-        report.warnings.push_back(site.path + ": scenarios[" + std::to_string(s) + "].references[" + std::to_string(r) +
-                                  "].target: lies " + std::to_string(nearest / kDeg) + " deg from " + what +
-                                  ", closer than erg.delta: the governor will stop short of it");
+      report.warnings.push_back(site.path + ": scenarios[" + std::to_string(s) + "].references[" + std::to_string(r) +
+                                "].target: lies " + std::to_string(clearance.distance / kDeg) + " deg from " + what +
+                                ", closer than erg.delta: the governor will stop short of it");
     }
 
   // Period check (docs/performance.md, "Constraint set size and the governor period"): at worst

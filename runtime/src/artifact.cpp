@@ -33,7 +33,7 @@ json box_json(const Box& b) {
 }
 // With integral action P is the 10 x 10 of the augmented error (x - x_v, xi).
 json constraint_json(const LinearConstraint& c, bool integral) {
-  return {{"kind", c.kind},     {"name", c.name}, {"beta", vector_json<8>(c.beta)},
+  return {{"kind", to_string(c.kind)},     {"name", c.name}, {"beta", vector_json<8>(c.beta)},
           {"d", c.d},           {"P", integral ? matrix_json<10, 10>(c.P_augmented) : matrix_json<8, 8>(c.P)},
           {"certified_pitch", {c.certified_pitch[0], c.certified_pitch[1]}}};
 }
@@ -64,7 +64,8 @@ Box box(const json& j, const std::string& path) {
 }
 LinearConstraint constraint(const json& j, const std::string& path, bool integral) {
   LinearConstraint c;
-  c.kind = text(j, "kind", path);
+  if (const std::string kind = text(j, "kind", path); !parse_constraint_kind(kind, c.kind))
+    throw FieldError{join(path, "kind"), "'" + kind + "' is not a constraint kind (" + constraint_kind_names() + ")"};
   c.name = text(j, "name", path);
   c.beta = vector<8>(at(j, "beta", path), join(path, "beta"));
   c.d = number(j, "d", path);
@@ -90,7 +91,6 @@ std::vector<ImageOutlineData> outline(const json& j, const std::string& key, con
   }
   return rings;
 }
-bool body_family(const std::string& f) { return f == "boom" || f == "hook_block" || f == "ballast_arm"; }
 
 json to_json(const Artifact& a) {
   json j;
@@ -158,7 +158,7 @@ json to_json(const Artifact& a) {
   for (const LinearConstraint& k : a.edges) j["edges"].push_back(constraint_json(k, a.integral.enabled));
   j["polygons"] = json::array();
   for (const PolygonConstraint& p : a.polygons)
-    j["polygons"].push_back({{"family", p.family}, {"obstacles", p.obstacles}, {"yaw_copy", p.yaw_copy}, {"vertices", points_json(p.vertices)}, {"edges", p.edges}});
+    j["polygons"].push_back({{"family", to_string(p.family)}, {"obstacles", p.obstacles}, {"yaw_copy", p.yaw_copy}, {"vertices", points_json(p.vertices)}, {"edges", p.edges}});
   j["obstacles"] = json::array();
   for (const ObstacleRecord& o : a.obstacles) {
     json outline = json::array();
@@ -178,7 +178,7 @@ json to_json(const Artifact& a) {
                  {"ballast_clearance", b.ballast_clearance}, {"embedded", a.body_images}};
   j["body_images"] = json::array();
   for (const BodyImageRecord& r : a.body_images_list)
-    j["body_images"].push_back({{"family", r.family}, {"obstacle", r.obstacle}, {"grown", box_json(r.grown)},
+    j["body_images"].push_back({{"family", to_string(r.family)}, {"obstacle", r.obstacle}, {"grown", box_json(r.grown)},
                                 {"outline", outline_json(r.outline)}, {"image_area", r.image_area},
                                 {"polygon_area", r.polygon_area}, {"max_excess", r.max_excess}});
   return j;
@@ -319,8 +319,7 @@ Artifact from_json(const json& j, double& governor_period) {
   for (std::size_t i = 0; i < polygons.size(); ++i) {
     const std::string pp = "polygons[" + std::to_string(i) + "]";
     PolygonConstraint poly;
-    poly.family = text(polygons[i], "family", pp);
-    if (poly.family != "load" && !body_family(poly.family))
+    if (!parse_image_family(text(polygons[i], "family", pp), poly.family))
       throw FieldError{pp + ".family", "must be load, boom, hook_block or ballast_arm"};
     const json& names = array(polygons[i], "obstacles", pp);
     for (const json& n : names) {
@@ -389,8 +388,8 @@ Artifact from_json(const json& j, double& governor_period) {
   for (std::size_t i = 0; i < body_images.size(); ++i) {
     const std::string bp = "body_images[" + std::to_string(i) + "]";
     BodyImageRecord r;
-    r.family = text(body_images[i], "family", bp);
-    if (!body_family(r.family)) throw FieldError{bp + ".family", "must be boom, hook_block or ballast_arm"};
+    if (!parse_image_family(text(body_images[i], "family", bp), r.family) || r.family == ImageFamily::load)
+      throw FieldError{bp + ".family", "must be boom, hook_block or ballast_arm"};
     r.obstacle = text(body_images[i], "obstacle", bp);
     r.grown = box(at(body_images[i], "grown", bp), bp + ".grown");
     r.outline = outline(body_images[i], "outline", bp);

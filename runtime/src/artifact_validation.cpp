@@ -1,7 +1,6 @@
 #include "artifact_validation.hpp"
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +10,7 @@
 #include <set>
 #include <vector>
 
+#include "boomgov/runtime/closed_loop.hpp"
 #include "boomgov/runtime/parameter_ranges.hpp"
 #include "boomgov/runtime/units.hpp"
 
@@ -151,17 +151,9 @@ void check_controller(const Artifact& a) {
       constexpr int kPoints = 16;
       for (int p = 0; p <= kPoints; ++p) {
         const double pitch = lo + (hi - lo) * p / kPoints;
-        const Linearization lin = linearize_at_equilibrium(controller.model, Vector2(pitch, 0.0));
-        double rate = 0.0;
-        if (a.integral.enabled) {  // the augmented loop (x - x_v, xi): [A - B K, -B K_i; C, 0]
-          Matrix10 loop = Matrix10::Zero();
-          loop.topLeftCorner<8, 8>() = lin.A - lin.B * controller.gain_at(pitch);
-          loop.topRightCorner<8, 2>() = -lin.B * controller.integral_gain_at(pitch);
-          loop(8, 2) = loop(9, 3) = 1.0;
-          rate = Eigen::EigenSolver<Matrix10>(loop, false).eigenvalues().real().maxCoeff();
-        } else {
-          rate = Eigen::EigenSolver<Matrix8>(lin.A - lin.B * controller.gain_at(pitch), false).eigenvalues().real().maxCoeff();
-        }
+        // With integral action the augmented loop (x - x_v, xi).
+        const double rate = a.integral.enabled ? largest_real_part(augmented_closed_loop(controller, pitch))
+                                               : largest_real_part(closed_loop(controller, pitch));
         if (!(rate < 0.0))
           refuse(field, "the gain does not stabilise the loop at pitch " + number_text(pitch) + " rad (largest real part of an eigenvalue " +
                             number_text(rate) + " 1/s)");
@@ -212,21 +204,21 @@ void check_standard_constraints(const Artifact& a) {
   if (ground_c >= std::cos(l.theta3_min)) refuse("limits.ground_z", "the load would hit the ground at every pitch inside the limits");
   const bool ground_needed = ground_c > -1.0 && std::acos(ground_c) < l.theta3_max;
   struct Expected {
-    const char* kind;
+    ConstraintKind kind;
     Vector8 beta;
     double d;  // NaN: not fixed by the limits (the yaw range)
     int count = 0;
   };
   const double free = std::numeric_limits<double>::quiet_NaN();
-  Expected expected[] = {{"pitch_min", unit(2, -1.0), -l.theta3_min},
-                         {"pitch_max", unit(2, 1.0), l.theta3_max},
-                         {"ground", unit(2, 1.0), ground_needed ? std::acos(ground_c) : free},
-                         {"yaw_min", unit(3, -1.0), free},
-                         {"yaw_max", unit(3, 1.0), free},
-                         {"swing", unit(0, 1.0), l.swing_limit},
-                         {"swing", unit(0, -1.0), l.swing_limit},
-                         {"swing", unit(1, 1.0), l.swing_limit},
-                         {"swing", unit(1, -1.0), l.swing_limit}};
+  Expected expected[] = {{ConstraintKind::pitch_min, unit(2, -1.0), -l.theta3_min},
+                         {ConstraintKind::pitch_max, unit(2, 1.0), l.theta3_max},
+                         {ConstraintKind::ground, unit(2, 1.0), ground_needed ? std::acos(ground_c) : free},
+                         {ConstraintKind::yaw_min, unit(3, -1.0), free},
+                         {ConstraintKind::yaw_max, unit(3, 1.0), free},
+                         {ConstraintKind::swing, unit(0, 1.0), l.swing_limit},
+                         {ConstraintKind::swing, unit(0, -1.0), l.swing_limit},
+                         {ConstraintKind::swing, unit(1, 1.0), l.swing_limit},
+                         {ConstraintKind::swing, unit(1, -1.0), l.swing_limit}};
   double yaw_min = free, yaw_max = free;
   for (std::size_t i = 0; i < a.constraints.size(); ++i) {
     const LinearConstraint& c = a.constraints[i];
@@ -234,18 +226,18 @@ void check_standard_constraints(const Artifact& a) {
     Expected* match = nullptr;
     for (Expected& e : expected)
       if (c.kind == e.kind && c.beta == e.beta) match = &e;
-    if (match == nullptr) refuse(field, "kind '" + c.kind + "' with this beta is not a constraint the compiler writes");
-    if (c.kind == std::string("ground") && !ground_needed) refuse(field, "a ground constraint where limits.ground_z makes none");
+    if (match == nullptr) refuse(field, std::string("kind '") + to_string(c.kind) + "' with this beta is not a constraint the compiler writes");
+    if (c.kind == ConstraintKind::ground && !ground_needed) refuse(field, "a ground constraint where limits.ground_z makes none");
     if (!std::isnan(match->d) && !same(c.d, match->d))
       refuse(field + ".d", "must be " + number_text(match->d) + " (from limits), got " + number_text(c.d));
-    if (++match->count > 1) refuse(field, "a second '" + c.kind + "' constraint with the same beta");
-    if (c.kind == std::string("yaw_min")) yaw_min = -c.d;
-    if (c.kind == std::string("yaw_max")) yaw_max = c.d;
+    if (++match->count > 1) refuse(field, std::string("a second '") + to_string(c.kind) + "' constraint with the same beta");
+    if (c.kind == ConstraintKind::yaw_min) yaw_min = -c.d;
+    if (c.kind == ConstraintKind::yaw_max) yaw_max = c.d;
     check_lyapunov(c, l, field, a.integral.enabled);
   }
   for (const Expected& e : expected)
-    if (e.count == 0 && (std::string(e.kind) != "ground" || ground_needed))
-      refuse("constraints", std::string("the '") + e.kind + "' constraint is missing");
+    if (e.count == 0 && (e.kind != ConstraintKind::ground || ground_needed))
+      refuse("constraints", std::string("the '") + to_string(e.kind) + "' constraint is missing");
   if (!(yaw_min < yaw_max)) refuse("constraints", "yaw_min must lie below yaw_max");
 }
 
@@ -261,15 +253,13 @@ void check_polygons(const Artifact& a, const std::set<std::string>& kept_obstacl
     const std::size_t n = poly.vertices.size();
     if (n < 3 || poly.edges.size() != n) refuse(field + ".vertices", "a polygon needs n >= 3 vertices and as many edges");
     if (poly.obstacles.empty()) refuse(field + ".obstacles", "must name the obstacles it embeds");
-    if (poly.family != "load" && poly.family != "boom" && poly.family != "hook_block" && poly.family != "ballast_arm")
-      refuse(field + ".family", "must be load, boom, hook_block or ballast_arm");
     for (const std::string& name : poly.obstacles) {
       // A body's polygon may embed an obstacle out of the load's reach (dropped for the load only).
-      const bool known = poly.family == "load" ? kept_obstacles.count(name) > 0
+      const bool known = poly.family == ImageFamily::load ? kept_obstacles.count(name) > 0
                                                : std::any_of(a.limits.boxes.begin(), a.limits.boxes.end(),
                                                              [&](const Box& b) { return b.name == name; });
       if (!known) refuse(field + ".obstacles", "'" + name + "' is not an obstacle of this artifact within reach");
-      if (poly.family == "load") covered.insert(name);
+      if (poly.family == ImageFamily::load) covered.insert(name);
     }
     double turning = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -286,7 +276,7 @@ void check_polygons(const Artifact& a, const std::set<std::string>& kept_obstacl
       const Vector2 outward(t(1), -t(0));
       const Vector2 beta_v = -outward / outward.norm();
       const std::string edge_field = indexed("edges", static_cast<std::size_t>(e));
-      if (c.kind != "edge") refuse(edge_field + ".kind", "must be 'edge'");
+      if (c.kind != ConstraintKind::edge) refuse(edge_field + ".kind", "must be 'edge'");
       const bool only_v = c.beta(0) == 0 && c.beta(1) == 0 && c.beta.tail<4>().isZero(0.0);
       if (!only_v || !same(c.beta(2), beta_v(0)) || !same(c.beta(3), beta_v(1)) || !same(c.d, beta_v.dot(poly.vertices[i])))
         refuse(edge_field, "is not the half-plane of " + field + "'s edge " + std::to_string(i));

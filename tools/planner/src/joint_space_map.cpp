@@ -63,8 +63,8 @@ JointSpaceMap::JointSpaceMap(const Artifact& artifact, const JointSpaceOptions& 
     const double norm = beta_v.norm();
     if (norm <= 0.0) continue;
     half_planes_.push_back({beta_v / norm, c.d / norm});
-    if (c.kind == "yaw_min") bounds_.theta4_min = -c.d;
-    if (c.kind == "yaw_max") bounds_.theta4_max = c.d;
+    if (c.kind == ConstraintKind::yaw_min) bounds_.theta4_min = -c.d;
+    if (c.kind == ConstraintKind::yaw_max) bounds_.theta4_max = c.d;
   }
   for (const PolygonConstraint& p : artifact.polygons) {
     Polygon poly;
@@ -79,7 +79,8 @@ JointSpaceMap::JointSpaceMap(const Artifact& artifact, const JointSpaceOptions& 
   for (const ObstacleRecord& o : artifact.obstacles)
     if (!o.dropped) inflated_.push_back(o.inflated);
   for (const BodyImageRecord& b : artifact.body_images_list)
-    body_boxes_.push_back({b.grown, b.family == "ballast_arm" ? artifact.crane.ballast_length : boom_length_, b.family != "hook_block"});
+    body_boxes_.push_back({b.grown, b.family == ImageFamily::ballast_arm ? artifact.crane.ballast_length : boom_length_,
+                           b.family != ImageFamily::hook_block});
 }
 
 double JointSpaceMap::clearance(const Vector2& v) const noexcept { return segment_clearance(v, v); }

@@ -14,9 +14,9 @@ EmbeddingFigureData embedding_view(const Artifact& artifact, const std::vector<S
   data.pitch_min = artifact.limits.theta3_min;
   data.pitch_max = artifact.limits.theta3_max;
   for (const LinearConstraint& c : artifact.constraints) {
-    if (c.kind == "yaw_min") data.yaw_min = -c.d;
-    if (c.kind == "yaw_max") data.yaw_max = c.d;
-    if (c.kind == "ground" || c.kind == "pitch_max") data.pitch_max = std::min(data.pitch_max, c.d);
+    if (c.kind == ConstraintKind::yaw_min) data.yaw_min = -c.d;
+    if (c.kind == ConstraintKind::yaw_max) data.yaw_max = c.d;
+    if (c.kind == ConstraintKind::ground || c.kind == ConstraintKind::pitch_max) data.pitch_max = std::min(data.pitch_max, c.d);
   }
   if (artifact.limits.ground_z > -1e8) data.ground_z = artifact.limits.ground_z;
   for (const ObstacleRecord& o : artifact.obstacles) {
@@ -31,9 +31,9 @@ EmbeddingFigureData embedding_view(const Artifact& artifact, const std::vector<S
     }
     data.obstacles.push_back(std::move(f));
   }
-  for (const PolygonConstraint& p : artifact.polygons) data.pieces.push_back({p.obstacles, p.family, p.vertices});
+  for (const PolygonConstraint& p : artifact.polygons) data.pieces.push_back({p.obstacles, to_string(p.family), p.vertices});
   for (const BodyImageRecord& b : artifact.body_images_list) {
-    EmbeddingFigureBodyImage f{b.family, b.obstacle, {}};
+    EmbeddingFigureBodyImage f{to_string(b.family), b.obstacle, {}};
     for (const ImageOutlineData& ring : b.outline) {
       f.boundary.push_back(ring.outer);
       for (const auto& hole : ring.holes) f.boundary.push_back(hole);

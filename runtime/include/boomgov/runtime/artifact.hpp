@@ -10,8 +10,10 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "boomgov/runtime/constraint_kind.hpp"
 #include "boomgov/runtime/controller.hpp"
 #include "boomgov/runtime/erg_parameters.hpp"
+#include "boomgov/runtime/image_family.hpp"
 #include "boomgov/runtime/load_case.hpp"
 #include "boomgov/runtime/loop_timing.hpp"
 #include "boomgov/runtime/safety.hpp"
@@ -27,7 +29,7 @@ inline constexpr int kArtifactSchemaVersion = 4;
 
 // beta^T x <= d, x the crane state (paper eqs 8-13 and the polygon edges' half-planes).
 struct LinearConstraint {
-  std::string kind;  // pitch_min, pitch_max, ground, yaw_min, yaw_max, swing_radial_max, ..., edge
+  ConstraintKind kind = ConstraintKind::edge;  // the file's "kind": pitch_min, ..., swing, edge
   std::string name;
   Vector8 beta = Vector8::Zero();
   double d = 0.0;
@@ -55,7 +57,7 @@ struct TorqueConstraint {
 // One convex polygon of a tangent embedding: the load is safe while the reference lies in the
 // union of its edges' outer half-planes.
 struct PolygonConstraint {
-  std::string family = "load";  // whose image: load (rope and load), boom, hook_block, ballast_arm
+  ImageFamily family = ImageFamily::load;  // whose image: the rope and load's, or a body's
   std::vector<std::string> obstacles;
   int yaw_copy = 0;
   std::vector<Vector2> vertices;  // (theta3, theta4), counter-clockwise
@@ -77,7 +79,7 @@ struct ObstacleRecord {
 // One obstacle's image for one of the crane's bodies (a family other than the load's): only those
 // that are embedded (reached within the limits) are listed.
 struct BodyImageRecord {
-  std::string family;  // boom, hook_block, ballast_arm
+  ImageFamily family = ImageFamily::boom;  // a body: boom, hook_block, ballast_arm (never load)
   std::string obstacle;
   Box grown;           // the box grown by the body's radius and clearance (reflected for the ballast arm)
   std::vector<ImageOutlineData> outline;
