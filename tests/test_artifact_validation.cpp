@@ -14,6 +14,7 @@
 #include "boomgov/simulation/compiled_site.hpp"
 #include "boomgov/runtime/content_hash.hpp"
 #include "boomgov/runtime/signature.hpp"
+#include "boomgov/runtime/units.hpp"
 
 #include "paper_artifact.hpp"
 
@@ -84,6 +85,29 @@ TEST(ArtifactValidation, EveryCompiledSiteIsAccepted) {
     EXPECT_TRUE(parse_compiled_site(serialize_compiled_site(artifact), site.name + ".json", out, error)) << error;
   }
   EXPECT_GE(compiled, 4 + random_sites / 2);
+}
+
+// A site whose load cases leave the top of the pitch range uncertified: the compiler holds v
+// inside with a stability_max constraint, which the validator must know (red team, session 6:
+// such an artifact compiled and was then refused on load). Its bound is the highest certified
+// pitch; moved, it is refused.
+TEST(ArtifactValidation, TheCertifiedPitchConstraintsAreAccepted) {
+  Site site = load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
+  site.obstacles.clear();
+  site.payload = {1.75, 5.25, 0.2, true};  // measured to 20 %: the heavy cases certify less
+  Scenario& scenario = site.scenarios.at(0);
+  scenario.initial_state(2) = 50.0 * kDeg;
+  scenario.references = {{Vector2(40.0 * kDeg, 90.0 * kDeg), ReferenceTrigger::at_time, 0.0}};
+  CompileReport report;
+  const CompiledSite compiled = compile_site(site, report);
+  json j = json::parse(serialize_compiled_site(compiled));
+  int index = -1;
+  for (std::size_t i = 0; i < j["constraints"].size(); ++i)
+    if (j["constraints"][i]["kind"] == "stability_max") index = static_cast<int>(i);
+  ASSERT_GE(index, 0) << "the site no longer needs a stability_max constraint";
+  EXPECT_EQ(refusal(reseal(j)), "accepted");
+  j["constraints"][index]["d"] = j["constraints"][index]["d"].get<double>() + 0.05;
+  EXPECT_REFUSED(reseal(j), ".d: must be");
 }
 
 TEST(ArtifactValidation, NegatedLyapunovMatricesAreRefused) {

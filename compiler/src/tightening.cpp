@@ -3,9 +3,9 @@
 #include <Eigen/Cholesky>
 #include <unsupported/Eigen/MatrixFunctions>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <optional>
-#include <cmath>
 #include <vector>
 
 #include "boomgov/compiler/loop_certificate.hpp"
@@ -17,22 +17,21 @@
 namespace boomgov {
 namespace {
 
-// How far a bounded input w(t) of the closed loop linearised at x_v, z' = A_cl z + b w(t), can
-// move the four angles (swing theta1, theta2, pitch, yaw) and the two torques the loop commands
-// (u = -[K K_i] z), per unit of w:
-//  - for any time course with |w(t)| <= 1 (`any`): |z_i(t)| <= ||h_i||_1, the L1 norm of the
-//    impulse response (the peak-to-peak gain; it covers a step, a constant and every gust);
+// How far a bounded input w(t) b of the closed loop linearised at x_v, z' = A_cl z + b w(t),
+// |w(t)| <= 1 (b carries the source's bound), can move the four angles (swing theta1, theta2,
+// pitch, yaw) and the two torques the loop commands (u = -[K K_i] z):
+//  - for any time course (`any`): |z_i(t)| <= ||h_i||_1, the L1 norm of the impulse response
+//    (the peak-to-peak gain; it covers a step, a constant and every gust);
 //  - for a step (`step`): max_t |s_i(t)|, s the step response (it covers the constant input
 //    appearing at once and the offset it leaves at rest).
 struct Response {
-  Vector4 angles = Vector4::Zero();  // [rad per unit of w]
-  Vector2 torque = Vector2::Zero();  // [N m per unit of w]
+  Vector4 angles = Vector4::Zero();  // [rad]
+  Vector2 torque = Vector2::Zero();  // [N m]
   Response& operator+=(const Response& o) {
     angles += o.angles;
     torque += o.torque;
     return *this;
   }
-  Response scaled(double w) const { return {angles * w, torque * w}; }
   void take_max(const Response& o) {
     angles = angles.cwiseMax(o.angles);
     torque = torque.cwiseMax(o.torque);
@@ -51,7 +50,7 @@ using Inputs = Eigen::Matrix<double, 10, Eigen::Dynamic, 0, 10, 5>;  // one colu
 std::vector<Gains> peak_gains(const ReferenceLoop& loop, const Inputs& inputs) {
   const Matrix10 propagator = (loop.closed * kResponseStep).exp();
   std::vector<Gains> out(static_cast<std::size_t>(inputs.cols()));
-  Inputs impulse = inputs, step = 0.5 * kResponseStep * inputs;
+  Inputs impulse = inputs, step = Inputs::Zero(10, inputs.cols());
   auto add = [&](double weight) {
     for (Eigen::Index k = 0; k < inputs.cols(); ++k) {
       Gains& g = out[static_cast<std::size_t>(k)];

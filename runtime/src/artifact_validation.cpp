@@ -197,6 +197,24 @@ Vector8 unit(int index, double sign) {
 // The stand-alone constraints are those compile_site writes from `limits` (paper eqs 8-13):
 // each of pitch_min, pitch_max, yaw_min, yaw_max once, the four swing bounds, and the ground
 // exactly where the limits make one.
+// The lowest and highest pitch any load case certifies (the load cases are checked before).
+double lowest_certified(const Artifact& a) {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const LoadCase& c : a.load_cases)
+    if (!c.certified_pitch.empty()) lowest = std::min(lowest, c.certified_pitch.front()[0]);
+  return lowest;
+}
+double highest_certified(const Artifact& a) {
+  double highest = -std::numeric_limits<double>::infinity();
+  for (const LoadCase& c : a.load_cases)
+    if (!c.certified_pitch.empty()) highest = std::max(highest, c.certified_pitch.back()[1]);
+  return highest;
+}
+// Written only where needed: the certified ends inside the limits, the ballast arm's ground.
+bool optional_kind(ConstraintKind kind) {
+  return kind == ConstraintKind::stability_min || kind == ConstraintKind::stability_max || kind == ConstraintKind::ballast_ground;
+}
+
 void check_standard_constraints(const Artifact& a) {
   const SafetyLimits l = a.constrained_limits();
   const CraneParameters& crane = a.crane;
@@ -218,7 +236,13 @@ void check_standard_constraints(const Artifact& a) {
                          {ConstraintKind::swing, unit(0, 1.0), l.swing_limit},
                          {ConstraintKind::swing, unit(0, -1.0), l.swing_limit},
                          {ConstraintKind::swing, unit(1, 1.0), l.swing_limit},
-                         {ConstraintKind::swing, unit(1, -1.0), l.swing_limit}};
+                         {ConstraintKind::swing, unit(1, -1.0), l.swing_limit},
+                         // Where the load cases leave the ends of the pitch range uncertified, v
+                         // is held inside what they certify (compile_site; red team, session 6:
+                         // these were refused, so such an artifact did not load).
+                         {ConstraintKind::stability_min, unit(2, -1.0), -lowest_certified(a)},
+                         {ConstraintKind::stability_max, unit(2, 1.0), highest_certified(a)},
+                         {ConstraintKind::ballast_ground, unit(2, -1.0), free}};
   double yaw_min = free, yaw_max = free;
   for (std::size_t i = 0; i < a.constraints.size(); ++i) {
     const LinearConstraint& c = a.constraints[i];
@@ -236,7 +260,7 @@ void check_standard_constraints(const Artifact& a) {
     check_lyapunov(c, l, field, a.integral.enabled);
   }
   for (const Expected& e : expected)
-    if (e.count == 0 && (e.kind != ConstraintKind::ground || ground_needed))
+    if (e.count == 0 && !optional_kind(e.kind) && (e.kind != ConstraintKind::ground || ground_needed))
       refuse("constraints", std::string("the '") + to_string(e.kind) + "' constraint is missing");
   if (!(yaw_min < yaw_max)) refuse("constraints", "yaw_min must lie below yaw_max");
 }
