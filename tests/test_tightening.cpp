@@ -233,6 +233,10 @@ TEST(Tightening, TheArtifactEmbedsTheTightenedSiteAndJudgesByTheDeclaredOne) {
       EXPECT_DOUBLE_EQ(c.d, site.limits.pitch_max - a.tightening.pitch);
     }
   }
+  // The boom, hook block and ballast arm move with the boom's offset: their clearance grows.
+  EXPECT_GT(a.tightening.body_clearance, 0.0);
+  EXPECT_DOUBLE_EQ(a.bodies.boom_clearance, site.bodies.boom_clearance + a.tightening.body_clearance);
+  EXPECT_DOUBLE_EQ(a.bodies.ballast_clearance, site.bodies.ballast_clearance + a.tightening.body_clearance);
   // The obstacles are inflated by the tightened load radius, and the artifact still loads.
   EXPECT_NEAR(a.obstacles.front().inflated.max(2) - a.obstacles.front().box.max(2), site.load_radius + a.tightening.load_radius, 1e-12);
   const CompiledSite untightened = compile_site(paper(), report);

@@ -267,6 +267,9 @@ ConstraintTightening tightening_for(const Site& site) {
   t.load_radius = (full.horizontal - reduced.horizontal) + (full.vertical_rise - reduced.vertical_rise) +
                   tip_any + std::sqrt(2.0) * (c.boom_length + l) * noise +
                   u.rope_tolerance * l;
+  // The boom itself, the hook block at its tip and the ballast arm (shorter, behind the pivot)
+  // move with it: by at most the tip's offset and its noise, L |(dp, sin(theta3) dy)| + L sqrt(2) n.
+  t.body_clearance = tip_any + std::sqrt(2.0) * c.boom_length * noise;
   return t;
 }
 
@@ -280,6 +283,9 @@ Site tightened(const Site& site, const ConstraintTightening& t) {
     *s.limits.yaw_max -= t.yaw;
   }
   s.load_radius += t.load_radius;
+  s.bodies.boom_clearance += t.body_clearance;
+  s.bodies.hook_clearance += t.body_clearance;
+  s.bodies.ballast_clearance += t.body_clearance;
   if (s.limits.torque_u3) *s.limits.torque_u3 -= t.torque_u3;
   if (s.limits.torque_u4) *s.limits.torque_u4 -= t.torque_u4;
   s.compiler.stability_margin = std::max(s.compiler.stability_margin, t.stability_margin);

@@ -138,7 +138,7 @@ json to_json(const Artifact& a) {
                       {"noise_rate", u.noise_rate},   {"rope_tolerance", u.rope_tolerance}};
   const ConstraintTightening& tt = a.tightening;
   j["tightening"] = {{"swing", tt.swing}, {"pitch", tt.pitch}, {"yaw", tt.yaw}, {"load_radius", tt.load_radius},
-                     {"stability_margin", tt.stability_margin}, {"torque_u3", tt.torque_u3}, {"torque_u4", tt.torque_u4}};
+                     {"stability_margin", tt.stability_margin}, {"body_clearance", tt.body_clearance}, {"torque_u3", tt.torque_u3}, {"torque_u4", tt.torque_u4}};
   // Written only for a torque-limited site: absent means none.
   if (a.limits.torque_limited()) {
     json torque = json::object();
@@ -302,6 +302,7 @@ Artifact from_json(const json& j, double& governor_period) {
   a.tightening.yaw = number(tt, "yaw", "tightening");
   a.tightening.load_radius = number(tt, "load_radius", "tightening");
   a.tightening.stability_margin = number(tt, "stability_margin", "tightening");
+  a.tightening.body_clearance = number(tt, "body_clearance", "tightening");
   a.tightening.torque_u3 = number(tt, "torque_u3", "tightening");
   a.tightening.torque_u4 = number(tt, "torque_u4", "tightening");
   const json& margin = at(j, "swing_margin", "");

@@ -72,6 +72,7 @@ void check_uncertainty(const Artifact& a) {
   nonnegative(t.yaw, "tightening.yaw");
   nonnegative(t.load_radius, "tightening.load_radius");
   nonnegative(t.stability_margin, "tightening.stability_margin");
+  nonnegative(t.body_clearance, "tightening.body_clearance");
   nonnegative(t.torque_u3, "tightening.torque_u3");
   nonnegative(t.torque_u4, "tightening.torque_u4");
   for (int i = 0; i < 2; ++i)
@@ -81,7 +82,7 @@ void check_uncertainty(const Artifact& a) {
     refuse("tightening.stability_margin", "exceeds controller.stability_margin, which it raises");
   // The payload's measurement error is declared uncertainty too (payload_accuracy).
   if (!u.declared() && a.payload_accuracy == 0.0 &&
-      (t.swing > 0.0 || t.pitch > 0.0 || t.yaw > 0.0 || t.load_radius > 0.0 || t.stability_margin > 0.0 || t.torque_u3 > 0.0 || t.torque_u4 > 0.0))
+      (t.swing > 0.0 || t.pitch > 0.0 || t.yaw > 0.0 || t.load_radius > 0.0 || t.body_clearance > 0.0 || t.stability_margin > 0.0 || t.torque_u3 > 0.0 || t.torque_u4 > 0.0))
     refuse("tightening", "must be zero where no uncertainty is declared");
   const SafetyLimits l = a.constrained_limits();
   if (!(l.swing_limit > 0.0)) refuse("tightening.swing", "leaves no swing range (limits.swing " + number_text(a.limits.swing_limit) + " rad)");

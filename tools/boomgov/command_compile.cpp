@@ -78,9 +78,9 @@ void print_report(const Artifact& a, const CompileReport& report) {
     const char* what = !a.uncertainty.declared() ? "the payload's accuracy"
                        : a.payload_accuracy > 0.0    ? "the declared uncertainty and the payload's accuracy"
                                                      : "the declared uncertainty";
-    std::printf("  tightened for %s: swing -%.2f deg, pitch -%.2f deg each end, yaw -%.2f deg each end, load radius +%.3f m%s%s\n",
+    std::printf("  tightened for %s: swing -%.2f deg, pitch -%.2f deg each end, yaw -%.2f deg each end, load radius +%.3f m, body clearance +%.3f m%s%s\n",
                 what, t.swing * kDegPerRad, t.pitch * kDegPerRad,
-                t.yaw * kDegPerRad, t.load_radius, torque.c_str(),
+                t.yaw * kDegPerRad, t.load_radius, t.body_clearance, torque.c_str(),
                 t.stability_margin > 0.0 ? (", stability margin raised to " + number_text(t.stability_margin, "%.3g") + " 1/s").c_str() : "");
   }
   std::printf("  time %.0f ms (embedding %.0f, Lyapunov %.0f, certify %.0f)\n", report.seconds_total * 1e3,

@@ -26,7 +26,8 @@ DisturbanceOffsets disturbance_offsets(const Site& site, const Controller& contr
 // when the margin leaves no swing, pitch or yaw range.
 ConstraintTightening tightening_for(const Site& site);
 // The site with the tightening applied: the swing limit and the pitch (and yaw) range shrink,
-// the load's radius grows (obstacle inflation and the ground).
+// the load's radius grows (obstacle inflation and the ground), the bodies' clearance grows (their
+// images), the torque limits shrink.
 Site tightened(const Site& site, const ConstraintTightening& tightening);
 
 }  // namespace boomgov

@@ -23,6 +23,7 @@ struct ConstraintTightening {
   double pitch = 0.0;        // [rad] off each end of the pitch range
   double yaw = 0.0;          // [rad] off each end of a declared yaw range
   double load_radius = 0.0;  // [m] added to the load's radius (obstacle inflation and the ground)
+  double body_clearance = 0.0;  // [m] added to the boom's, hook block's and ballast arm's clearance
   double torque_u3 = 0.0;    // [N m] off limits.torque.u3 (0 without that limit)
   double torque_u4 = 0.0;    // [N m] off limits.torque.u4
   // [1/s] the decay rate the inner loop must keep where v is applied, raised above the site's
