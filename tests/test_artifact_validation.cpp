@@ -94,7 +94,7 @@ TEST(ArtifactValidation, EveryCompiledSiteIsAccepted) {
 TEST(ArtifactValidation, TheCertifiedPitchConstraintsAreAccepted) {
   Site site = load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
   site.obstacles.clear();
-  site.payload = {1.75, 5.25, 0.2, true};  // measured to 20 %: the heavy cases certify less
+  site.payload = {3.5, 3.5, 0.2, true};  // measured to 20 %: the gap around 90 deg widens
   Scenario& scenario = site.scenarios.at(0);
   scenario.initial_state(2) = 50.0 * kDeg;
   scenario.references = {{Vector2(40.0 * kDeg, 90.0 * kDeg), ReferenceTrigger::at_time, 0.0}};

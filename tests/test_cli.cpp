@@ -186,6 +186,7 @@ TEST_F(Cli, CampaignWritesItsFilesAndRefusesBadRanges) {
   r = boomgov("campaign --tighten-wind 5 -o " + (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("leaves nothing of limits.swing"), std::string::npos) << r.output;
+#ifndef BOOMGOV_SANITIZED  // each of these compiles 40 sites, or tightens for a 50 % error: minutes under ASan
   // A campaign that runs nothing proves nothing (red team F5, session 5): below every site's
   // pitch range no start and goal is feasible.
   r = boomgov("campaign --sites 2 --maneuvers-per-site 2 --pitch 0 5 -q -o " + (dir_ / "bad").string());
@@ -195,6 +196,7 @@ TEST_F(Cli, CampaignWritesItsFilesAndRefusesBadRanges) {
   r = boomgov("campaign --payload-unknown --mass-scale 0.5 1.5 --integral -o " + (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--payload-unknown with --mass-scale: the swing margin for the declared uncertainty"), std::string::npos) << r.output;
+#endif
   r = boomgov("campaign --payload-unknown --mass-scale 0.4 1.5 -o " + (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--payload-unknown: --mass-scale HI may be at most 3 LO"), std::string::npos) << r.output;
