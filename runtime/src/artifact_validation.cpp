@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <initializer_list>
@@ -199,17 +200,14 @@ Vector8 unit(int index, double sign) {
 // each of pitch_min, pitch_max, yaw_min, yaw_max once, the four swing bounds, and the ground
 // exactly where the limits make one.
 // The lowest and highest pitch any load case certifies (the load cases are checked before).
-double lowest_certified(const Artifact& a) {
-  double lowest = std::numeric_limits<double>::infinity();
+std::array<double, 2> certified_span(const Artifact& a) {
+  std::array<double, 2> span{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
   for (const LoadCase& c : a.load_cases)
-    if (!c.certified_pitch.empty()) lowest = std::min(lowest, c.certified_pitch.front()[0]);
-  return lowest;
-}
-double highest_certified(const Artifact& a) {
-  double highest = -std::numeric_limits<double>::infinity();
-  for (const LoadCase& c : a.load_cases)
-    if (!c.certified_pitch.empty()) highest = std::max(highest, c.certified_pitch.back()[1]);
-  return highest;
+    if (!c.certified_pitch.empty()) {
+      span[0] = std::min(span[0], c.certified_pitch.front()[0]);
+      span[1] = std::max(span[1], c.certified_pitch.back()[1]);
+    }
+  return span;
 }
 // Written only where needed: the certified ends inside the limits, the ballast arm's ground.
 bool optional_kind(ConstraintKind kind) {
@@ -229,6 +227,7 @@ void check_standard_constraints(const Artifact& a) {
     int count = 0;
   };
   const double free = std::numeric_limits<double>::quiet_NaN();
+  const std::array<double, 2> certified = certified_span(a);
   Expected expected[] = {{ConstraintKind::pitch_min, unit(2, -1.0), -l.theta3_min},
                          {ConstraintKind::pitch_max, unit(2, 1.0), l.theta3_max},
                          {ConstraintKind::ground, unit(2, 1.0), ground_needed ? std::acos(ground_c) : free},
@@ -241,8 +240,8 @@ void check_standard_constraints(const Artifact& a) {
                          // Where the load cases leave the ends of the pitch range uncertified, v
                          // is held inside what they certify (compile_site; red team, session 6:
                          // these were refused, so such an artifact did not load).
-                         {ConstraintKind::stability_min, unit(2, -1.0), -lowest_certified(a)},
-                         {ConstraintKind::stability_max, unit(2, 1.0), highest_certified(a)},
+                         {ConstraintKind::stability_min, unit(2, -1.0), -certified[0]},
+                         {ConstraintKind::stability_max, unit(2, 1.0), certified[1]},
                          {ConstraintKind::ballast_ground, unit(2, -1.0), free}};
   double yaw_min = free, yaw_max = free;
   for (std::size_t i = 0; i < a.constraints.size(); ++i) {

@@ -120,7 +120,7 @@ void run(CampaignOptions options) {
                      " " + number_text(s.mass_scale_max));
   if (campaign::tightens(s) || s.payload_unknown) {
     try {
-      tightening_for(campaign::declaring(campaign::campaign_site(s, 1), s));
+      tightening_for(campaign::declaring(campaign::campaign_site(s, campaign::random_site(1, 1, 1)), s));
     } catch (const InputError& e) {
       // "campaign site 1: uncertainty: ..." names no file: say which options it comes from.
       const std::string line = e.what();

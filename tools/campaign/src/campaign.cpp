@@ -172,9 +172,10 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
   const std::uint64_t site_seed = mix(s.seed, static_cast<std::uint64_t>(site_index));
   for (int attempt = 0; attempt < 20; ++attempt) {
     const std::uint64_t seed = mix(site_seed, static_cast<std::uint64_t>(attempt));
-    const Site site = campaign_site(s, seed);
-    // What mass_scale multiplies: the random site's payload (in robust mode not the compiled one).
-    const double nominal_payload = random_site(seed, s.min_boxes, s.max_boxes).crane.payload_mass;
+    const Site drawn = random_site(seed, s.min_boxes, s.max_boxes);
+    const Site site = campaign_site(s, drawn);
+    // What mass_scale multiplies: the drawn site's payload (in robust mode not the compiled one).
+    const double nominal_payload = drawn.crane.payload_mass;
     const bool tighten = tightens(s);
     Artifact nominal, governed;
     try {
@@ -304,8 +305,7 @@ PayloadRange campaign_payload(const CampaignSettings& s, double nominal) {
   return {std::min(nominal, nominal * s.mass_scale_min * (1.0 - a)), std::max(nominal, nominal * s.mass_scale_max * (1.0 + a)), a, true};
 }
 
-Site campaign_site(const CampaignSettings& s, std::uint64_t seed) {
-  Site site = random_site(seed, s.min_boxes, s.max_boxes);
+Site campaign_site(const CampaignSettings& s, Site site) {
   site.payload = campaign_payload(s, site.crane.payload_mass);
   if (s.payload_unknown) site.crane.payload_mass = site.payload.lo;  // the nominal is what it is told
   if (s.torque_u3 > 0.0) site.limits.torque_u3 = s.torque_u3;
@@ -343,7 +343,7 @@ CampaignResult run_campaign(const CampaignSettings& settings, const CampaignProg
   const auto begin = std::chrono::steady_clock::now();
   CampaignResult result;
   result.settings = settings;
-  if (tightens(settings)) result.tightening = tightening_for(declaring(campaign_site(settings, settings.seed), settings));
+  if (tightens(settings)) result.tightening = tightening_for(declaring(campaign_site(settings, random_site(settings.seed, 1, 1)), settings));
   if (settings.shard_count < 1 || settings.shard_index < 0 || settings.shard_index >= settings.shard_count)
     throw std::invalid_argument("shard " + std::to_string(settings.shard_index) + " of " + std::to_string(settings.shard_count));
   std::vector<int> mine;  // this shard's sites, in campaign order

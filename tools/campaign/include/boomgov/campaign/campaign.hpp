@@ -71,9 +71,9 @@ Site random_site(std::uint64_t seed, int min_boxes, int max_boxes);
 // The payload range a campaign's sites declare: the measurements of every payload the mass
 // scales draw, and the nominal one (with payload_unknown: the one measurement above).
 PayloadRange campaign_payload(const CampaignSettings& settings, double nominal);
-// The random site of `seed` as the campaign compiles it untightened: its payload range (and, in
-// robust mode, crane.payload_mass the one measurement), torque limits, integral action.
-Site campaign_site(const CampaignSettings& settings, std::uint64_t seed);
+// A random site as the campaign compiles it untightened: its payload range (and, in robust
+// mode, crane.payload_mass the one measurement), torque limits, integral action.
+Site campaign_site(const CampaignSettings& settings, Site random);
 
 struct ManeuverRecord {
   int site = 0, maneuver = 0, boxes = 0;
