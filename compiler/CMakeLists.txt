@@ -9,6 +9,7 @@ add_library(boomgov_design STATIC
   src/loop_certificate.cpp
   src/loop_sweep.cpp
   src/lyapunov_design.cpp
+  src/pitch_table.cpp
   src/maxdet_lmi.cpp
   src/riccati.cpp
 )

@@ -8,6 +8,8 @@ add_library(boomgov_runtime STATIC
   src/artifact_validation.cpp
   src/closed_loop.cpp
   src/constraint_set.cpp
+  src/lyapunov_table.cpp
+  src/artifact_pitch_table.cpp
   src/crane_model.cpp
   src/explicit_reference_governor.cpp
   src/predictive_margin.cpp

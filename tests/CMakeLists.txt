@@ -61,6 +61,7 @@ boomgov_add_test(crane_model LINK boomgov::design boomgov::simulation boomgov::r
 boomgov_add_test(no_allocation LINK boomgov::compiler boomgov::simulation boomgov::runtime)
 boomgov_add_test(torque_limits LINK boomgov::verify boomgov::report boomgov::compiler boomgov::simulation boomgov::runtime)
 boomgov_add_test(paper_scenario LINK boomgov::compiler boomgov::simulation boomgov::runtime)
+boomgov_add_test(pitch_table LINK boomgov::compiler boomgov::simulation boomgov::runtime)
 boomgov_add_test(predictive_margin LINK boomgov::compiler boomgov::simulation boomgov::runtime)
 boomgov_add_test(payload CLI LINK boomgov::campaign boomgov::compiler boomgov::runtime)
 boomgov_add_test(riccati LINK boomgov::design)

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <array>
 #include <limits>
 #include <map>
@@ -13,6 +14,7 @@
 #include "boomgov/compiler/loop_certificate.hpp"
 #include "boomgov/compiler/tightening.hpp"
 #include "boomgov/compiler/lyapunov_design.hpp"
+#include "boomgov/compiler/pitch_table.hpp"
 #include "boomgov/compiler/obstacle_image.hpp"
 #include "boomgov/compiler/input_error.hpp"
 #include "boomgov/compiler/site_setup.hpp"
@@ -269,6 +271,36 @@ void lyapunov_matrices(const Site& site, const Controller& controller, Artifact&
   }
   report.seconds_certify = seconds_since(t);
 
+  // 6b. The Lyapunov shapes over the applied pitch (docs/erg.md, "Lyapunov sets over the pitch
+  // range"), over every pitch some load case's loop is certified at.
+  if (!site.compiler.pitch_table) return;
+  if (!report.decoupled) {
+    report.warnings.push_back(site.path + ": compiler.lyapunov: the closed loop does not decouple (a gain with cross terms): "
+                              "one P per constraint, designed at controller.design_pitch, is used at every pitch");
+    return;
+  }
+  t = Clock::now();
+  std::vector<std::array<double, 2>> cover;
+  for (const LoadCase& lc : a.load_cases) cover.insert(cover.end(), lc.certified_pitch.begin(), lc.certified_pitch.end());
+  std::sort(cover.begin(), cover.end());
+  std::vector<std::array<double, 2>> merged;
+  for (const auto& r : cover) {
+    if (!merged.empty() && r[0] <= merged.back()[1]) merged.back()[1] = std::max(merged.back()[1], r[1]);
+    else merged.push_back(r);
+  }
+  PitchTableSettings settings;
+  settings.design_pitch = a.design_pitch;
+  settings.design_decay_rate = a.decay_rate;
+  settings.q_max = a.q_max;
+  const std::function<Matrix(double)> loop = [&](double theta3v) { return loop_at<N>(controller, theta3v); };
+  std::string error;
+  if (!design_pitch_table<N>(loop, shape_keys(a, N / 2), merged, settings, a.pitch_table, error))
+    throw InputError(site.path + ": compiler.lyapunov: " + error);
+  for (const UncertifiedPitch& u : a.pitch_table.uncertified)
+    report.warnings.push_back(site.path + ": compiler.lyapunov: applied pitch " + number_text(u.pitch[0] / kDeg, "%.2f") + " .. " +
+                              number_text(u.pitch[1] / kDeg, "%.2f") + " deg: " + u.reason +
+                              ": the margin there uses the nearest node's P");
+  report.seconds_pitch_table = seconds_since(t);
 }
 
 std::string payloads_text(const CertifiedLoadCase& c) {

@@ -2,9 +2,11 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <mutex>
 
 #include "boomgov/compiler/maxdet_lmi.hpp"
 #include "boomgov/runtime/closed_loop.hpp"
+#include "boomgov/runtime/lyapunov_table.hpp"
 
 namespace boomgov {
 namespace {
@@ -23,6 +25,33 @@ Eigen::Matrix<double, N / 2, 1> block_vector(const Eigen::Matrix<double, N, 1>& 
   Eigen::Matrix<double, N / 2, 1> out;
   for (int i = 0; i < N / 2; ++i) out(i) = v(2 * i + block);
   return out;
+}
+
+// solve_max_det remembered by its exact data, process-wide: every site of a campaign, and every
+// compile of one crane, designs the same block shapes at the same pitches (the pitch table's
+// nodes, docs/erg.md); the solver is deterministic, so a remembered result is the result.
+MaxDetResult solve_max_det_memo(const MaxDetProblem& problem) {
+  static std::mutex mutex;
+  static std::map<std::vector<double>, MaxDetResult> known;
+  constexpr std::size_t kMaxRemembered = 100000;
+  std::vector<double> key(problem.A.data(), problem.A.data() + problem.A.size());
+  key.push_back(problem.alpha);
+  key.push_back(problem.q_max);
+  key.push_back(problem.bound);
+  if (problem.direction) key.insert(key.end(), problem.direction->data(), problem.direction->data() + problem.direction->size());
+  key.push_back(problem.direction ? 1.0 : 0.0);
+  key.push_back(static_cast<double>(problem.also.size()));
+  for (const Eigen::MatrixXd& A : problem.also) key.insert(key.end(), A.data(), A.data() + A.size());
+  {
+    const std::lock_guard lock(mutex);
+    const auto found = known.find(key);
+    if (found != known.end()) return found->second;
+  }
+  MaxDetResult r = solve_max_det(problem);
+  const std::lock_guard lock(mutex);
+  if (known.size() >= kMaxRemembered) known.clear();
+  known.emplace(std::move(key), r);
+  return r;
 }
 
 }  // namespace
@@ -47,11 +76,15 @@ bool certifies(const Eigen::Matrix<double, 10, 10>& P, const Eigen::Matrix<doubl
 }
 
 template <int N>
-LyapunovDesignerN<N>::LyapunovDesignerN(const Matrix& closed_loop, double alpha, double q_max)
-    : closed_loop_(closed_loop), alpha_(alpha), q_max_(q_max) {
-  const double scale = closed_loop.cwiseAbs().maxCoeff();
-  decoupled_ = block_of<N>(closed_loop, 0, 1).cwiseAbs().maxCoeff() <= 1e-12 * scale &&
-               block_of<N>(closed_loop, 1, 0).cwiseAbs().maxCoeff() <= 1e-12 * scale;
+LyapunovDesignerN<N>::LyapunovDesignerN(const Matrix& closed_loop, double alpha, double q_max, const std::vector<Matrix>& also)
+    : closed_loop_(closed_loop), also_(also), alpha_(alpha), q_max_(q_max) {
+  decoupled_ = true;
+  for (std::size_t k = 0; k <= also.size(); ++k) {
+    const Matrix& loop = k == 0 ? closed_loop : also[k - 1];
+    const double scale = loop.cwiseAbs().maxCoeff();
+    decoupled_ = decoupled_ && block_of<N>(loop, 0, 1).cwiseAbs().maxCoeff() <= 1e-12 * scale &&
+                 block_of<N>(loop, 1, 0).cwiseAbs().maxCoeff() <= 1e-12 * scale;
+  }
 }
 
 template <int N>
@@ -66,17 +99,26 @@ bool LyapunovDesignerN<N>::shape(int block, const BlockVector& direction, const 
   }
   MaxDetProblem problem;
   problem.A = block_of<N>(closed_loop_, block, block);
+  for (const Matrix& loop : also_) problem.also.push_back(block_of<N>(loop, block, block));
   problem.alpha = alpha_;
   problem.q_max = q_max_;
   problem.bound = 1.0;
   if (direction.squaredNorm() > 0.0) problem.direction = Eigen::VectorXd(direction);
-  const MaxDetResult r = solve_max_det(problem);
+  const MaxDetResult r = solve_max_det_memo(problem);
   ++solves_;
   if (!r.ok) {
     error = "Lyapunov LMI of block " + std::to_string(block + 1) + " has no solution: " + r.message;
     return false;
   }
   out = &shapes_.emplace(key, Shape{r.Q, r.certificate.duality_gap}).first->second;
+  return true;
+}
+
+template <int N>
+bool LyapunovDesignerN<N>::block_shape(int block, const BlockVector& direction, BlockMatrix& Q, std::string& error) {
+  const Shape* found = nullptr;
+  if (!shape(block, direction, found, error)) return false;
+  Q = found->Q;
   return true;
 }
 
@@ -103,20 +145,8 @@ bool LyapunovDesignerN<N>::design(const Vector& beta, LyapunovMatrixN<N>& out, s
       a[b] = norm > 0.0 ? part.dot(shapes[b]->Q * part) : 0.0;
       gap = std::max(gap, shapes[b]->gap);
     }
-    double s[2] = {1.0, 1.0};
-    if (a[0] > 0.0 && a[1] > 0.0) {
-      s[0] = 0.5 * beta_norm2 / a[0];
-      s[1] = 0.5 * beta_norm2 / a[1];
-      for (int b = 0; b < 2; ++b) {
-        if (s[b] > 1.0) {  // this block saturates at q_max: give the other block the rest
-          s[b] = 1.0;
-          s[1 - b] = std::min(1.0, (beta_norm2 - a[b]) / a[1 - b]);
-        }
-      }
-    } else {
-      for (int b = 0; b < 2; ++b)
-        if (a[b] > 0.0) s[b] = std::min(1.0, beta_norm2 / a[b]);
-    }
+    double s[2];
+    block_scalings(a, beta_norm2, s);
     for (int b = 0; b < 2; ++b)
       for (int i = 0; i < kBlock; ++i)
         for (int j = 0; j < kBlock; ++j) Q(2 * i + b, 2 * j + b) = s[b] * shapes[b]->Q(i, j);

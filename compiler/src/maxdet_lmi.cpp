@@ -190,6 +190,9 @@ MaxDetCertificate evaluate_certificate(const MaxDetProblem& problem, const Matri
   MaxDetCertificate certificate;
   certificate.lyapunov_max_eigenvalue =
       max_symmetric_eigenvalue(problem.A * Q + Q * problem.A.transpose() + 2.0 * problem.alpha * Q);
+  for (const MatrixXd& A : problem.also)
+    certificate.lyapunov_max_eigenvalue =
+        std::max(certificate.lyapunov_max_eigenvalue, max_symmetric_eigenvalue(A * Q + Q * A.transpose() + 2.0 * problem.alpha * Q));
   certificate.bound_margin = problem.direction
                                  ? problem.bound - problem.direction->dot(Q * *problem.direction)
                                  : std::numeric_limits<double>::infinity();
@@ -285,14 +288,19 @@ CentringOutcome centre_point(const std::vector<AffineLmi>& lmis, const std::vect
 double dual_upper_bound(const MaxDetProblem& problem, const MatrixXd& Qc) {
   const Eigen::Index n = Qc.rows();
   const MatrixXd identity = MatrixXd::Identity(n, n);
-  const MatrixXd shifted = problem.A + problem.alpha * identity;
   const double infinity = std::numeric_limits<double>::infinity();
-  Eigen::LLT<MatrixXd> decrease(symmetrized(-(shifted * Qc + Qc * shifted.transpose())));
   Eigen::LLT<MatrixXd> ceiling(symmetrized(problem.q_max * identity - Qc));
-  if (decrease.info() != Eigen::Success || ceiling.info() != Eigen::Success) return infinity;
-  const MatrixXd Z1 = decrease.solve(identity);
+  if (ceiling.info() != Eigen::Success) return infinity;
   const MatrixXd Z2 = ceiling.solve(identity);
-  MatrixXd S = shifted.transpose() * Z1 + Z1 * shifted + Z2;
+  MatrixXd S = Z2;
+  // One multiplier Z_k per Lyapunov LMI: S = sum_k (A_k'^T Z_k + Z_k A_k') + Z2 (+ e e^T z3).
+  for (std::size_t k = 0; k <= problem.also.size(); ++k) {
+    const MatrixXd shifted = (k == 0 ? problem.A : problem.also[k - 1]) + problem.alpha * identity;
+    Eigen::LLT<MatrixXd> decrease(symmetrized(-(shifted * Qc + Qc * shifted.transpose())));
+    if (decrease.info() != Eigen::Success) return infinity;
+    const MatrixXd Z1 = decrease.solve(identity);
+    S += shifted.transpose() * Z1 + Z1 * shifted;
+  }
   double constant_term = problem.q_max * Z2.trace();
   if (problem.direction) {
     const VectorXd& e = *problem.direction;
@@ -329,6 +337,11 @@ MaxDetResult solve_max_det(const MaxDetProblem& problem) {
     result.message = "direction must be a finite n-vector and bound > 0 finite";
     return result;
   }
+  for (const MatrixXd& A : problem.also)
+    if (A.rows() != n || A.cols() != n || !A.allFinite()) {
+      result.message = "every further A must be a finite n x n matrix";
+      return result;
+    }
   const MatrixXd identity = MatrixXd::Identity(n, n);
   const MatrixXd shifted = problem.A + problem.alpha * identity;
   const double spectral_abscissa =
@@ -352,6 +365,17 @@ MaxDetResult solve_max_det(const MaxDetProblem& problem) {
     if (along > 0.0) scale = std::min(scale, 0.5 * problem.bound / along);
   }
   Q0 *= scale;
+  // Its Lyapunov slack: scale I for A, checked for the further loops (the start must be interior).
+  double start_slack = scale;
+  std::vector<MatrixXd> shifted_also;
+  for (const MatrixXd& A : problem.also) {
+    shifted_also.push_back(A + problem.alpha * identity);
+    start_slack = std::min(start_slack, -max_symmetric_eigenvalue(shifted_also.back() * Q0 + Q0 * shifted_also.back().transpose()));
+  }
+  if (!(start_slack > 0.0)) {
+    result.message = "infeasible start: the first loop's Lyapunov solution does not decrease along the others (the loops differ too much)";
+    return result;
+  }
   Eigen::LLT<MatrixXd> q0_factor(Q0);
   if (q0_factor.info() != Eigen::Success) {
     result.message = "starting Lyapunov solution is not positive definite (A badly conditioned)";
@@ -367,11 +391,14 @@ MaxDetResult solve_max_det(const MaxDetProblem& problem) {
   std::vector<AffineLmi> lmis;
   AffineLmi objective{MatrixXd::Zero(n, n), basis};  // P > 0, carries -log det P
   AffineLmi decrease{MatrixXd::Zero(n, n), {}};      // -(A' Q + Q A'^T)
+  std::vector<AffineLmi> decrease_also(problem.also.size(), AffineLmi{MatrixXd::Zero(n, n), {}});
   AffineLmi ceiling{problem.q_max * identity, {}};   // q_max I - Q
   AffineLmi along{MatrixXd::Constant(1, 1, problem.bound), {}};  // t - e^T Q e
   for (const MatrixXd& E : basis) {
     const MatrixXd image = W * E * W.transpose();
     decrease.coefficients.push_back(symmetrized(-(shifted * image + image * shifted.transpose())));
+    for (std::size_t k = 0; k < shifted_also.size(); ++k)
+      decrease_also[k].coefficients.push_back(symmetrized(-(shifted_also[k] * image + image * shifted_also[k].transpose())));
     ceiling.coefficients.push_back(-image);
     if (problem.direction)
       along.coefficients.push_back(MatrixXd::Constant(1, 1, -problem.direction->dot(image * *problem.direction)));
@@ -380,7 +407,9 @@ MaxDetResult solve_max_det(const MaxDetProblem& problem) {
   lmis.push_back(std::move(decrease));
   lmis.push_back(std::move(ceiling));
   if (problem.direction) lmis.push_back(std::move(along));
-  const double constraint_size = static_cast<double>(2 * n + (problem.direction ? 1 : 0));
+  for (AffineLmi& lmi : decrease_also) lmis.push_back(std::move(lmi));
+  const double constraint_size =
+      static_cast<double>((2 + static_cast<Eigen::Index>(problem.also.size())) * n + (problem.direction ? 1 : 0));
 
   VectorXd x = identity_coordinates(n);
   std::vector<double> weights(lmis.size(), 1.0);
@@ -458,12 +487,14 @@ MaxDetResult solve_max_det(const MaxDetProblem& problem) {
   auto finish = [&](const Centre& centre) {
     const MatrixXd central = to_q(centre.x);
     const double wanted_slack = kLyapunovMargin * shifted.norm() * central.norm();
-    const double central_slack = -max_symmetric_eigenvalue(shifted * central + central * shifted.transpose());
+    double central_slack = -max_symmetric_eigenvalue(shifted * central + central * shifted.transpose());
+    for (const MatrixXd& A : shifted_also)
+      central_slack = std::min(central_slack, -max_symmetric_eigenvalue(A * central + central * A.transpose()));
     double theta = 0.0;
-    if (central_slack < wanted_slack && scale > wanted_slack) {
+    if (central_slack < wanted_slack && start_slack > wanted_slack) {
       const double affordable =
           kMarginShareOfGap * centre.gap / std::max(1e-300, log_det_q(centre.x) - log_det_w2);
-      const double needed = 2.0 * (wanted_slack - central_slack) / (scale - central_slack);
+      const double needed = 2.0 * (wanted_slack - central_slack) / (start_slack - central_slack);
       theta = std::min({kMaxBlend, affordable, needed});
     }
     MaxDetResult candidate;

@@ -375,6 +375,13 @@ CompilerSettings read_compiler(Mapping m) {
     if (!v.IsScalar() || !YAML::convert<bool>::decode(v, on)) fail(m.context(), v, m.field("body_images"), "must be true or false");
     c.body_images = on;
   }
+  if (m.has("lyapunov")) {
+    const YAML::Node v = m.get("lyapunov");
+    const std::string kind = v.IsScalar() ? v.Scalar() : "";
+    if (kind != "pitch_table" && kind != "design_pitch")
+      fail(m.context(), v, m.field("lyapunov"), "must be 'pitch_table' or 'design_pitch', got '" + kind + "'");
+    c.pitch_table = kind == "pitch_table";
+  }
   // Sizes: the embedding has (span / column width) columns of cells per obstacle.
   constexpr double kMaxTurns = 4.0, kMaxColumns = 2e5;
   if (std::max(-c.yaw_span_min, c.yaw_span_max) > kMaxTurns * 2.0 * std::numbers::pi)
@@ -577,7 +584,7 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
     double governor_period = LoopTiming{}.governor_period();
     site.erg.horizon = swing_period(site.crane);
     if (m.has("erg")) site.erg = read_erg(Mapping(ctx, m.get("erg"), "erg", {"k", "eta", "zeta", "delta", "governor_period", "stall_time", "stall_tolerance", "margin", "horizon"}), governor_period, site.crane);
-    if (m.has("compiler")) site.compiler = read_compiler(Mapping(ctx, m.get("compiler"), "compiler", {"tolerance", "decay_rate", "q_max", "stability_margin", "yaw_span", "body_images"}));
+    if (m.has("compiler")) site.compiler = read_compiler(Mapping(ctx, m.get("compiler"), "compiler", {"tolerance", "decay_rate", "q_max", "stability_margin", "yaw_span", "body_images", "lyapunov"}));
     if (m.has("simulation")) read_simulation(Mapping(ctx, m.get("simulation"), "simulation", {"plant_step", "control_period", "record_period", "reach_tolerance", "settle_swing", "settle_hold"}), site.simulation);
     {
       LoopTiming& timing = site.simulation.timing;

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <utility>
 
+#include "artifact_pitch_table.hpp"
 #include "artifact_validation.hpp"
 #include "boomgov/runtime/artifact_fields.hpp"
 #include "boomgov/runtime/content_hash.hpp"
@@ -158,6 +159,8 @@ json to_json(const Artifact& a) {
   }
   j["swing_margin"] = {{"horizontal", a.swing_margin_horizontal}, {"vertical", a.swing_margin_vertical}};
   j["lyapunov"] = {{"decay_rate", a.decay_rate}, {"q_max", a.q_max}};
+  // Written only for a site compiled with compiler.lyapunov: pitch_table (absent: one P each).
+  if (!a.pitch_table.empty()) j["lyapunov"]["pitch_table"] = pitch_table_json(a.pitch_table);
   j["constraints"] = json::array();
   for (const LinearConstraint& k : a.constraints) j["constraints"].push_back(constraint_json(k, a.integral.enabled));
   j["edges"] = json::array();
@@ -323,6 +326,8 @@ Artifact from_json(const json& j, double& governor_period) {
   const json& lyapunov = at(j, "lyapunov", "");
   a.decay_rate = number(lyapunov, "decay_rate", "lyapunov");
   a.q_max = number(lyapunov, "q_max", "lyapunov");
+  if (lyapunov.contains("pitch_table"))
+    a.pitch_table = pitch_table(lyapunov["pitch_table"], "lyapunov.pitch_table", a.integral.enabled ? 5 : 4);
   const json& constraints = array(j, "constraints", "");
   for (std::size_t i = 0; i < constraints.size(); ++i)
     a.constraints.push_back(constraint(constraints[i], "constraints[" + std::to_string(i) + "]", a.integral.enabled));

@@ -10,18 +10,18 @@
 
 namespace boomgov {
 
-ConstraintSet::HalfPlane ConstraintSet::make(const LinearConstraint& c) {
+ConstraintSet::HalfPlane ConstraintSet::make(const LinearConstraint& c, int index) {
   HalfPlane h;
+  h.index = index;
   h.beta = c.beta;
   h.d = c.d;
   h.P = c.P;
   h.P_augmented = c.P_augmented;
   h.beta_v = Vector2(c.beta(2), c.beta(3));
   h.beta_v_norm = h.beta_v.norm();
-  if (integral_) {
-    find_shapes<10>(c.P_augmented, h);
-  } else {
-    find_shapes<8>(c.P, h);
+  if (!use_table_) {
+    if (integral_) find_shapes<10>(c.P_augmented, h);
+    else find_shapes<8>(c.P, h);
   }
   return h;
 }
@@ -54,7 +54,7 @@ bool ConstraintSet::find_shapes(const Eigen::Matrix<double, N, N>& P, HalfPlane&
       if (shapes_[s].block == b && distance <= 1e-9) shape[b] = static_cast<int>(s);
     }
     if (shape[b] < 0) {
-      if (static_cast<int>(shapes_.size()) >= kMaxShapes) return false;
+      if (static_cast<int>(shapes_.size()) >= kMaxShapesPerNode) return false;
       Shape added{b, Eigen::Matrix4d::Zero(), Eigen::Matrix<double, 5, 5>::Zero()};
       if constexpr (N == 10) added.S5 = S;
       else added.S = S;
@@ -64,19 +64,82 @@ bool ConstraintSet::find_shapes(const Eigen::Matrix<double, N, N>& P, HalfPlane&
   }
   for (int b = 0; b < 2; ++b) {
     h.shape[b] = shape[b];
-    h.scale[b] = norm[b];
+    scales_[2 * static_cast<std::size_t>(h.index) + static_cast<std::size_t>(b)] = norm[b];
   }
   return true;
 }
 
-ConstraintSet::ConstraintSet(const Artifact& artifact) : integral_(artifact.integral.enabled) {
-  for (const LinearConstraint& c : artifact.constraints) constraints_.push_back(make(c));
+// Each half-plane's P at node n (docs/erg.md, "Lyapunov sets over the pitch range"): its blocks'
+// keys by beta's parts, the scalings from the node's Q (lyapunov_coefficients). A half-plane
+// whose part has no key (refused by the artifact's validation) keeps its own full P.
+void ConstraintSet::use_pitch_table(const LyapunovTable& table) {
+  node_count_ = static_cast<int>(table.nodes.size());
+  shapes_per_node_ = static_cast<int>(table.keys.size());
+  const std::size_t count = constraints_.size() + edges_.size();
+  scales_.assign(static_cast<std::size_t>(node_count_) * count * 2, 0.0);
+  const int n = integral_ ? 5 : 4;
+  for (const LyapunovNode& node : table.nodes) {
+    node_upper_.push_back(node.serves[1]);
+    for (std::size_t k = 0; k < table.keys.size(); ++k) {
+      Shape shape{table.keys[k].block, Eigen::Matrix4d::Zero(), Eigen::Matrix<double, 5, 5>::Zero()};
+      const Eigen::MatrixXd S = node.Q[k].inverse();
+      if (integral_) shape.S5 = 0.5 * (S + S.transpose());
+      else shape.S = 0.5 * (S + S.transpose());
+      shapes_.push_back(shape);
+    }
+  }
+  auto assign = [&](HalfPlane& h) {
+    double part_norm2[2] = {0.0, 0.0};
+    for (int b = 0; b < 2; ++b) {
+      const Eigen::VectorXd part = block_part(h.beta, b, n);
+      part_norm2[b] = part.squaredNorm();
+      h.shape[b] = table.key_of(b, shape_direction(part));
+    }
+    if (h.shape[0] < 0 || h.shape[1] < 0) {
+      h.shape[0] = h.shape[1] = -1;
+      return;
+    }
+    for (int node = 0; node < node_count_; ++node) {
+      double a[2], c[2];
+      for (int b = 0; b < 2; ++b) {
+        const LyapunovShapeKey& key = table.keys[static_cast<std::size_t>(h.shape[b])];
+        if (key.direction.empty()) {
+          a[b] = 0.0;
+          continue;
+        }
+        const Eigen::VectorXd unit = Eigen::Map<const Eigen::VectorXd>(key.direction.data(), n);
+        a[b] = part_norm2[b] * unit.dot(table.nodes[static_cast<std::size_t>(node)].Q[static_cast<std::size_t>(h.shape[b])] * unit);
+      }
+      lyapunov_coefficients(a, part_norm2[0] + part_norm2[1], c);
+      for (int b = 0; b < 2; ++b)
+        scales_[(static_cast<std::size_t>(node) * count + static_cast<std::size_t>(h.index)) * 2 + static_cast<std::size_t>(b)] = c[b];
+    }
+  };
+  for (HalfPlane& h : constraints_) assign(h);
+  for (HalfPlane& h : edges_) assign(h);
+}
+
+int ConstraintSet::node_of(const Vector2& v) const noexcept {
+  if (node_count_ <= 1) return 0;
+  return static_cast<int>(std::upper_bound(node_upper_.begin(), node_upper_.end() - 1, v(0)) - node_upper_.begin());
+}
+
+ConstraintSet::ConstraintSet(const Artifact& artifact)
+    : integral_(artifact.integral.enabled), use_table_(!artifact.pitch_table.empty()) {
+  std::size_t count = artifact.constraints.size();
+  for (const PolygonConstraint& p : artifact.polygons) count += p.edges.size();
+  scales_.assign(2 * count, 0.0);
+  int index = 0;
+  for (const LinearConstraint& c : artifact.constraints) constraints_.push_back(make(c, index++));
   for (const PolygonConstraint& p : artifact.polygons) {
     polygons_.push_back({static_cast<int>(edges_.size()), static_cast<int>(p.edges.size()), static_cast<int>(vertices_.size())});
-    for (const int e : p.edges) edges_.push_back(make(artifact.edges[static_cast<std::size_t>(e)]));
+    for (const int e : p.edges) edges_.push_back(make(artifact.edges[static_cast<std::size_t>(e)], index++));
     vertices_.insert(vertices_.end(), p.vertices.begin(), p.vertices.end());
   }
-  max_scale_.assign(shapes_.size(), 0.0);
+  if (use_table_) use_pitch_table(artifact.pitch_table);
+  else shapes_per_node_ = static_cast<int>(shapes_.size());
+  const std::size_t per_node = static_cast<std::size_t>(shapes_per_node_);
+  max_scale_.assign(static_cast<std::size_t>(node_count_) * per_node, 0.0);
   for (const HalfPlane& h : edges_) {
     if (h.shape[0] < 0) {
       const double lambda = integral_ ? Eigen::SelfAdjointEigenSolver<Matrix10>(h.P_augmented).eigenvalues().maxCoeff()
@@ -84,10 +147,11 @@ ConstraintSet::ConstraintSet(const Artifact& artifact) : integral_(artifact.inte
       full_lambda_ = std::max(full_lambda_, lambda);
       continue;
     }
-    for (int b = 0; b < 2; ++b) {
-      double& m = max_scale_[static_cast<std::size_t>(h.shape[b])];
-      m = std::max(m, h.scale[b]);
-    }
+    for (std::size_t node = 0; node < static_cast<std::size_t>(node_count_); ++node)
+      for (int b = 0; b < 2; ++b) {
+        double& m = max_scale_[node * per_node + static_cast<std::size_t>(h.shape[b])];
+        m = std::max(m, scales_[(node * count + static_cast<std::size_t>(h.index)) * 2 + static_cast<std::size_t>(b)]);
+      }
   }
   make_groups(artifact);
   if (polygons_.empty()) return;
@@ -219,38 +283,40 @@ int ConstraintSet::cell_of(const Vector2& v) const noexcept {
 }
 
 template <typename E>
-void ConstraintSet::shape_values(const E& e, double* q) const noexcept {
-  for (std::size_t s = 0; s < shapes_.size(); ++s) {
+void ConstraintSet::shape_values(int node, const E& e, double* q) const noexcept {
+  const Shape* shapes = shapes_.data() + static_cast<std::size_t>(node) * static_cast<std::size_t>(shapes_per_node_);
+  for (int s = 0; s < shapes_per_node_; ++s) {
     if constexpr (E::RowsAtCompileTime == 10) {
-      const int b = shapes_[s].block;
+      const int b = shapes[s].block;
       const Eigen::Matrix<double, 5, 1> eb(e(b), e(2 + b), e(4 + b), e(6 + b), e(8 + b));
-      q[s] = eb.dot(shapes_[s].S5 * eb);
+      q[s] = eb.dot(shapes[s].S5 * eb);
     } else {
-      const int* index = kBlockIndices[shapes_[s].block];
+      const int* index = kBlockIndices[shapes[s].block];
       const Eigen::Vector4d eb(e(index[0]), e(index[1]), e(index[2]), e(index[3]));
-      q[s] = eb.dot(shapes_[s].S * eb);
+      q[s] = eb.dot(shapes[s].S * eb);
     }
   }
 }
 
 template <typename E>
-double ConstraintSet::lyapunov(const HalfPlane& h, const E& e, const double* q) const noexcept {
+double ConstraintSet::lyapunov(const HalfPlane& h, const E& e, const double* q, const double* scale) const noexcept {
   if (h.shape[0] < 0) {
     if constexpr (E::RowsAtCompileTime == 10) return e.dot(h.P_augmented * e);
     else return e.dot(h.P * e);
   }
-  return h.scale[0] * q[h.shape[0]] + h.scale[1] * q[h.shape[1]];
+  const double* row = scale + 2 * h.index;
+  return row[0] * q[h.shape[0]] + row[1] * q[h.shape[1]];
 }
 
 // Delta_l = max(d - beta^T x_v, 0)^2 - V_l (eq 22, the sign kept; beta^T P^-1 beta = 1).
 template <typename E>
-double ConstraintSet::polygon_margin(std::size_t j, const Vector2& v, const E& e, const double* q) const noexcept {
+double ConstraintSet::polygon_margin(std::size_t j, const Vector2& v, const E& e, const double* q, const double* scale) const noexcept {
   const Polygon& p = polygons_[j];
   double best = -std::numeric_limits<double>::infinity();
   for (int l = 0; l < p.edge_count; ++l) {
     const HalfPlane& h = edges_[static_cast<std::size_t>(p.first_edge + l)];
     const double threshold = std::max(h.d - h.beta_v.dot(v), 0.0);
-    best = std::max(best, threshold * threshold - lyapunov(h, e, q));
+    best = std::max(best, threshold * threshold - lyapunov(h, e, q, scale));
   }
   return best;
 }
@@ -293,14 +359,18 @@ double ConstraintSet::margin(const Vector8& x, const Vector2& xi, const Vector2&
 
 template <typename E>
 double ConstraintSet::margin_of(const E& e, const Vector2& v, int& limiting, Evaluated& evaluated) const noexcept {
-  double q[kMaxShapes];
-  shape_values(e, q);
+  double q[kMaxShapesPerNode];
+  const int node = node_of(v);
+  shape_values(node, e, q);
+  const std::size_t count = constraints_.size() + edges_.size();
+  const double* scale = scales_.data() + static_cast<std::size_t>(node) * count * 2;
+  const double* max_scale = max_scale_.data() + static_cast<std::size_t>(node) * static_cast<std::size_t>(shapes_per_node_);
   double best = std::numeric_limits<double>::infinity();
   limiting = -1;
   for (std::size_t i = 0; i < constraints_.size(); ++i) {
     const HalfPlane& h = constraints_[i];
     const double threshold = std::max(h.d - h.beta_v.dot(v), 0.0);
-    const double m = threshold * threshold - lyapunov(h, e, q);
+    const double m = threshold * threshold - lyapunov(h, e, q, scale);
     if (m < best) {
       best = m;
       limiting = static_cast<int>(i);
@@ -308,7 +378,7 @@ double ConstraintSet::margin_of(const E& e, const Vector2& v, int& limiting, Eva
   }
   const int n = static_cast<int>(constraints_.size());
   auto visit = [&](std::size_t j) {
-    const double m = polygon_margin(j, v, e, q);
+    const double m = polygon_margin(j, v, e, q, scale);
     if (m < best) {
       best = m;
       limiting = n + static_cast<int>(j);
@@ -321,7 +391,7 @@ double ConstraintSet::margin_of(const E& e, const Vector2& v, int& limiting, Eva
     for (const int* j = evaluated.begin; j != evaluated.end; ++j) visit(static_cast<std::size_t>(*j));
     // Unlisted polygons have a half-plane at least near_distance from v.
     double v_bound = full_lambda_ * e.squaredNorm();
-    for (std::size_t s = 0; s < shapes_.size(); ++s) v_bound += max_scale_[s] * q[s];
+    for (int s = 0; s < shapes_per_node_; ++s) v_bound += max_scale[s] * q[s];
     if (near_distance_ * near_distance_ - v_bound > best) return best;
   }
   evaluated = {nullptr, nullptr, true};

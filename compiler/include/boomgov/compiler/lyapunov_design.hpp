@@ -43,10 +43,14 @@ class LyapunovDesignerN {
   using Vector = Eigen::Matrix<double, N, 1>;
   using BlockMatrix = Eigen::Matrix<double, kBlock, kBlock>;
   using BlockVector = Eigen::Matrix<double, kBlock, 1>;
-  // A_cl = A - B K at the design point; alpha > 0 the required decay rate.
-  LyapunovDesignerN(const Matrix& closed_loop, double alpha, double q_max);
+  // A_cl = A - B K at the design point; alpha > 0 the required decay rate. `also`: further
+  // loops the same P must certify at that rate (the pitch table's interval ends).
+  LyapunovDesignerN(const Matrix& closed_loop, double alpha, double q_max, const std::vector<Matrix>& also = {});
   // False with a message if the max-det problem of a block has no solution.
   bool design(const Vector& beta, LyapunovMatrixN<N>& out, std::string& error);
+  // The block's max-det shape for a unit direction (zero: none), e^T Q e <= 1 (the pitch table's
+  // nodes, compiler/src/lyapunov_table.cpp); false with a message if it has no solution.
+  bool block_shape(int block, const BlockVector& direction, BlockMatrix& Q, std::string& error);
   bool decoupled() const { return decoupled_; }
   int max_det_solves() const { return solves_; }
 
@@ -58,6 +62,7 @@ class LyapunovDesignerN {
   bool shape(int block, const BlockVector& direction, const Shape*& out, std::string& error);
 
   Matrix closed_loop_;
+  std::vector<Matrix> also_;
   double alpha_, q_max_;
   bool decoupled_;
   int solves_ = 0;

@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -16,8 +17,11 @@ namespace boomgov {
 //   Q <= q_max I
 // A must be n x n with A + alpha I Hurwitz (otherwise the problem is reported
 // infeasible); alpha >= 0, bound > 0, q_max > 0.
+//   and A_k Q + Q A_k^T + 2 alpha Q <= 0 for every A_k in `also` (one common Q for several
+//   loops: the pitch table's interval ends, docs/erg.md "Lyapunov sets over the pitch range")
 struct MaxDetProblem {
   Eigen::MatrixXd A;
+  std::vector<Eigen::MatrixXd> also;
   double alpha = 0.0;
   std::optional<Eigen::VectorXd> direction;
   double bound = 1.0;

@@ -16,6 +16,7 @@
 #include "boomgov/runtime/image_family.hpp"
 #include "boomgov/runtime/load_case.hpp"
 #include "boomgov/runtime/loop_timing.hpp"
+#include "boomgov/runtime/lyapunov_table.hpp"
 #include "boomgov/runtime/safety.hpp"
 #include "boomgov/runtime/signature.hpp"
 #include "boomgov/runtime/uncertainty.hpp"
@@ -25,7 +26,7 @@ namespace boomgov {
 // 2: the crane's bodies (boom, hook block, ballast arm) as constraint families (docs/formats.md).
 // 3: the payload-dependent controller as load cases over crane.payload_range (controller.load_cases);
 //    the declared uncertainty and the tightening compiled for it.
-inline constexpr int kArtifactSchemaVersion = 4;
+inline constexpr int kArtifactSchemaVersion = 5;
 
 // beta^T x <= d, x the crane state (paper eqs 8-13 and the polygon edges' half-planes).
 struct LinearConstraint {
@@ -107,6 +108,9 @@ struct Artifact {
   ConstraintTightening tightening;   // what the constraints were tightened by for it
   double swing_margin_horizontal = 0.0, swing_margin_vertical = 0.0;
   double decay_rate = 0.0, q_max = 0.0;
+  // The Lyapunov shapes over the applied pitch (empty: every constraint's own P, designed at
+  // design_pitch, is used at every v).
+  LyapunovTable pitch_table;
   std::vector<LinearConstraint> constraints;  // stand-alone linear constraints
   std::vector<LinearConstraint> edges;        // polygon edges' half-planes
   std::vector<PolygonConstraint> polygons;

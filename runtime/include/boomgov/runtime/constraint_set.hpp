@@ -4,8 +4,10 @@
 //
 // Two structures make it fast without changing the result:
 //  - Lyapunov forms: the compiler's P are block scalings of a few block "shapes" (docs/erg.md),
-//    detected here, so V_i = a_i q_s1 + b_i q_s2 with q_s = e_b^T S e_b computed once per state;
-//    a P without that structure is evaluated in full. The blocks are 4 x 4 of the error
+//    so V_i = a_i q_s1 + b_i q_s2 with q_s = e_b^T S e_b computed once per state; a P without
+//    that structure is evaluated in full. With the artifact's pitch table the shapes and the
+//    scalings are those of the node serving v's pitch (lyapunov_table.hpp); without it they are
+//    detected in each constraint's own P (one node). The blocks are 4 x 4 of the error
 //    e = x - x_v, or, with integral action, 5 x 5 of the augmented error (x - x_v, xi) (the
 //    integrator xi3 joins the (theta1, theta3) block, xi4 the (theta2, theta4) block).
 //  - A grid over v = (theta3, theta4) lists, per cell, the polygons that may come closer than
@@ -28,13 +30,16 @@ class ConstraintSet {
  public:
   explicit ConstraintSet(const Artifact& artifact);
 
+  // The most block shapes a node may have (the artifact's validation refuses more).
+  static constexpr int kMaxShapesPerNode = 16;
+
   struct HalfPlane {
     Vector8 beta = Vector8::Zero();
     double d = 0.0;
     Vector2 beta_v = Vector2::Zero();  // the part acting on v = (theta3, theta4)
     double beta_v_norm = 0.0;          // 0 for constraints that do not involve v (swing)
-    int shape[2] = {-1, -1};           // block shapes, -1: use the full P
-    double scale[2] = {0.0, 0.0};
+    int shape[2] = {-1, -1};           // block shapes (a node's), -1: use the full P
+    int index = 0;                     // constraints then edges: its row of the scalings
     Matrix8 P = Matrix8::Identity();
     Matrix10 P_augmented = Matrix10::Identity();  // with integral action, instead of P
   };
@@ -83,7 +88,10 @@ class ConstraintSet {
   const std::vector<HalfPlane>& edges() const { return edges_; }
   const std::vector<Polygon>& polygons() const { return polygons_; }
   std::size_t polygon_count() const { return polygons_.size(); }
-  int shape_count() const { return static_cast<int>(shapes_.size()); }
+  int shape_count() const { return shapes_per_node_; }
+  int node_count() const { return node_count_; }
+  // The pitch-table node serving v (0 without a table).
+  int node_of(const Vector2& v) const noexcept;
   double near_distance() const { return near_distance_; }
 
  private:
@@ -92,30 +100,38 @@ class ConstraintSet {
     Eigen::Matrix4d S;                    // without integral action
     Eigen::Matrix<double, 5, 5> S5;       // with: the block's 5 x 5
   };
-  static constexpr int kMaxShapes = 16;
 
-  HalfPlane make(const LinearConstraint& c);
+  HalfPlane make(const LinearConstraint& c, int index);
   template <int N>
   bool find_shapes(const Eigen::Matrix<double, N, N>& P, HalfPlane& h);
+  // The node-by-node shapes and scalings of the artifact's pitch table.
+  void use_pitch_table(const LyapunovTable& table);
   // E: the error Vector8 e = x - x_v, or Vector10 (e, xi) with integral action.
   template <typename E>
   double margin_of(const E& e, const Vector2& v, int& limiting, Evaluated& evaluated) const noexcept;
   template <typename E>
-  void shape_values(const E& e, double* q) const noexcept;
+  void shape_values(int node, const E& e, double* q) const noexcept;
+  // `scale`: the node's row of scalings (scales_ + node * 2 * half-planes).
   template <typename E>
-  double lyapunov(const HalfPlane& h, const E& e, const double* q) const noexcept;
+  double lyapunov(const HalfPlane& h, const E& e, const double* q, const double* scale) const noexcept;
   template <typename E>
-  double polygon_margin(std::size_t j, const Vector2& v, const E& e, const double* q) const noexcept;
+  double polygon_margin(std::size_t j, const Vector2& v, const E& e, const double* q, const double* scale) const noexcept;
   int cell_of(const Vector2& v) const noexcept;
   void make_groups(const Artifact& artifact);
   bool touch(std::size_t a, std::size_t b) const noexcept;
 
   bool integral_ = false;  // the artifact's P are the augmented ones (x - x_v, xi)
+  bool use_table_ = false;  // the artifact has a pitch table
+  // Shapes node by node (shapes_per_node_ each), and per node, per half-plane, its two block
+  // scalings; one node without a pitch table.
   std::vector<Shape> shapes_;
+  int node_count_ = 1, shapes_per_node_ = 0;
+  std::vector<double> scales_;
+  std::vector<double> node_upper_;  // each node's serves[1]
   std::vector<HalfPlane> constraints_, edges_;
   std::vector<Polygon> polygons_;
   std::vector<Vector2> vertices_;
-  // Bound of V over every edge: sum_s max_scale[s] q_s + full_lambda |e|^2.
+  // Bound of V over every edge: sum_s max_scale[node][s] q_s + full_lambda |e|^2.
   std::vector<double> max_scale_;
   double full_lambda_ = 0.0;
   // The grid (CSR lists of polygon indices per cell).

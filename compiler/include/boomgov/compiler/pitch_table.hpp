@@ -1,0 +1,38 @@
+#pragma once
+// The Lyapunov shapes over the applied pitch (docs/erg.md, "Lyapunov sets over the pitch range";
+// the runtime side is boomgov/runtime/lyapunov_table.hpp). Nodes are placed outwards from the
+// design pitch: each node's shapes are the max-det ones of the loop linearised at its pitch
+// (LyapunovDesignerN), its interval the applied pitches over which every shape still certifies
+// a decrease, and the next node goes as far out as keeps the intervals overlapping.
+
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "boomgov/runtime/artifact.hpp"
+
+namespace boomgov {
+
+struct PitchTableSettings {
+  double design_pitch = 0.0;       // the first node [rad]
+  double design_decay_rate = 0.0;  // alpha at it; alpha at a node = this x (node decay / design decay)
+  double q_max = 100.0;
+  double step = 0.0008726646259971648;  // 0.05 deg: the certificate's scan, each end then bisected
+  double max_half_width = 0.08726646259971647;  // 5 deg: a node's design interval is at most twice this
+  int max_nodes = 400;
+};
+
+// The keys of every constraint's and edge's blocks (block_size 4, or 5 with integral action).
+std::vector<LyapunovShapeKey> shape_keys(const Artifact& artifact, int block_size);
+
+// `cover`: the applied pitches to certify (increasing, disjoint: the load cases' certified
+// intervals). `loop_at(theta3v)`: the closed loop linearised there (N x N, block-decoupled).
+// False with a message when a node's max-det problem has no solution or the loop does not
+// decouple; pitches the nodes cannot certify are listed in `uncertified`, with the reason.
+template <int N>
+bool design_pitch_table(const std::function<Eigen::Matrix<double, N, N>(double)>& loop_at,
+                        const std::vector<LyapunovShapeKey>& keys, const std::vector<std::array<double, 2>>& cover,
+                        const PitchTableSettings& settings, LyapunovTable& table, std::string& error);
+
+}  // namespace boomgov

@@ -1,0 +1,71 @@
+#include "boomgov/runtime/lyapunov_table.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace boomgov {
+
+int LyapunovTable::node_of(double theta3v) const noexcept {
+  // serves adjoin: node i serves [serves[i][0], serves[i][1]]; the upper end belongs to i + 1.
+  int lo = 0, hi = static_cast<int>(nodes.size()) - 1;
+  while (lo < hi) {
+    const int mid = (lo + hi) / 2;
+    if (theta3v < nodes[static_cast<std::size_t>(mid)].serves[1]) hi = mid;
+    else lo = mid + 1;
+  }
+  return lo;
+}
+
+int LyapunovTable::key_of(int block, const std::vector<double>& direction) const noexcept {
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    if (keys[k].block != block || keys[k].direction.size() != direction.size()) continue;
+    bool same = true;
+    for (std::size_t i = 0; i < direction.size() && same; ++i) same = std::abs(keys[k].direction[i] - direction[i]) <= 1e-9;
+    if (same) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+Eigen::VectorXd block_part(const Eigen::Matrix<double, 8, 1>& beta, int block, int size) {
+  Eigen::VectorXd part = Eigen::VectorXd::Zero(size);
+  for (int i = 0; i < 4; ++i) part(i) = beta(2 * i + block);
+  return part;
+}
+
+void block_scalings(const double a[2], double beta_norm2, double s[2]) noexcept {
+  s[0] = s[1] = 1.0;
+  if (a[0] > 0.0 && a[1] > 0.0) {
+    s[0] = 0.5 * beta_norm2 / a[0];
+    s[1] = 0.5 * beta_norm2 / a[1];
+    for (int b = 0; b < 2; ++b) {
+      if (s[b] > 1.0) {  // this block saturates at q_max: give the other block the rest
+        s[b] = 1.0;
+        s[1 - b] = std::min(1.0, (beta_norm2 - a[b]) / a[1 - b]);
+      }
+    }
+  } else {
+    for (int b = 0; b < 2; ++b)
+      if (a[b] > 0.0) s[b] = std::min(1.0, beta_norm2 / a[b]);
+  }
+}
+
+void lyapunov_coefficients(const double a[2], double beta_norm2, double c[2]) noexcept {
+  double s[2];
+  block_scalings(a, beta_norm2, s);
+  const double level = s[0] * a[0] + s[1] * a[1];
+  for (int b = 0; b < 2; ++b) c[b] = level / s[b];
+}
+
+std::vector<double> shape_direction(const Eigen::VectorXd& part) {
+  const double norm = part.norm();
+  if (!(norm > 0.0)) return {};
+  Eigen::VectorXd unit = part / norm;
+  for (Eigen::Index i = 0; i < unit.size(); ++i) {
+    if (std::abs(unit(i)) <= 1e-12) continue;
+    if (unit(i) < 0.0) unit = -unit;
+    break;
+  }
+  return {unit.data(), unit.data() + unit.size()};
+}
+
+}  // namespace boomgov

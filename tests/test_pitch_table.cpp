@@ -1,0 +1,224 @@
+// Lyapunov sets over the pitch range (compiler.lyapunov: pitch_table; docs/erg.md, issue 15 item
+// 2): every node's shapes certify a decrease over its interval (checked here on the full 8 x 8 P
+// composed independently of the runtime), the nodes serve every pitch the loop is certified at,
+// the runtime's margin is the one of the serving node's P, an edited table is refused, and the
+// paper's scenario stays safe with it.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+
+#include "boomgov/compiler/compile_site.hpp"
+#include "boomgov/compiler/site_loader.hpp"
+#include "boomgov/runtime/closed_loop.hpp"
+#include "boomgov/runtime/constraint_set.hpp"
+#include "boomgov/runtime/content_hash.hpp"
+#include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "boomgov/runtime/units.hpp"
+#include "boomgov/simulation/simulator.hpp"
+
+namespace boomgov {
+namespace {
+
+using nlohmann::json;
+
+std::string paper_text() {
+  std::ifstream in(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The paper's site with the pitch table (and `controller`, lines inserted into its controller).
+CompiledSite table_site(const std::string& controller = "") {
+  std::string yaml = paper_text();
+  const std::string anchor = "    input: [1, 1]\n";
+  yaml.insert(yaml.find(anchor) + anchor.size(), controller);
+  yaml += "\ncompiler:\n  lyapunov: pitch_table\n";
+  CompileReport report;
+  CompiledSite compiled = compile_site(parse_site(yaml, "mason_wall_pitch_table.yaml"), report);
+  for (const std::string& w : report.warnings) EXPECT_EQ(w.find("compiler.lyapunov"), std::string::npos) << w;
+  return compiled;
+}
+
+// The P of a constraint at a node, composed as docs/compiler.md s.5 says, independently of the
+// runtime's evaluation: Q = blockdiag(s1 Q1, s2 Q2) scaled to beta^T Q beta = 1, P = Q^-1.
+Eigen::MatrixXd node_P(const LyapunovTable& t, const LyapunovNode& n, const Vector8& beta, int size) {
+  const int N = 2 * size;
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(N);
+  b.head<8>() = beta;
+  double a[2], s[2];
+  Eigen::MatrixXd Qb[2];
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::VectorXd part = block_part(beta, k, size);
+    const int key = t.key_of(k, shape_direction(part));
+    EXPECT_GE(key, 0);
+    Qb[k] = n.Q[static_cast<std::size_t>(std::max(key, 0))];
+    a[k] = part.dot(Qb[k] * part);
+  }
+  block_scalings(a, beta.squaredNorm(), s);
+  Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(N, N);
+  for (int k = 0; k < 2; ++k)
+    for (int i = 0; i < size; ++i)
+      for (int j = 0; j < size; ++j) Q(2 * i + k, 2 * j + k) = s[k] * Qb[k](i, j);
+  Q /= b.dot(Q * b);
+  return Q.inverse();
+}
+
+double largest_eigenvalue(const Eigen::MatrixXd& M) {
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+}
+
+// Each node's P certifies a decrease of the loop linearised at 11 pitches across its interval
+// (the compiler's scan is per block on a 0.05 deg step; this is the full P), the node at the
+// design pitch is the design-pitch P bit for bit in effect, and every pitch where the loop is
+// certified (0.01 deg grid) is served by a node whose interval holds it.
+TEST(PitchTable, EveryNodeCertifiesItsIntervalAndTheNodesServeTheWholeLoop) {
+  const CompiledSite compiled = table_site();
+  const Artifact& a = compiled.artifact;
+  const LyapunovTable& t = a.pitch_table;
+  ASSERT_FALSE(t.empty());
+  EXPECT_TRUE(t.uncertified.empty());
+  EXPECT_GT(t.nodes.size(), 20u);
+  const Controller controller = a.controller();
+  std::vector<const LinearConstraint*> sample;
+  for (const LinearConstraint& c : a.constraints) sample.push_back(&c);
+  for (std::size_t i = 0; i < a.edges.size(); i += 50) sample.push_back(&a.edges[i]);
+  for (const LyapunovNode& n : t.nodes) {
+    for (int j = 0; j <= 10; ++j) {
+      const double theta = n.certified[0] + (n.certified[1] - n.certified[0]) * j / 10.0;
+      const Eigen::MatrixXd A = closed_loop(controller, theta);
+      for (const LinearConstraint* c : sample) {
+        const Eigen::MatrixXd P = node_P(t, n, c->beta, 4);
+        ASSERT_LT(largest_eigenvalue(A.transpose() * P + P * A), 0.0)
+            << c->name << " at node " << n.pitch / kDeg << " deg, pitch " << theta / kDeg << " deg";
+        ASSERT_NEAR(c->beta.dot(P.ldlt().solve(Eigen::VectorXd(c->beta))), 1.0, 1e-9);
+      }
+    }
+  }
+  bool design_node = false;
+  for (const LyapunovNode& n : t.nodes) {
+    if (n.pitch != a.design_pitch) continue;
+    design_node = true;
+    for (const LinearConstraint& c : a.constraints) {
+      const Eigen::MatrixXd P = node_P(t, n, c.beta, 4);
+      EXPECT_LE((P - Eigen::MatrixXd(c.P)).cwiseAbs().maxCoeff(), 1e-8 * c.P.cwiseAbs().maxCoeff()) << c.name;
+    }
+  }
+  EXPECT_TRUE(design_node) << "the first node is the design pitch";
+  for (const auto& [lo, hi] : a.load_cases.at(0).certified_pitch)
+    for (double theta = lo; theta <= hi; theta += 0.01 * kDeg) {
+      const LyapunovNode& n = t.nodes[static_cast<std::size_t>(t.node_of(theta))];
+      ASSERT_TRUE(theta >= n.certified[0] - 1e-12 && theta <= n.certified[1] + 1e-12) << theta / kDeg << " deg";
+    }
+}
+
+// The runtime's margin (ConstraintSet, its shapes and grid) equals the brute-force margin with
+// the P of the node serving v's pitch; and the artifact round trip keeps the table.
+TEST(PitchTable, TheMarginIsTheServingNodesAndEditsAreRefused) {
+  const CompiledSite compiled = table_site();
+  const Artifact& a = compiled.artifact;
+  const ConstraintSet set(a);
+  EXPECT_EQ(set.node_count(), static_cast<int>(a.pitch_table.nodes.size()));
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> pitch(a.limits.theta3_min, a.limits.theta3_max), yaw(-2.0, 2.0);
+#ifdef BOOMGOV_SANITIZED
+  constexpr int kStates = 1000;
+#else
+  constexpr int kStates = 5000;
+#endif
+  for (int n = 0; n < kStates; ++n) {
+    std::normal_distribution<double> error(0.0, n % 10 == 0 ? 0.3 : 0.02);
+    const Vector2 v(pitch(rng), yaw(rng));
+    Vector8 x = equilibrium_state(v);
+    for (int i = 0; i < 8; ++i) x(i) += error(rng);
+    const Vector8 e = x - equilibrium_state(v);
+    const LyapunovNode& node = a.pitch_table.nodes[static_cast<std::size_t>(a.pitch_table.node_of(v(0)))];
+    auto delta = [&](const LinearConstraint& c) {
+      const double t = std::max(c.d - c.beta.dot(equilibrium_state(v)), 0.0);
+      const Eigen::VectorXd ev = e;
+      return t * t - ev.dot(node_P(a.pitch_table, node, c.beta, 4) * ev);
+    };
+    double expected = std::numeric_limits<double>::infinity();
+    for (const LinearConstraint& c : a.constraints) expected = std::min(expected, delta(c));
+    for (const PolygonConstraint& p : a.polygons) {
+      double best = -std::numeric_limits<double>::infinity();
+      for (const int k : p.edges) best = std::max(best, delta(a.edges[static_cast<std::size_t>(k)]));
+      expected = std::min(expected, best);
+    }
+    int limiting = -1;
+    ConstraintSet::Evaluated evaluated;
+    const double got = set.margin(x, v, limiting, evaluated);
+    ASSERT_NEAR(got, expected, 1e-8 * (1.0 + std::abs(expected))) << "v = " << v.transpose() / kDeg;
+  }
+
+  // Round trip, then hostile edits re-sealed with a true payload_hash.
+  const std::string text = serialize_compiled_site(compiled);
+  CompiledSite back;
+  std::string error;
+  ASSERT_TRUE(parse_compiled_site(text, "table.json", back, error)) << error;
+  EXPECT_EQ(back.artifact.pitch_table.nodes.size(), a.pitch_table.nodes.size());
+  auto refusal = [&](const std::function<void(json&)>& edit) {
+    json j = json::parse(text);
+    edit(j["lyapunov"]["pitch_table"]);
+    j.erase("payload_hash");
+    j["payload_hash"] = content_hash(j.dump());
+    CompiledSite out;
+    std::string message;
+    return parse_compiled_site(j.dump(1), "edited.json", out, message) ? std::string("accepted") : message;
+  };
+  // A Q that is positive definite and within its bound but proves nothing: 0.5 I.
+  EXPECT_NE(refusal([](json& t) {
+              json& Q = t["nodes"][5]["Q"][0];
+              for (std::size_t r = 0; r < Q.size(); ++r)
+                for (std::size_t c = 0; c < Q.size(); ++c) Q[r][c] = r == c ? 0.5 : 0.0;
+            }).find("edited.json: lyapunov.pitch_table.nodes[5].Q[0]: does not certify a decrease"),
+            std::string::npos);
+  EXPECT_NE(refusal([](json& t) { t["nodes"][3]["serves"][1] = t["nodes"][3]["serves"][1].get<double>() + 1e-3; })
+                .find("edited.json: lyapunov.pitch_table.nodes[4].serves: the nodes must be in increasing pitch and serve adjoining intervals"),
+            std::string::npos);
+  // Widening a node's serving interval beyond what it certifies.
+  EXPECT_NE(refusal([](json& t) {
+              const double moved = t["nodes"][10]["certified"][1].get<double>() + 0.01;
+              t["nodes"][10]["serves"][1] = moved;
+              t["nodes"][11]["serves"][0] = moved;
+            }).find("edited.json: lyapunov.pitch_table.nodes[10].serves: reaches where the loop is certified but its shapes are not"),
+            std::string::npos);
+  EXPECT_NE(refusal([](json& t) { t["keys"].erase(t["keys"].begin()); for (json& n : t["nodes"]) n["Q"].erase(n["Q"].begin()); })
+                .find("has no shape in lyapunov.pitch_table.keys"),
+            std::string::npos);
+}
+
+void expect_safe_and_reached(const SimulationResult& r, const Artifact& a) {
+  EXPECT_FALSE(r.plant_failed) << r.failure;
+  for (const ViolationEvent& v : r.violations) ADD_FAILURE() << v.name << " violated from " << v.start << " to " << v.end << " s";
+  EXPECT_LE(r.peak_theta1, a.limits.swing_limit);
+  EXPECT_LE(r.peak_theta2, a.limits.swing_limit);
+  ASSERT_EQ(r.references.size(), 2u);
+  for (const ReferenceOutcome& o : r.references) EXPECT_TRUE(o.reached) << o.target.transpose();
+}
+
+// The paper's scenario with the table: both references, no violation (30.23 s and 9.87 s
+// measured, against 30.80 s and 9.87 s with the design-pitch P); with integral action too, whose
+// shapes are the augmented loop's 5 x 5 blocks.
+TEST(PitchTable, ThePaperScenarioIsSafeWithItWithAndWithoutIntegralAction) {
+  for (const std::string controller : {std::string(), std::string("  integral: {enabled: true}\n")}) {
+    const CompiledSite compiled = table_site(controller);
+    const Artifact& a = compiled.artifact;
+    ASSERT_FALSE(a.pitch_table.empty());
+    EXPECT_EQ(a.pitch_table.nodes.front().Q.front().rows(), controller.empty() ? 4 : 5);
+    ExplicitReferenceGovernor erg(a);
+    const SimulationResult r = simulate(CraneModel{a.crane, PlantModel::exact}, a.controller(), *compiled.find_scenario("paper"), a.limits,
+                                        compiled.simulation, &erg);
+    expect_safe_and_reached(r, a);
+    std::printf("%s: reference 1 after %.2f s, reference 2 after %.2f s, peak swing %.2f deg\n", controller.empty() ? "plain" : "integral",
+                r.references[0].time_to_within, r.references[1].time_to_within, std::max(r.peak_theta1, r.peak_theta2) / kDeg);
+  }
+}
+
+}  // namespace
+}  // namespace boomgov
