@@ -1,4 +1,6 @@
 // boomgov compile: a site description in, the certified constraint artifact and its SVG out.
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -58,8 +60,21 @@ void print_report(const Artifact& a, const CompileReport& report) {
   std::printf("  Lyapunov: %d max-det solves (%s), decay rate %.3f 1/s, worst LMI eigenvalue %.2e, worst gap %.1e\n",
               report.max_det_solves, report.decoupled ? "decoupled blocks, block scaling" : "full 8x8", a.decay_rate,
               report.worst_lyapunov_eigenvalue, report.worst_duality_gap);
-  std::printf("  every P certifies applied pitch within [%.0f, %.0f] deg (design point %.0f deg)\n", hi * kDegPerRad, lo * kDegPerRad,
-              a.design_pitch * kDegPerRad);
+  const LyapunovTable& table = a.pitch_table;
+  if (table.empty()) {
+    std::printf("  every P certifies applied pitch within [%.0f, %.0f] deg (design point %.0f deg)\n", hi * kDegPerRad, lo * kDegPerRad,
+                a.design_pitch * kDegPerRad);
+  } else {
+    // The nodes' certified intervals, merged: what the margin's P certify (docs/erg.md).
+    std::vector<std::array<double, 2>> merged;
+    for (const LyapunovNode& n : table.nodes) {
+      if (!merged.empty() && n.certified[0] <= merged.back()[1]) merged.back()[1] = std::max(merged.back()[1], n.certified[1]);
+      else merged.push_back(n.certified);
+    }
+    std::printf("  Lyapunov sets over the pitch: %zu nodes of %zu shapes each, certified for applied pitch in", table.nodes.size(), table.keys.size());
+    for (std::size_t i = 0; i < merged.size(); ++i) std::printf("%s [%.2f, %.2f]", i ? "," : "", merged[i][0] * kDegPerRad, merged[i][1] * kDegPerRad);
+    std::printf(" deg; %zu uncertified range(s); %.0f ms\n", table.uncertified.size(), report.seconds_pitch_table * 1e3);
+  }
   for (const LoadCase& c : a.load_cases) {
     std::printf("  inner loop (%s K) certified to decay at >= %g 1/s for applied pitch in", c.gain_schedule.empty() ? "fixed" : "scheduled",
                 a.stability_margin);
@@ -83,8 +98,9 @@ void print_report(const Artifact& a, const CompileReport& report) {
                 t.yaw * kDegPerRad, t.load_radius, t.body_clearance, torque.c_str(),
                 t.stability_margin > 0.0 ? (", stability margin raised to " + number_text(t.stability_margin, "%.3g") + " 1/s").c_str() : "");
   }
-  std::printf("  time %.0f ms (embedding %.0f, Lyapunov %.0f, certify %.0f)\n", report.seconds_total * 1e3,
-              report.seconds_embedding * 1e3, report.seconds_lyapunov * 1e3, report.seconds_certify * 1e3);
+  std::printf("  time %.0f ms (embedding %.0f, Lyapunov %.0f, certify %.0f%s)\n", report.seconds_total * 1e3,
+              report.seconds_embedding * 1e3, report.seconds_lyapunov * 1e3, report.seconds_certify * 1e3,
+              table.empty() ? "" : (", pitch table " + number_text(report.seconds_pitch_table * 1e3, "%.0f")).c_str());
 }
 
 void compile(const CompileOptions& options) {
