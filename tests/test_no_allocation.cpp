@@ -8,6 +8,8 @@
 #include <random>
 
 #include "allocation_counter.hpp"
+#include "boomgov/compiler/compile_site.hpp"
+#include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
 #include "boomgov/runtime/integrator.hpp"
 #include "integral_site.hpp"
@@ -101,6 +103,17 @@ TEST(NoAllocation, GovernorStepWithThePredictiveMargin) {
     EXPECT_EQ(steps.allocations, 0u) << (torque_limited ? "with torque limits" : "");
     EXPECT_GT(steps.moved, 0);
   }
+}
+
+// With the Lyapunov sets over the pitch range (compiler.lyapunov: pitch_table, docs/erg.md): the
+// margin looks up the node serving v and its scalings; 500 steps from 105 deg cross many nodes.
+TEST(NoAllocation, GovernorStepWithThePitchTable) {
+  Site site = load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
+  site.compiler.pitch_table = true;
+  CompileReport report;
+  const Artifact artifact = compile_site(site, report).artifact;
+  ASSERT_GT(artifact.pitch_table.nodes.size(), 20u);
+  EXPECT_EQ(govern_paper_scenario(artifact, 500).allocations, 0u);
 }
 
 // With torque limits: the margin and the field evaluate them through the controller (its gain at

@@ -115,6 +115,32 @@ void BM_SafetyMarginAndNavigationFieldTorqueLimited(benchmark::State& state) {
 }
 BENCHMARK(BM_SafetyMarginAndNavigationFieldTorqueLimited);
 
+// The same steps with the Lyapunov sets over the pitch range (compiler.lyapunov: pitch_table):
+// the margin also finds the node serving v (a binary search over ~200 nodes) and its scalings.
+const Artifact& pitch_table_artifact() {
+  static const Artifact artifact = [] {
+    Site site = load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
+    site.compiler.pitch_table = true;
+    CompileReport report;
+    return compile_site(site, report).artifact;
+  }();
+  return artifact;
+}
+
+void BM_SafetyMarginAndNavigationFieldPitchTable(benchmark::State& state) {
+  ExplicitReferenceGovernor erg(pitch_table_artifact());
+  const std::vector<Sample>& samples = paper_samples();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Sample& s = samples[i++ % samples.size()];
+    int limiting = -1, repelling = -1;
+    benchmark::DoNotOptimize(erg.safety_margin(s.x, s.v, limiting));
+    benchmark::DoNotOptimize(erg.navigation_field(s.r, s.v, repelling));
+  }
+  state.counters["nodes"] = static_cast<double>(pitch_table_artifact().pitch_table.nodes.size());
+}
+BENCHMARK(BM_SafetyMarginAndNavigationFieldPitchTable);
+
 void BM_GovernorResetAndStepTorqueLimited(benchmark::State& state) {
   ExplicitReferenceGovernor erg(torque_artifact());
   const std::vector<Sample>& samples = paper_samples();
