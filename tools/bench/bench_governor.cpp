@@ -141,6 +141,29 @@ void BM_SafetyMarginAndNavigationFieldPitchTable(benchmark::State& state) {
 }
 BENCHMARK(BM_SafetyMarginAndNavigationFieldPitchTable);
 
+// Every shipped site, on the steps of its first scenario's governed run (issue 15 item 6: the
+// margin + field median <= 1 us on every one).
+const char* const kShippedSites[] = {"mason_wall", "mason_wall_scan", "mason_wall_torque", "screen_wall",
+                                     "yard_behind", "tower_mast", "building_corner"};
+
+void BM_SafetyMarginAndNavigationFieldOnSite(benchmark::State& state) {
+  const std::string name = kShippedSites[state.range(0)];
+  CompileReport report;
+  const CompiledSite site = compile_site(load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/" + name + ".yaml"), report);
+  const std::vector<Sample> samples = bench::governed_samples(site, site.scenarios.front().name);
+  ExplicitReferenceGovernor erg(site.artifact);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Sample& s = samples[i++ % samples.size()];
+    int limiting = -1, repelling = -1;
+    benchmark::DoNotOptimize(erg.safety_margin(s.x, s.v, limiting));
+    benchmark::DoNotOptimize(erg.navigation_field(s.r, s.v, repelling));
+  }
+  state.SetLabel(name);
+  state.counters["polygons"] = static_cast<double>(site.artifact.polygons.size());
+}
+BENCHMARK(BM_SafetyMarginAndNavigationFieldOnSite)->DenseRange(0, 6);
+
 void BM_GovernorResetAndStepTorqueLimited(benchmark::State& state) {
   ExplicitReferenceGovernor erg(torque_artifact());
   const std::vector<Sample>& samples = paper_samples();

@@ -37,11 +37,11 @@ struct Sample {
   Vector2 v, r, xi;
 };
 
-inline std::vector<Sample> governed_samples(const CompiledSite& site) {
+inline std::vector<Sample> governed_samples(const CompiledSite& site, const std::string& scenario = "paper") {
   const Artifact& a = site.artifact;
   const Controller controller = a.controller();
   ExplicitReferenceGovernor erg(a);
-  const SimulationResult r = simulate(CraneModel{a.crane, PlantModel::exact}, controller, *site.find_scenario("paper"),
+  const SimulationResult r = simulate(CraneModel{a.crane, PlantModel::exact}, controller, *site.find_scenario(scenario),
                                       a.limits, site.simulation, &erg);
   std::vector<Sample> out;
   for (const TrajectorySample& s : r.samples) out.push_back({s.x, s.applied, s.requested, s.xi});
