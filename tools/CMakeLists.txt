@@ -2,10 +2,12 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
 # The randomised safety campaign (docs/robustness.md), a library so that tests can run one.
-add_library(boomgov_campaign STATIC campaign/src/campaign.cpp campaign/src/campaign_shards.cpp campaign/src/confidence.cpp)
+add_library(boomgov_campaign STATIC campaign/src/campaign.cpp campaign/src/campaign_assist.cpp campaign/src/campaign_shards.cpp
+  campaign/src/confidence.cpp)
 add_library(boomgov::campaign ALIAS boomgov_campaign)
 target_include_directories(boomgov_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/campaign/include)
-target_link_libraries(boomgov_campaign PUBLIC boomgov::compiler boomgov::runtime Threads::Threads PRIVATE boomgov_warnings)
+# The planner for --governor assisted (campaign_assist.hpp).
+target_link_libraries(boomgov_campaign PUBLIC boomgov::compiler boomgov::runtime Threads::Threads PRIVATE boomgov::planner boomgov_warnings)
 # Campaigns over MPI ranks where MPI is installed (tools/deps installs OpenMPI). Not in the
 # sanitized build: its MPI test runs in the Release suite only (tests/CMakeLists.txt).
 if(NOT BOOMGOV_SANITIZE)

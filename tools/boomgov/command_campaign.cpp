@@ -34,6 +34,7 @@ struct CampaignOptions {
   double noise_angle_deg = 0.0, noise_rate_deg = 0.0, tighten_noise_deg = 0.0, tighten_noise_rate_deg = 0.0, tighten_rope_pct = 0.0;
   double payload_accuracy_pct = 5.0;
   std::string margin = "lyapunov";
+  std::string governor = "erg";
   std::string output = "out/campaign";
   std::string shard;  // "K/N"
   bool mpi = false;
@@ -112,6 +113,7 @@ void run(CampaignOptions options) {
   s.rope_scale_min = options.rope_scale[0], s.rope_scale_max = options.rope_scale[1];
   s.payload_accuracy = options.payload_accuracy_pct / 100.0;
   s.predictive = options.margin == "predictive";
+  s.assisted = options.governor == "assisted";
   s.noise_angle = options.noise_angle_deg * deg;
   s.noise_rate = options.noise_rate_deg * deg;
   s.tighten_noise = options.tighten_noise_deg * deg;
@@ -226,6 +228,11 @@ void add_campaign_command(CLI::App& app) {
   cmd->add_flag("--integral", s.integral, "Integral action (LQI) in every site's inner loop (controller.integral, docs/erg.md)");
   cmd->add_option("--margin", o->margin, "Every site's dynamic safety margin (erg.margin): lyapunov (the paper's) or predictive")
       ->check(CLI::IsMember({"lyapunov", "predictive"}))
+      ->capture_default_str();
+  cmd->add_option("--governor", o->governor,
+                  "erg (the plain governor) or assisted (each maneuver governed along a path planned for it, as 'run --governor assisted'; "
+                  "the plain governor where no path is found, recorded)")
+      ->check(CLI::IsMember({"erg", "assisted"}))
       ->capture_default_str();
   cmd->add_option("--erg-k", s.erg_k, "Every site's DSM gain erg.k, at most 100 (0: the site's own, 30)")->check(CLI::Range(0.0, 100.0))->capture_default_str();
   cmd->add_option("--shard", o->shard, "Run only shard K of N (sites i with i mod N = K); merge with 'campaign merge'");

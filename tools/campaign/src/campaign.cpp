@@ -16,6 +16,7 @@
 #include <sstream>
 #include <thread>
 
+#include "boomgov/campaign/campaign_assist.hpp"
 #include "boomgov/campaign/confidence.hpp"
 #include "boomgov/compiler/compile_site.hpp"
 #include "boomgov/compiler/loop_certificate.hpp"
@@ -23,6 +24,7 @@
 #include "boomgov/compiler/swing_margin.hpp"
 #include "boomgov/compiler/tightening.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "boomgov/runtime/planned_path_governors.hpp"
 #include "boomgov/runtime/reference_clearance.hpp"
 #include "boomgov/runtime/units.hpp"
 
@@ -126,14 +128,25 @@ struct StallNames {
   std::string constraint, reason;
 };
 
-// One lift: the runtime is told `measured` [kg] at `accuracy`.
+// One lift: the runtime is told `measured` [kg] at `accuracy`; governed along the path of
+// `assist` where it has one (else by the plain ERG).
 SimulationResult run_one(const Artifact& artifact, const CraneModel& plant, double measured, double accuracy, const Scenario& scenario,
-                         const SimulationSettings& settings, const PlantConditions& conditions, StallNames& stalled_name) {
+                         const SimulationSettings& settings, const PlantConditions& conditions, const AssistPath* assist,
+                         StallNames& stalled_name) {
   const Controller controller = artifact.controller(measured);
   ExplicitReferenceGovernor erg(artifact);
   if (erg.set_payload(measured, accuracy) != PayloadStatus::ok)
     throw std::logic_error("campaign: " + artifact.payload_problem(measured, accuracy));
-  SimulationResult r = simulate(plant, controller, scenario, artifact.limits, settings, &erg, conditions);
+  SimulationResult r;
+  if (assist != nullptr && assist->planned) {
+    // The assisted governor's own ERG has this artifact and payload: `erg` names its stalls.
+    AssistedGovernor assisted(artifact, assist->legs, assist->lookahead);
+    if (assisted.set_payload(measured, accuracy) != PayloadStatus::ok)
+      throw std::logic_error("campaign: " + artifact.payload_problem(measured, accuracy));
+    r = simulate(plant, controller, scenario, artifact.limits, settings, &assisted, conditions);
+  } else {
+    r = simulate(plant, controller, scenario, artifact.limits, settings, &erg, conditions);
+  }
   stalled_name = {};
   if (r.stalled_at >= 0.0) stalled_name = {erg.describe(r.stalled_constraint), stall_reason(artifact, erg, r)};
   return r;
@@ -241,11 +254,23 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
       // A steady wind holds the load deflected by atan(F / (m g)): "settled" allows for it.
       const double deflection = std::atan((s.wind + s.gust) / (p.payload_mass * p.gravity));
       settings.settle_swing = std::max(settings.settle_swing, 1.5 * deflection + 2.0 * s.noise_angle);
+      // The path is planned on the governed artifact: with tightening its constraints lie inside
+      // the untightened ones, so the same path is at least as clear for the comparison run.
+      AssistPath assist;
+      if (s.assisted) {
+        assist = assist_path(governed, pairs[k].start, pairs[k].goal, m.seed);
+        m.assist = assist.planned ? "path" : "fallback";
+        m.assist_reason = assist.reason;
+        m.escape = assist.escape;
+        m.path_length = assist.length;
+        m.plan_seconds = assist.seconds;
+      }
+      const AssistPath* along = s.assisted ? &assist : nullptr;
       StallNames stalled_name;
-      fill(m, run_one(governed, plant, m.payload_measured, told_accuracy, scenario, settings, conditions, stalled_name), stalled_name);
+      fill(m, run_one(governed, plant, m.payload_measured, told_accuracy, scenario, settings, conditions, along, stalled_name), stalled_name);
       if (tighten) {
         ManeuverRecord u;
-        fill(u, run_one(nominal, plant, m.payload_measured, told_accuracy, scenario, settings, conditions, stalled_name), stalled_name);
+        fill(u, run_one(nominal, plant, m.payload_measured, told_accuracy, scenario, settings, conditions, along, stalled_name), stalled_name);
         m.compared = true;
         m.reached_untightened = u.reached;
         m.time_to_goal_untightened = u.time_to_goal;
@@ -409,6 +434,16 @@ CampaignTotals totals(const CampaignResult& result) {
     t.peak_u3 = std::max(t.peak_u3, m.peak_u3);
     t.peak_u4 = std::max(t.peak_u4, m.peak_u4);
     if (m.reached) times.push_back(m.time_to_goal);
+    if (m.assist == "path") {
+      ++t.along_path;
+      t.escaped += m.escape > 0.0;
+      t.reached_along_path += m.reached;
+    } else if (m.assist == "fallback") {
+      ++t.fell_back;
+      ++t.fallback_reasons[rejection_reason(m.assist_reason, "")];
+    }
+    t.plan_seconds += m.plan_seconds;
+    t.plan_seconds_max = std::max(t.plan_seconds_max, m.plan_seconds);
     if (m.compared) {
       t.untightened_with_violation += m.violations_untightened > 0;
       if (m.reached && m.reached_untightened) {
@@ -462,7 +497,10 @@ std::string campaign_csv(const CampaignResult& result) {
          "stalled_pitch_rad,stalled_yaw_rad,stalled_constraint,plant_failed,violations,violation_kinds,"
          "worst_swing_rad,worst_pitch_rad,worst_obstacle_m,worst_ground_m,min_clearance_m,peak_swing_rad,"
          "reached_untightened,time_to_goal_untightened_s,violations_untightened,stall_reason,peak_u3_nm,peak_u4_nm,"
-         "worst_torque_nm\n";
+         "worst_torque_nm";
+  // The assisted governor's columns, last and only with it: the plain campaign's file is as it was.
+  const bool assisted = result.settings.assisted;
+  out << (assisted ? ",assist,assist_reason,escape_rad,path_length_rad\n" : "\n");
   for (const ManeuverRecord& m : result.maneuvers) {
     out << m.site << ',' << m.maneuver << ',' << m.boxes << ',' << m.seed << ',' << fixed(m.start_pitch, 5) << ','
         << fixed(m.start_yaw, 5) << ',' << fixed(m.goal_pitch, 5) << ',' << fixed(m.goal_yaw, 5) << ','
@@ -474,8 +512,10 @@ std::string campaign_csv(const CampaignResult& result) {
         << fixed(m.worst_pitch, 7) << ',' << fixed(m.worst_obstacle, 6) << ',' << fixed(m.worst_ground, 6) << ','
         << fixed(m.min_clearance > 1e299 ? -1.0 : m.min_clearance, 5) << ',' << fixed(m.peak_swing, 6) << ','
         << m.reached_untightened << ',' << fixed(m.time_to_goal_untightened, 3) << ',' << m.violations_untightened << ','
-        << csv_field(m.stall_reason) << ',' << fixed(m.peak_u3, 4) << ',' << fixed(m.peak_u4, 4) << ',' << fixed(m.worst_torque, 6)
-        << '\n';
+        << csv_field(m.stall_reason) << ',' << fixed(m.peak_u3, 4) << ',' << fixed(m.peak_u4, 4) << ',' << fixed(m.worst_torque, 6);
+    if (assisted)
+      out << ',' << m.assist << ',' << csv_field(m.assist_reason) << ',' << fixed(m.escape, 5) << ',' << fixed(m.path_length, 5);
+    out << '\n';
   }
   return out.str();
 }
@@ -497,6 +537,9 @@ std::string campaign_json(const CampaignResult& result) {
                                         {"u4", s.torque_u4 > 0.0 ? nlohmann::json(s.torque_u4) : nlohmann::json(nullptr)}}},
                    {"integral", s.integral}, {"margin", s.predictive ? "predictive" : "lyapunov"},
                    {"erg_k", s.erg_k > 0.0 ? nlohmann::json(s.erg_k) : nlohmann::json()}};
+  // Only with the assisted governor (absent: the plain ERG), so that a plain campaign's summary
+  // is the one it always was.
+  if (s.assisted) j["settings"]["governor"] = "assisted";
   j["sites_compiled"] = result.sites_compiled;
   j["sites_rejected"] = result.sites_rejected;
   j["rejections"] = result.rejections;
@@ -526,6 +569,12 @@ std::string campaign_json(const CampaignResult& result) {
                        {"pitch_rad", result.tightening.pitch}, {"yaw_rad", result.tightening.yaw}, {"compared", t.compared}, {"mean_time_to_goal_s", t.mean_time_to_goal_both},
                        {"mean_time_to_goal_untightened_s", t.mean_time_to_goal_untightened},
                        {"untightened_maneuvers_with_violation", t.untightened_with_violation}};
+  if (s.assisted)
+    j["assist"] = {{"along_path", t.along_path}, {"escaped", t.escaped}, {"reached_along_path", t.reached_along_path},
+                   {"fell_back", t.fell_back}, {"fallback_reasons", t.fallback_reasons},
+                   {"planning_s", {{"total", t.plan_seconds},
+                                   {"mean", t.maneuvers > 0 ? t.plan_seconds / t.maneuvers : 0.0},
+                                   {"max", t.plan_seconds_max}}}};
   nlohmann::json stalls = nlohmann::json::array(), violating = nlohmann::json::array();
   for (const ManeuverRecord& m : result.maneuvers) {
     if (m.stalled)
@@ -572,6 +621,13 @@ std::string campaign_table(const CampaignResult& result) {
     for (const auto& [reason, count] : reasons) out << " " << count << " " << reason << ";";
   }
   out << "\n  " << confidence_statement(t) << "\n";
+  if (result.settings.assisted) {
+    out << "  assisted: " << t.along_path << " along a planned path (" << t.escaped << " with an escape from a start nearer than delta, "
+        << t.reached_along_path << " reached), " << t.fell_back << " fell back to the plain ERG";
+    for (const auto& [reason, count] : t.fallback_reasons) out << "; " << count << " " << reason;
+    out << "\n  planning: " << fixed(t.plan_seconds, 1) << " s in all, mean " << fixed(t.maneuvers > 0 ? t.plan_seconds / t.maneuvers : 0.0, 2)
+        << " s, longest " << fixed(t.plan_seconds_max, 2) << " s a maneuver\n";
+  }
   const CampaignSettings& cs = result.settings;
   out << "  peak |u3| " << fixed(t.peak_u3, 1) << " N m" << (cs.torque_u3 > 0.0 ? " (limit " + fixed(cs.torque_u3, 1) + ")" : std::string())
       << ", |u4| " << fixed(t.peak_u4, 1) << " N m" << (cs.torque_u4 > 0.0 ? " (limit " + fixed(cs.torque_u4, 1) + ")" : std::string()) << "\n";

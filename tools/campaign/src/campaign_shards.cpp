@@ -12,7 +12,7 @@ using nlohmann::json;
 
 // Every field of the settings but the shard: shards of one campaign agree on all of these.
 json settings_json(const CampaignSettings& s) {
-  return {{"seed", s.seed}, {"sites", s.sites}, {"first_site", s.first_site}, {"maneuvers_per_site", s.maneuvers_per_site},
+  json j = {{"seed", s.seed}, {"sites", s.sites}, {"first_site", s.first_site}, {"maneuvers_per_site", s.maneuvers_per_site},
           {"threads", s.threads}, {"min_boxes", s.min_boxes}, {"max_boxes", s.max_boxes}, {"duration", s.duration},
           {"pitch_min", s.pitch_min}, {"pitch_max", s.pitch_max}, {"mass_scale_min", s.mass_scale_min},
           {"mass_scale_max", s.mass_scale_max}, {"rope_scale_min", s.rope_scale_min}, {"rope_scale_max", s.rope_scale_max},
@@ -21,6 +21,9 @@ json settings_json(const CampaignSettings& s) {
           {"torque_u3", s.torque_u3}, {"torque_u4", s.torque_u4},
           {"payload_accuracy", s.payload_accuracy}, {"payload_nominal", s.payload_nominal}, {"payload_unknown", s.payload_unknown},
           {"integral", s.integral}, {"predictive", s.predictive}, {"erg_k", s.erg_k}};
+  // Only with the assisted governor: a plain campaign's shard file is the one it always was.
+  if (s.assisted) j["governor"] = "assisted";
+  return j;
 }
 
 // Threads change nothing in the rows (tests/test_campaign.cpp), so shards may differ in them.
@@ -74,12 +77,16 @@ CampaignSettings parse_settings(const json& j) {
   s.integral = field<bool>(j, "integral", w);
   s.predictive = field<bool>(j, "predictive", w);
   s.erg_k = field<double>(j, "erg_k", w);
+  if (j.contains("governor")) {
+    if (field<std::string>(j, "governor", w) != "assisted") throw FieldError{"settings.governor", "expected \"assisted\" (absent: the plain ERG)"};
+    s.assisted = true;
+  }
   return s;
 }
 
-// One list of a record's fields, read and written alike.
+// One list of a record's fields, read and written alike; the assisted governor's only with it.
 template <typename Record, typename Visit>
-void each_field(Record& m, Visit&& visit) {
+void each_field(Record& m, bool assisted, Visit&& visit) {
   visit("site", m.site), visit("maneuver", m.maneuver), visit("boxes", m.boxes), visit("seed", m.seed);
   visit("start_pitch", m.start_pitch), visit("start_yaw", m.start_yaw), visit("goal_pitch", m.goal_pitch);
   visit("goal_yaw", m.goal_yaw), visit("mass_scale", m.mass_scale), visit("rope_scale", m.rope_scale);
@@ -95,6 +102,10 @@ void each_field(Record& m, Visit&& visit) {
   visit("compared", m.compared), visit("reached_untightened", m.reached_untightened);
   visit("time_to_goal_untightened", m.time_to_goal_untightened), visit("violations_untightened", m.violations_untightened);
   visit("peak_u3", m.peak_u3), visit("peak_u4", m.peak_u4), visit("worst_torque", m.worst_torque);
+  if (assisted) {
+    visit("assist", m.assist), visit("assist_reason", m.assist_reason), visit("escape", m.escape);
+    visit("path_length", m.path_length), visit("plan_seconds", m.plan_seconds);
+  }
 }
 
 }  // namespace
@@ -114,7 +125,7 @@ std::string shard_json(const CampaignResult& r) {
   json rows = json::array();
   for (const ManeuverRecord& m : r.maneuvers) {
     json row;
-    each_field(m, [&row](const char* name, const auto& value) { row[name] = value; });
+    each_field(m, r.settings.assisted, [&row](const char* name, const auto& value) { row[name] = value; });
     rows.push_back(std::move(row));
   }
   j["maneuvers"] = std::move(rows);
@@ -154,7 +165,7 @@ CampaignResult read_shard(const json& j) {
   if (!j.contains("maneuvers") || !j["maneuvers"].is_array()) throw FieldError{"maneuvers", "missing"};
   for (const json& row : j["maneuvers"]) {
     ManeuverRecord m;
-    each_field(m, [&row](const char* name, auto& value) { value = field<std::decay_t<decltype(value)>>(row, name, "maneuvers[]"); });
+    each_field(m, r.settings.assisted, [&row](const char* name, auto& value) { value = field<std::decay_t<decltype(value)>>(row, name, "maneuvers[]"); });
     r.maneuvers.push_back(std::move(m));
   }
   return r;

@@ -64,6 +64,10 @@ struct CampaignSettings {
   // gain erg.k (0: the site's own, the paper's 30).
   bool predictive = false;
   double erg_k = 0.0;
+  // The planner-assisted governor (--governor assisted, campaign_assist.hpp): each maneuver
+  // governed along a path planned for it, or by the plain ERG where no path was found (the
+  // record says why). False: the plain ERG, the campaign as it was before (the same files).
+  bool assisted = false;
 };
 
 // The site as the campaign's governed runs compile it: declaring the uncertainty the settings
@@ -110,6 +114,12 @@ struct ManeuverRecord {
   bool compared = false, reached_untightened = false;
   double time_to_goal_untightened = -1;
   int violations_untightened = 0;
+  // With the assisted governor: "path" (governed along its planned path) or "fallback" (no path:
+  // the plain ERG, assist_reason says why); "" with the plain governor.
+  std::string assist, assist_reason;
+  double escape = 0;        // the path's escape from a start closer than delta [rad]
+  double path_length = 0;   // [rad]
+  double plan_seconds = 0;  // planning wall time [s] (summary.json and shard.json, not the CSV: no two runs share it)
 };
 
 struct CampaignResult {
@@ -140,6 +150,11 @@ struct CampaignTotals {
   // Tightening comparison over maneuvers reached both ways.
   int compared = 0, untightened_with_violation = 0;
   double mean_time_to_goal_untightened = 0, mean_time_to_goal_both = 0;
+  // Assisted governor: maneuvers along a path (of them, with an escape; reached), fallen back to
+  // the plain ERG (why, as rejection_reason words it, and how many each), planning wall time.
+  int along_path = 0, escaped = 0, reached_along_path = 0, fell_back = 0;
+  std::map<std::string, int> fallback_reasons;
+  double plan_seconds = 0, plan_seconds_max = 0;
 };
 CampaignTotals totals(const CampaignResult& result);
 
