@@ -10,7 +10,7 @@ set_tests_properties(PaperArtifact.Compile PROPERTIES FIXTURES_SETUP paper_artif
 set(paper_artifact_users artifact_validation constraint_set disturbance no_allocation paper_scenario planner predictive_margin reference_path verify)
 # Programs with tests of 40 s and more under the sanitizers: started first (ctest -j runs the
 # costliest first; a fresh clone has no measured costs), so that none of them ends the suite alone.
-set(slow_programs campaign campaign_shards plan_cli planner predictive_margin verify)
+set(slow_programs campaign campaign_assist campaign_shards plan_cli planner predictive_margin verify)
 
 # One test executable per file: tests/test_NAME.cpp -> boomgov_test_NAME, linked with GTest and
 # the libraries it uses (LINK), so that a runtime test waits for no CGAL translation unit; CLI if
@@ -94,6 +94,7 @@ endif()
 
 boomgov_add_test(disturbance LINK boomgov::simulation boomgov::runtime)
 boomgov_add_test(campaign LINK boomgov::campaign boomgov::compiler boomgov::runtime)
+boomgov_add_test(campaign_assist LINK boomgov::campaign boomgov::planner boomgov::compiler boomgov::runtime)
 boomgov_add_test(output_directory CLI LINK boomgov::compiler boomgov::runtime SOURCES ../runtime/src/files.cpp)
 # The writer's delay hook (BOOMGOV_TEST_WRITE_DELAY_MS) exists in this test's copy of files.cpp only.
 target_compile_definitions(boomgov_test_output_directory PRIVATE BOOMGOV_TEST_HOOKS)

@@ -100,6 +100,42 @@ TEST(CampaignShards, OneShardThreeShardsMergedAndTwoThreadsGiveTheSameManeuvers)
             campaign_table(one).substr(campaign_table(one).find('\n')));  // all but the line with the time
 }
 
+// The assisted governor plans each maneuver's path in a child process seeded from the
+// maneuver's seed (campaign_assist.hpp): threads and shards give the same rows, and the shard
+// file carries its fields (the planning time too, bit for bit: summary.json sums it).
+TEST(CampaignShards, TheAssistedCampaignIsTheSameWholeShardedAndThreaded) {
+  CampaignSettings whole = small_campaign();
+  whole.assisted = true;
+  const CampaignResult one = run_campaign(whole);
+  ASSERT_GT(one.maneuvers.size(), 4u);
+  for (const ManeuverRecord& m : one.maneuvers) EXPECT_FALSE(m.assist.empty());
+  CampaignSettings threaded = whole;
+  threaded.threads = 2;
+  EXPECT_EQ(campaign_csv(run_campaign(threaded)), campaign_csv(one));
+  std::vector<CampaignResult> shards;
+  for (int k : {1, 2, 0}) {
+    CampaignSettings s = whole;
+    s.shard_index = k;
+    s.shard_count = 3;
+    const CampaignResult shard = run_campaign(s);
+    const CampaignResult back = parsed(shard_json(shard));
+    EXPECT_EQ(shard_json(back), shard_json(shard));
+    ASSERT_EQ(back.maneuvers.size(), shard.maneuvers.size());
+    for (std::size_t i = 0; i < shard.maneuvers.size(); ++i) EXPECT_EQ(back.maneuvers[i].plan_seconds, shard.maneuvers[i].plan_seconds);
+    shards.push_back(back);
+  }
+  const CampaignResult merged = merged_of(shards);
+  EXPECT_EQ(campaign_csv(merged), campaign_csv(one));
+  nlohmann::json a = figures(merged), b = figures(one);
+  EXPECT_EQ(a["settings"]["governor"], "assisted");
+  a["assist"].erase("planning_s"), b["assist"].erase("planning_s");  // wall-clock times
+  EXPECT_EQ(a, b);
+  // A plain shard is not a part of an assisted campaign.
+  CampaignResult plain = shards.front();
+  plain.settings.assisted = false;
+  EXPECT_NE(merge_refusal({plain, shards[1], shards[2]}), "");
+}
+
 TEST(CampaignShards, TheShardFileIsLossless) {
   CampaignSettings s = small_campaign();
   s.sites = 2;
@@ -268,6 +304,24 @@ TEST_F(CampaignCli, ShardsMergedWriteTheUnshardedFiles) {
   r = boomgov("campaign merge " + (dir_ / "whole").string() + " -o " + (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("shard.json"), std::string::npos) << r.output;
+}
+
+// --governor assisted (tests/test_campaign_assist.cpp's site): the table and summary.json say
+// how many maneuvers went along a path; any other governor is refused.
+TEST_F(CampaignCli, TheAssistedGovernorIsAnOption) {
+  const std::string site = "campaign --seed 4 --first-site 2 --sites 1 --maneuvers-per-site 2 --integral --threads 1 -q";
+  Result r = boomgov(site + " --governor assisted -o " + (dir_ / "assisted").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("assisted: 2 along a planned path"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("planning: "), std::string::npos) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(read(dir_ / "assisted" / "summary.json"));
+  EXPECT_EQ(j["settings"]["governor"], "assisted");
+  EXPECT_EQ(j["assist"]["along_path"], 2);
+  EXPECT_EQ(j["reached"], 2);
+  r = boomgov(site + " --governor none -o " + (dir_ / "bad").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--governor"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
 }
 
 #ifdef BOOMGOV_MPIRUN
