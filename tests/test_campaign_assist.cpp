@@ -1,5 +1,5 @@
 // The planner-assisted governor in the campaign (tools/campaign/.../campaign_assist.hpp,
-// docs/robustness.md "Planner-assisted campaign"): it reaches the goals the plain governor
+// docs/robustness.md "The planner-assisted campaign"): it reaches the goals the plain governor
 // stalls on, with no violation; a start nearer than delta to a constraint is left by an escape
 // to the nearest delta-clear point, from which the path keeps the full delta; a plan that fails
 // is recorded and the maneuver governed by the plain ERG; the files say which governor ran.

@@ -1,6 +1,6 @@
 #pragma once
 // The planner-assisted governor in the campaign (`boomgov campaign --governor assisted`,
-// docs/robustness.md "Planner-assisted campaign"): each maneuver's path planned as `boomgov run
+// docs/robustness.md "The planner-assisted campaign"): each maneuver's path planned as `boomgov run
 // --governor assisted` plans it (planner::default_assist: RRT*, 3000 iterations, clearance
 // erg.delta), seeded from the maneuver's seed so that threads and shards give the same path.
 //
