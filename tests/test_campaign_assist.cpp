@@ -122,32 +122,34 @@ TEST(CampaignAssist, APlanThatFailsSaysWhy) {
   EXPECT_EQ(assist_seed(4294967295ull), 1u);
 }
 
-// Site 2 of docs/robustness.md's seed 4 campaign: the plain field comes to rest beside a box
-// face on maneuver 1; along its planned path the assisted governor reaches that goal.
-CampaignSettings stalling_site() {
+// One site of docs/robustness.md's seed 4 campaign, replayed (--first-site): `maneuvers` pairs.
+CampaignSettings one_site(int site, int maneuvers) {
   CampaignSettings s;
   s.seed = 4;
-  s.first_site = 2;
+  s.first_site = site;
   s.sites = 1;
-  s.maneuvers_per_site = 2;
+  s.maneuvers_per_site = maneuvers;
   s.integral = true;
   s.threads = 1;
   return s;
 }
 
-TEST(CampaignAssist, ReachesWhatThePlainGovernorStallsOn) {
-  CampaignSettings s = stalling_site();
+// The same maneuvers with the plain and the assisted governor: maneuver `stalling` stalls with
+// the plain one (the field at rest beside a polygon), and the assisted one reaches every goal,
+// along its path, with no violation. `assisted`: that campaign.
+void assisted_reaches_what_the_plain_governor_stalls_on(CampaignSettings s, std::size_t stalling, CampaignResult& assisted) {
   const CampaignResult plain = run_campaign(s);
   s.assisted = true;
-  const CampaignResult assisted = run_campaign(s);
-  ASSERT_EQ(plain.maneuvers.size(), 2u) << campaign_table(plain);
-  ASSERT_EQ(assisted.maneuvers.size(), 2u) << campaign_table(assisted);
-  const ManeuverRecord& stalled = plain.maneuvers[1];
+  assisted = run_campaign(s);
+  const std::size_t n = static_cast<std::size_t>(s.maneuvers_per_site);
+  ASSERT_EQ(plain.maneuvers.size(), n) << campaign_table(plain);
+  ASSERT_EQ(assisted.maneuvers.size(), n) << campaign_table(assisted);
+  const ManeuverRecord& stalled = plain.maneuvers[stalling];
   EXPECT_TRUE(stalled.stalled) << campaign_table(plain);
   EXPECT_FALSE(stalled.reached);
-  EXPECT_EQ(stalled.stall_reason.rfind("field at rest", 0), 0u) << stalled.stall_reason;
+  EXPECT_EQ(stalled.stall_reason.rfind("field at rest (nearest: polygon", 0), 0u) << stalled.stall_reason;
   EXPECT_EQ(stalled.assist, "");
-  for (std::size_t k = 0; k < 2; ++k) {
+  for (std::size_t k = 0; k < n; ++k) {
     const ManeuverRecord& m = assisted.maneuvers[k];
     EXPECT_EQ(m.start_pitch, plain.maneuvers[k].start_pitch);  // the same maneuvers
     EXPECT_EQ(m.goal_yaw, plain.maneuvers[k].goal_yaw);
@@ -159,14 +161,14 @@ TEST(CampaignAssist, ReachesWhatThePlainGovernorStallsOn) {
     EXPECT_GT(m.path_length, 0.0);
   }
   const CampaignTotals t = totals(assisted);
-  EXPECT_EQ(t.along_path, 2);
+  EXPECT_EQ(t.along_path, static_cast<int>(n));
   EXPECT_EQ(t.fell_back, 0);
-  EXPECT_EQ(t.reached_along_path, 2);
+  EXPECT_EQ(t.reached_along_path, static_cast<int>(n));
 
   // The files say which governor ran; the plain campaign's have no trace of the assisted one.
   const nlohmann::json a = nlohmann::json::parse(campaign_json(assisted));
   EXPECT_EQ(a["settings"]["governor"], "assisted");
-  EXPECT_EQ(a["assist"]["along_path"], 2);
+  EXPECT_EQ(a["assist"]["along_path"], n);
   EXPECT_EQ(a["assist"]["fell_back"], 0);
   EXPECT_GT(a["assist"]["planning_s"]["total"].get<double>(), 0.0);
   const nlohmann::json p = nlohmann::json::parse(campaign_json(plain));
@@ -175,7 +177,25 @@ TEST(CampaignAssist, ReachesWhatThePlainGovernorStallsOn) {
   const std::string csv = campaign_csv(assisted);
   EXPECT_NE(csv.substr(0, csv.find('\n')).find(",assist,assist_reason,escape_rad,path_length_rad"), std::string::npos);
   EXPECT_EQ(campaign_csv(plain).find("assist"), std::string::npos);
-  EXPECT_NE(campaign_table(assisted).find("2 along a planned path"), std::string::npos) << campaign_table(assisted);
+  EXPECT_NE(campaign_table(assisted).find(std::to_string(n) + " along a planned path"), std::string::npos) << campaign_table(assisted);
+}
+
+// Site 2, the default 5 % load cell: the plain field comes to rest on maneuver 1.
+TEST(CampaignAssist, ReachesWhatThePlainGovernorStallsOn) {
+  CampaignResult assisted;
+  assisted_reaches_what_the_plain_governor_stalls_on(one_site(2, 2), 1, assisted);
+}
+
+// Site 12, the payload measured exactly: maneuver 0 starts nearer than delta to a polygon; the
+// plain field comes to rest, the assisted governor escapes and reaches the goal.
+TEST(CampaignAssist, ReachesWhatThePlainGovernorStallsOnFromAStartNearerThanDelta) {
+  CampaignSettings s = one_site(12, 1);
+  s.payload_accuracy = 0.0;
+  CampaignResult assisted;
+  assisted_reaches_what_the_plain_governor_stalls_on(s, 0, assisted);
+  ASSERT_EQ(assisted.maneuvers.size(), 1u);
+  EXPECT_GT(assisted.maneuvers[0].escape, 0.0);
+  EXPECT_EQ(totals(assisted).escaped, 1);
 }
 
 // A fallen-back maneuver is counted as one, with its reason, and as reached only if the plain

@@ -306,18 +306,19 @@ TEST_F(CampaignCli, ShardsMergedWriteTheUnshardedFiles) {
   EXPECT_NE(r.output.find("shard.json"), std::string::npos) << r.output;
 }
 
-// --governor assisted (tests/test_campaign_assist.cpp's site): the table and summary.json say
-// how many maneuvers went along a path; any other governor is refused.
+// --governor assisted (a site of tests/test_campaign_assist.cpp, whose one maneuver the plain
+// governor stalls on): the table and summary.json say how many maneuvers went along a path; any
+// other governor is refused.
 TEST_F(CampaignCli, TheAssistedGovernorIsAnOption) {
-  const std::string site = "campaign --seed 4 --first-site 2 --sites 1 --maneuvers-per-site 2 --integral --threads 1 -q";
+  const std::string site = "campaign --seed 4 --first-site 12 --sites 1 --maneuvers-per-site 1 --integral --payload-accuracy 0 --threads 1 -q";
   Result r = boomgov(site + " --governor assisted -o " + (dir_ / "assisted").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("assisted: 2 along a planned path"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("assisted: 1 along a planned path (1 with an escape"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("planning: "), std::string::npos) << r.output;
   const nlohmann::json j = nlohmann::json::parse(read(dir_ / "assisted" / "summary.json"));
   EXPECT_EQ(j["settings"]["governor"], "assisted");
-  EXPECT_EQ(j["assist"]["along_path"], 2);
-  EXPECT_EQ(j["reached"], 2);
+  EXPECT_EQ(j["assist"]["along_path"], 1);
+  EXPECT_EQ(j["reached"], 1);
   r = boomgov(site + " --governor none -o " + (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--governor"), std::string::npos) << r.output;
