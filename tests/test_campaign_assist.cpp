@@ -116,6 +116,7 @@ TEST(CampaignAssist, APlanThatFailsSaysWhy) {
   for (const Vector2& v : a.polygons.front().vertices) inside += v / static_cast<double>(a.polygons.front().vertices.size());
   const AssistPath failed = assist_path(a, start, inside, 1);
   EXPECT_FALSE(failed.planned);
+  EXPECT_TRUE(failed.retried);  // the second try (30000 iterations) failed too
   EXPECT_TRUE(failed.legs.empty());
   EXPECT_EQ(failed.reason.rfind("no path delta clear: ", 0), 0u) << failed.reason;
   EXPECT_EQ(assist_seed(0), 1u);  // OMPL ignores a seed of 0
@@ -175,7 +176,7 @@ void assisted_reaches_what_the_plain_governor_stalls_on(CampaignSettings s, std:
   EXPECT_FALSE(p["settings"].contains("governor"));
   EXPECT_FALSE(p.contains("assist"));
   const std::string csv = campaign_csv(assisted);
-  EXPECT_NE(csv.substr(0, csv.find('\n')).find(",assist,assist_reason,escape_rad,path_length_rad"), std::string::npos);
+  EXPECT_NE(csv.substr(0, csv.find('\n')).find(",assist,assist_reason,plan_retried,escape_rad,path_length_rad"), std::string::npos);
   EXPECT_EQ(campaign_csv(plain).find("assist"), std::string::npos);
   EXPECT_NE(campaign_table(assisted).find(std::to_string(n) + " along a planned path"), std::string::npos) << campaign_table(assisted);
 }

@@ -261,6 +261,7 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
         assist = assist_path(governed, pairs[k].start, pairs[k].goal, m.seed);
         m.assist = assist.planned ? "path" : "fallback";
         m.assist_reason = assist.reason;
+        m.plan_retried = assist.retried;
         m.escape = assist.escape;
         m.path_length = assist.length;
         m.plan_seconds = assist.seconds;
@@ -437,6 +438,7 @@ CampaignTotals totals(const CampaignResult& result) {
     if (m.assist == "path") {
       ++t.along_path;
       t.escaped += m.escape > 0.0;
+      t.retried += m.plan_retried;
       t.reached_along_path += m.reached;
     } else if (m.assist == "fallback") {
       ++t.fell_back;
@@ -500,7 +502,7 @@ std::string campaign_csv(const CampaignResult& result) {
          "worst_torque_nm";
   // The assisted governor's columns, last and only with it: the plain campaign's file is as it was.
   const bool assisted = result.settings.assisted;
-  out << (assisted ? ",assist,assist_reason,escape_rad,path_length_rad\n" : "\n");
+  out << (assisted ? ",assist,assist_reason,plan_retried,escape_rad,path_length_rad\n" : "\n");
   for (const ManeuverRecord& m : result.maneuvers) {
     out << m.site << ',' << m.maneuver << ',' << m.boxes << ',' << m.seed << ',' << fixed(m.start_pitch, 5) << ','
         << fixed(m.start_yaw, 5) << ',' << fixed(m.goal_pitch, 5) << ',' << fixed(m.goal_yaw, 5) << ','
@@ -514,7 +516,8 @@ std::string campaign_csv(const CampaignResult& result) {
         << m.reached_untightened << ',' << fixed(m.time_to_goal_untightened, 3) << ',' << m.violations_untightened << ','
         << csv_field(m.stall_reason) << ',' << fixed(m.peak_u3, 4) << ',' << fixed(m.peak_u4, 4) << ',' << fixed(m.worst_torque, 6);
     if (assisted)
-      out << ',' << m.assist << ',' << csv_field(m.assist_reason) << ',' << fixed(m.escape, 5) << ',' << fixed(m.path_length, 5);
+      out << ',' << m.assist << ',' << csv_field(m.assist_reason) << ',' << m.plan_retried << ',' << fixed(m.escape, 5) << ','
+          << fixed(m.path_length, 5);
     out << '\n';
   }
   return out.str();
@@ -570,7 +573,7 @@ std::string campaign_json(const CampaignResult& result) {
                        {"mean_time_to_goal_untightened_s", t.mean_time_to_goal_untightened},
                        {"untightened_maneuvers_with_violation", t.untightened_with_violation}};
   if (s.assisted)
-    j["assist"] = {{"along_path", t.along_path}, {"escaped", t.escaped}, {"reached_along_path", t.reached_along_path},
+    j["assist"] = {{"along_path", t.along_path}, {"escaped", t.escaped}, {"retried", t.retried}, {"reached_along_path", t.reached_along_path},
                    {"fell_back", t.fell_back}, {"fallback_reasons", t.fallback_reasons},
                    {"planning_s", {{"total", t.plan_seconds},
                                    {"mean", t.maneuvers > 0 ? t.plan_seconds / t.maneuvers : 0.0},
@@ -623,7 +626,7 @@ std::string campaign_table(const CampaignResult& result) {
   out << "\n  " << confidence_statement(t) << "\n";
   if (result.settings.assisted) {
     out << "  assisted: " << t.along_path << " along a planned path (" << t.escaped << " with an escape from a start nearer than delta, "
-        << t.reached_along_path << " reached), " << t.fell_back << " fell back to the plain ERG";
+        << t.retried << " planned on the second try, " << t.reached_along_path << " reached), " << t.fell_back << " fell back to the plain ERG";
     for (const auto& [reason, count] : t.fallback_reasons) out << "; " << count << " " << reason;
     out << "\n  planning: " << fixed(t.plan_seconds, 1) << " s in all, mean " << fixed(t.maneuvers > 0 ? t.plan_seconds / t.maneuvers : 0.0, 2)
         << " s, longest " << fixed(t.plan_seconds_max, 2) << " s a maneuver\n";

@@ -13,6 +13,7 @@ namespace {
 
 constexpr int kRings = 64;       // radii clearance / 16 .. 4 clearance
 constexpr int kDirections = 90;  // every 4 deg
+constexpr int kRetryIterations = 30000;
 
 }  // namespace
 
@@ -69,7 +70,15 @@ AssistPath assist_path(const Artifact& artifact, const Vector2& start, const Vec
   scenario.name = "campaign";
   scenario.initial_state = equilibrium_state(from);
   scenario.references = {{goal, ReferenceTrigger::at_time, 0.0}};
-  const planner::ScenarioPlan plan = planner::plan_scenario(artifact, scenario, assist.plan);
+  planner::ScenarioPlan plan = planner::plan_scenario(artifact, scenario, assist.plan);
+  if (!plan.solved) {
+    // RRT* at 3000 iterations misses some narrow passages that are delta wide (seed 4, site 149
+    // of docs/robustness.md's 1000: 5 seeds of 8 missed it, 20000 iterations found it): one more
+    // try, the same seed with kRetryIterations, before the plain governor takes the maneuver.
+    assist.plan.iterations = kRetryIterations;
+    plan = planner::plan_scenario(artifact, scenario, assist.plan);
+    out.retried = true;
+  }
   out.seconds = seconds();
   if (!plan.solved) {
     out.reason = "no path delta clear: " + plan.error;

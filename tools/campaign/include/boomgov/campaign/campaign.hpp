@@ -117,6 +117,7 @@ struct ManeuverRecord {
   // With the assisted governor: "path" (governed along its planned path) or "fallback" (no path:
   // the plain ERG, assist_reason says why); "" with the plain governor.
   std::string assist, assist_reason;
+  bool plan_retried = false;  // the path came from the planner's second try (campaign_assist.hpp)
   double escape = 0;        // the path's escape from a start closer than delta [rad]
   double path_length = 0;   // [rad]
   double plan_seconds = 0;  // planning wall time [s] (summary.json and shard.json, not the CSV: no two runs share it)
@@ -150,9 +151,10 @@ struct CampaignTotals {
   // Tightening comparison over maneuvers reached both ways.
   int compared = 0, untightened_with_violation = 0;
   double mean_time_to_goal_untightened = 0, mean_time_to_goal_both = 0;
-  // Assisted governor: maneuvers along a path (of them, with an escape; reached), fallen back to
+  // Assisted governor: maneuvers along a path (of them, with an escape; planned on the second
+  // try; reached), fallen back to
   // the plain ERG (why, as rejection_reason words it, and how many each), planning wall time.
-  int along_path = 0, escaped = 0, reached_along_path = 0, fell_back = 0;
+  int along_path = 0, escaped = 0, retried = 0, reached_along_path = 0, fell_back = 0;
   std::map<std::string, int> fallback_reasons;
   double plan_seconds = 0, plan_seconds_max = 0;
 };

@@ -8,7 +8,8 @@
 // constraint would make the planner lower the clearance of the whole leg to the start's, and the
 // path would then hug the constraints where the field stalls. So the path leaves such a start by
 // a straight escape to the nearest point that is delta clear (never nearer to a constraint than
-// the start on the way) and is planned from there at the full clearance.
+// the start on the way) and is planned from there at the full clearance. Where RRT* finds no
+// path in its 3000 iterations it tries once more with 30000 (same seed) before giving up.
 
 #include <cstdint>
 #include <string>
@@ -29,6 +30,8 @@ struct AssistPath {
   double length = 0.0;   // of the whole path [rad]
   double seconds = 0.0;  // planning wall time (the escape search and the planner's process) [s]
   double lookahead = 0.0;  // of the assisted governor [rad] (planner::default_assist)
+  // The first plan (3000 iterations) found no path and a second one (30000) was run.
+  bool retried = false;
 };
 
 // The OMPL seed of a maneuver's plan: from its seed, never 0 (OMPL ignores a seed of 0).
