@@ -135,6 +135,10 @@ ConstraintSet::ConstraintSet(const Artifact& artifact)
     polygons_.push_back({static_cast<int>(edges_.size()), static_cast<int>(p.edges.size()), static_cast<int>(vertices_.size())});
     for (const int e : p.edges) edges_.push_back(make(artifact.edges[static_cast<std::size_t>(e)], index++));
     vertices_.insert(vertices_.end(), p.vertices.begin(), p.vertices.end());
+    Disc disc;
+    for (const Vector2& vertex : p.vertices) disc.centre += vertex / static_cast<double>(p.vertices.size());
+    for (const Vector2& vertex : p.vertices) disc.radius = std::max(disc.radius, (vertex - disc.centre).norm());
+    discs_.push_back({disc.centre, disc.radius * (1.0 + 1e-12) + 1e-12});  // rounding: never above the distance
   }
   if (use_table_) use_pitch_table(artifact.pitch_table);
   else shapes_per_node_ = static_cast<int>(shapes_.size());

@@ -182,6 +182,17 @@ Vector2 ExplicitReferenceGovernor::navigation_field(const Vector2& requested, co
   const ConstraintSet::Evaluated near = constraints_.near(v);
   for (const int* j = near.begin; j != near.end;) {
     const int group = constraints_.group(static_cast<std::size_t>(*j));
+    // A group whose pieces all lie at least zeta away repels with weight 0: skipped on the
+    // pieces' distance bounds (one norm each) before any exact distance (the step's cost then
+    // follows the obstacles within zeta, not the near list's; issue 15 item 6).
+    const int* end = j;
+    double bound = std::numeric_limits<double>::infinity();
+    for (; end != near.end && constraints_.group(static_cast<std::size_t>(*end)) == group; ++end)
+      bound = std::min(bound, constraints_.polygon_distance_bound(static_cast<std::size_t>(*end), v));
+    if (bound >= erg_.zeta) {
+      j = end;
+      continue;
+    }
     double nearest = std::numeric_limits<double>::infinity(), total = 0.0;
     Vector2 away = Vector2::Zero();
     int piece = -1;

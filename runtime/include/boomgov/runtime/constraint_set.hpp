@@ -19,6 +19,7 @@
 // grouped: polygons that list a common obstacle, or that touch, are one group; each cell's list
 // and the list of all polygons are ordered by group.
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,10 @@ class ConstraintSet {
     int first_edge = 0, edge_count = 0;  // edge l joins vertex l to vertex l + 1
     int first_vertex = 0;
   };
+  struct Disc {
+    Vector2 centre = Vector2::Zero();
+    double radius = 0.0;
+  };
 
   // Which polygons an evaluation looked at: a cell's list, or all of them (for margin(), all
   // with begin = end = nullptr; for near(), all as a list ordered by group).
@@ -66,6 +71,12 @@ class ConstraintSet {
   // nearest point to v. Never below max_l of the edges' distances, so a polygon left out of an
   // evaluation is at least near_distance() away.
   double polygon_distance(std::size_t j, const Vector2& v, Vector2& away) const noexcept;
+  // A lower bound of polygon_distance(j, v) at the cost of one norm: the distance to the disc
+  // around the polygon's vertex centroid that holds all its vertices (0 inside it).
+  double polygon_distance_bound(std::size_t j, const Vector2& v) const noexcept {
+    const Disc& d = discs_[j];
+    return std::max((v - d.centre).norm() - d.radius, 0.0);
+  }
 
   // The polygons that may lie within near_distance() >= zeta of v (a cell's list; all of them
   // outside the grid), ordered by group: each group's pieces are contiguous. Every polygon left
@@ -130,6 +141,7 @@ class ConstraintSet {
   std::vector<double> node_upper_;  // each node's serves[1]
   std::vector<HalfPlane> constraints_, edges_;
   std::vector<Polygon> polygons_;
+  std::vector<Disc> discs_;  // per polygon, for polygon_distance_bound
   std::vector<Vector2> vertices_;
   // Bound of V over every edge: sum_s max_scale[node][s] q_s + full_lambda |e|^2.
   std::vector<double> max_scale_;
