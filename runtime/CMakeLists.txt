@@ -9,6 +9,7 @@ add_library(boomgov_runtime STATIC
   src/closed_loop.cpp
   src/constraint_set.cpp
   src/lyapunov_table.cpp
+  src/tracking_bound.cpp
   src/artifact_pitch_table.cpp
   src/crane_model.cpp
   src/explicit_reference_governor.cpp

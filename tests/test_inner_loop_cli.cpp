@@ -134,6 +134,32 @@ TEST_F(InnerLoopCli, HeavyPayloadCrossesTheGapFromRest) {
   EXPECT_NE(summary.find("\"reached\": true"), std::string::npos) << summary;
 }
 
+// Session 8's red team: where the pitch gain is weak against the load's weight (8.5 kg compiled
+// exactly, or the paper's 3.5 kg with a pitch weight of 100), the nonlinear loop has a second
+// rest 20-30 deg below v; the level sets let v lead the boom that far, v then held there and the
+// swing grew past its limit (57 deg). The tracking bound (docs/erg.md) keeps the lag inside what
+// the gain holds the load over: clean, and reached. With the pitch table and erg.k 60, 7 kg
+// broke the same way.
+TEST_F(InnerLoopCli, AWeakPitchGainDoesNotLetVLeadTheBoomPastWhatItHolds) {
+  const std::string slew = R"(    initial_state: [0, 0, 47 deg, 90 deg, 0, 0, 0, 0]
+    references:
+      - {target: [99 deg, 90 deg], at: 0}
+    duration: 60
+)";
+  const std::string paper = paper_;
+  paper_.replace(paper_.find("payload_mass: 3.5"), 17, "payload_mass: 8.5");
+  EXPECT_TRUE(reached(expect_clean(scenario(slew), "erg")));
+  paper_ = paper;
+  paper_.replace(paper_.find("state: [1e4, 1e4, 1e3,"), 22, "state: [1e4, 1e4, 100,");
+  EXPECT_TRUE(reached(expect_clean(scenario(slew), "erg")));
+  paper_ = paper;
+  paper_.replace(paper_.find("payload_mass: 3.5"), 17, "payload_mass: 7");
+  paper_.replace(paper_.find("  k: 30"), 7, "  k: 60");
+  paper_.insert(paper_.find("scenarios:"), "compiler:\n  lyapunov: pitch_table\n\n");
+  const std::string summary = expect_clean(scenario(slew), "erg");
+  EXPECT_TRUE(reached(summary));
+}
+
 // Issue 15's red team: with a large erg.eta the step that applies r from inside the eta-ball
 // skipped the gap rule, and v leapt across the uncertified gap around 90 deg while the boom was
 // 10 deg away (eta 1 rad, 97 -> 84 deg), or from 3 deg below the gap's edge (eta 0.3, 86 -> 95).

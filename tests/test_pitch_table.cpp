@@ -191,6 +191,31 @@ TEST(PitchTable, TheMarginIsTheServingNodesAndEditsAreRefused) {
   EXPECT_NE(refusal([](json& t) { t["keys"].erase(t["keys"].begin()); for (json& n : t["nodes"]) n["Q"].erase(n["Q"].begin()); })
                 .find("has no shape in lyapunov.pitch_table.keys"),
             std::string::npos);
+  EXPECT_NE(refusal([](json& t) {
+              json& Q = t["nodes"][2]["Q"][1];
+              for (json& row : Q)
+                for (json& q : row) q = q.get<double>() * 1e12;
+            }).find("edited.json: lyapunov.pitch_table.nodes[2].Q[1]: exceeds"),
+            std::string::npos);
+  // The red team's waiver: one node serving every pitch, what it does not certify listed as
+  // uncertified. It loads (the list is what the compiler writes where no node certifies), but
+  // the governor applies no v where the list says no node certifies.
+  json forged = json::parse(text);
+  json& table = forged["lyapunov"]["pitch_table"];
+  json node = table["nodes"][0];
+  const double lo = a.load_cases[0].certified_pitch.front()[0], hi = a.load_cases[0].certified_pitch.back()[1];
+  node["serves"] = {lo, hi};
+  table["nodes"] = json::array({node});
+  table["uncertified"] = json::array({{{"pitch", {lo, node["certified"][0]}}, {"reason", "forged"}},
+                                      {{"pitch", {node["certified"][1], hi}}, {"reason", "forged"}}});
+  forged.erase("payload_hash");
+  forged["payload_hash"] = content_hash(forged.dump());
+  CompiledSite waived;
+  ASSERT_TRUE(parse_compiled_site(forged.dump(1), "waived.json", waived, error)) << error;
+  const ExplicitReferenceGovernor erg(waived.artifact);
+  ASSERT_EQ(erg.certified_pitch().size(), 1u);
+  EXPECT_GE(erg.certified_pitch()[0][0], node["certified"][0].get<double>());
+  EXPECT_LE(erg.certified_pitch()[0][1], node["certified"][1].get<double>());
 }
 
 void expect_safe_and_reached(const SimulationResult& r, const Artifact& a) {
@@ -206,7 +231,7 @@ void expect_safe_and_reached(const SimulationResult& r, const Artifact& a) {
 // measured, against 30.80 s and 9.87 s with the design-pitch P); with integral action too, whose
 // shapes are the augmented loop's 5 x 5 blocks.
 TEST(PitchTable, ThePaperScenarioIsSafeWithItWithAndWithoutIntegralAction) {
-  for (const std::string controller : {std::string(), std::string("  integral: {enabled: true}\n")}) {
+  for (const std::string& controller : {std::string(), std::string("  integral: {enabled: true}\n")}) {
     const CompiledSite compiled = table_site(controller);
     const Artifact& a = compiled.artifact;
     ASSERT_FALSE(a.pitch_table.empty());

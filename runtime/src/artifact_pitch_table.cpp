@@ -161,6 +161,8 @@ void check_pitch_table(const Artifact& a) {
       const std::string qp = indexed(join(np, "Q"), k);
       if (!((Q - Q.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * Q.cwiseAbs().maxCoeff()) || Eigen::LLT<Eigen::MatrixXd>(Q).info() != Eigen::Success)
         refuse(qp, "must be symmetric positive definite");
+      if (!(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Q, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff() <= a.q_max * (1.0 + 1e-6)))
+        refuse(qp, "exceeds q_max I (lyapunov.q_max)");
       const std::vector<double>& direction = t.keys[k].direction;
       if (!direction.empty()) {
         const Eigen::VectorXd d = Eigen::Map<const Eigen::VectorXd>(direction.data(), size);

@@ -16,7 +16,7 @@ LyapunovTable pitch_table(const nlohmann::json& j, const std::string& path, int 
 // canonical, more than the runtime evaluates, or that miss a constraint's block; nodes out of
 // order, serving intervals that do not adjoin or reach outside their certified interval where
 // the loop is certified (and no uncertified range says so); a Q that is not symmetric positive
-// definite or exceeds its direction's bound; a node whose shapes do not certify a decrease of
+// definite or exceeds its direction's bound or q_max I; a node whose shapes do not certify a decrease of
 // the nominal loop at its pitch and at both ends of its interval (recomputed here).
 void check_pitch_table(const Artifact& artifact);
 

@@ -403,6 +403,23 @@ double ConstraintSet::margin_of(const E& e, const Vector2& v, int& limiting, Eva
   return best;
 }
 
+double ConstraintSet::lyapunov_form(std::size_t i, const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept {
+  Vector8 e = x;
+  e(2) -= v(0);
+  e(3) -= v(1);
+  const int node = node_of(v);
+  double q[kMaxShapesPerNode];
+  const double* scale = scales_.data() + static_cast<std::size_t>(node) * (constraints_.size() + edges_.size()) * 2;
+  if (!integral_) {
+    shape_values(node, e, q);
+    return lyapunov(constraints_[i], e, q, scale);
+  }
+  Vector10 augmented;
+  augmented << e, xi;
+  shape_values(node, augmented, q);
+  return lyapunov(constraints_[i], augmented, q, scale);
+}
+
 int ConstraintSet::violated(const Vector8& x) const noexcept {
   const int n = static_cast<int>(constraints_.size());
   for (int i = 0; i < n; ++i)

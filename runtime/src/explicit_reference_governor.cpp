@@ -8,6 +8,25 @@
 #include "boomgov/runtime/units.hpp"
 
 namespace boomgov {
+namespace {
+
+// Intervals less the uncertified ranges (both increasing and disjoint).
+std::vector<std::array<double, 2>> subtract(const std::vector<std::array<double, 2>>& intervals,
+                                            const std::vector<UncertifiedPitch>& holes) {
+  std::vector<std::array<double, 2>> out;
+  for (std::array<double, 2> r : intervals) {
+    for (const UncertifiedPitch& h : holes) {
+      if (h.pitch[1] <= r[0] || h.pitch[0] >= r[1]) continue;
+      if (h.pitch[0] > r[0]) out.push_back({r[0], h.pitch[0]});
+      r[0] = h.pitch[1];
+      if (r[0] >= r[1]) break;
+    }
+    if (r[0] < r[1]) out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace
 
 ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact)
     : ExplicitReferenceGovernor(artifact, artifact.design_model()) {}
@@ -29,7 +48,8 @@ ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact, c
     horizon_ = {plant_step_, control_every_,
                 static_cast<int>(std::clamp(std::lround(erg_.horizon / plant_step_), 1L, static_cast<long>(kMaxHorizonSteps)))};
   for (const LoadCase& lc : artifact.load_cases) {
-    certified_pitch_.push_back(lc.certified_pitch);
+    // Where the pitch table lists a range its nodes do not certify, no v is applied either.
+    certified_pitch_.push_back(subtract(lc.certified_pitch, artifact.pitch_table.uncertified));
     controllers_.push_back(artifact.controller(std::clamp(payload_, lc.payload[0], lc.payload[1])));
     LoadCase cell;
     cell.payload = lc.payload;
@@ -39,6 +59,12 @@ ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact, c
     certified_pitch_.emplace_back();
     controllers_.push_back(artifact.controller());
   }
+  for (std::size_t c = 0; c < controllers_.size(); ++c) {
+    tracking_.emplace_back(artifact.limits.theta3_min, artifact.limits.theta3_max);
+    tracking_.back().compute(controllers_[c]);
+  }
+  for (std::size_t i = 0; i < artifact.constraints.size(); ++i)
+    if (artifact.constraints[i].kind == ConstraintKind::pitch_max) pitch_constraint_ = static_cast<int>(i);
   if (set_payload(payload_, 0.0) != PayloadStatus::ok) case_ = 0;
   for (const LinearConstraint& c : artifact.constraints) names_.push_back(std::string(to_string(c.kind)) + " (" + c.name + ")");
   for (std::size_t j = 0; j < artifact.polygons.size(); ++j) {
@@ -52,6 +78,9 @@ ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact, c
     names_.push_back(std::string("torque (") + (t.sign < 0.0 ? "-" : "") + (t.input == 0 ? "u3" : "u4") + " <= " +
                      (t.input == 0 ? "u3max" : "u4max") + ")");
   }
+  first_torque_ = static_cast<int>(names_.size() - torque_.size());
+  tracking_index_ = static_cast<int>(names_.size());
+  names_.push_back("tracking bound (|theta3 - v3| within what the gain holds the load over)");
 }
 
 std::string ExplicitReferenceGovernor::describe(int limiting) const {
@@ -67,6 +96,7 @@ PayloadStatus ExplicitReferenceGovernor::set_payload(double mass, double accurac
   case_ = found < 0 ? 0 : static_cast<std::size_t>(found);
   payload_ = mass;
   controllers_[case_].model.parameters.payload_mass = mass;  // u_eq
+  tracking_[case_].compute(controllers_[case_]);
   prediction_model_.parameters.payload_mass = mass;          // the one-step prediction
   disturbance_.setZero();  // the integral disturbance estimate was of the previous load
   return PayloadStatus::ok;
@@ -128,13 +158,23 @@ Vector2 ExplicitReferenceGovernor::across_gap(const Vector8& x, const Vector2& f
 double ExplicitReferenceGovernor::safety_margin(const Vector8& x, const Vector2& v, int& limiting) const noexcept {
   ConstraintSet::Evaluated evaluated;
   const double geometric = constraints_.margin(x, v, limiting, evaluated);
-  return with_torque(geometric, x, v, limiting);
+  return with_torque(with_tracking(geometric, x, Vector2::Zero(), v, limiting), x, v, limiting);
 }
 
 double ExplicitReferenceGovernor::safety_margin(const Vector8& x, const Vector2& xi, const Vector2& v, int& limiting) const noexcept {
   ConstraintSet::Evaluated evaluated;
   const double geometric = constraints_.margin(x, xi, v, limiting, evaluated);
-  return with_torque(geometric, x, v, limiting);
+  return with_torque(with_tracking(geometric, x, xi, v, limiting), x, v, limiting);
+}
+
+double ExplicitReferenceGovernor::with_tracking(double geometric, const Vector8& x, const Vector2& xi, const Vector2& v,
+                                                int& limiting) const noexcept {
+  if (pitch_constraint_ < 0) return geometric;
+  const double bound = tracking_[case_].at(v(0));
+  const double m = bound * bound - constraints_.lyapunov_form(static_cast<std::size_t>(pitch_constraint_), x, xi, v);
+  if (!(m < geometric)) return geometric;
+  limiting = tracking_index_;
+  return m;
 }
 
 // k min(geometric, the torque constraints' margin): the latter of x alone (a torque-limited
@@ -143,7 +183,7 @@ double ExplicitReferenceGovernor::with_torque(double geometric, const Vector8& x
   if (torque_.empty()) return erg_.k * geometric;
   int row = -1;
   const double torque = torque_.margin(controller(), x, v, row);
-  if (torque < geometric) limiting = static_cast<int>(names_.size() - torque_.size()) + row;
+  if (torque < geometric) limiting = first_torque_ + row;
   return erg_.k * std::min(geometric, torque);
 }
 
@@ -215,7 +255,7 @@ Vector2 ExplicitReferenceGovernor::navigation_field(const Vector2& requested, co
   // Torque limits: where the static need |u_eq(v)| approaches the limit, away from where it
   // would reach it (a constraint on v alone, like a pitch limit; docs/erg.md, "Torque limits").
   if (!torque_.empty()) {
-    const int first_torque = static_cast<int>(names_.size() - torque_.size());
+    const int first_torque = first_torque_;
     TorqueConstraintSet::StaticDistance statics[TorqueConstraintSet::kMaxRows];
     torque_.static_distances(controller(), v, statics);
     for (std::size_t t = 0; t < torque_.size(); ++t)
@@ -245,7 +285,8 @@ bool ExplicitReferenceGovernor::predict(Vector8& x, Vector2& xi, const Vector2& 
 double ExplicitReferenceGovernor::step_margin(const Vector8& x, const Vector2& xi, const Vector2& v, int& limiting) const noexcept {
   const Vector2 xi_w = integral_equilibrium(v);
   if (erg_.margin != SafetyMarginKind::predictive) return safety_margin(x, xi - xi_w, v, limiting);
-  const PredictionLoop loop{constraints_, torque_, controller(), prediction_model_, torque_max_, disturbance_};
+  const PredictionLoop loop{constraints_, torque_, controller(), prediction_model_, torque_max_, disturbance_,
+                            pitch_constraint_ < 0 ? nullptr : &tracking_[case_], pitch_constraint_, tracking_index_};
   // A prediction that leaves the model's domain is no certificate: the lowest finite margin (the
   // trajectory CSV and its readers take finite numbers only).
   const double margin = erg_.k * predictive_margin(loop, horizon_, x, xi, xi_w, v, limiting);

@@ -37,6 +37,14 @@ constexpr int kTerminalEvery = 50;  // controller samples between checks for an 
 double lyapunov_margin(const PredictionLoop& loop, const Vector8& x, const Vector2& xi, const Vector2& v, int& limiting,
                        ConstraintSet::Evaluated& evaluated) noexcept {
   double lyapunov = loop.constraints.margin(x, xi, v, limiting, evaluated);
+  if (loop.tracking != nullptr) {
+    const double bound = loop.tracking->at(v(0));
+    const double m = bound * bound - loop.constraints.lyapunov_form(static_cast<std::size_t>(loop.pitch_constraint), x, xi, v);
+    if (m < lyapunov) {
+      lyapunov = m;
+      limiting = loop.tracking_index;
+    }
+  }
   if (!loop.torque.empty()) {
     int row = -1;
     const double torque = loop.torque.margin(loop.controller, x, v, row);

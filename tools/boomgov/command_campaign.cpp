@@ -35,6 +35,7 @@ struct CampaignOptions {
   double payload_accuracy_pct = 5.0;
   std::string margin = "lyapunov";
   std::string governor = "erg";
+  std::string lyapunov = "design_pitch";
   std::string output = "out/campaign";
   std::string shard;  // "K/N"
   bool mpi = false;
@@ -114,6 +115,7 @@ void run(CampaignOptions options) {
   s.payload_accuracy = options.payload_accuracy_pct / 100.0;
   s.predictive = options.margin == "predictive";
   s.assisted = options.governor == "assisted";
+  s.pitch_table = options.lyapunov == "pitch_table";
   s.noise_angle = options.noise_angle_deg * deg;
   s.noise_rate = options.noise_rate_deg * deg;
   s.tighten_noise = options.tighten_noise_deg * deg;
@@ -228,6 +230,11 @@ void add_campaign_command(CLI::App& app) {
   cmd->add_flag("--integral", s.integral, "Integral action (LQI) in every site's inner loop (controller.integral, docs/erg.md)");
   cmd->add_option("--margin", o->margin, "Every site's dynamic safety margin (erg.margin): lyapunov (the paper's) or predictive")
       ->check(CLI::IsMember({"lyapunov", "predictive"}))
+      ->capture_default_str();
+  cmd->add_option("--lyapunov", o->lyapunov,
+                  "Every site's Lyapunov matrices (compiler.lyapunov): design_pitch (one P per constraint, the paper's) or pitch_table "
+                  "(over the pitch range, docs/erg.md)")
+      ->check(CLI::IsMember({"design_pitch", "pitch_table"}))
       ->capture_default_str();
   cmd->add_option("--governor", o->governor,
                   "erg (the plain governor) or assisted (each maneuver governed along a path planned for it, as 'run --governor assisted'; "

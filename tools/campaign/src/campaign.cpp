@@ -347,6 +347,7 @@ Site campaign_site(const CampaignSettings& s, Site site) {
   if (s.integral) site.controller.weights.integral = kDefaultIntegralWeights;
   if (s.predictive) site.erg.margin = SafetyMarginKind::predictive;
   if (s.erg_k > 0.0) site.erg.k = s.erg_k;
+  site.compiler.pitch_table = s.pitch_table;
   return site;
 }
 
@@ -543,6 +544,7 @@ std::string campaign_json(const CampaignResult& result) {
   // Only with the assisted governor (absent: the plain ERG), so that a plain campaign's summary
   // is the one it always was.
   if (s.assisted) j["settings"]["governor"] = "assisted";
+  if (s.pitch_table) j["settings"]["lyapunov"] = "pitch_table";  // absent: design_pitch
   j["sites_compiled"] = result.sites_compiled;
   j["sites_rejected"] = result.sites_rejected;
   j["rejections"] = result.rejections;

@@ -23,6 +23,7 @@ json settings_json(const CampaignSettings& s) {
           {"integral", s.integral}, {"predictive", s.predictive}, {"erg_k", s.erg_k}};
   // Only with the assisted governor: a plain campaign's shard file is the one it always was.
   if (s.assisted) j["governor"] = "assisted";
+  if (s.pitch_table) j["lyapunov"] = "pitch_table";  // absent: design_pitch
   return j;
 }
 
@@ -80,6 +81,10 @@ CampaignSettings parse_settings(const json& j) {
   if (j.contains("governor")) {
     if (field<std::string>(j, "governor", w) != "assisted") throw FieldError{"settings.governor", "expected \"assisted\" (absent: the plain ERG)"};
     s.assisted = true;
+  }
+  if (j.contains("lyapunov")) {
+    if (field<std::string>(j, "lyapunov", w) != "pitch_table") throw FieldError{"settings.lyapunov", "expected \"pitch_table\" (absent: design_pitch)"};
+    s.pitch_table = true;
   }
   return s;
 }

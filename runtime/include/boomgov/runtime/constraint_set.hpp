@@ -67,6 +67,8 @@ class ConstraintSet {
   // first form is this one with xi = 0). Without integral action xi is ignored.
   double margin(const Vector8& x, const Vector2& xi, const Vector2& v, int& limiting, Evaluated& evaluated) const noexcept;
   bool integral() const noexcept { return integral_; }
+  // V_i(x - x_v [, xi]) of stand-alone constraint i, with the P margin() uses at v.
+  double lyapunov_form(std::size_t i, const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept;
   // Euclidean distance from v to convex polygon j (0 inside) and the unit direction from its
   // nearest point to v. Never below max_l of the edges' distances, so a polygon left out of an
   // evaluation is at least near_distance() away.

@@ -84,6 +84,8 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   Vector2 across_gap(const Vector8& x, const Vector2& from, const Vector2& candidate) const noexcept;
 
   double with_torque(double geometric, const Vector8& x, const Vector2& v, int& limiting) const noexcept;
+  // min(geometric, E(v)^2 - V_pitch(x - x_v, xi)): the tracking bound (tracking_bound.hpp).
+  double with_tracking(double geometric, const Vector8& x, const Vector2& xi, const Vector2& v, int& limiting) const noexcept;
   // The inner loop's torque as the plant's actuators deliver it: saturated at limits.torque_max.
   Vector2 actuator_torque(const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept;
 
@@ -94,6 +96,9 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   // One per load case (one with no restriction for an artifact built without cases).
   std::vector<std::vector<std::array<double, 2>>> certified_pitch_;
   std::vector<Controller> controllers_;
+  std::vector<TrackingBound> tracking_;  // per load case, for its controller with the measured payload
+  int pitch_constraint_ = -1;            // the stand-alone theta3 <= pitch_max: its P is V_pitch's
+  int first_torque_ = 0, tracking_index_ = 0;  // in names_: stand-alone, polygons, torque rows, tracking
   std::vector<LoadCase> cases_;  // their payload cells only (no gains)
   double payload_accuracy_ = 0.0, payload_ = 0.0;
   std::size_t case_ = 0;

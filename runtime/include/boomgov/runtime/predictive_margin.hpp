@@ -10,6 +10,7 @@
 
 #include "boomgov/runtime/constraint_set.hpp"
 #include "boomgov/runtime/controller.hpp"
+#include "boomgov/runtime/tracking_bound.hpp"
 #include "boomgov/runtime/crane_model.hpp"
 #include "boomgov/runtime/torque_constraints.hpp"
 
@@ -33,6 +34,10 @@ struct PredictionLoop {
   const CraneModel& model;
   Vector2 torque_max;   // the actuator's saturation [N m]
   Vector2 disturbance;  // the torque the model misses (integral action's estimate; 0 without) [N m]
+  // The tracking bound's term of the terminal margin (ExplicitReferenceGovernor::with_tracking);
+  // none when null.
+  const TrackingBound* tracking = nullptr;
+  int pitch_constraint = -1, tracking_index = -1;
 };
 
 // The margin without the gain k: min(min over the samples and constraints of s |s|, the terminal

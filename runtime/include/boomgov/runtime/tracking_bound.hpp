@@ -1,0 +1,40 @@
+#pragma once
+// How far the boom may lag behind the applied pitch before the inner loop can no longer hold the
+// load (docs/erg.md, "Tracking bound"; session 8's red team). With v held the pitch torque is
+// u3 = u_eq3(v) - K_33(v) e + ..., e = theta3 - v3, while the boom at v + e needs u_eq3(v + e):
+// the net torque -K_33 e - (u_eq3(v + e) - u_eq3(v)) restores e only while the secant stiffness
+// K_33 + (u_eq3(v + e) - u_eq3(v)) / e stays positive. A heavy load (or a weak pitch weight)
+// makes it change sign 20-30 deg from v: the nonlinear loop has a second rest there, where the
+// certificate of the loop linearised at x_v says nothing, and the governor, whose level sets
+// allowed the lag, held v while the swing grew past its limit. The bound E(v) is the largest
+// error up to which the secant stiffness keeps at least half of the loop's linear stiffness
+// K_33 + du_eq3/dtheta3 (gravity's part of it is negative below 90 deg) on both sides; the governor
+// adds E(v)^2 - V_pitch(x - x_v) to its margin (V_pitch >= e^2), so v never leads the boom
+// by more than E.
+
+#include <vector>
+
+#include "boomgov/runtime/controller.hpp"
+
+namespace boomgov {
+
+class TrackingBound {
+ public:
+  static constexpr double kStep = 0.017453292519943295;       // 1 deg: the grid over the pitch limits
+  static constexpr double kErrorStep = 0.004363323129985824;  // 0.25 deg: the error searched
+  static constexpr double kMaxError = 0.5235987755982988;     // 30 deg: the bound's cap
+  static constexpr double kStiffnessShare = 0.5;              // the share of the linear stiffness the secant keeps
+
+  // Sized for [theta3_min, theta3_max] (allocates); compute() fills it.
+  TrackingBound(double theta3_min, double theta3_max);
+  // E on the grid for this controller (its gain and u_eq with its payload): allocates nothing.
+  void compute(const Controller& controller) noexcept;
+  // E(theta3v): the smaller of the two grid values around it (the ends beyond the grid).
+  double at(double theta3v) const noexcept;
+
+ private:
+  double theta3_min_ = 0.0;
+  std::vector<double> bound_;
+};
+
+}  // namespace boomgov
