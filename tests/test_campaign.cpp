@@ -132,6 +132,27 @@ TEST(Campaign, IntegralActionNearTheGapReachesMoreAndBreaksLess) {
   EXPECT_LE(4 * on.with_violation, off.with_violation) << campaign_table(r);
 }
 
+// Heavy loads (2.2-2.8 x the nominal 3.5 kg, measured exactly, each lift's gain designed for
+// its cell): before the tracking bound (docs/erg.md) this site's fourth maneuver (8.7 kg, from 22
+// to 100 deg) let v lead the boom into the loop's second rest and broke the swing limit (52 deg),
+// the plant leaving its domain; seed 21's 100 maneuvers had 2 such (docs/robustness.md).
+TEST(Campaign, HeavyLoadsDoNotLetVLeadTheBoomIntoASag) {
+  CampaignSettings s;
+  s.seed = 21;
+  s.first_site = 15;
+  s.sites = 1;
+  s.maneuvers_per_site = 4;
+  s.threads = 2;
+  s.mass_scale_min = 2.2, s.mass_scale_max = 2.8;
+  s.payload_accuracy = 0.0;
+  const CampaignResult r = run_campaign(s);
+  const CampaignTotals t = totals(r);
+  ASSERT_EQ(t.maneuvers, 4);
+  EXPECT_EQ(t.with_violation, 0) << campaign_table(r);
+  EXPECT_EQ(t.plant_failed, 0);
+  EXPECT_EQ(t.reached, 4) << campaign_table(r);
+}
+
 TEST(Campaign, PitchOptionNarrowsTheDraw) {
   CampaignSettings s;
   s.seed = 3;
