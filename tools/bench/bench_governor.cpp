@@ -16,10 +16,8 @@ using bench::paper_site;
 using bench::paper_samples;
 using bench::Sample;
 
-void BM_SafetyMarginAndNavigationField(benchmark::State& state) {
-  const Artifact& a = paper_artifact();
-  ExplicitReferenceGovernor erg(a);
-  const std::vector<Sample>& samples = paper_samples();
+// The margin + field of one governor step, cycling through the recorded steps.
+void margin_and_field(benchmark::State& state, const ExplicitReferenceGovernor& erg, const std::vector<Sample>& samples) {
   std::size_t i = 0;
   for (auto _ : state) {
     const Sample& s = samples[i++ % samples.size()];
@@ -27,6 +25,12 @@ void BM_SafetyMarginAndNavigationField(benchmark::State& state) {
     benchmark::DoNotOptimize(erg.safety_margin(s.x, s.v, limiting));
     benchmark::DoNotOptimize(erg.navigation_field(s.r, s.v, repelling));
   }
+}
+
+void BM_SafetyMarginAndNavigationField(benchmark::State& state) {
+  const Artifact& a = paper_artifact();
+  ExplicitReferenceGovernor erg(a);
+  margin_and_field(state, erg, paper_samples());
   state.counters["constraints"] = static_cast<double>(a.constraints.size() + a.edges.size());
 }
 BENCHMARK(BM_SafetyMarginAndNavigationField);
@@ -104,14 +108,7 @@ const Artifact& torque_artifact() {
 
 void BM_SafetyMarginAndNavigationFieldTorqueLimited(benchmark::State& state) {
   ExplicitReferenceGovernor erg(torque_artifact());
-  const std::vector<Sample>& samples = paper_samples();
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const Sample& s = samples[i++ % samples.size()];
-    int limiting = -1, repelling = -1;
-    benchmark::DoNotOptimize(erg.safety_margin(s.x, s.v, limiting));
-    benchmark::DoNotOptimize(erg.navigation_field(s.r, s.v, repelling));
-  }
+  margin_and_field(state, erg, paper_samples());
 }
 BENCHMARK(BM_SafetyMarginAndNavigationFieldTorqueLimited);
 
@@ -129,14 +126,7 @@ const Artifact& pitch_table_artifact() {
 
 void BM_SafetyMarginAndNavigationFieldPitchTable(benchmark::State& state) {
   ExplicitReferenceGovernor erg(pitch_table_artifact());
-  const std::vector<Sample>& samples = paper_samples();
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const Sample& s = samples[i++ % samples.size()];
-    int limiting = -1, repelling = -1;
-    benchmark::DoNotOptimize(erg.safety_margin(s.x, s.v, limiting));
-    benchmark::DoNotOptimize(erg.navigation_field(s.r, s.v, repelling));
-  }
+  margin_and_field(state, erg, paper_samples());
   state.counters["nodes"] = static_cast<double>(pitch_table_artifact().pitch_table.nodes.size());
 }
 BENCHMARK(BM_SafetyMarginAndNavigationFieldPitchTable);
@@ -151,14 +141,7 @@ void BM_SafetyMarginAndNavigationFieldOnSite(benchmark::State& state) {
   CompileReport report;
   const CompiledSite site = compile_site(load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/" + name + ".yaml"), report);
   const std::vector<Sample> samples = bench::governed_samples(site, site.scenarios.front().name);
-  ExplicitReferenceGovernor erg(site.artifact);
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const Sample& s = samples[i++ % samples.size()];
-    int limiting = -1, repelling = -1;
-    benchmark::DoNotOptimize(erg.safety_margin(s.x, s.v, limiting));
-    benchmark::DoNotOptimize(erg.navigation_field(s.r, s.v, repelling));
-  }
+  margin_and_field(state, ExplicitReferenceGovernor(site.artifact), samples);
   state.SetLabel(name);
   state.counters["polygons"] = static_cast<double>(site.artifact.polygons.size());
 }
