@@ -113,7 +113,11 @@ TEST(NoAllocation, GovernorStepWithThePitchTable) {
   CompileReport report;
   const Artifact artifact = compile_site(site, report).artifact;
   ASSERT_GT(artifact.pitch_table.nodes.size(), 20u);
+#ifdef BOOMGOV_SANITIZED
+  EXPECT_EQ(govern_paper_scenario(artifact, 150).allocations, 0u);  // CI's time budget: the compile is most of it
+#else
   EXPECT_EQ(govern_paper_scenario(artifact, 500).allocations, 0u);
+#endif
 }
 
 // With torque limits: the margin and the field evaluate them through the controller (its gain at

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -25,6 +26,15 @@ namespace boomgov {
 namespace {
 
 using nlohmann::json;
+
+// Under the sanitizers (CI's time budget: each test compiles the table, about 20 s there) fewer
+// nodes and pitches are checked, fewer states drawn, and the scenario runs without integral
+// action for its first 15 s only (v moving across nodes), its references not awaited.
+#ifdef BOOMGOV_SANITIZED
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
 
 std::string paper_text() {
   std::ifstream in(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
@@ -88,9 +98,11 @@ TEST(PitchTable, EveryNodeCertifiesItsIntervalAndTheNodesServeTheWholeLoop) {
   std::vector<const LinearConstraint*> sample;
   for (const LinearConstraint& c : a.constraints) sample.push_back(&c);
   for (std::size_t i = 0; i < a.edges.size(); i += 50) sample.push_back(&a.edges[i]);
-  for (const LyapunovNode& n : t.nodes) {
-    for (int j = 0; j <= 10; ++j) {
-      const double theta = n.certified[0] + (n.certified[1] - n.certified[0]) * j / 10.0;
+  const int pitches = kSanitized ? 2 : 10;
+  for (std::size_t k = 0; k < t.nodes.size(); k += kSanitized ? 4 : 1) {
+    const LyapunovNode& n = t.nodes[k];
+    for (int j = 0; j <= pitches; ++j) {
+      const double theta = n.certified[0] + (n.certified[1] - n.certified[0]) * j / pitches;
       const Eigen::MatrixXd A = closed_loop(controller, theta);
       for (const LinearConstraint* c : sample) {
         const Eigen::MatrixXd P = node_P(t, n, c->beta, 4);
@@ -126,11 +138,7 @@ TEST(PitchTable, TheMarginIsTheServingNodesAndEditsAreRefused) {
   EXPECT_EQ(set.node_count(), static_cast<int>(a.pitch_table.nodes.size()));
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> pitch(a.limits.theta3_min, a.limits.theta3_max), yaw(-2.0, 2.0);
-#ifdef BOOMGOV_SANITIZED
-  constexpr int kStates = 1000;
-#else
-  constexpr int kStates = 5000;
-#endif
+  constexpr int kStates = kSanitized ? 200 : 5000;
   for (int n = 0; n < kStates; ++n) {
     std::normal_distribution<double> error(0.0, n % 10 == 0 ? 0.3 : 0.02);
     const Vector2 v(pitch(rng), yaw(rng));
@@ -232,13 +240,20 @@ void expect_safe_and_reached(const SimulationResult& r, const Artifact& a) {
 // shapes are the augmented loop's 5 x 5 blocks.
 TEST(PitchTable, ThePaperScenarioIsSafeWithItWithAndWithoutIntegralAction) {
   for (const std::string& controller : {std::string(), std::string("  integral: {enabled: true}\n")}) {
+    if (kSanitized && !controller.empty()) continue;
     const CompiledSite compiled = table_site(controller);
     const Artifact& a = compiled.artifact;
     ASSERT_FALSE(a.pitch_table.empty());
     EXPECT_EQ(a.pitch_table.nodes.front().Q.front().rows(), controller.empty() ? 4 : 5);
     ExplicitReferenceGovernor erg(a);
-    const SimulationResult r = simulate(CraneModel{a.crane, PlantModel::exact}, a.controller(), *compiled.find_scenario("paper"), a.limits,
-                                        compiled.simulation, &erg);
+    Scenario scenario = *compiled.find_scenario("paper");
+    if (kSanitized) scenario.duration = std::min(scenario.duration, 15.0);
+    const SimulationResult r = simulate(CraneModel{a.crane, PlantModel::exact}, a.controller(), scenario, a.limits, compiled.simulation, &erg);
+    if (kSanitized) {
+      EXPECT_FALSE(r.plant_failed) << r.failure;
+      EXPECT_TRUE(r.violations.empty());
+      continue;
+    }
     expect_safe_and_reached(r, a);
     std::printf("%s: reference 1 after %.2f s, reference 2 after %.2f s, peak swing %.2f deg\n", controller.empty() ? "plain" : "integral",
                 r.references[0].time_to_within, r.references[1].time_to_within, std::max(r.peak_theta1, r.peak_theta2) / kDeg);
