@@ -299,7 +299,7 @@ void lyapunov_matrices(const Site& site, const Controller& controller, Artifact&
   for (const UncertifiedPitch& u : a.pitch_table.uncertified)
     report.warnings.push_back(site.path + ": compiler.lyapunov: applied pitch " + number_text(u.pitch[0] / kDeg, "%.2f") + " .. " +
                               number_text(u.pitch[1] / kDeg, "%.2f") + " deg: " + u.reason +
-                              ": the margin there uses the nearest node's P");
+                              ": the governor applies no v there (as in the gap at 90 deg)");
   report.seconds_pitch_table = seconds_since(t);
 }
 
