@@ -366,8 +366,7 @@ double ConstraintSet::margin_of(const E& e, const Vector2& v, int& limiting, Eva
   double q[kMaxShapesPerNode];
   const int node = node_of(v);
   shape_values(node, e, q);
-  const std::size_t count = constraints_.size() + edges_.size();
-  const double* scale = scales_.data() + static_cast<std::size_t>(node) * count * 2;
+  const double* scale = node_scales(node);
   const double* max_scale = max_scale_.data() + static_cast<std::size_t>(node) * static_cast<std::size_t>(shapes_per_node_);
   double best = std::numeric_limits<double>::infinity();
   limiting = -1;
@@ -409,7 +408,7 @@ double ConstraintSet::lyapunov_form(std::size_t i, const Vector8& x, const Vecto
   e(3) -= v(1);
   const int node = node_of(v);
   double q[kMaxShapesPerNode];
-  const double* scale = scales_.data() + static_cast<std::size_t>(node) * (constraints_.size() + edges_.size()) * 2;
+  const double* scale = node_scales(node);
   if (!integral_) {
     shape_values(node, e, q);
     return lyapunov(constraints_[i], e, q, scale);

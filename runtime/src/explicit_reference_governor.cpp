@@ -170,8 +170,7 @@ double ExplicitReferenceGovernor::safety_margin(const Vector8& x, const Vector2&
 double ExplicitReferenceGovernor::with_tracking(double geometric, const Vector8& x, const Vector2& xi, const Vector2& v,
                                                 int& limiting) const noexcept {
   if (pitch_constraint_ < 0) return geometric;
-  const double bound = tracking_[case_].at(v(0));
-  const double m = bound * bound - constraints_.lyapunov_form(static_cast<std::size_t>(pitch_constraint_), x, xi, v);
+  const double m = tracking_[case_].margin(constraints_, static_cast<std::size_t>(pitch_constraint_), x, xi, v);
   if (!(m < geometric)) return geometric;
   limiting = tracking_index_;
   return m;
@@ -255,11 +254,10 @@ Vector2 ExplicitReferenceGovernor::navigation_field(const Vector2& requested, co
   // Torque limits: where the static need |u_eq(v)| approaches the limit, away from where it
   // would reach it (a constraint on v alone, like a pitch limit; docs/erg.md, "Torque limits").
   if (!torque_.empty()) {
-    const int first_torque = first_torque_;
     TorqueConstraintSet::StaticDistance statics[TorqueConstraintSet::kMaxRows];
     torque_.static_distances(controller(), v, statics);
     for (std::size_t t = 0; t < torque_.size(); ++t)
-      if (statics[t].repels) repel(statics[t].distance, statics[t].away, first_torque + static_cast<int>(t));
+      if (statics[t].repels) repel(statics[t].distance, statics[t].away, first_torque_ + static_cast<int>(t));
   }
   return field;
 }

@@ -38,8 +38,7 @@ double lyapunov_margin(const PredictionLoop& loop, const Vector8& x, const Vecto
                        ConstraintSet::Evaluated& evaluated) noexcept {
   double lyapunov = loop.constraints.margin(x, xi, v, limiting, evaluated);
   if (loop.tracking != nullptr) {
-    const double bound = loop.tracking->at(v(0));
-    const double m = bound * bound - loop.constraints.lyapunov_form(static_cast<std::size_t>(loop.pitch_constraint), x, xi, v);
+    const double m = loop.tracking->margin(loop.constraints, static_cast<std::size_t>(loop.pitch_constraint), x, xi, v);
     if (m < lyapunov) {
       lyapunov = m;
       limiting = loop.tracking_index;

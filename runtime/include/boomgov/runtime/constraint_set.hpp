@@ -130,6 +130,10 @@ class ConstraintSet {
   template <typename E>
   double polygon_margin(std::size_t j, const Vector2& v, const E& e, const double* q, const double* scale) const noexcept;
   int cell_of(const Vector2& v) const noexcept;
+  // The node's row of scalings: two per half-plane, constraints then edges.
+  const double* node_scales(int node) const noexcept {
+    return scales_.data() + static_cast<std::size_t>(node) * (constraints_.size() + edges_.size()) * 2;
+  }
   void make_groups(const Artifact& artifact);
   bool touch(std::size_t a, std::size_t b) const noexcept;
 

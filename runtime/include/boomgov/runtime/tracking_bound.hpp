@@ -14,6 +14,7 @@
 
 #include <vector>
 
+#include "boomgov/runtime/constraint_set.hpp"
 #include "boomgov/runtime/controller.hpp"
 
 namespace boomgov {
@@ -31,6 +32,13 @@ class TrackingBound {
   void compute(const Controller& controller) noexcept;
   // E(theta3v): the smaller of the two grid values around it (the ends beyond the grid).
   double at(double theta3v) const noexcept;
+  // The margin's term E(v)^2 - V_pitch(x - x_v, xi), V_pitch the form of `set`'s stand-alone
+  // constraint `pitch_constraint` (theta3 <= pitch_max).
+  double margin(const ConstraintSet& set, std::size_t pitch_constraint, const Vector8& x, const Vector2& xi,
+                const Vector2& v) const noexcept {
+    const double bound = at(v(0));
+    return bound * bound - set.lyapunov_form(pitch_constraint, x, xi, v);
+  }
 
  private:
   double theta3_min_ = 0.0;
