@@ -112,7 +112,7 @@ TEST(NoAllocation, GovernorStepWithThePitchTable) {
   site.compiler.pitch_table = true;
   CompileReport report;
   const Artifact artifact = compile_site(site, report).artifact;
-  ASSERT_GT(artifact.pitch_table.nodes.size(), 20u);
+  ASSERT_GT(artifact.lyapunov_tables.at(0).nodes.size(), 20u);
 #ifdef BOOMGOV_SANITIZED
   EXPECT_EQ(govern_paper_scenario(artifact, 150).allocations, 0u);  // CI's time budget: the compile is most of it
 #else

@@ -1,8 +1,8 @@
 // Lyapunov sets over the pitch range (compiler.lyapunov: pitch_table; docs/erg.md, issue 15 item
-// 2): every node's shapes certify a decrease over its interval (checked here on the full 8 x 8 P
-// composed independently of the runtime), the nodes serve every pitch the loop is certified at,
-// the runtime's margin is the one of the serving node's P, an edited table is refused, and the
-// paper's scenario stays safe with it.
+// 2) and per load case: every node's shapes certify a decrease over its interval (checked here on
+// the full 8 x 8 P composed independently of the runtime), the nodes serve every pitch the loop
+// is certified at, the runtime's margin is the one of the serving node's P (of the selected load
+// case), an edited or stripped table is refused, and the paper's scenario stays safe with it.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -21,6 +21,7 @@
 #include "boomgov/runtime/explicit_reference_governor.hpp"
 #include "boomgov/runtime/units.hpp"
 #include "boomgov/simulation/simulator.hpp"
+#include "payload_site.hpp"
 
 namespace boomgov {
 namespace {
@@ -90,7 +91,8 @@ double largest_eigenvalue(const Eigen::MatrixXd& M) {
 TEST(PitchTable, EveryNodeCertifiesItsIntervalAndTheNodesServeTheWholeLoop) {
   const CompiledSite compiled = table_site();
   const Artifact& a = compiled.artifact;
-  const LyapunovTable& t = a.pitch_table;
+  ASSERT_EQ(a.lyapunov_tables.size(), 1u);
+  const LyapunovTable& t = a.lyapunov_tables.front();
   ASSERT_FALSE(t.empty());
   EXPECT_TRUE(t.uncertified.empty());
   EXPECT_GT(t.nodes.size(), 20u);
@@ -135,7 +137,8 @@ TEST(PitchTable, TheMarginIsTheServingNodesAndEditsAreRefused) {
   const CompiledSite compiled = table_site();
   const Artifact& a = compiled.artifact;
   const ConstraintSet set(a);
-  EXPECT_EQ(set.node_count(), static_cast<int>(a.pitch_table.nodes.size()));
+  const LyapunovTable& table = a.lyapunov_tables.at(0);
+  EXPECT_EQ(set.node_count(), static_cast<int>(table.nodes.size()));
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> pitch(a.limits.theta3_min, a.limits.theta3_max), yaw(-2.0, 2.0);
   constexpr int kStates = kSanitized ? 200 : 5000;
@@ -145,11 +148,11 @@ TEST(PitchTable, TheMarginIsTheServingNodesAndEditsAreRefused) {
     Vector8 x = equilibrium_state(v);
     for (int i = 0; i < 8; ++i) x(i) += error(rng);
     const Vector8 e = x - equilibrium_state(v);
-    const LyapunovNode& node = a.pitch_table.nodes[static_cast<std::size_t>(a.pitch_table.node_of(v(0)))];
+    const LyapunovNode& node = table.nodes[static_cast<std::size_t>(table.node_of(v(0)))];
     auto delta = [&](const LinearConstraint& c) {
       const double t = std::max(c.d - c.beta.dot(equilibrium_state(v)), 0.0);
       const Eigen::VectorXd ev = e;
-      return t * t - ev.dot(node_P(a.pitch_table, node, c.beta, 4) * ev);
+      return t * t - ev.dot(node_P(table, node, c.beta, 4) * ev);
     };
     double expected = std::numeric_limits<double>::infinity();
     for (const LinearConstraint& c : a.constraints) expected = std::min(expected, delta(c));
@@ -169,10 +172,12 @@ TEST(PitchTable, TheMarginIsTheServingNodesAndEditsAreRefused) {
   CompiledSite back;
   std::string error;
   ASSERT_TRUE(parse_compiled_site(text, "table.json", back, error)) << error;
-  EXPECT_EQ(back.artifact.pitch_table.nodes.size(), a.pitch_table.nodes.size());
-  auto refusal = [&](const std::function<void(json&)>& edit) {
+  ASSERT_EQ(back.artifact.lyapunov_tables.size(), 1u);
+  EXPECT_EQ(back.artifact.lyapunov_tables[0].nodes.size(), table.nodes.size());
+  // `edit` gets the artifact's lyapunov object; t: its only case's table.
+  auto refusal = [&](const std::function<void(json&, json&)>& edit) {
     json j = json::parse(text);
-    edit(j["lyapunov"]["pitch_table"]);
+    edit(j["lyapunov"], j["lyapunov"]["load_cases"][0]);
     j.erase("payload_hash");
     j["payload_hash"] = content_hash(j.dump());
     CompiledSite out;
@@ -180,41 +185,41 @@ TEST(PitchTable, TheMarginIsTheServingNodesAndEditsAreRefused) {
     return parse_compiled_site(j.dump(1), "edited.json", out, message) ? std::string("accepted") : message;
   };
   // A Q that is positive definite and within its bound but proves nothing: 0.5 I.
-  EXPECT_NE(refusal([](json& t) {
+  EXPECT_NE(refusal([](json&, json& t) {
               json& Q = t["nodes"][5]["Q"][0];
               for (std::size_t r = 0; r < Q.size(); ++r)
                 for (std::size_t c = 0; c < Q.size(); ++c) Q[r][c] = r == c ? 0.5 : 0.0;
-            }).find("edited.json: lyapunov.pitch_table.nodes[5].Q[0]: does not certify a decrease"),
+            }).find("edited.json: lyapunov.load_cases[0].nodes[5].Q[0]: does not certify a decrease"),
             std::string::npos);
-  EXPECT_NE(refusal([](json& t) { t["nodes"][3]["serves"][1] = t["nodes"][3]["serves"][1].get<double>() + 1e-3; })
-                .find("edited.json: lyapunov.pitch_table.nodes[4].serves: the nodes must be in increasing pitch and serve adjoining intervals"),
+  EXPECT_NE(refusal([](json&, json& t) { t["nodes"][3]["serves"][1] = t["nodes"][3]["serves"][1].get<double>() + 1e-3; })
+                .find("edited.json: lyapunov.load_cases[0].nodes[4].serves: the nodes must be in increasing pitch and serve adjoining intervals"),
             std::string::npos);
   // Widening a node's serving interval beyond what it certifies.
-  EXPECT_NE(refusal([](json& t) {
+  EXPECT_NE(refusal([](json&, json& t) {
               const double moved = t["nodes"][10]["certified"][1].get<double>() + 0.01;
               t["nodes"][10]["serves"][1] = moved;
               t["nodes"][11]["serves"][0] = moved;
-            }).find("edited.json: lyapunov.pitch_table.nodes[10].serves: reaches where the loop is certified but its shapes are not"),
+            }).find("edited.json: lyapunov.load_cases[0].nodes[10].serves: reaches where the loop is certified but its shapes are not"),
             std::string::npos);
-  EXPECT_NE(refusal([](json& t) { t["keys"].erase(t["keys"].begin()); for (json& n : t["nodes"]) n["Q"].erase(n["Q"].begin()); })
-                .find("has no shape in lyapunov.pitch_table.keys"),
+  EXPECT_NE(refusal([](json& l, json& t) { l["keys"].erase(l["keys"].begin()); for (json& n : t["nodes"]) n["Q"].erase(n["Q"].begin()); })
+                .find("has no shape in lyapunov.keys"),
             std::string::npos);
-  EXPECT_NE(refusal([](json& t) {
+  EXPECT_NE(refusal([](json&, json& t) {
               json& Q = t["nodes"][2]["Q"][1];
               for (json& row : Q)
                 for (json& q : row) q = q.get<double>() * 1e12;
-            }).find("edited.json: lyapunov.pitch_table.nodes[2].Q[1]: exceeds"),
+            }).find("edited.json: lyapunov.load_cases[0].nodes[2].Q[1]: exceeds"),
             std::string::npos);
   // The red team's waiver: one node serving every pitch, what it does not certify listed as
   // uncertified. It loads (the list is what the compiler writes where no node certifies), but
   // the governor applies no v where the list says no node certifies.
   json forged = json::parse(text);
-  json& table = forged["lyapunov"]["pitch_table"];
-  json node = table["nodes"][0];
+  json& forged_table = forged["lyapunov"]["load_cases"][0];
+  json node = forged_table["nodes"][0];
   const double lo = a.load_cases[0].certified_pitch.front()[0], hi = a.load_cases[0].certified_pitch.back()[1];
   node["serves"] = {lo, hi};
-  table["nodes"] = json::array({node});
-  table["uncertified"] = json::array({{{"pitch", {lo, node["certified"][0]}}, {"reason", "forged"}},
+  forged_table["nodes"] = json::array({node});
+  forged_table["uncertified"] = json::array({{{"pitch", {lo, node["certified"][0]}}, {"reason", "forged"}},
                                       {{"pitch", {node["certified"][1], hi}}, {"reason", "forged"}}});
   forged.erase("payload_hash");
   forged["payload_hash"] = content_hash(forged.dump());
@@ -224,6 +229,113 @@ TEST(PitchTable, TheMarginIsTheServingNodesAndEditsAreRefused) {
   ASSERT_EQ(erg.certified_pitch().size(), 1u);
   EXPECT_GE(erg.certified_pitch()[0][0], node["certified"][0].get<double>());
   EXPECT_LE(erg.certified_pitch()[0][1], node["certified"][1].get<double>());
+}
+
+// The brute-force margin with each constraint's P given by `P_of`.
+template <typename F>
+double brute_force_margin(const Artifact& a, const Vector8& x, const Vector2& v, const F& P_of) {
+  const Vector8 e = x - equilibrium_state(v);
+  auto delta = [&](const LinearConstraint& c) {
+    const double t = std::max(c.d - c.beta.dot(equilibrium_state(v)), 0.0);
+    const Eigen::VectorXd ev = e;
+    return t * t - ev.dot(P_of(c) * ev);
+  };
+  double expected = std::numeric_limits<double>::infinity();
+  for (const LinearConstraint& c : a.constraints) expected = std::min(expected, delta(c));
+  for (const PolygonConstraint& p : a.polygons) {
+    double best = -std::numeric_limits<double>::infinity();
+    for (const int k : p.edges) best = std::max(best, delta(a.edges[static_cast<std::size_t>(k)]));
+    expected = std::min(expected, best);
+  }
+  return expected;
+}
+
+// Per load case (docs/erg.md, "Lyapunov sets per load case"): the paper's site declaring 0.5 ..
+// 1.5 x its payload measured to 5 % gets one design_pitch table per case, its node's P designed
+// on the case's own loop (its gain, its design payload) and certified over its interval there,
+// where the nominal payload's P is not; the margin with a case selected is the one of that
+// case's P; a stripped or edited table is refused.
+TEST(LyapunovSets, EveryLoadCaseHasItsOwnCertifiedOnItsLoop) {
+  const CompiledSite& compiled = testing::payload_paper_site();
+  const Artifact& a = compiled.artifact;
+  ASSERT_GT(a.load_cases.size(), 1u);
+  ASSERT_EQ(a.lyapunov_tables.size(), a.load_cases.size());
+  EXPECT_EQ(a.lyapunov_scheme, LyapunovScheme::design_pitch);
+  std::vector<const LinearConstraint*> sample;
+  for (const LinearConstraint& c : a.constraints) sample.push_back(&c);
+  for (std::size_t i = 0; i < a.edges.size(); i += 25) sample.push_back(&a.edges[i]);
+  int nominal_fails = 0;
+  for (std::size_t k = 0; k < a.load_cases.size(); ++k) {
+    const LyapunovTable& t = a.lyapunov_tables[k];
+    ASSERT_EQ(t.nodes.size(), 1u);
+    const LyapunovNode& n = t.nodes.front();
+    EXPECT_EQ(n.pitch, a.design_pitch);
+    EXPECT_GT(n.certified[1] - n.certified[0], 1.5 * kDeg) << "case " << k;
+    const Controller loop = a.load_case_loop(k, a.load_case_design_payload(k));
+    for (int j = 0; j <= 4; ++j) {
+      const double theta = n.certified[0] + (n.certified[1] - n.certified[0]) * j / 4;
+      const Eigen::MatrixXd A = closed_loop(loop, theta);
+      for (const LinearConstraint* c : sample) {
+        const Eigen::MatrixXd P = node_P(t, n, c->beta, 4);
+        ASSERT_LT(largest_eigenvalue(A.transpose() * P + P * A), 0.0) << c->name << ", case " << k << ", pitch " << theta / kDeg;
+        ASSERT_NEAR(c->beta.dot(P.ldlt().solve(Eigen::VectorXd(c->beta))), 1.0, 1e-9);
+      }
+    }
+    // The nominal payload's P (the constraints' own) at the design pitch, on this case's loop.
+    const Eigen::MatrixXd A = closed_loop(loop, a.design_pitch);
+    for (const LinearConstraint* c : sample)
+      if (!(largest_eigenvalue(A.transpose() * Eigen::MatrixXd(c->P) + Eigen::MatrixXd(c->P) * A) < 0.0)) ++nominal_fails;
+  }
+  std::printf("the nominal payload's P certify no decrease at the design pitch %d times of %zu (case, constraint)\n", nominal_fails,
+              sample.size() * a.load_cases.size());
+  EXPECT_GT(nominal_fails, 0);
+
+  ConstraintSet set(a);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> pitch(a.limits.theta3_min, a.limits.theta3_max), yaw(-2.0, 2.0);
+  for (const std::size_t k : {std::size_t{0}, a.load_cases.size() / 2, a.load_cases.size() - 1}) {
+    set.select_load_case(k);
+    const LyapunovTable& t = a.lyapunov_tables[k];
+    for (int s = 0; s < (kSanitized ? 50 : 500); ++s) {
+      std::normal_distribution<double> error(0.0, s % 10 == 0 ? 0.3 : 0.02);
+      const Vector2 v(pitch(rng), yaw(rng));
+      Vector8 x = equilibrium_state(v);
+      for (int i = 0; i < 8; ++i) x(i) += error(rng);
+      const double expected = brute_force_margin(a, x, v, [&](const LinearConstraint& c) { return node_P(t, t.nodes.front(), c.beta, 4); });
+      int limiting = -1;
+      ConstraintSet::Evaluated evaluated;
+      ASSERT_NEAR(set.margin(x, v, limiting, evaluated), expected, 1e-8 * (1.0 + std::abs(expected))) << "case " << k;
+    }
+  }
+
+  const std::string text = serialize_compiled_site(compiled);
+  auto refusal = [&](const std::function<void(json&)>& edit) {
+    json j = json::parse(text);
+    edit(j["lyapunov"]);
+    j.erase("payload_hash");
+    j["payload_hash"] = content_hash(j.dump());
+    CompiledSite out;
+    std::string message;
+    return parse_compiled_site(j.dump(1), "edited.json", out, message) ? std::string("accepted") : message;
+  };
+  EXPECT_EQ(refusal([](json&) {}), "accepted");
+  EXPECT_NE(refusal([](json& l) {
+              l.erase("scheme");
+              l.erase("keys");
+              l.erase("load_cases");
+            }).find("edited.json: lyapunov.load_cases: missing"),
+            std::string::npos);
+  EXPECT_NE(refusal([](json& l) { l["load_cases"].erase(l["load_cases"].begin()); }).find("edited.json: lyapunov.load_cases: must have one table per"),
+            std::string::npos);
+  EXPECT_NE(refusal([](json& l) {
+              json& Q = l["load_cases"][3]["nodes"][0]["Q"][0];
+              for (std::size_t r = 0; r < Q.size(); ++r)
+                for (std::size_t c = 0; c < Q.size(); ++c) Q[r][c] = r == c ? 0.5 : 0.0;
+            }).find("edited.json: lyapunov.load_cases[3].nodes[0].Q[0]: does not certify a decrease"),
+            std::string::npos);
+  EXPECT_NE(refusal([](json& l) { l["load_cases"][2]["nodes"][0]["pitch"] = l["load_cases"][2]["nodes"][0]["certified"][1]; })
+                .find("edited.json: lyapunov.load_cases[2].nodes: lyapunov.scheme design_pitch: must be one node, at controller.design_pitch"),
+            std::string::npos);
 }
 
 void expect_safe_and_reached(const SimulationResult& r, const Artifact& a) {
@@ -243,8 +355,8 @@ TEST(PitchTable, ThePaperScenarioIsSafeWithItWithAndWithoutIntegralAction) {
     if (kSanitized && !controller.empty()) continue;
     const CompiledSite compiled = table_site(controller);
     const Artifact& a = compiled.artifact;
-    ASSERT_FALSE(a.pitch_table.empty());
-    EXPECT_EQ(a.pitch_table.nodes.front().Q.front().rows(), controller.empty() ? 4 : 5);
+    ASSERT_EQ(a.lyapunov_tables.size(), 1u);
+    EXPECT_EQ(a.lyapunov_tables[0].nodes.front().Q.front().rows(), controller.empty() ? 4 : 5);
     ExplicitReferenceGovernor erg(a);
     Scenario scenario = *compiled.find_scenario("paper");
     if (kSanitized) scenario.duration = std::min(scenario.duration, 15.0);

@@ -150,6 +150,10 @@ bool family_contains(const BodyFamily& f, std::size_t i, const Vector2& v) {
 }
 
 
+std::string payload_cell_text(const LoadCase& c) {
+  return number_text(c.payload[0], "%.4g") + " .. " + number_text(c.payload[1], "%.4g") + " kg measured";
+}
+
 // The closed loop linearised at applied pitch theta3: of x (N = 8), or of (x, xi) (N = 10).
 template <int N>
 Eigen::Matrix<double, N, N> loop_at(const Controller& controller, double theta3) {
@@ -271,35 +275,45 @@ void lyapunov_matrices(const Site& site, const Controller& controller, Artifact&
   }
   report.seconds_certify = seconds_since(t);
 
-  // 6b. The Lyapunov shapes over the applied pitch (docs/erg.md, "Lyapunov sets over the pitch
-  // range"), over every pitch some load case's loop is certified at.
-  if (!site.compiler.pitch_table) return;
+  // 6b. The Lyapunov shapes per load case (docs/erg.md, "Lyapunov sets per load case"): for the
+  // design_pitch scheme one node at the design pitch, with pitch_table the nodes over every pitch
+  // the case's loop is certified at; each designed and certified on the case's own loop (its gain
+  // with its design payload). The nominal payload measured exactly with design_pitch (the paper)
+  // keeps the constraints' own P.
+  const bool nominal_only = a.load_cases.size() == 1 && a.payload_accuracy == 0.0;
+  if (!site.compiler.pitch_table && nominal_only) return;
   if (!report.decoupled) {
     report.warnings.push_back(site.path + ": compiler.lyapunov: the closed loop does not decouple (a gain with cross terms): "
-                              "one P per constraint, designed at controller.design_pitch, is used at every pitch");
+                              "one P per constraint, designed at controller.design_pitch on the nominal payload's loop, is used "
+                              "at every pitch and payload");
     return;
   }
   t = Clock::now();
-  std::vector<std::array<double, 2>> cover;
-  for (const LoadCase& lc : a.load_cases) cover.insert(cover.end(), lc.certified_pitch.begin(), lc.certified_pitch.end());
-  std::sort(cover.begin(), cover.end());
-  std::vector<std::array<double, 2>> merged;
-  for (const auto& r : cover) {
-    if (!merged.empty() && r[0] <= merged.back()[1]) merged.back()[1] = std::max(merged.back()[1], r[1]);
-    else merged.push_back(r);
-  }
+  a.lyapunov_scheme = site.compiler.pitch_table ? LyapunovScheme::pitch_table : LyapunovScheme::design_pitch;
   PitchTableSettings settings;
   settings.design_pitch = a.design_pitch;
   settings.design_decay_rate = a.decay_rate;
+  settings.design_loop_rate = -largest_real_part(Eigen::MatrixXd(design_loop));
   settings.q_max = a.q_max;
-  const std::function<Matrix(double)> loop = [&](double theta3v) { return loop_at<N>(controller, theta3v); };
-  std::string error;
-  if (!design_pitch_table<N>(loop, shape_keys(a, N / 2), merged, settings, a.pitch_table, error))
-    throw InputError(site.path + ": compiler.lyapunov: " + error);
-  for (const UncertifiedPitch& u : a.pitch_table.uncertified)
-    report.warnings.push_back(site.path + ": compiler.lyapunov: applied pitch " + number_text(u.pitch[0] / kDeg, "%.2f") + " .. " +
-                              number_text(u.pitch[1] / kDeg, "%.2f") + " deg: " + u.reason +
-                              ": the governor applies no v there (as in the gap at 90 deg)");
+  const std::vector<LyapunovShapeKey> keys = shape_keys(a, N / 2);
+  for (std::size_t k = 0; k < a.load_cases.size(); ++k) {
+    const Controller plant = a.load_case_loop(k, a.load_case_design_payload(k));
+    const std::function<Matrix(double)> loops = [&](double theta3v) { return loop_at<N>(plant, theta3v); };
+    const std::vector<std::array<double, 2>>& cover = a.load_cases[k].certified_pitch;  // increasing, disjoint
+    const std::string field = site.path + ": compiler.lyapunov: " +
+                              (nominal_only ? std::string() : "load case " + std::to_string(k) + " (" + payload_cell_text(a.load_cases[k]) + "): ");
+    LyapunovTable table;
+    std::string error;
+    const bool designed = site.compiler.pitch_table
+                              ? design_pitch_table<N>(loops, keys, cover, settings, table, error)
+                              : design_pitch_node<N>(loops, keys, {cover.front()[0], cover.back()[1]}, settings, table, error);
+    if (!designed) throw InputError(field + error);
+    for (const UncertifiedPitch& u : table.uncertified)
+      report.warnings.push_back(field + "applied pitch " + number_text(u.pitch[0] / kDeg, "%.2f") + " .. " +
+                                number_text(u.pitch[1] / kDeg, "%.2f") + " deg: " + u.reason +
+                                ": the governor applies no v there (as in the gap at 90 deg)");
+    a.lyapunov_tables.push_back(std::move(table));
+  }
   report.seconds_pitch_table = seconds_since(t);
 }
 

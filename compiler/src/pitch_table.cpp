@@ -36,9 +36,7 @@ class TableDesigner {
 
   TableDesigner(const std::function<Matrix(double)>& loop_at, const std::vector<LyapunovShapeKey>& keys,
                 const PitchTableSettings& settings)
-      : loop_at_(loop_at), keys_(keys), settings_(settings) {
-    design_rate_ = -largest_real_part(Eigen::MatrixXd(loop_at(settings.design_pitch)));
-  }
+      : loop_at_(loop_at), keys_(keys), settings_(settings) {}
 
   // The node at pitch p whose shapes are designed for the loops at p and at p -+ w (clamped to
   // [lo, hi]; w = 0: at p alone, as LyapunovDesignerN at the design pitch), certified within
@@ -54,10 +52,10 @@ class TableDesigner {
         also.push_back(loop_at_(end));
         rate = std::min(rate, -largest_real_part(Eigen::MatrixXd(also.back())));
       }
-    if (!(rate > 0.0) || !(design_rate_ > 0.0)) return std::nullopt;
+    if (!(rate > 0.0) || !(settings_.design_loop_rate > 0.0)) return std::nullopt;
     LyapunovNode n;
     n.pitch = p;
-    n.decay_rate = settings_.design_decay_rate * rate / design_rate_;
+    n.decay_rate = settings_.design_decay_rate * rate / settings_.design_loop_rate;
     LyapunovDesignerN<N> designer(A, n.decay_rate, settings_.q_max, also);
     if (!designer.decoupled()) {
       error_ = "the closed loop near pitch " + degrees(p) + " deg does not decouple into the two blocks";
@@ -116,7 +114,6 @@ class TableDesigner {
   const std::function<Matrix(double)>& loop_at_;
   const std::vector<LyapunovShapeKey>& keys_;
   PitchTableSettings settings_;
-  double design_rate_ = 0.0;
   std::string error_;
 };
 
@@ -133,6 +130,24 @@ std::vector<LyapunovShapeKey> shape_keys(const Artifact& artifact, int block_siz
   for (const LinearConstraint& c : artifact.constraints) add(c);
   for (const LinearConstraint& c : artifact.edges) add(c);
   return table.keys;
+}
+
+template <int N>
+bool design_pitch_node(const std::function<Eigen::Matrix<double, N, N>(double)>& loop_at,
+                       const std::vector<LyapunovShapeKey>& keys, const std::array<double, 2>& cover,
+                       const PitchTableSettings& settings, LyapunovTable& table, std::string& error) {
+  table = LyapunovTable{};
+  table.keys = keys;
+  TableDesigner<N> designer(loop_at, keys, settings);
+  std::optional<LyapunovNode> node = designer.node(settings.design_pitch, 0.0, std::min(cover[0], settings.design_pitch),
+                                                   std::max(cover[1], settings.design_pitch));
+  if (!node) {
+    error = designer.error().empty() ? "the loop is not stable at controller.design_pitch" : designer.error();
+    return false;
+  }
+  node->serves = {std::min(cover[0], node->certified[0]), std::max(cover[1], node->certified[1])};
+  table.nodes.push_back(*node);
+  return true;
 }
 
 template <int N>
@@ -231,6 +246,10 @@ bool design_pitch_table(const std::function<Eigen::Matrix<double, N, N>(double)>
   return true;
 }
 
+template bool design_pitch_node<8>(const std::function<Matrix8(double)>&, const std::vector<LyapunovShapeKey>&,
+                                   const std::array<double, 2>&, const PitchTableSettings&, LyapunovTable&, std::string&);
+template bool design_pitch_node<10>(const std::function<Matrix10(double)>&, const std::vector<LyapunovShapeKey>&,
+                                    const std::array<double, 2>&, const PitchTableSettings&, LyapunovTable&, std::string&);
 template bool design_pitch_table<8>(const std::function<Matrix8(double)>&, const std::vector<LyapunovShapeKey>&,
                                     const std::vector<std::array<double, 2>>&, const PitchTableSettings&, LyapunovTable&, std::string&);
 template bool design_pitch_table<10>(const std::function<Matrix10(double)>&, const std::vector<LyapunovShapeKey>&,

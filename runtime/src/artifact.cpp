@@ -159,8 +159,7 @@ json to_json(const Artifact& a) {
   }
   j["swing_margin"] = {{"horizontal", a.swing_margin_horizontal}, {"vertical", a.swing_margin_vertical}};
   j["lyapunov"] = {{"decay_rate", a.decay_rate}, {"q_max", a.q_max}};
-  // Written only for a site compiled with compiler.lyapunov: pitch_table (absent: one P each).
-  if (!a.pitch_table.empty()) j["lyapunov"]["pitch_table"] = pitch_table_json(a.pitch_table);
+  write_lyapunov_tables(a, j["lyapunov"]);  // absent without tables: one P each
   j["constraints"] = json::array();
   for (const LinearConstraint& k : a.constraints) j["constraints"].push_back(constraint_json(k, a.integral.enabled));
   j["edges"] = json::array();
@@ -326,8 +325,7 @@ Artifact from_json(const json& j, double& governor_period) {
   const json& lyapunov = at(j, "lyapunov", "");
   a.decay_rate = number(lyapunov, "decay_rate", "lyapunov");
   a.q_max = number(lyapunov, "q_max", "lyapunov");
-  if (lyapunov.contains("pitch_table"))
-    a.pitch_table = pitch_table(lyapunov["pitch_table"], "lyapunov.pitch_table", a.integral.enabled ? 5 : 4);
+  read_lyapunov_tables(lyapunov, a);
   const json& constraints = array(j, "constraints", "");
   for (std::size_t i = 0; i < constraints.size(); ++i)
     a.constraints.push_back(constraint(constraints[i], "constraints[" + std::to_string(i) + "]", a.integral.enabled));

@@ -62,4 +62,18 @@ Controller Artifact::controller(double payload) const {
   return out;
 }
 
+double Artifact::load_case_design_payload(std::size_t k) const {
+  const LoadCase& c = load_cases.at(k);
+  return c.payload[0] == c.payload[1] ? c.payload[0] : std::sqrt(c.payload[0] * c.payload[1]);
+}
+
+Controller Artifact::load_case_loop(std::size_t k, double true_payload) const {
+  const LoadCase& c = load_cases.at(k);
+  Controller out = controller(std::clamp(crane.payload_mass, c.payload[0], c.payload[1]));
+  out.gain = c.gain;  // the case's, also where the nominal mass lies in a neighbour's closed cell
+  out.schedule = c.gain_schedule;
+  out.model.parameters.payload_mass = true_payload;
+  return out;
+}
+
 }  // namespace boomgov

@@ -391,7 +391,7 @@ std::optional<FieldError> validate_artifact(const Artifact& a, double governor_p
     const SafetyLimits constrained = a.constrained_limits();
     for (std::size_t i = 0; i < a.edges.size(); ++i) check_lyapunov(a.edges[i], constrained, indexed("edges", i), a.integral.enabled);
     check_torque_constraints(a);
-    check_pitch_table(a);
+    check_lyapunov_tables(a);
   } catch (const FieldError& problem) {
     return problem;
   }

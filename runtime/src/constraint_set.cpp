@@ -69,20 +69,27 @@ bool ConstraintSet::find_shapes(const Eigen::Matrix<double, N, N>& P, HalfPlane&
   return true;
 }
 
-// Each half-plane's P at node n (docs/erg.md, "Lyapunov sets over the pitch range"): its blocks'
-// keys by beta's parts, the scalings from the node's Q (lyapunov_coefficients). A half-plane
-// whose part has no key (refused by the artifact's validation) keeps its own full P.
-void ConstraintSet::use_pitch_table(const LyapunovTable& table) {
-  node_count_ = static_cast<int>(table.nodes.size());
+// Each half-plane's P at node n (docs/erg.md, "Lyapunov sets per load case"): its blocks' keys
+// by beta's parts, the scalings from the node's Q (lyapunov_coefficients). The nodes of every
+// load case's table follow one another (case_nodes_). A half-plane whose part has no key
+// (refused by the artifact's validation) keeps its own full P.
+void ConstraintSet::use_tables(const std::vector<LyapunovTable>& tables) {
+  const LyapunovTable& table = tables.front();  // the keys (one list for every case)
+  std::vector<const LyapunovNode*> all;
+  for (const LyapunovTable& t : tables) {
+    case_nodes_.push_back({static_cast<int>(all.size()), static_cast<int>(t.nodes.size())});
+    for (const LyapunovNode& node : t.nodes) all.push_back(&node);
+  }
+  node_count_ = static_cast<int>(all.size());
   shapes_per_node_ = static_cast<int>(table.keys.size());
   const std::size_t count = constraints_.size() + edges_.size();
   scales_.assign(static_cast<std::size_t>(node_count_) * count * 2, 0.0);
   const int n = integral_ ? 5 : 4;
-  for (const LyapunovNode& node : table.nodes) {
-    node_upper_.push_back(node.serves[1]);
+  for (const LyapunovNode* node : all) {
+    node_upper_.push_back(node->serves[1]);
     for (std::size_t k = 0; k < table.keys.size(); ++k) {
       Shape shape{table.keys[k].block, Eigen::Matrix4d::Zero(), Eigen::Matrix<double, 5, 5>::Zero()};
-      const Eigen::MatrixXd S = node.Q[k].inverse();
+      const Eigen::MatrixXd S = node->Q[k].inverse();
       if (integral_) shape.S5 = 0.5 * (S + S.transpose());
       else shape.S = 0.5 * (S + S.transpose());
       shapes_.push_back(shape);
@@ -108,7 +115,7 @@ void ConstraintSet::use_pitch_table(const LyapunovTable& table) {
           continue;
         }
         const Eigen::VectorXd unit = Eigen::Map<const Eigen::VectorXd>(key.direction.data(), n);
-        a[b] = part_norm2[b] * unit.dot(table.nodes[static_cast<std::size_t>(node)].Q[static_cast<std::size_t>(h.shape[b])] * unit);
+        a[b] = part_norm2[b] * unit.dot(all[static_cast<std::size_t>(node)]->Q[static_cast<std::size_t>(h.shape[b])] * unit);
       }
       lyapunov_coefficients(a, part_norm2[0] + part_norm2[1], c);
       for (int b = 0; b < 2; ++b)
@@ -120,12 +127,18 @@ void ConstraintSet::use_pitch_table(const LyapunovTable& table) {
 }
 
 int ConstraintSet::node_of(const Vector2& v) const noexcept {
-  if (node_count_ <= 1) return 0;
-  return static_cast<int>(std::upper_bound(node_upper_.begin(), node_upper_.end() - 1, v(0)) - node_upper_.begin());
+  if (case_nodes_.empty()) return 0;
+  const auto [first, count] = case_nodes_[load_case_];
+  const auto begin = node_upper_.begin() + first;
+  return static_cast<int>(std::upper_bound(begin, begin + (count - 1), v(0)) - node_upper_.begin());
+}
+
+void ConstraintSet::select_load_case(std::size_t k) noexcept {
+  if (k < case_nodes_.size()) load_case_ = k;
 }
 
 ConstraintSet::ConstraintSet(const Artifact& artifact)
-    : integral_(artifact.integral.enabled), use_table_(!artifact.pitch_table.empty()) {
+    : integral_(artifact.integral.enabled), use_table_(!artifact.lyapunov_tables.empty()) {
   std::size_t count = artifact.constraints.size();
   for (const PolygonConstraint& p : artifact.polygons) count += p.edges.size();
   scales_.assign(2 * count, 0.0);
@@ -140,7 +153,7 @@ ConstraintSet::ConstraintSet(const Artifact& artifact)
     for (const Vector2& vertex : p.vertices) disc.radius = std::max(disc.radius, (vertex - disc.centre).norm());
     discs_.push_back({disc.centre, disc.radius * (1.0 + 1e-12) + 1e-12});  // rounding: never above the distance
   }
-  if (use_table_) use_pitch_table(artifact.pitch_table);
+  if (use_table_) use_tables(artifact.lyapunov_tables);
   else shapes_per_node_ = static_cast<int>(shapes_.size());
   const std::size_t per_node = static_cast<std::size_t>(shapes_per_node_);
   max_scale_.assign(static_cast<std::size_t>(node_count_) * per_node, 0.0);

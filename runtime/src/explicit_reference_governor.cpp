@@ -47,9 +47,11 @@ ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact, c
   if (erg_.margin == SafetyMarginKind::predictive)
     horizon_ = {plant_step_, control_every_,
                 static_cast<int>(std::clamp(std::lround(erg_.horizon / plant_step_), 1L, static_cast<long>(kMaxHorizonSteps)))};
-  for (const LoadCase& lc : artifact.load_cases) {
-    // Where the pitch table lists a range its nodes do not certify, no v is applied either.
-    certified_pitch_.push_back(subtract(lc.certified_pitch, artifact.pitch_table.uncertified));
+  for (std::size_t k = 0; k < artifact.load_cases.size(); ++k) {
+    const LoadCase& lc = artifact.load_cases[k];
+    // Where the case's Lyapunov table lists a range its nodes do not certify, no v is applied either.
+    certified_pitch_.push_back(k < artifact.lyapunov_tables.size() ? subtract(lc.certified_pitch, artifact.lyapunov_tables[k].uncertified)
+                                                                   : lc.certified_pitch);
     controllers_.push_back(artifact.controller(std::clamp(payload_, lc.payload[0], lc.payload[1])));
     LoadCase cell;
     cell.payload = lc.payload;
@@ -94,6 +96,7 @@ PayloadStatus ExplicitReferenceGovernor::set_payload(double mass, double accurac
   if (status != PayloadStatus::ok) return status;
   const int found = find_load_case(cases_, mass);
   case_ = found < 0 ? 0 : static_cast<std::size_t>(found);
+  constraints_.select_load_case(case_);  // the case's Lyapunov sets
   payload_ = mass;
   controllers_[case_].model.parameters.payload_mass = mass;  // u_eq
   tracking_[case_].compute(controllers_[case_]);

@@ -16,6 +16,10 @@ int LyapunovTable::node_of(double theta3v) const noexcept {
   return lo;
 }
 
+const char* to_string(LyapunovScheme scheme) {
+  return scheme == LyapunovScheme::pitch_table ? "pitch_table" : "design_pitch";
+}
+
 int LyapunovTable::key_of(int block, const std::vector<double>& direction) const noexcept {
   for (std::size_t k = 0; k < keys.size(); ++k) {
     if (keys[k].block != block || keys[k].direction.size() != direction.size()) continue;

@@ -127,7 +127,7 @@ const Artifact& pitch_table_artifact() {
 void BM_SafetyMarginAndNavigationFieldPitchTable(benchmark::State& state) {
   ExplicitReferenceGovernor erg(pitch_table_artifact());
   margin_and_field(state, erg, paper_samples());
-  state.counters["nodes"] = static_cast<double>(pitch_table_artifact().pitch_table.nodes.size());
+  state.counters["nodes"] = static_cast<double>(pitch_table_artifact().lyapunov_tables.at(0).nodes.size());
 }
 BENCHMARK(BM_SafetyMarginAndNavigationFieldPitchTable);
 

@@ -60,20 +60,25 @@ void print_report(const Artifact& a, const CompileReport& report) {
   std::printf("  Lyapunov: %d max-det solves (%s), decay rate %.3f 1/s, worst LMI eigenvalue %.2e, worst gap %.1e\n",
               report.max_det_solves, report.decoupled ? "decoupled blocks, block scaling" : "full 8x8", a.decay_rate,
               report.worst_lyapunov_eigenvalue, report.worst_duality_gap);
-  const LyapunovTable& table = a.pitch_table;
-  if (table.empty()) {
+  if (a.lyapunov_tables.empty()) {
     std::printf("  every P certifies applied pitch within [%.0f, %.0f] deg (design point %.0f deg)\n", hi * kDegPerRad, lo * kDegPerRad,
                 a.design_pitch * kDegPerRad);
-  } else {
+  }
+  for (std::size_t k = 0; k < a.lyapunov_tables.size(); ++k) {
+    const LyapunovTable& table = a.lyapunov_tables[k];
     // The nodes' certified intervals, merged: what the margin's P certify (docs/erg.md).
     std::vector<std::array<double, 2>> merged;
     for (const LyapunovNode& n : table.nodes) {
       if (!merged.empty() && n.certified[0] <= merged.back()[1]) merged.back()[1] = std::max(merged.back()[1], n.certified[1]);
       else merged.push_back(n.certified);
     }
-    std::printf("  Lyapunov sets over the pitch: %zu nodes of %zu shapes each, certified for applied pitch in", table.nodes.size(), table.keys.size());
+    if (k == 0)
+      std::printf("  Lyapunov sets per load case (%s, %zu shapes; each designed and certified on the case's loop at its design payload):\n",
+                  to_string(a.lyapunov_scheme), table.keys.size());
+    std::printf("    %.4g kg: %zu node%s, certified for applied pitch in", a.load_case_design_payload(k), table.nodes.size(),
+                table.nodes.size() == 1 ? "" : "s");
     for (std::size_t i = 0; i < merged.size(); ++i) std::printf("%s [%.2f, %.2f]", i ? "," : "", merged[i][0] * kDegPerRad, merged[i][1] * kDegPerRad);
-    std::printf(" deg; %zu uncertified range(s); %.0f ms\n", table.uncertified.size(), report.seconds_pitch_table * 1e3);
+    std::printf(" deg; %zu uncertified range(s)\n", table.uncertified.size());
   }
   for (const LoadCase& c : a.load_cases) {
     std::printf("  inner loop (%s K) certified to decay at >= %g 1/s for applied pitch in", c.gain_schedule.empty() ? "fixed" : "scheduled",
@@ -100,7 +105,7 @@ void print_report(const Artifact& a, const CompileReport& report) {
   }
   std::printf("  time %.0f ms (embedding %.0f, Lyapunov %.0f, certify %.0f%s)\n", report.seconds_total * 1e3,
               report.seconds_embedding * 1e3, report.seconds_lyapunov * 1e3, report.seconds_certify * 1e3,
-              table.empty() ? "" : (", pitch table " + number_text(report.seconds_pitch_table * 1e3, "%.0f")).c_str());
+              a.lyapunov_tables.empty() ? "" : (", Lyapunov sets " + number_text(report.seconds_pitch_table * 1e3, "%.0f")).c_str());
 }
 
 void compile(const CompileOptions& options) {

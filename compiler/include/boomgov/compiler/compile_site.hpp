@@ -26,7 +26,7 @@ struct CompileReport {
   bool decoupled = false;
   double column_width = 0.0;  // of the joint-space images [rad]
   double seconds_embedding = 0.0, seconds_lyapunov = 0.0, seconds_certify = 0.0, seconds_total = 0.0;
-  double seconds_pitch_table = 0.0;  // the Lyapunov shapes over the pitch (artifact.pitch_table)
+  double seconds_pitch_table = 0.0;  // the Lyapunov shapes per load case (artifact.lyapunov_tables)
   double worst_lyapunov_eigenvalue = 0.0;  // max over constraints (<= 0)
   double worst_duality_gap = 0.0;
 };

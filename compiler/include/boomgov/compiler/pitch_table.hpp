@@ -16,7 +16,9 @@ namespace boomgov {
 
 struct PitchTableSettings {
   double design_pitch = 0.0;       // the first node [rad]
-  double design_decay_rate = 0.0;  // alpha at it; alpha at a node = this x (node decay / design decay)
+  // alpha at a node = design_decay_rate x (the node's loop decay) / design_loop_rate, the nominal
+  // loop's decay at the design pitch (the nominal design node's alpha is then the artifact's).
+  double design_decay_rate = 0.0, design_loop_rate = 0.0;
   double q_max = 100.0;
   double step = 0.0008726646259971648;  // 0.05 deg: the certificate's scan, each end then bisected
   double max_half_width = 0.08726646259971647;  // 5 deg: a node's design interval is at most twice this
@@ -26,7 +28,7 @@ struct PitchTableSettings {
 // The keys of every constraint's and edge's blocks (block_size 4, or 5 with integral action).
 std::vector<LyapunovShapeKey> shape_keys(const Artifact& artifact, int block_size);
 
-// `cover`: the applied pitches to certify (increasing, disjoint: the load cases' certified
+// `cover`: the applied pitches to certify (increasing, disjoint: a load case's certified
 // intervals). `loop_at(theta3v)`: the closed loop linearised there (N x N, block-decoupled).
 // False with a message when a node's max-det problem has no solution or the loop does not
 // decouple; pitches the nodes cannot certify are listed in `uncertified`, with the reason.
@@ -34,5 +36,12 @@ template <int N>
 bool design_pitch_table(const std::function<Eigen::Matrix<double, N, N>(double)>& loop_at,
                         const std::vector<LyapunovShapeKey>& keys, const std::vector<std::array<double, 2>>& cover,
                         const PitchTableSettings& settings, LyapunovTable& table, std::string& error);
+
+// The design_pitch scheme for one load case: one node at settings.design_pitch, its certified
+// interval scanned within the hull `cover`, serving all of it.
+template <int N>
+bool design_pitch_node(const std::function<Eigen::Matrix<double, N, N>(double)>& loop_at,
+                       const std::vector<LyapunovShapeKey>& keys, const std::array<double, 2>& cover,
+                       const PitchTableSettings& settings, LyapunovTable& table, std::string& error);
 
 }  // namespace boomgov

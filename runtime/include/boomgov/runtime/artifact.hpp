@@ -26,7 +26,9 @@ namespace boomgov {
 // 2: the crane's bodies (boom, hook block, ballast arm) as constraint families (docs/formats.md).
 // 3: the payload-dependent controller as load cases over crane.payload_range (controller.load_cases);
 //    the declared uncertainty and the tightening compiled for it.
-inline constexpr int kArtifactSchemaVersion = 5;
+// 5: lyapunov.pitch_table (the nominal loop's Lyapunov shapes over the pitch range).
+// 6: lyapunov.scheme and lyapunov.load_cases: the Lyapunov shapes per load case.
+inline constexpr int kArtifactSchemaVersion = 6;
 
 // beta^T x <= d, x the crane state (paper eqs 8-13 and the polygon edges' half-planes).
 struct LinearConstraint {
@@ -108,9 +110,14 @@ struct Artifact {
   ConstraintTightening tightening;   // what the constraints were tightened by for it
   double swing_margin_horizontal = 0.0, swing_margin_vertical = 0.0;
   double decay_rate = 0.0, q_max = 0.0;
-  // The Lyapunov shapes over the applied pitch (empty: every constraint's own P, designed at
-  // design_pitch, is used at every v).
-  LyapunovTable pitch_table;
+  // The margin's Lyapunov sets per load case (docs/erg.md, "Lyapunov sets per load case"): one
+  // table per case, in load_cases' order, its shapes designed and certified on that case's loop
+  // (its gain with its design payload: load_case_design_payload). design_pitch: one node
+  // per table, at design_pitch, serving every pitch; pitch_table: the nodes over the pitch range.
+  // No tables: every constraint's own P (designed at design_pitch on the nominal loop) at every v,
+  // which is what a site without a payload range compiled with design_pitch gets (the paper).
+  LyapunovScheme lyapunov_scheme = LyapunovScheme::design_pitch;
+  std::vector<LyapunovTable> lyapunov_tables;
   std::vector<LinearConstraint> constraints;  // stand-alone linear constraints
   std::vector<LinearConstraint> edges;        // polygon edges' half-planes
   std::vector<PolygonConstraint> polygons;
@@ -137,6 +144,12 @@ struct Artifact {
   Controller controller(double payload) const;
   // The same at the nominal payload (crane.payload_mass).
   Controller controller() const { return controller(crane.payload_mass); }
+  // The payload [kg] load case k's gain was designed with, and its Lyapunov sets are designed and
+  // certified at: the geometric middle of its measured cell (its one mass for a point cell).
+  double load_case_design_payload(std::size_t k) const;
+  // The inner loop of load case k on a plant carrying `true_payload` [kg]: the case's gain, the
+  // model with that mass (closed_loop then linearises the true plant at x_v).
+  Controller load_case_loop(std::size_t k, double true_payload) const;
 };
 
 // JSON text <-> Artifact. serialize_artifact writes `other_sections` (a JSON object: the

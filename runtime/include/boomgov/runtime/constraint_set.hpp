@@ -5,9 +5,9 @@
 // Two structures make it fast without changing the result:
 //  - Lyapunov forms: the compiler's P are block scalings of a few block "shapes" (docs/erg.md),
 //    so V_i = a_i q_s1 + b_i q_s2 with q_s = e_b^T S e_b computed once per state; a P without
-//    that structure is evaluated in full. With the artifact's pitch table the shapes and the
-//    scalings are those of the node serving v's pitch (lyapunov_table.hpp); without it they are
-//    detected in each constraint's own P (one node). The blocks are 4 x 4 of the error
+//    that structure is evaluated in full. With the artifact's Lyapunov tables the shapes and the
+//    scalings are those of the selected load case's node serving v's pitch (lyapunov_table.hpp);
+//    without them they are detected in each constraint's own P (one node). The blocks are 4 x 4 of the error
 //    e = x - x_v, or, with integral action, 5 x 5 of the augmented error (x - x_v, xi) (the
 //    integrator xi3 joins the (theta1, theta3) block, xi4 the (theta2, theta4) block).
 //  - A grid over v = (theta3, theta4) lists, per cell, the polygons that may come closer than
@@ -20,6 +20,7 @@
 // and the list of all polygons are ordered by group.
 
 #include <algorithm>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -103,8 +104,12 @@ class ConstraintSet {
   std::size_t polygon_count() const { return polygons_.size(); }
   int shape_count() const { return shapes_per_node_; }
   int node_count() const { return node_count_; }
-  // The pitch-table node serving v (0 without a table).
+  // The node serving v: the selected load case's (0 without tables).
   int node_of(const Vector2& v) const noexcept;
+  // The load case whose Lyapunov table the margin uses (Artifact::load_cases' index; 0 first;
+  // ignored without tables or out of range). The governor selects its payload's case.
+  void select_load_case(std::size_t k) noexcept;
+  std::size_t load_case() const noexcept { return load_case_; }
   double near_distance() const { return near_distance_; }
 
  private:
@@ -117,8 +122,8 @@ class ConstraintSet {
   HalfPlane make(const LinearConstraint& c, int index);
   template <int N>
   bool find_shapes(const Eigen::Matrix<double, N, N>& P, HalfPlane& h);
-  // The node-by-node shapes and scalings of the artifact's pitch table.
-  void use_pitch_table(const LyapunovTable& table);
+  // The node-by-node shapes and scalings of the artifact's tables, case after case.
+  void use_tables(const std::vector<LyapunovTable>& tables);
   // E: the error Vector8 e = x - x_v, or Vector10 (e, xi) with integral action.
   template <typename E>
   double margin_of(const E& e, const Vector2& v, int& limiting, Evaluated& evaluated) const noexcept;
@@ -138,13 +143,15 @@ class ConstraintSet {
   bool touch(std::size_t a, std::size_t b) const noexcept;
 
   bool integral_ = false;  // the artifact's P are the augmented ones (x - x_v, xi)
-  bool use_table_ = false;  // the artifact has a pitch table
+  bool use_table_ = false;  // the artifact has Lyapunov tables
   // Shapes node by node (shapes_per_node_ each), and per node, per half-plane, its two block
-  // scalings; one node without a pitch table.
+  // scalings; one node without tables. Per load case its nodes (first, count), and the one selected.
   std::vector<Shape> shapes_;
   int node_count_ = 1, shapes_per_node_ = 0;
   std::vector<double> scales_;
   std::vector<double> node_upper_;  // each node's serves[1]
+  std::vector<std::array<int, 2>> case_nodes_;
+  std::size_t load_case_ = 0;
   std::vector<HalfPlane> constraints_, edges_;
   std::vector<Polygon> polygons_;
   std::vector<Disc> discs_;  // per polygon, for polygon_distance_bound

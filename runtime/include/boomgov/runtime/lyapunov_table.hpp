@@ -18,6 +18,11 @@
 
 namespace boomgov {
 
+// How the margin's P depend on the applied pitch (docs/erg.md): one P per constraint designed at
+// the design pitch (the paper's scheme), or node by node over the pitch range.
+enum class LyapunovScheme { design_pitch, pitch_table };
+const char* to_string(LyapunovScheme scheme);
+
 // Block b of the loop's state holds the states 2 i + b: (theta1, theta3, dtheta1, dtheta3 [, xi3])
 // and (theta2, theta4, dtheta2, dtheta4 [, xi4]).
 struct LyapunovShapeKey {
