@@ -20,13 +20,8 @@ if(BOOMGOV_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
   add_compile_definitions(BOOMGOV_SANITIZED=1)  # tests may shrink their sizes (docs/robustness.md)
 endif()
-if(BOOMGOV_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    message(FATAL_ERROR "BOOMGOV_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
-  endif()
-  # Coverage instrumentation of the libraries the fuzz targets exercise; libFuzzer itself is
-  # linked into the fuzz targets only (tests/fuzz/CMakeLists.txt).
-  add_compile_options(-fsanitize=fuzzer-no-link)
+if(BOOMGOV_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "BOOMGOV_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
 endif()
 
 # Static libraries end up in the Python module (a shared object) too: position-independent.
@@ -52,6 +47,25 @@ add_subdirectory(tools/verify) # trajectory replay against the real geometry (Ca
 add_subdirectory(tools)       # the boomgov command
 add_subdirectory(tools/python) # the Python module (pybind11), when its packages are installed
 add_subdirectory(tools/package) # install rules, the CMake package, the Debian package
+
+# libFuzzer's coverage feedback only in the code the fuzz targets parse with (tests/fuzz): the
+# readers and the artifact's validation. Everywhere else it would only slow the sanitized suite
+# (about 2 x on Eigen code under ASan + UBSan; docs/robustness.md, "Sanitizers and fuzzing").
+# libFuzzer itself is linked into the fuzz targets only (tests/fuzz/CMakeLists.txt).
+if(BOOMGOV_FUZZ)
+  set(fuzzed_sources
+    runtime:src/artifact.cpp runtime:src/artifact_fields.cpp runtime:src/artifact_payload.cpp
+    runtime:src/artifact_pitch_table.cpp runtime:src/artifact_validation.cpp runtime:src/signature.cpp
+    runtime:src/load_case.cpp runtime:src/lyapunov_table.cpp runtime/simulation:src/compiled_site.cpp
+    compiler:src/site_loader.cpp tools/report:src/trajectory_reader.cpp)
+  foreach(entry IN LISTS fuzzed_sources)
+    string(REPLACE ":" ";" parts "${entry}")
+    list(GET parts 0 directory)
+    list(GET parts 1 file)
+    set_source_files_properties(${PROJECT_SOURCE_DIR}/${directory}/${file} DIRECTORY ${PROJECT_SOURCE_DIR}/${directory}
+                                PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+  endforeach()
+endif()
 
 if(BOOMGOV_BUILD_TESTS)
   enable_testing()
