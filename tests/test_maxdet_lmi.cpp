@@ -329,6 +329,36 @@ TEST(SolveMaxDet, DecayRateTooLargeIsInfeasible) {
   EXPECT_NE(result.message.find("infeasible"), std::string::npos) << result.message;
 }
 
+// Several loops whose common Lyapunov matrix is not the first loop's Lyapunov solution (the load
+// cases' true payloads, docs/erg.md): A and A^T with A = [-1 a; 0 -1] share Q = I exactly while
+// A + A^T < 0 (a < 2), but A's own solution of A Q + Q A^T = -I does not decrease along A^T for
+// a = 1.8. The phase 1 finds a start; the result certifies both. With a = 2.5 it is refused:
+// there diagonal Q need a < 2, and a search over every Q = [p r; r 1] (log p in [-3, 3], |r| up
+// to sqrt(p)) finds none either.
+TEST(SolveMaxDet, LoopsWithoutACommonFirstSolutionStartFromThePhaseOne) {
+  for (const double a : {1.8, 2.5}) {
+    MaxDetProblem problem;
+    problem.A.resize(2, 2);
+    problem.A << -1.0, a, 0.0, -1.0;
+    problem.also = {MatrixXd(problem.A.transpose())};
+    problem.alpha = 0.05;
+    problem.q_max = 2.0;
+    const MatrixXd start = (Eigen::Matrix2d() << 1.0 + a * a / 4.0, a / 4.0, a / 4.0, 0.5).finished();  // A's own solution (x 2)
+    const MatrixXd along = problem.also[0] * start + start * problem.also[0].transpose();
+    ASSERT_GT(Eigen::SelfAdjointEigenSolver<MatrixXd>(along).eigenvalues().maxCoeff(), 0.0) << "the first start is not interior";
+    const MaxDetResult result = solve_max_det(problem);
+    if (a > 2.0) {
+      EXPECT_FALSE(result.ok);
+      EXPECT_NE(result.message.find("no common Lyapunov matrix"), std::string::npos) << result.message;
+      continue;
+    }
+    ASSERT_TRUE(result.ok) << result.message;
+    expect_valid_certificate(problem, result);
+    const MatrixXd shifted = problem.also[0] + problem.alpha * MatrixXd::Identity(2, 2);
+    EXPECT_LT(Eigen::SelfAdjointEigenSolver<MatrixXd>(shifted * result.Q + result.Q * shifted.transpose()).eigenvalues().maxCoeff(), 0.0);
+  }
+}
+
 TEST(SolveMaxDet, RejectsBadInput) {
   MaxDetProblem problem;
   problem.A = -MatrixXd::Identity(2, 2);

@@ -251,10 +251,10 @@ double brute_force_margin(const Artifact& a, const Vector8& x, const Vector2& v,
 }
 
 // Per load case (docs/erg.md, "Lyapunov sets per load case"): the paper's site declaring 0.5 ..
-// 1.5 x its payload measured to 5 % gets one design_pitch table per case, its node's P designed
-// on the case's own loop (its gain, its design payload) and certified over its interval there,
-// where the nominal payload's P is not; the margin with a case selected is the one of that
-// case's P; a stripped or edited table is refused.
+// 1.5 x its payload measured to 5 % gets one design_pitch table per case, its node's P common to
+// the case's loops (its gain with every true payload it stands for) and certified over its
+// interval for each, where the nominal payload's P is not; the margin with a case selected is
+// the one of that case's P; a stripped or edited table is refused.
 TEST(LyapunovSets, EveryLoadCaseHasItsOwnCertifiedOnItsLoop) {
   const CompiledSite& compiled = testing::payload_paper_site();
   const Artifact& a = compiled.artifact;
@@ -271,18 +271,27 @@ TEST(LyapunovSets, EveryLoadCaseHasItsOwnCertifiedOnItsLoop) {
     const LyapunovNode& n = t.nodes.front();
     EXPECT_EQ(n.pitch, a.design_pitch);
     EXPECT_GT(n.certified[1] - n.certified[0], 1.5 * kDeg) << "case " << k;
-    const Controller loop = a.load_case_loop(k, a.load_case_design_payload(k));
-    for (int j = 0; j <= 4; ++j) {
-      const double theta = n.certified[0] + (n.certified[1] - n.certified[0]) * j / 4;
-      const Eigen::MatrixXd A = closed_loop(loop, theta);
-      for (const LinearConstraint* c : sample) {
-        const Eigen::MatrixXd P = node_P(t, n, c->beta, 4);
-        ASSERT_LT(largest_eigenvalue(A.transpose() * P + P * A), 0.0) << c->name << ", case " << k << ", pitch " << theta / kDeg;
-        ASSERT_NEAR(c->beta.dot(P.ldlt().solve(Eigen::VectorXd(c->beta))), 1.0, 1e-9);
+    // Every true payload of the case: the three the compiler designs and certifies for
+    // (load_case_loop_payloads: design, lightest, heaviest), and six more between them.
+    const std::vector<double> designed = a.load_case_loop_payloads(k);
+    ASSERT_EQ(designed.size(), 3u);
+    std::vector<double> payloads = designed;
+    for (int i = 1; i <= 6; ++i) payloads.push_back(designed[1] + (designed[2] - designed[1]) * i / 7.0);
+    for (const double m : payloads) {
+      const Controller loop = a.load_case_loop(k, m);
+      for (int j = 0; j <= 4; ++j) {
+        const double theta = n.certified[0] + (n.certified[1] - n.certified[0]) * j / 4;
+        const Eigen::MatrixXd A = closed_loop(loop, theta);
+        for (const LinearConstraint* c : sample) {
+          const Eigen::MatrixXd P = node_P(t, n, c->beta, 4);
+          ASSERT_LT(largest_eigenvalue(A.transpose() * P + P * A), 0.0)
+              << c->name << ", case " << k << ", true payload " << m << " kg, pitch " << theta / kDeg;
+          ASSERT_NEAR(c->beta.dot(P.ldlt().solve(Eigen::VectorXd(c->beta))), 1.0, 1e-9);
+        }
       }
     }
     // The nominal payload's P (the constraints' own) at the design pitch, on this case's loop.
-    const Eigen::MatrixXd A = closed_loop(loop, a.design_pitch);
+    const Eigen::MatrixXd A = closed_loop(a.load_case_loop(k, designed[0]), a.design_pitch);
     for (const LinearConstraint* c : sample)
       if (!(largest_eigenvalue(A.transpose() * Eigen::MatrixXd(c->P) + Eigen::MatrixXd(c->P) * A) < 0.0)) ++nominal_fails;
   }

@@ -277,9 +277,9 @@ void lyapunov_matrices(const Site& site, const Controller& controller, Artifact&
 
   // 6b. The Lyapunov shapes per load case (docs/erg.md, "Lyapunov sets per load case"): for the
   // design_pitch scheme one node at the design pitch, with pitch_table the nodes over every pitch
-  // the case's loop is certified at; each designed and certified on the case's own loop (its gain
-  // with its design payload). The nominal payload measured exactly with design_pitch (the paper)
-  // keeps the constraints' own P.
+  // the case's loop is certified at; each designed and certified on the case's own loops (its
+  // gain, every true payload of Artifact::load_case_loop_payloads). The nominal payload measured
+  // exactly with design_pitch (the paper) keeps the constraints' own P.
   const bool nominal_only = a.load_cases.size() == 1 && a.payload_accuracy == 0.0;
   if (!site.compiler.pitch_table && nominal_only) return;
   if (!report.decoupled) {
@@ -297,8 +297,13 @@ void lyapunov_matrices(const Site& site, const Controller& controller, Artifact&
   settings.q_max = a.q_max;
   const std::vector<LyapunovShapeKey> keys = shape_keys(a, N / 2);
   for (std::size_t k = 0; k < a.load_cases.size(); ++k) {
-    const Controller plant = a.load_case_loop(k, a.load_case_design_payload(k));
-    const std::function<Matrix(double)> loops = [&](double theta3v) { return loop_at<N>(plant, theta3v); };
+    std::vector<Controller> plants;
+    for (const double m : a.load_case_loop_payloads(k)) plants.push_back(a.load_case_loop(k, m));
+    const std::function<std::vector<Matrix>(double)> loops = [&](double theta3v) {
+      std::vector<Matrix> out;
+      for (const Controller& plant : plants) out.push_back(loop_at<N>(plant, theta3v));
+      return out;
+    };
     const std::vector<std::array<double, 2>>& cover = a.load_cases[k].certified_pitch;  // increasing, disjoint
     const std::string field = site.path + ": compiler.lyapunov: " +
                               (nominal_only ? std::string() : "load case " + std::to_string(k) + " (" + payload_cell_text(a.load_cases[k]) + "): ");

@@ -317,6 +317,54 @@ double dual_upper_bound(const MaxDetProblem& problem, const MatrixXd& Qc) {
   return -(*log_det_s + dimension * std::log(tau));
 }
 
+// Phase 1 for several loops (the max-det problem's `also`): a Q with
+// S_k Q + Q S_k^T < 0 for every shifted loop S_k, where no one loop's Lyapunov
+// solution decreases along the others. The barrier of {(Q, s): s I - (S_k Q +
+// Q S_k^T) > 0 for all k, 0 < Q < I, s < s_max} is centred with the weight on
+// log(s_max - s) raised tenfold at a time: the centre's s falls towards its
+// least value, and the first centre with s < 0 is returned (scaled by the
+// caller). nullopt when s stays >= 0 (no common Lyapunov matrix found).
+std::optional<MatrixXd> common_lyapunov_start(const std::vector<MatrixXd>& shifted) {
+  const Eigen::Index n = shifted.front().rows();
+  const MatrixXd identity = MatrixXd::Identity(n, n);
+  const std::vector<MatrixXd> basis = symmetric_basis(n);
+  const std::size_t m = basis.size();
+  // x = (coordinates of Q in the basis, s); the start Q = I / 2.
+  VectorXd x = 0.5 * identity_coordinates(n);
+  x.conservativeResize(static_cast<Eigen::Index>(m) + 1);
+  double worst = 0.0;
+  for (const MatrixXd& S : shifted) worst = std::max(worst, max_symmetric_eigenvalue(0.5 * (S + S.transpose())));
+  const double s_start = worst + 1.0, s_max = s_start + 1.0;
+  x(static_cast<Eigen::Index>(m)) = s_start;
+  std::vector<AffineLmi> lmis;
+  for (const MatrixXd& S : shifted) {
+    AffineLmi lmi{MatrixXd::Zero(n, n), {}};
+    for (const MatrixXd& E : basis) lmi.coefficients.push_back(symmetrized(-(S * E + E * S.transpose())));
+    lmi.coefficients.push_back(identity);
+    lmis.push_back(std::move(lmi));
+  }
+  AffineLmi positive{MatrixXd::Zero(n, n), basis};
+  positive.coefficients.push_back(MatrixXd::Zero(n, n));
+  AffineLmi below_identity{identity, {}};
+  for (const MatrixXd& E : basis) below_identity.coefficients.push_back(-E);
+  below_identity.coefficients.push_back(MatrixXd::Zero(n, n));
+  AffineLmi ceiling{MatrixXd::Constant(1, 1, s_max), std::vector<MatrixXd>(m, MatrixXd::Zero(1, 1))};
+  ceiling.coefficients.push_back(MatrixXd::Constant(1, 1, -1.0));
+  lmis.push_back(std::move(positive));
+  lmis.push_back(std::move(below_identity));
+  lmis.push_back(std::move(ceiling));
+  std::vector<double> weights(lmis.size(), 1.0);
+  for (double weight = 1.0; weight <= 1e8; weight *= 10.0) {
+    weights.back() = weight;
+    if (!centre_point(lmis, weights, x, kMaxNewtonPerCentering).centred) return std::nullopt;
+    if (x(static_cast<Eigen::Index>(m)) < 0.0) {
+      VectorXd q = x.head(static_cast<Eigen::Index>(m));
+      return MatrixXd(symmetrized(AffineLmi{MatrixXd::Zero(n, n), basis}.at(q)));
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 MaxDetResult solve_max_det(const MaxDetProblem& problem) {
@@ -351,8 +399,12 @@ MaxDetResult solve_max_det(const MaxDetProblem& problem) {
     return result;
   }
 
-  // Strictly feasible centre: (A + alpha I) Q0 + Q0 (A + alpha I)^T = -I, scaled
-  // to keep half of the q_max and bound margins.
+  // Strictly feasible centre: (A + alpha I) Q0 + Q0 (A + alpha I)^T = -I, scaled to keep half of
+  // the q_max and bound margins. With further loops that start must decrease along them too;
+  // where it does not (loops of different payloads, docs/erg.md "Lyapunov sets per load case"),
+  // the start is a common Lyapunov matrix found by a phase 1 (common_lyapunov_start).
+  std::vector<MatrixXd> shifted_also;
+  for (const MatrixXd& A : problem.also) shifted_also.push_back(A + problem.alpha * identity);
   const std::optional<MatrixXd> lyapunov = solve_lyapunov(shifted, identity);
   if (!lyapunov) {
     result.message = "infeasible: Lyapunov equation for the starting point is singular";
@@ -367,14 +419,29 @@ MaxDetResult solve_max_det(const MaxDetProblem& problem) {
   Q0 *= scale;
   // Its Lyapunov slack: scale I for A, checked for the further loops (the start must be interior).
   double start_slack = scale;
-  std::vector<MatrixXd> shifted_also;
-  for (const MatrixXd& A : problem.also) {
-    shifted_also.push_back(A + problem.alpha * identity);
-    start_slack = std::min(start_slack, -max_symmetric_eigenvalue(shifted_also.back() * Q0 + Q0 * shifted_also.back().transpose()));
-  }
+  for (const MatrixXd& S : shifted_also)
+    start_slack = std::min(start_slack, -max_symmetric_eigenvalue(S * Q0 + Q0 * S.transpose()));
   if (!(start_slack > 0.0)) {
-    result.message = "infeasible start: the first loop's Lyapunov solution does not decrease along the others (the loops differ too much)";
-    return result;
+    std::vector<MatrixXd> every{shifted};
+    every.insert(every.end(), shifted_also.begin(), shifted_also.end());
+    const std::optional<MatrixXd> common = common_lyapunov_start(every);
+    if (!common) {
+      result.message = "infeasible start: no common Lyapunov matrix of the loops found (phase 1): the loops differ too much";
+      return result;
+    }
+    Q0 = *common;
+    scale = 0.5 * problem.q_max / max_symmetric_eigenvalue(Q0);
+    if (problem.direction) {
+      const double along = problem.direction->dot(Q0 * *problem.direction);
+      if (along > 0.0) scale = std::min(scale, 0.5 * problem.bound / along);
+    }
+    Q0 *= scale;
+    start_slack = std::numeric_limits<double>::infinity();
+    for (const MatrixXd& S : every) start_slack = std::min(start_slack, -max_symmetric_eigenvalue(S * Q0 + Q0 * S.transpose()));
+    if (!(start_slack > 0.0)) {
+      result.message = "infeasible start: the phase-1 Lyapunov matrix lost its slack to rounding";
+      return result;
+    }
   }
   Eigen::LLT<MatrixXd> q0_factor(Q0);
   if (q0_factor.info() != Eigen::Success) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <optional>
 
 #include "boomgov/compiler/lyapunov_design.hpp"
@@ -34,24 +35,25 @@ class TableDesigner {
   using Block = Eigen::Matrix<double, N / 2, N / 2>;
   using BlockVector = Eigen::Matrix<double, N / 2, 1>;
 
-  TableDesigner(const std::function<Matrix(double)>& loop_at, const std::vector<LyapunovShapeKey>& keys,
+  TableDesigner(const std::function<std::vector<Matrix>(double)>& loops_at, const std::vector<LyapunovShapeKey>& keys,
                 const PitchTableSettings& settings)
-      : loop_at_(loop_at), keys_(keys), settings_(settings) {}
+      : loops_at_(loops_at), keys_(keys), settings_(settings) {}
 
-  // The node at pitch p whose shapes are designed for the loops at p and at p -+ w (clamped to
-  // [lo, hi]; w = 0: at p alone, as LyapunovDesignerN at the design pitch), certified within
-  // [lo, hi]; nullopt when the loop there is not stable or no common shape exists (error_ set
-  // when that happened at w = 0, a hard failure).
+  // The node at pitch p whose shapes are designed for the loops (one per true payload) at p and
+  // at p -+ w (clamped to [lo, hi]; w = 0: at p alone, as LyapunovDesignerN at the design pitch),
+  // certified within [lo, hi] for every loop; nullopt when a loop there is not stable or no common
+  // shape exists (error_ set when that happened for one loop at w = 0, a hard failure).
   std::optional<LyapunovNode> node(double p, double w, double lo, double hi, std::optional<double> reach = std::nullopt) {
-    const Matrix A = loop_at_(p);
-    double rate = -largest_real_part(Eigen::MatrixXd(A));
-    std::vector<Matrix> also;
+    std::vector<Matrix> also = loops_at_(p);
+    const Matrix A = also.front();
+    also.erase(also.begin());
     if (w > 0.0)
       for (const double end : {std::max(lo, p - w), std::min(hi, p + w)}) {
         if (end == p) continue;
-        also.push_back(loop_at_(end));
-        rate = std::min(rate, -largest_real_part(Eigen::MatrixXd(also.back())));
+        for (const Matrix& L : loops_at_(end)) also.push_back(L);
       }
+    double rate = -largest_real_part(Eigen::MatrixXd(A));
+    for (const Matrix& L : also) rate = std::min(rate, -largest_real_part(Eigen::MatrixXd(L)));
     if (!(rate > 0.0) || !(settings_.design_loop_rate > 0.0)) return std::nullopt;
     LyapunovNode n;
     n.pitch = p;
@@ -77,9 +79,13 @@ class TableDesigner {
       }
       n.Q.push_back(Eigen::MatrixXd(Q));
       auto certified = [&](double theta) {
-        const Block a = diagonal_block<N>(loop_at_(theta), keys_[k].block);
-        const Block L = a * Q + Q * a.transpose();
-        return Eigen::SelfAdjointEigenSolver<Block>(0.5 * (L + L.transpose()), Eigen::EigenvaluesOnly).eigenvalues().maxCoeff() < 0.0;
+        for (const Matrix& loop : loops_at_(theta)) {
+          const Block a = diagonal_block<N>(loop, keys_[k].block);
+          const Block L = a * Q + Q * a.transpose();
+          if (!(Eigen::SelfAdjointEigenSolver<Block>(0.5 * (L + L.transpose()), Eigen::EigenvaluesOnly).eigenvalues().maxCoeff() < 0.0))
+            return false;
+        }
+        return true;
       };
       if (!certified(p)) return std::nullopt;
       auto end = [&](double sign, double limit) {
@@ -111,7 +117,7 @@ class TableDesigner {
     return inside;
   }
 
-  const std::function<Matrix(double)>& loop_at_;
+  const std::function<std::vector<Matrix>(double)>& loops_at_;
   const std::vector<LyapunovShapeKey>& keys_;
   PitchTableSettings settings_;
   std::string error_;
@@ -133,16 +139,17 @@ std::vector<LyapunovShapeKey> shape_keys(const Artifact& artifact, int block_siz
 }
 
 template <int N>
-bool design_pitch_node(const std::function<Eigen::Matrix<double, N, N>(double)>& loop_at,
+bool design_pitch_node(const std::function<std::vector<Eigen::Matrix<double, N, N>>(double)>& loops_at,
                        const std::vector<LyapunovShapeKey>& keys, const std::array<double, 2>& cover,
                        const PitchTableSettings& settings, LyapunovTable& table, std::string& error) {
   table = LyapunovTable{};
   table.keys = keys;
-  TableDesigner<N> designer(loop_at, keys, settings);
+  TableDesigner<N> designer(loops_at, keys, settings);
   std::optional<LyapunovNode> node = designer.node(settings.design_pitch, 0.0, std::min(cover[0], settings.design_pitch),
                                                    std::max(cover[1], settings.design_pitch));
   if (!node) {
-    error = designer.error().empty() ? "the loop is not stable at controller.design_pitch" : designer.error();
+    error = designer.error().empty() ? "no common Lyapunov shape certifies every true payload's loop at controller.design_pitch"
+                                     : designer.error();
     return false;
   }
   node->serves = {std::min(cover[0], node->certified[0]), std::max(cover[1], node->certified[1])};
@@ -151,12 +158,12 @@ bool design_pitch_node(const std::function<Eigen::Matrix<double, N, N>(double)>&
 }
 
 template <int N>
-bool design_pitch_table(const std::function<Eigen::Matrix<double, N, N>(double)>& loop_at,
+bool design_pitch_table(const std::function<std::vector<Eigen::Matrix<double, N, N>>(double)>& loops_at,
                         const std::vector<LyapunovShapeKey>& keys, const std::vector<std::array<double, 2>>& cover,
                         const PitchTableSettings& settings, LyapunovTable& table, std::string& error) {
   table = LyapunovTable{};
   table.keys = keys;
-  TableDesigner<N> designer(loop_at, keys, settings);
+  TableDesigner<N> designer(loops_at, keys, settings);
   std::vector<LyapunovNode> nodes;
   auto uncertified = [&](double lo, double hi, const std::string& why) {
     if (hi > lo) table.uncertified.push_back({{lo, hi}, why});
@@ -164,8 +171,10 @@ bool design_pitch_table(const std::function<Eigen::Matrix<double, N, N>(double)>
   auto slow = [&](double lo, double hi) {
     const double mid = 0.5 * (lo + hi);
     char text[160];
-    std::snprintf(text, sizeof text, "no node's Lyapunov matrices certify the loop here (it decays at %.3g 1/s at %.2f deg)",
-                  -largest_real_part(Eigen::MatrixXd(loop_at(mid))), mid / kDeg);
+    double rate = std::numeric_limits<double>::infinity();
+    for (const auto& L : loops_at(mid)) rate = std::min(rate, -largest_real_part(Eigen::MatrixXd(L)));
+    std::snprintf(text, sizeof text, "no node's Lyapunov matrices certify the loop here (it decays at %.3g 1/s at %.2f deg)", rate,
+                  mid / kDeg);
     return std::string(text);
   };
   for (const auto& [lo, hi] : cover) {
@@ -246,13 +255,13 @@ bool design_pitch_table(const std::function<Eigen::Matrix<double, N, N>(double)>
   return true;
 }
 
-template bool design_pitch_node<8>(const std::function<Matrix8(double)>&, const std::vector<LyapunovShapeKey>&,
+template bool design_pitch_node<8>(const std::function<std::vector<Matrix8>(double)>&, const std::vector<LyapunovShapeKey>&,
                                    const std::array<double, 2>&, const PitchTableSettings&, LyapunovTable&, std::string&);
-template bool design_pitch_node<10>(const std::function<Matrix10(double)>&, const std::vector<LyapunovShapeKey>&,
+template bool design_pitch_node<10>(const std::function<std::vector<Matrix10>(double)>&, const std::vector<LyapunovShapeKey>&,
                                     const std::array<double, 2>&, const PitchTableSettings&, LyapunovTable&, std::string&);
-template bool design_pitch_table<8>(const std::function<Matrix8(double)>&, const std::vector<LyapunovShapeKey>&,
+template bool design_pitch_table<8>(const std::function<std::vector<Matrix8>(double)>&, const std::vector<LyapunovShapeKey>&,
                                     const std::vector<std::array<double, 2>>&, const PitchTableSettings&, LyapunovTable&, std::string&);
-template bool design_pitch_table<10>(const std::function<Matrix10(double)>&, const std::vector<LyapunovShapeKey>&,
+template bool design_pitch_table<10>(const std::function<std::vector<Matrix10>(double)>&, const std::vector<LyapunovShapeKey>&,
                                      const std::vector<std::array<double, 2>>&, const PitchTableSettings&, LyapunovTable&, std::string&);
 
 }  // namespace boomgov

@@ -67,6 +67,13 @@ double Artifact::load_case_design_payload(std::size_t k) const {
   return c.payload[0] == c.payload[1] ? c.payload[0] : std::sqrt(c.payload[0] * c.payload[1]);
 }
 
+std::vector<double> Artifact::load_case_loop_payloads(std::size_t k) const {
+  const LoadCase& c = load_cases.at(k);
+  const double lightest = c.payload[0] / (1.0 + payload_accuracy), heaviest = c.payload[1] / (1.0 - payload_accuracy);
+  if (!(heaviest > lightest)) return {load_case_design_payload(k)};
+  return {load_case_design_payload(k), lightest, heaviest};
+}
+
 Controller Artifact::load_case_loop(std::size_t k, double true_payload) const {
   const LoadCase& c = load_cases.at(k);
   Controller out = controller(std::clamp(crane.payload_mass, c.payload[0], c.payload[1]));

@@ -189,7 +189,8 @@ void check_lyapunov_tables(const Artifact& a) {
         if (u.pitch[0] <= lo + 1e-9 && hi <= u.pitch[1] + 1e-9) return true;
       return false;
     };
-    const Controller controller = a.load_case_loop(c, a.load_case_design_payload(c));
+    std::vector<Controller> controllers;
+    for (const double m : a.load_case_loop_payloads(c)) controllers.push_back(a.load_case_loop(c, m));
     for (std::size_t i = 0; i < t.nodes.size(); ++i) {
       const LyapunovNode& n = t.nodes[i];
       const std::string np = indexed(join(path, "nodes"), i);
@@ -209,7 +210,9 @@ void check_lyapunov_tables(const Artifact& a) {
             refuse(join(np, "serves"), "reaches where the loop is certified but its shapes are not");
         }
       if (n.Q.size() != keys.size()) refuse(join(np, "Q"), "must have one matrix per key");
-      const Eigen::MatrixXd loops[3] = {loop(controller, n.certified[0]), loop(controller, n.pitch), loop(controller, n.certified[1])};
+      std::vector<Eigen::MatrixXd> loops;
+      for (const Controller& controller : controllers)
+        for (const double theta3v : {n.certified[0], n.pitch, n.certified[1]}) loops.push_back(loop(controller, theta3v));
       for (std::size_t k = 0; k < n.Q.size(); ++k) {
         const Eigen::MatrixXd& Q = n.Q[k];
         const std::string qp = indexed(join(np, "Q"), k);

@@ -21,8 +21,8 @@ void read_lyapunov_tables(const nlohmann::json& lyapunov, Artifact& artifact);
 // node at the design pitch; nodes out of order, serving intervals that do not adjoin or that
 // reach outside their certified interval where the case's loop is certified (and no uncertified
 // range says so); a Q that is not symmetric positive definite or exceeds its direction's bound or
-// q_max I; a node whose shapes do not certify a decrease of its case's loop (its gain with its
-// design payload, Artifact::load_case_design_payload) at its pitch and both ends of its interval
+// q_max I; a node whose shapes do not certify a decrease of its case's loops (its gain, each true
+// payload of Artifact::load_case_loop_payloads) at its pitch and both ends of its interval
 // (recomputed here).
 void check_lyapunov_tables(const Artifact& artifact);
 

@@ -73,12 +73,14 @@ void print_report(const Artifact& a, const CompileReport& report) {
       else merged.push_back(n.certified);
     }
     if (k == 0)
-      std::printf("  Lyapunov sets per load case (%s, %zu shapes; each designed and certified on the case's loop at its design payload):\n",
+      std::printf("  Lyapunov sets per load case (%s, %zu shapes; each designed and certified on the case's loops, true payloads as listed):\n",
                   to_string(a.lyapunov_scheme), table.keys.size());
-    std::printf("    %.4g kg: %zu node%s, certified for applied pitch in", a.load_case_design_payload(k), table.nodes.size(),
-                table.nodes.size() == 1 ? "" : "s");
+    std::string payloads;
+    for (const double m : a.load_case_loop_payloads(k)) payloads += (payloads.empty() ? "" : ", ") + number_text(m, "%.4g");
+    std::printf("    %s kg: %zu node%s, certified for applied pitch in", payloads.c_str(), table.nodes.size(), table.nodes.size() == 1 ? "" : "s");
     for (std::size_t i = 0; i < merged.size(); ++i) std::printf("%s [%.2f, %.2f]", i ? "," : "", merged[i][0] * kDegPerRad, merged[i][1] * kDegPerRad);
-    std::printf(" deg; %zu uncertified range(s)\n", table.uncertified.size());
+    if (a.lyapunov_scheme == LyapunovScheme::design_pitch) std::printf(" deg, serving every pitch (the paper's scheme)\n");
+    else std::printf(" deg; %zu uncertified range(s)\n", table.uncertified.size());
   }
   for (const LoadCase& c : a.load_cases) {
     std::printf("  inner loop (%s K) certified to decay at >= %g 1/s for applied pitch in", c.gain_schedule.empty() ? "fixed" : "scheduled",

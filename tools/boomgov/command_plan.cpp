@@ -102,7 +102,7 @@ void add_plan_command(CLI::App& app) {
   auto* iterations = cmd->add_option("--iterations", options->iterations, "Planner iterations (PRM*: roadmap milestones)")
                          ->check(CLI::Range(1, 10000000))->capture_default_str();
   cmd->add_option("--time", options->time_limit, "Also stop after this many seconds (not reproducible)")
-      ->check(CLI::PositiveNumber)->excludes(iterations);
+      ->check(positive_number())->excludes(iterations);
   cmd->add_option("--clearance", options->clearance_deg, "Keep this far from every constraint [deg]")
       ->check(CLI::Range(0.0, 45.0))->capture_default_str();
   cmd->add_flag("--true-images", options->true_images, "Also keep out of the exact joint-space images of the obstacles");

@@ -129,7 +129,7 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--assist-seed", options->assist_seed, "Its seed")->check(whole_number(UINT32_MAX))->capture_default_str();
   cmd->add_option("--payload", options->payload, "The payload lifted [kg] (the plant carries it, the runtime is told it; "
                   "default the scenario's, else crane.payload_mass): must lie in the artifact's crane.payload_range")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--payload-accuracy", options->payload_accuracy,
                   "The load cell's accuracy the runtime is told [%] (default 0): at most the artifact's crane.payload_accuracy")
       ->check(CLI::Range(0.0, 100.0));

@@ -2,7 +2,9 @@
 // The boomgov subcommands: each registers its options on the CLI11 app and runs when chosen.
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 
 #include "exit_codes.hpp"
@@ -37,6 +39,20 @@ inline CLI::Validator whole_number(std::uint64_t max) {
         return "";
       },
       "UINT<=" + std::to_string(max));
+}
+
+// An option's check: a finite number above 0 (CLI11's PositiveNumber prints its range's upper
+// end, DBL_MAX, in full 309 digits).
+inline CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(value) || !(value > 0.0))
+          return "must be a number above 0, got '" + text + "'";
+        return "";
+      },
+      "POSITIVE");
 }
 
 }  // namespace boomgov::cli

@@ -16,7 +16,7 @@ namespace boomgov {
 
 struct PitchTableSettings {
   double design_pitch = 0.0;       // the first node [rad]
-  // alpha at a node = design_decay_rate x (the node's loop decay) / design_loop_rate, the nominal
+  // alpha at a node = design_decay_rate x (its loops' slowest decay) / design_loop_rate, the nominal
   // loop's decay at the design pitch (the nominal design node's alpha is then the artifact's).
   double design_decay_rate = 0.0, design_loop_rate = 0.0;
   double q_max = 100.0;
@@ -29,18 +29,19 @@ struct PitchTableSettings {
 std::vector<LyapunovShapeKey> shape_keys(const Artifact& artifact, int block_size);
 
 // `cover`: the applied pitches to certify (increasing, disjoint: a load case's certified
-// intervals). `loop_at(theta3v)`: the closed loop linearised there (N x N, block-decoupled).
+// intervals). `loops_at(theta3v)`: the closed loops linearised there (N x N, block-decoupled),
+// one per true payload; a node certifies where every one of them decreases.
 // False with a message when a node's max-det problem has no solution or the loop does not
 // decouple; pitches the nodes cannot certify are listed in `uncertified`, with the reason.
 template <int N>
-bool design_pitch_table(const std::function<Eigen::Matrix<double, N, N>(double)>& loop_at,
+bool design_pitch_table(const std::function<std::vector<Eigen::Matrix<double, N, N>>(double)>& loops_at,
                         const std::vector<LyapunovShapeKey>& keys, const std::vector<std::array<double, 2>>& cover,
                         const PitchTableSettings& settings, LyapunovTable& table, std::string& error);
 
 // The design_pitch scheme for one load case: one node at settings.design_pitch, its certified
 // interval scanned within the hull `cover`, serving all of it.
 template <int N>
-bool design_pitch_node(const std::function<Eigen::Matrix<double, N, N>(double)>& loop_at,
+bool design_pitch_node(const std::function<std::vector<Eigen::Matrix<double, N, N>>(double)>& loops_at,
                        const std::vector<LyapunovShapeKey>& keys, const std::array<double, 2>& cover,
                        const PitchTableSettings& settings, LyapunovTable& table, std::string& error);
 

@@ -111,8 +111,8 @@ struct Artifact {
   double swing_margin_horizontal = 0.0, swing_margin_vertical = 0.0;
   double decay_rate = 0.0, q_max = 0.0;
   // The margin's Lyapunov sets per load case (docs/erg.md, "Lyapunov sets per load case"): one
-  // table per case, in load_cases' order, its shapes designed and certified on that case's loop
-  // (its gain with its design payload: load_case_design_payload). design_pitch: one node
+  // table per case, in load_cases' order, its shapes designed and certified on that case's loops
+  // (its gain, the true payloads of load_case_loop_payloads). design_pitch: one node
   // per table, at design_pitch, serving every pitch; pitch_table: the nodes over the pitch range.
   // No tables: every constraint's own P (designed at design_pitch on the nominal loop) at every v,
   // which is what a site without a payload range compiled with design_pitch gets (the paper).
@@ -144,9 +144,13 @@ struct Artifact {
   Controller controller(double payload) const;
   // The same at the nominal payload (crane.payload_mass).
   Controller controller() const { return controller(crane.payload_mass); }
-  // The payload [kg] load case k's gain was designed with, and its Lyapunov sets are designed and
-  // certified at: the geometric middle of its measured cell (its one mass for a point cell).
+  // The payload [kg] load case k's gain was designed with: the geometric middle of its measured
+  // cell (its one mass for a point cell).
   double load_case_design_payload(std::size_t k) const;
+  // The true payloads [kg] its Lyapunov sets are designed and certified for: the design payload,
+  // then the lightest and the heaviest its measurements can stand for, lo / (1 + a) and
+  // hi / (1 - a) (the design payload alone for a point cell measured exactly).
+  std::vector<double> load_case_loop_payloads(std::size_t k) const;
   // The inner loop of load case k on a plant carrying `true_payload` [kg]: the case's gain, the
   // model with that mass (closed_loop then linearises the true plant at x_v).
   Controller load_case_loop(std::size_t k, double true_payload) const;
