@@ -318,32 +318,37 @@ TEST(LyapunovSets, EveryLoadCaseHasItsOwnCertifiedOnItsLoop) {
   }
 
   const std::string text = serialize_compiled_site(compiled);
-  auto refusal = [&](const std::function<void(json&)>& edit) {
+  // `edit` gets the artifact's lyapunov object and the whole artifact.
+  auto refusal = [&](const std::function<void(json&, json&)>& edit) {
     json j = json::parse(text);
-    edit(j["lyapunov"]);
+    edit(j["lyapunov"], j);
     j.erase("payload_hash");
     j["payload_hash"] = content_hash(j.dump());
     CompiledSite out;
     std::string message;
     return parse_compiled_site(j.dump(1), "edited.json", out, message) ? std::string("accepted") : message;
   };
-  EXPECT_EQ(refusal([](json&) {}), "accepted");
-  EXPECT_NE(refusal([](json& l) {
+  EXPECT_EQ(refusal([](json&, json&) {}), "accepted");
+  EXPECT_NE(refusal([](json& l, json&) {
               l.erase("scheme");
               l.erase("keys");
               l.erase("load_cases");
             }).find("edited.json: lyapunov.load_cases: missing"),
             std::string::npos);
-  EXPECT_NE(refusal([](json& l) { l["load_cases"].erase(l["load_cases"].begin()); }).find("edited.json: lyapunov.load_cases: must have one table per"),
+  EXPECT_NE(refusal([](json& l, json&) { l["load_cases"].erase(l["load_cases"].begin()); }).find("edited.json: lyapunov.load_cases: must have one table per"),
             std::string::npos);
-  EXPECT_NE(refusal([](json& l) {
+  EXPECT_NE(refusal([](json& l, json&) {
               json& Q = l["load_cases"][3]["nodes"][0]["Q"][0];
               for (std::size_t r = 0; r < Q.size(); ++r)
                 for (std::size_t c = 0; c < Q.size(); ++c) Q[r][c] = r == c ? 0.5 : 0.0;
             }).find("edited.json: lyapunov.load_cases[3].nodes[0].Q[0]: does not certify a decrease"),
             std::string::npos);
-  EXPECT_NE(refusal([](json& l) { l["load_cases"][2]["nodes"][0]["pitch"] = l["load_cases"][2]["nodes"][0]["certified"][1]; })
+  EXPECT_NE(refusal([](json& l, json&) { l["load_cases"][2]["nodes"][0]["pitch"] = l["load_cases"][2]["nodes"][0]["certified"][1]; })
                 .find("edited.json: lyapunov.load_cases[2].nodes: lyapunov.scheme design_pitch: must be one node, at controller.design_pitch"),
+            std::string::npos);
+  // A load cell claimed a little worse than compiled for (session 9's red team: accepted before
+  // the tables were certified for each case's lightest and heaviest true payload).
+  EXPECT_NE(refusal([](json&, json& j) { j["controller"]["payload_accuracy"] = 0.055; }).find("does not certify a decrease"),
             std::string::npos);
 }
 
