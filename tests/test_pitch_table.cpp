@@ -80,6 +80,25 @@ Eigen::MatrixXd node_P(const LyapunovTable& t, const LyapunovNode& n, const Vect
   return Q.inverse();
 }
 
+// The brute-force margin with each constraint's P given by `P_of`.
+template <typename F>
+double brute_force_margin(const Artifact& a, const Vector8& x, const Vector2& v, const F& P_of) {
+  const Vector8 e = x - equilibrium_state(v);
+  auto delta = [&](const LinearConstraint& c) {
+    const double t = std::max(c.d - c.beta.dot(equilibrium_state(v)), 0.0);
+    const Eigen::VectorXd ev = e;
+    return t * t - ev.dot(P_of(c) * ev);
+  };
+  double expected = std::numeric_limits<double>::infinity();
+  for (const LinearConstraint& c : a.constraints) expected = std::min(expected, delta(c));
+  for (const PolygonConstraint& p : a.polygons) {
+    double best = -std::numeric_limits<double>::infinity();
+    for (const int k : p.edges) best = std::max(best, delta(a.edges[static_cast<std::size_t>(k)]));
+    expected = std::min(expected, best);
+  }
+  return expected;
+}
+
 double largest_eigenvalue(const Eigen::MatrixXd& M) {
   return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
 }
@@ -147,20 +166,8 @@ TEST(PitchTable, TheMarginIsTheServingNodesAndEditsAreRefused) {
     const Vector2 v(pitch(rng), yaw(rng));
     Vector8 x = equilibrium_state(v);
     for (int i = 0; i < 8; ++i) x(i) += error(rng);
-    const Vector8 e = x - equilibrium_state(v);
     const LyapunovNode& node = table.nodes[static_cast<std::size_t>(table.node_of(v(0)))];
-    auto delta = [&](const LinearConstraint& c) {
-      const double t = std::max(c.d - c.beta.dot(equilibrium_state(v)), 0.0);
-      const Eigen::VectorXd ev = e;
-      return t * t - ev.dot(node_P(table, node, c.beta, 4) * ev);
-    };
-    double expected = std::numeric_limits<double>::infinity();
-    for (const LinearConstraint& c : a.constraints) expected = std::min(expected, delta(c));
-    for (const PolygonConstraint& p : a.polygons) {
-      double best = -std::numeric_limits<double>::infinity();
-      for (const int k : p.edges) best = std::max(best, delta(a.edges[static_cast<std::size_t>(k)]));
-      expected = std::min(expected, best);
-    }
+    const double expected = brute_force_margin(a, x, v, [&](const LinearConstraint& c) { return node_P(table, node, c.beta, 4); });
     int limiting = -1;
     ConstraintSet::Evaluated evaluated;
     const double got = set.margin(x, v, limiting, evaluated);
@@ -229,25 +236,6 @@ TEST(PitchTable, TheMarginIsTheServingNodesAndEditsAreRefused) {
   ASSERT_EQ(erg.certified_pitch().size(), 1u);
   EXPECT_GE(erg.certified_pitch()[0][0], node["certified"][0].get<double>());
   EXPECT_LE(erg.certified_pitch()[0][1], node["certified"][1].get<double>());
-}
-
-// The brute-force margin with each constraint's P given by `P_of`.
-template <typename F>
-double brute_force_margin(const Artifact& a, const Vector8& x, const Vector2& v, const F& P_of) {
-  const Vector8 e = x - equilibrium_state(v);
-  auto delta = [&](const LinearConstraint& c) {
-    const double t = std::max(c.d - c.beta.dot(equilibrium_state(v)), 0.0);
-    const Eigen::VectorXd ev = e;
-    return t * t - ev.dot(P_of(c) * ev);
-  };
-  double expected = std::numeric_limits<double>::infinity();
-  for (const LinearConstraint& c : a.constraints) expected = std::min(expected, delta(c));
-  for (const PolygonConstraint& p : a.polygons) {
-    double best = -std::numeric_limits<double>::infinity();
-    for (const int k : p.edges) best = std::max(best, delta(a.edges[static_cast<std::size_t>(k)]));
-    expected = std::min(expected, best);
-  }
-  return expected;
 }
 
 // Per load case (docs/erg.md, "Lyapunov sets per load case"): the paper's site declaring 0.5 ..

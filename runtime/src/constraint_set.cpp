@@ -129,6 +129,7 @@ void ConstraintSet::use_tables(const std::vector<LyapunovTable>& tables) {
 int ConstraintSet::node_of(const Vector2& v) const noexcept {
   if (case_nodes_.empty()) return 0;
   const auto [first, count] = case_nodes_[load_case_];
+  if (count <= 1) return first;  // (the loader refuses a table without nodes)
   const auto begin = node_upper_.begin() + first;
   return static_cast<int>(std::upper_bound(begin, begin + (count - 1), v(0)) - node_upper_.begin());
 }
