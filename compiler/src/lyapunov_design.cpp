@@ -79,12 +79,7 @@ template <int N>
 LyapunovDesignerN<N>::LyapunovDesignerN(const Matrix& closed_loop, double alpha, double q_max, const std::vector<Matrix>& also)
     : closed_loop_(closed_loop), also_(also), alpha_(alpha), q_max_(q_max) {
   decoupled_ = true;
-  for (std::size_t k = 0; k <= also.size(); ++k) {
-    const Matrix& loop = k == 0 ? closed_loop : also[k - 1];
-    const double scale = loop.cwiseAbs().maxCoeff();
-    decoupled_ = decoupled_ && block_of<N>(loop, 0, 1).cwiseAbs().maxCoeff() <= 1e-12 * scale &&
-                 block_of<N>(loop, 1, 0).cwiseAbs().maxCoeff() <= 1e-12 * scale;
-  }
+  for (std::size_t k = 0; k <= also.size(); ++k) decoupled_ = decoupled_ && loop_decouples(k == 0 ? closed_loop : also[k - 1]);
 }
 
 template <int N>

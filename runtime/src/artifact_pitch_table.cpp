@@ -131,15 +131,6 @@ double decrease(const Eigen::MatrixXd& loop, int block, const Eigen::MatrixXd& Q
   return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (L + L.transpose()), Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
 }
 
-// Whether the loop's blocks (the states 2 i + b) decouple, as the compiler's designer requires.
-bool decouples(const Eigen::MatrixXd& loop) {
-  const double scale = loop.cwiseAbs().maxCoeff();
-  for (Eigen::Index i = 0; i < loop.rows(); ++i)
-    for (Eigen::Index j = 0; j < loop.cols(); ++j)
-      if ((i + j) % 2 != 0 && !(std::abs(loop(i, j)) <= 1e-12 * scale)) return false;
-  return true;
-}
-
 }  // namespace
 
 void check_lyapunov_tables(const Artifact& a) {
@@ -152,7 +143,7 @@ void check_lyapunov_tables(const Artifact& a) {
     // The compiler writes a table per case wherever the payload is not the nominal one measured
     // exactly and the loop decouples: stripping them would hand every case the nominal P.
     const bool nominal_only = a.load_cases.size() <= 1 && a.payload_accuracy == 0.0;
-    if (!nominal_only && decouples(loop(a.controller(), a.design_pitch)))
+    if (!nominal_only && loop_decouples(loop(a.controller(), a.design_pitch)))
       refuse("lyapunov.load_cases", "missing: the load cases need their own Lyapunov shapes");
     return;
   }

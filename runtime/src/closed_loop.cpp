@@ -1,6 +1,7 @@
 #include "boomgov/runtime/closed_loop.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <cmath>
 #include <limits>
 
 namespace boomgov {
@@ -38,6 +39,14 @@ double largest_real(const Matrix& loop) {
 }  // namespace
 
 double largest_real_part(const Matrix8& loop) { return largest_real(loop); }
+
+bool loop_decouples(const Eigen::MatrixXd& loop) {
+  const double scale = loop.cwiseAbs().maxCoeff();
+  for (Eigen::Index i = 0; i < loop.rows(); ++i)
+    for (Eigen::Index j = 0; j < loop.cols(); ++j)
+      if ((i + j) % 2 != 0 && !(std::abs(loop(i, j)) <= 1e-12 * scale)) return false;
+  return true;
+}
 double largest_real_part(const Matrix10& loop) { return largest_real(loop); }
 double largest_real_part(const Eigen::MatrixXd& loop) { return largest_real(loop); }
 

@@ -24,5 +24,9 @@ Matrix10 augmented_closed_loop(const Controller& controller, double theta3v);
 double largest_real_part(const Matrix8& loop);
 double largest_real_part(const Matrix10& loop);
 double largest_real_part(const Eigen::MatrixXd& loop);
+// Whether the loop's two blocks (the states 2 i + b: (theta1, theta3, rates [, xi3]) and
+// (theta2, theta4, rates [, xi4])) decouple: every entry coupling them at most 1e-12 of the
+// loop's largest. The Lyapunov designer's test, and the artifact loader's.
+bool loop_decouples(const Eigen::MatrixXd& loop);
 
 }  // namespace boomgov
