@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "boomgov/compiler/compile_site.hpp"
+#include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/runtime/artifact.hpp"
 #include "boomgov/runtime/content_hash.hpp"
 #include "boomgov/simulation/compiled_site.hpp"
@@ -113,10 +115,14 @@ TEST(Artifact, SafetyMarginKindRoundTripsAndUnknownKindsAreRefused) {
   const std::string plain = serialize_compiled_site(testing::paper_site());
   EXPECT_FALSE(nlohmann::json::parse(plain)["erg"].contains("margin"));
   EXPECT_FALSE(nlohmann::json::parse(plain)["erg"].contains("horizon"));
-  CompiledSite site = testing::paper_site();
-  site.artifact.erg.margin = SafetyMarginKind::predictive;
-  site.artifact.erg.horizon = 2.5;
-  const std::string text = serialize_compiled_site(site);
+  // The predictive margin needs the pitch table (artifact validation): the paper's site compiled
+  // with both, as a site asking for the predictive margin compiles.
+  Site described = load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
+  described.erg.margin = SafetyMarginKind::predictive;
+  described.erg.horizon = 2.5;
+  described.compiler.pitch_table = true;
+  CompileReport report;
+  const std::string text = serialize_compiled_site(compile_site(described, report));
   Artifact out;
   std::string error;
   ASSERT_TRUE(parse_artifact(text, "a.json", out, error)) << error;

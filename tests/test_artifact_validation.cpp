@@ -154,6 +154,16 @@ TEST(ArtifactValidation, NumbersOutsideTheSiteRangesAreRefused) {
   EXPECT_REFUSED(edited("limits", "theta3_max", 4.0), "limits.theta3_min: the pitch range");
 }
 
+// The predictive margin's terminal level sets certify the time after its horizon only where P
+// certifies the loop at v (docs/erg.md, "Predictive margin"): an artifact of the design pitch's
+// P switched to it is refused, as the compiler refuses the site (SiteLoader).
+TEST(ArtifactValidation, ThePredictiveMarginNeedsThePitchTable) {
+  json j = paper_json();
+  j["erg"]["margin"] = "predictive";
+  j["erg"]["horizon"] = 2.0;
+  EXPECT_REFUSED(reseal(j), "edited.json: erg.margin: predictive needs lyapunov.scheme pitch_table");
+}
+
 TEST(ArtifactValidation, StandardConstraintsMustMatchTheLimits) {
   json j = paper_json();
   // A wider swing limit written into the constraints only: the run checks one, the governor the other.

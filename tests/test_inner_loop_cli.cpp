@@ -70,6 +70,41 @@ class InnerLoopCli : public ::testing::Test {
     EXPECT_NE(r.output.find(field), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(dir_ / "a.json"));
   }
+  // Where a run's v (recorded at every governor step, trajectory.csv) crossed the gap around 90
+  // deg, and how far the boom was then from the edge v left; a v applied inside the gap fails.
+  struct Crossing {
+    double t, lag;  // [s], [rad]
+  };
+  static std::vector<Crossing> gap_crossings(const fs::path& csv_path, const std::string& label) {
+    std::istringstream csv(read(csv_path));
+    std::string line;
+    std::getline(csv, line);
+    std::vector<std::string> header;
+    for (std::istringstream cells(line); std::getline(cells, line, ',');) header.push_back(line);
+    const auto column = [&](const std::string& name) { return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin()); };
+    const std::size_t v3 = column("applied_theta3"), theta3 = column("theta3");
+    EXPECT_LT(v3, header.size());
+    if (v3 >= header.size()) return {};
+    std::vector<std::vector<double>> rows;
+    while (std::getline(csv, line)) {
+      std::vector<double> row;
+      for (std::istringstream cells(line); std::getline(cells, line, ',');) row.push_back(std::atof(line.c_str()));
+      rows.push_back(row);
+    }
+    const double gap_lo = 89.0 * kDeg, gap_hi = 91.0 * kDeg;  // the paper crane's [89.03, 90.96] deg, rounded out
+    std::vector<Crossing> out;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const double v = rows[i][v3];
+      EXPECT_FALSE(v > gap_lo + 0.05 * kDeg && v < gap_hi - 0.05 * kDeg) << label << ": v3 = " << v / kDeg << " deg in the gap";
+      if (i == 0) continue;
+      const double before = rows[i - 1][v3];
+      // The step at row i saw the state of row i (a sample holds x and the v applied then).
+      if ((before < 90.0 * kDeg) != (v < 90.0 * kDeg)) out.push_back({rows[i][0], std::abs(rows[i][theta3] - before)});
+    }
+    return out;
+  }
+  static constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
   fs::path dir_;
   std::string paper_;
 };
@@ -169,7 +204,6 @@ TEST_F(InnerLoopCli, AWeakPitchGainDoesNotLetVLeadTheBoomPastWhatItHolds) {
 // Every applied v (recorded at every governor step) lies outside the gap, and v crosses it only
 // with the boom within 0.5 deg of the edge it leaves.
 TEST_F(InnerLoopCli, ALargeEtaStillCrossesTheGapFromRest) {
-  constexpr double kDeg = 3.14159265358979323846 / 180.0;
   for (const auto& [eta, start, goal] : {std::tuple{"1.0", "97 deg", "84 deg"}, std::tuple{"0.3", "86 deg", "95 deg"}}) {
     std::string text = paper_;
     text.replace(text.find("eta: 1e-3"), 9, std::string("eta: ") + eta);
@@ -181,37 +215,103 @@ TEST_F(InnerLoopCli, ALargeEtaStillCrossesTheGapFromRest) {
     const fs::path out = dir_ / (std::string("run_") + eta);
     const Result r = boomgov("run " + s.string() + " --scenario case -o " + out.string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    // trajectory.csv's columns by name (docs/formats.md): t, ..., theta3, ..., applied_theta3, ...
-    std::istringstream csv(read(out / "trajectory.csv"));
-    std::string line;
-    std::getline(csv, line);
-    std::vector<std::string> header;
-    for (std::istringstream cells(line); std::getline(cells, line, ',');) header.push_back(line);
-    const auto column = [&](const std::string& name) { return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin()); };
-    const std::size_t v3 = column("applied_theta3"), theta3 = column("theta3");
-    ASSERT_LT(v3, header.size());
-    struct { std::vector<std::vector<double>> rows; } table;
-    while (std::getline(csv, line)) {
-      std::vector<double> row;
-      for (std::istringstream cells(line); std::getline(cells, line, ',');) row.push_back(std::atof(line.c_str()));
-      table.rows.push_back(row);
-    }
-    const double gap_lo = 89.0 * kDeg, gap_hi = 91.0 * kDeg;  // the paper crane's [89.03, 90.96] deg, rounded out
-    int crossings = 0;
-    for (std::size_t i = 0; i < table.rows.size(); ++i) {
-      const double v = table.rows[i][v3];
-      EXPECT_FALSE(v > gap_lo + 0.05 * kDeg && v < gap_hi - 0.05 * kDeg) << "eta " << eta << ": v3 = " << v / kDeg << " deg in the gap";
-      if (i == 0) continue;
-      const double before = table.rows[i - 1][v3];
-      if ((before < 90.0 * kDeg) != (v < 90.0 * kDeg)) {  // from one side of the gap to the other
-        ++crossings;
-        // The step at row i saw the state of row i (a sample holds x and the v applied then).
-        EXPECT_LT(std::abs(table.rows[i][theta3] - before), 0.5 * kDeg)
-            << "eta " << eta << ": v crossed at t = " << table.rows[i][0] << " s with the boom at " << table.rows[i][theta3] / kDeg << " deg";
-      }
-    }
-    EXPECT_GE(crossings, 1) << "eta " << eta;
+    const std::vector<Crossing> crossings = gap_crossings(out / "trajectory.csv", std::string("eta ") + eta);
+    EXPECT_GE(crossings.size(), 1u) << "eta " << eta;
+    for (const Crossing& c : crossings)
+      EXPECT_LT(c.lag, 0.5 * kDeg) << "eta " << eta << ": v crossed at t = " << c.t << " s with the boom " << c.lag / kDeg << " deg from its edge";
   }
+}
+
+// With erg.margin predictive a crossing needs no rest at the gap's edge: the prediction from the
+// state with the far edge held is its certificate (docs/erg.md, "Certified pitch range"). On the
+// paper's scenario at erg.k 100 v crosses with the boom 8.0 deg from the edge (at 1.5 s;
+// reference 1 in 13.1 s instead of 14.6 s waiting for rest); issue 11's heavy slew above (8 kg,
+// 47 -> 99 deg), which diverged when v jumped with the boom 23 deg behind under the level sets,
+// crosses with the boom 1.5 deg behind and stays clean: the prediction sees where a jump leads,
+// and refuses one that leaves the boom across the gap at the horizon's end.
+TEST_F(InnerLoopCli, WithThePredictiveMarginVCrossesTheGapWithoutWaitingForRest) {
+  const std::string erg = "erg:\n  k: 30";
+  paper_.replace(paper_.find(erg), erg.size(), "erg:\n  margin: predictive\n  k: 100");
+  // Under the sanitizers (a prediction of 2 s per governor step, CI's time budget) the paper's
+  // crossing only, the run cut short after it.
+#ifdef BOOMGOV_SANITIZED
+  const bool sanitized = true;
+#else
+  const bool sanitized = false;
+#endif
+  const std::string paper = paper_;
+  const std::string paper_to_reference_1 = std::string(R"(    initial_state: [0, 0, 105 deg, 90 deg, 0, 0, 0, 0]
+    references:
+      - {target: [59 deg, -48 deg], at: 0}
+    duration: )") + (sanitized ? "3" : "20") + "\n";
+  const std::string heavy_slew = R"(    initial_state: [0, 0, 47 deg, 90 deg, 0, 0, 0, 0]
+    references:
+      - {target: [99 deg, 90 deg], at: 0}
+    duration: 40
+)";
+  for (const bool heavy : {false, true}) {
+    if (heavy && sanitized) break;
+    paper_ = paper;
+    if (heavy) paper_.replace(paper_.find("payload_mass: 3.5"), 17, "payload_mass: 8");
+    const char* label = heavy ? "8 kg slew" : "paper";
+    const std::string summary = expect_clean(scenario(heavy ? heavy_slew : paper_to_reference_1), "erg");
+    if (!sanitized) {
+      EXPECT_TRUE(reached(summary)) << label;
+    }
+    const std::vector<Crossing> crossings = gap_crossings(dir_ / "erg" / "trajectory.csv", label);
+    ASSERT_EQ(crossings.size(), 1u) << label;
+    // The rest rule would have waited for the boom within 0.5 deg of the edge.
+    EXPECT_GT(crossings[0].lag, (heavy ? 1.0 : 5.0) * kDeg) << label << ": the crossing waited for rest";
+  }
+}
+
+// Session 10's red team: a lift from 61 to 92.24 deg with the predictive margin at erg.k 100.
+// The jump across the gap was taken with the boom 27 deg behind, and the prediction's terminal
+// state, the boom still across the gap at the horizon's end, sat inside the level sets of v's
+// side: the swing reached 6.4 deg after the horizon (5 deg limit). With integral action, the
+// integrator carried the boom from 66 to 96 deg and back while v waited at 86 deg: 7.3 deg.
+// Now a prediction must end with the boom on v's side of the gap and may not leave it once
+// there (docs/erg.md, "Predictive margin"): both run clean and reach the goal.
+TEST_F(InnerLoopCli, ThePredictiveMarginKeepsTheBoomOnVsSideOfTheGap) {
+#ifdef BOOMGOV_SANITIZED
+  GTEST_SKIP() << "two predictive runs of 10-30 s: the Release suite runs them (CI's time budget)";
+#endif
+  const std::string erg = "erg:\n  k: 30";
+  paper_.replace(paper_.find(erg), erg.size(), "erg:\n  margin: predictive\n  k: 100");
+  const std::string paper = paper_;
+  for (const bool integral : {false, true}) {
+    paper_ = paper;
+    if (integral) paper_.replace(paper_.find("controller:"), 11, "controller:\n  integral: {enabled: true}");
+    const std::string summary = expect_clean(scenario(R"(    initial_state: [0, 0, 61 deg, 180 deg, 0, 0, 0, 0]
+    references:
+      - {target: [92.24 deg, 184.5 deg], at: 0}
+    duration: 30
+)"), "erg");
+    EXPECT_TRUE(reached(summary)) << (integral ? "integral action" : "") << summary;
+  }
+}
+
+// Session 9's red team (M4): without integral action a payload measured to 5 % leaves the boom off
+// v, the gap around 90 deg widens (16-24 deg on the paper's crane declaring 0.5-1.5 x) and a lift
+// across it stalls at its edge, the jump failing its check from where the boom rests; `run` blamed
+// the swing constraint that set the margin. The stall now names the gap, on the terminal and in
+// summary.json (the campaign's reason, from the same ExplicitReferenceGovernor::describe_gap).
+TEST_F(InnerLoopCli, AStallAtTheGapsEdgeNamesTheGap) {
+#ifdef BOOMGOV_SANITIZED
+  GTEST_SKIP() << "a payload range's twelve load cases under the sanitizers: the Release suite runs it (CI's time budget)";
+#endif
+  paper_.replace(paper_.find("  payload_mass: 3.5\n"), 20, "  payload_mass: 3.5\n  payload_range: [1.75, 5.25]\n  payload_accuracy: 0.05\n");
+  const fs::path s = scenario(R"(    initial_state: [0, 0, 70 deg, 180 deg, 0, 0, 0, 0]
+    references:
+      - {target: [105 deg, 180 deg], at: 0}
+    duration: 30
+)");
+  const fs::path out = dir_ / "stall";
+  const Result r = boomgov("run " + s.string() + " --scenario case --payload 4.5 -o " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("STALLED"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("held by the gap crossing ("), std::string::npos) << r.output;
+  EXPECT_NE(read(out / "summary.json").find("\"held_by\": \"gap crossing ("), std::string::npos) << read(out / "summary.json");
 }
 
 TEST_F(InnerLoopCli, RunExitsThreeOnABrokenLimitAndFourOnAFailedPlant) {

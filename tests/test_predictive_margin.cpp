@@ -132,14 +132,18 @@ TEST(PredictiveMargin, WithIntegralAction) {
 }
 
 // Every shipped site, every scenario, governed with the predictive margin on the exact plant:
-// no violation, the plant stays in its domain.
+// no violation, the plant stays in its domain. Compiled as a site asking for it compiles (the
+// pitch table: its terminal level sets certified at every applied pitch).
 class PredictiveSite : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(PredictiveSite, RunsEveryScenarioWithoutAViolation) {
   CompileReport report;
-  CompiledSite site = compile_site(load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/" + GetParam() + ".yaml"), report);
-  site.artifact = predictive(site.artifact);
+  Site described = load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/" + GetParam() + ".yaml");
+  described.erg.margin = SafetyMarginKind::predictive;
+  described.compiler.pitch_table = true;
+  const CompiledSite site = compile_site(described, report);
   const Artifact& a = site.artifact;
+  ASSERT_EQ(a.lyapunov_scheme, LyapunovScheme::pitch_table);
   for (const Scenario& scenario : site.scenarios) {
     const double payload = scenario.payload > 0.0 ? scenario.payload : a.crane.payload_mass;
     const Controller controller = a.controller(payload);

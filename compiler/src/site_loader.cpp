@@ -585,6 +585,14 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
     site.erg.horizon = swing_period(site.crane);
     if (m.has("erg")) site.erg = read_erg(Mapping(ctx, m.get("erg"), "erg", {"k", "eta", "zeta", "delta", "governor_period", "stall_time", "stall_tolerance", "margin", "horizon"}), governor_period, site.crane);
     if (m.has("compiler")) site.compiler = read_compiler(Mapping(ctx, m.get("compiler"), "compiler", {"tolerance", "decay_rate", "q_max", "stability_margin", "yaw_span", "body_images", "lyapunov"}));
+    // The predictive margin's terminal cap is a certificate where P certifies the loop at v only:
+    // with erg.margin predictive the Lyapunov sets are the pitch table (docs/erg.md).
+    if (site.erg.margin == SafetyMarginKind::predictive) {
+      if (root["compiler"] && root["compiler"]["lyapunov"] && !site.compiler.pitch_table)
+        fail(ctx, root["compiler"]["lyapunov"], "compiler.lyapunov",
+             "must be pitch_table with erg.margin predictive: the prediction's terminal level sets must be certified at every applied pitch");
+      site.compiler.pitch_table = true;
+    }
     if (m.has("simulation")) read_simulation(Mapping(ctx, m.get("simulation"), "simulation", {"plant_step", "control_period", "record_period", "reach_tolerance", "settle_swing", "settle_hold"}), site.simulation);
     {
       LoopTiming& timing = site.simulation.timing;

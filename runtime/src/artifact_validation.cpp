@@ -384,6 +384,12 @@ std::optional<FieldError> validate_artifact(const Artifact& a, double governor_p
     check_limits(a.limits);
     check_uncertainty(a);
     check_timing(a.erg, a.timing, governor_period);
+    // The predictive margin's cap (the terminal state inside the level sets) certifies the time
+    // after the horizon only where P certifies the loop at v: at every applied pitch, the pitch
+    // table (session 10's red team broke the swing limit with the design pitch's P).
+    if (a.erg.margin == SafetyMarginKind::predictive && a.lyapunov_scheme != LyapunovScheme::pitch_table)
+      refuse("erg.margin", "predictive needs lyapunov.scheme pitch_table (the Lyapunov sets certified at every applied pitch), got " +
+                               std::string(to_string(a.lyapunov_scheme)));
     check_controller(a);
     check_standard_constraints(a);
     const std::set<std::string> kept = check_obstacles(a);

@@ -90,6 +90,16 @@ std::string ExplicitReferenceGovernor::describe(int limiting) const {
   return names_[static_cast<std::size_t>(limiting)];
 }
 
+std::string ExplicitReferenceGovernor::describe_gap(const Vector2& v, const Vector2& requested) const {
+  const std::vector<std::array<double, 2>>& intervals = certified_pitch();
+  for (std::size_t i = 0; i + 1 < intervals.size(); ++i) {
+    const double lo = intervals[i][1], hi = intervals[i + 1][0];
+    if ((std::abs(v(0) - lo) < 1e-6 && requested(0) > hi) || (std::abs(v(0) - hi) < 1e-6 && requested(0) < lo))
+      return "gap crossing (" + number_text(lo * kDegPerRad, "%.2f") + " .. " + number_text(hi * kDegPerRad, "%.2f") + " deg)";
+  }
+  return {};
+}
+
 PayloadStatus ExplicitReferenceGovernor::set_payload(double mass, double accuracy) noexcept {
   PayloadStatus status = check_payload(cases_, payload_accuracy_, mass, accuracy);
   if (cases_.empty() && status == PayloadStatus::outside_range && mass == payload_) status = PayloadStatus::ok;
@@ -141,7 +151,7 @@ Vector2 ExplicitReferenceGovernor::integral_equilibrium(const Vector2& v) const 
   return Vector2(disturbance_(0) / gain(0, 0), disturbance_(1) / gain(1, 1));
 }
 
-Vector2 ExplicitReferenceGovernor::across_gap(const Vector8& x, const Vector2& from, const Vector2& candidate) const noexcept {
+Vector2 ExplicitReferenceGovernor::across_gap(const Vector8& x, const Vector2& xi, const Vector2& from, const Vector2& candidate) const noexcept {
   Vector2 out = candidate;
   const std::vector<std::array<double, 2>>& intervals = certified_pitch_[case_];
   for (std::size_t i = 0; i + 1 < intervals.size(); ++i) {
@@ -152,8 +162,12 @@ Vector2 ExplicitReferenceGovernor::across_gap(const Vector8& x, const Vector2& f
     const bool crosses = upward ? (from(0) <= gap_lo && candidate(0) > gap_lo) : (from(0) >= gap_hi && candidate(0) < gap_hi);
     if (!crosses) continue;
     const double near = upward ? gap_lo : gap_hi, far = upward ? gap_hi : gap_lo;
-    // From rest at the near edge: across. Otherwise: up to the near edge, and wait there.
-    out(0) = (from(0) == near && crossing_settled(x, near)) ? far : near;
+    // From rest at the near edge: across. Otherwise: up to the near edge, and wait there. With
+    // the predictive margin the jump needs no rest: the prediction from x with the far end held
+    // is its certificate (the constraints along the horizon, the far side's level sets at its
+    // end), and it refuses the jump that rest alone guarded against (the boom degrees behind).
+    out(0) = near;
+    if (from(0) == near && (crossing_settled(x, near) || predictive_safe(x, xi, Vector2(far, candidate(1))))) out(0) = far;
   }
   return out;
 }
@@ -286,8 +300,14 @@ bool ExplicitReferenceGovernor::predict(Vector8& x, Vector2& xi, const Vector2& 
 double ExplicitReferenceGovernor::step_margin(const Vector8& x, const Vector2& xi, const Vector2& v, int& limiting) const noexcept {
   const Vector2 xi_w = integral_equilibrium(v);
   if (erg_.margin != SafetyMarginKind::predictive) return safety_margin(x, xi - xi_w, v, limiting);
-  const PredictionLoop loop{constraints_, torque_, controller(), prediction_model_, torque_max_, disturbance_,
-                            pitch_constraint_ < 0 ? nullptr : &tracking_[case_], pitch_constraint_, tracking_index_};
+  PredictionLoop loop{constraints_, torque_, controller(), prediction_model_, torque_max_, disturbance_,
+                      pitch_constraint_ < 0 ? nullptr : &tracking_[case_], pitch_constraint_, tracking_index_};
+  const std::vector<std::array<double, 2>>& intervals = certified_pitch();
+  for (std::size_t i = 0; i < intervals.size(); ++i) {
+    if (v(0) < intervals[i][0] || v(0) > intervals[i][1]) continue;
+    if (i > 0) loop.side_lo = 0.5 * (intervals[i - 1][1] + intervals[i][0]);
+    if (i + 1 < intervals.size()) loop.side_hi = 0.5 * (intervals[i][1] + intervals[i + 1][0]);
+  }
   // A prediction that leaves the model's domain is no certificate: the lowest finite margin (the
   // trajectory CSV and its readers take finite numbers only).
   const double margin = erg_.k * predictive_margin(loop, horizon_, x, xi, xi_w, v, limiting);
@@ -365,7 +385,7 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
   // r itself is applied from inside the eta-ball only where that is no crossing of a gap in the
   // certified pitch range: a crossing goes through across_gap, from rest at the gap's edge (the
   // red team of issue 15: with eta = 1 rad, v leapt from 91.97 to 84 deg with the boom at 94.4).
-  if (remaining > 0.0 && remaining <= erg_.eta && across_gap(x, applied_, requested)(0) == requested(0) &&
+  if (remaining > 0.0 && remaining <= erg_.eta && across_gap(x, xi, applied_, requested)(0) == requested(0) &&
       certified(requested(0)) && (one_step_safe(x, xi, requested) || predictive_safe(x, xi, requested))) {
     // Inside the eta-ball the attraction shrinks linearly while a nearby constraint's repulsion
     // does not, so the field's equilibrium lies short of r; apply r itself once it passes the
@@ -383,7 +403,7 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
     halvings = kStepHeld;
     Vector2 refused = applied_;
     for (int depth = 0; depth <= kMaxStepHalvings && increment.squaredNorm() > 0.0; ++depth, increment *= 0.5) {
-      const Vector2 candidate = across_gap(x, applied_, applied_ + increment);
+      const Vector2 candidate = across_gap(x, xi, applied_, applied_ + increment);
       // Waiting at a gap's edge for the crane to settle is a hold, not a stall: it ends by itself.
       if (depth == 0) waiting_at_gap = candidate(0) != applied_(0) + increment(0) && candidate(0) == applied_(0);
       // (A halved jump across a gap is the same jump: checked once.)

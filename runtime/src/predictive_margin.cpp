@@ -139,12 +139,22 @@ double predictive_margin(const PredictionLoop& loop, const PredictionGrid& grid,
   sample(x);
   ConstraintSet::Evaluated evaluated;
   int terminal = -1;
+  // How far the boom's pitch lies outside v's side of the gaps (PredictionLoop::side_lo), 0 on it.
+  auto outside_v_side = [&](const Vector8& s) { return std::max({loop.side_lo - s(2), s(2) - loop.side_hi, 0.0}); };
+  // Leaving v's side once on it, or ending off it: minus the square of how far, the tracking
+  // bound's row named (the boom too far from v for the level sets to speak for it).
+  auto off_v_side = [&](double outside) {
+    limiting = loop.tracking_index;
+    return std::min(best, -outside * outside);
+  };
+  bool on_side = outside_v_side(x) == 0.0;
   for (int i = 0; i < steps; ++i) {
     // Once the state lies so deep in every level set that its Lyapunov margin is at least the
     // smallest term so far, the rest of the horizon cannot lower the margin (each later term is
     // >= Gamma_i - V_i >= that margin, and so is the terminal state's): the state is the terminal
     // one from here. Checked at every kTerminalEvery-th controller sample.
-    if (i % (every * kTerminalEvery) == 0 && i > 0 && lyapunov_margin(loop, x, xi - xi_w, v, terminal, evaluated) >= best) break;
+    if (i % (every * kTerminalEvery) == 0 && i > 0 && on_side && lyapunov_margin(loop, x, xi - xi_w, v, terminal, evaluated) >= best)
+      break;
     if (i % every == 0) {
       const Vector2 commanded = loop.controller.torque(x, v, xi);
       torque_sample(commanded);
@@ -153,8 +163,13 @@ double predictive_margin(const PredictionLoop& loop, const PredictionGrid& grid,
     }
     if (!rk4_step(loop.model, x, u, grid.plant_step)) return -std::numeric_limits<double>::infinity();
     sample(x);
+    const double outside = outside_v_side(x);
+    if (outside > 0.0 && on_side) return off_v_side(outside);
+    on_side = on_side || outside == 0.0;
   }
   double margin = best;
+  // A boom still across a gap from v at the horizon's end: no certificate beyond it.
+  if (!on_side) return off_v_side(outside_v_side(x));
   // The terminal state's Lyapunov margin (eqs 22-24, I6-I7, torque rows): inside every level set
   // the loop with v held stays for all later time, so the constraints hold beyond the horizon.
   const double lyapunov = lyapunov_margin(loop, x, xi - xi_w, v, terminal, evaluated);

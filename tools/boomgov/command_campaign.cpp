@@ -35,7 +35,7 @@ struct CampaignOptions {
   double payload_accuracy_pct = 5.0;
   std::string margin = "lyapunov";
   std::string governor = "erg";
-  std::string lyapunov = "design_pitch";
+  std::string lyapunov;  // empty: design_pitch with the Lyapunov margin, pitch_table with the predictive one
   std::string output = "out/campaign";
   std::string shard;  // "K/N"
   bool mpi = false;
@@ -115,7 +115,10 @@ void run(CampaignOptions options) {
   s.payload_accuracy = options.payload_accuracy_pct / 100.0;
   s.predictive = options.margin == "predictive";
   s.assisted = options.governor == "assisted";
-  s.pitch_table = options.lyapunov == "pitch_table";
+  // The predictive margin needs the pitch table (as the site loader rules): its default there.
+  if (s.predictive && options.lyapunov == "design_pitch")
+    throw InputError("--lyapunov design_pitch: the predictive margin needs pitch_table (its terminal level sets certified at every applied pitch)");
+  s.pitch_table = options.lyapunov == "pitch_table";  // and with the predictive margin whatever it says (uses_pitch_table)
   s.noise_angle = options.noise_angle_deg * deg;
   s.noise_rate = options.noise_rate_deg * deg;
   s.tighten_noise = options.tighten_noise_deg * deg;
@@ -232,10 +235,9 @@ void add_campaign_command(CLI::App& app) {
       ->check(CLI::IsMember({"lyapunov", "predictive"}))
       ->capture_default_str();
   cmd->add_option("--lyapunov", o->lyapunov,
-                  "Every site's Lyapunov matrices (compiler.lyapunov): design_pitch (one P per constraint, the paper's) or pitch_table "
-                  "(over the pitch range, docs/erg.md)")
-      ->check(CLI::IsMember({"design_pitch", "pitch_table"}))
-      ->capture_default_str();
+                  "Every site's Lyapunov matrices (compiler.lyapunov): design_pitch (one P per constraint, the paper's; the default with "
+                  "--margin lyapunov) or pitch_table (over the pitch range, docs/erg.md; the default with, and required by, --margin predictive)")
+      ->check(CLI::IsMember({"design_pitch", "pitch_table"}));
   cmd->add_option("--governor", o->governor,
                   "erg (the plain governor) or assisted (each maneuver governed along a path planned for it, as 'run --governor assisted'; "
                   "the plain governor where no path is found, recorded)")

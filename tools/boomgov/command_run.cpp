@@ -90,6 +90,8 @@ void run(const RunOptions& options) {
   if (erg) description.stalled_repelling = erg->describe(result.stalled_repelling);
   if (assisted) description.stalled_constraint = assisted->describe(result.stalled_constraint);
   if (assisted) description.stalled_repelling = assisted->describe(result.stalled_repelling);
+  if (result.stalled_at >= 0.0 && erg) description.stalled_gap = erg->describe_gap(result.stalled_applied, result.stalled_requested);
+  if (result.stalled_at >= 0.0 && assisted) description.stalled_gap = assisted->describe_gap(result.stalled_applied, result.stalled_requested);
   const std::vector<std::string> figures{"joint_space.svg", "time_series.svg", "operational_space.svg"};
   write_directory(options.output, {{"trajectory.csv", report::trajectory_csv(result)},
                                {"summary.json", report::summary_json(description, result)},

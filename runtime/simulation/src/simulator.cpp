@@ -189,6 +189,7 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
           result.stalled_constraint = governed.limiting_constraint;
           result.stalled_repelling = governed.repelling_constraint;
           result.stalled_applied = governed.applied;
+          result.stalled_requested = requested;
           result.stalled_distance = (requested - governed.applied).norm();
         }
       } else {

@@ -50,12 +50,7 @@ std::string stall_reason(const Artifact& a, const ExplicitReferenceGovernor& erg
       holding += s.status == GovernorStatus::holding;
       v = s.applied, goal = s.requested;
     }
-  const std::vector<std::array<double, 2>>& certified = erg.certified_pitch();  // of the lift's payload
-  for (std::size_t i = 0; i + 1 < certified.size(); ++i) {
-    const double lo = certified[i][1], hi = certified[i + 1][0];
-    if ((std::abs(v(0) - lo) < 1e-6 && goal(0) > hi) || (std::abs(v(0) - hi) < 1e-6 && goal(0) < lo))
-      return "gap crossing (" + fixed(lo / kDeg, 2) + " .. " + fixed(hi / kDeg, 2) + " deg)";
-  }
+  if (std::string gap = erg.describe_gap(v, goal); !gap.empty()) return gap;  // of the lift's payload's certified range
   const ReferenceClearance clearance = reference_clearance(a, v);
   const std::string near = erg.describe(clearance.nearest) + " at " + fixed(clearance.distance / kDeg, 2) + " deg";
   if (2 * holding > samples) return "one-step check (nearest: " + near + ")";
@@ -347,7 +342,7 @@ Site campaign_site(const CampaignSettings& s, Site site) {
   if (s.integral) site.controller.weights.integral = kDefaultIntegralWeights;
   if (s.predictive) site.erg.margin = SafetyMarginKind::predictive;
   if (s.erg_k > 0.0) site.erg.k = s.erg_k;
-  site.compiler.pitch_table = s.pitch_table;
+  site.compiler.pitch_table = uses_pitch_table(s);
   return site;
 }
 
@@ -544,7 +539,7 @@ std::string campaign_json(const CampaignResult& result) {
   // Only with the assisted governor (absent: the plain ERG), so that a plain campaign's summary
   // is the one it always was.
   if (s.assisted) j["settings"]["governor"] = "assisted";
-  if (s.pitch_table) j["settings"]["lyapunov"] = "pitch_table";  // absent: design_pitch
+  if (uses_pitch_table(s)) j["settings"]["lyapunov"] = "pitch_table";  // absent: design_pitch
   j["sites_compiled"] = result.sites_compiled;
   j["sites_rejected"] = result.sites_rejected;
   j["rejections"] = result.rejections;

@@ -23,7 +23,7 @@ json settings_json(const CampaignSettings& s) {
           {"integral", s.integral}, {"predictive", s.predictive}, {"erg_k", s.erg_k}};
   // Only with the assisted governor: a plain campaign's shard file is the one it always was.
   if (s.assisted) j["governor"] = "assisted";
-  if (s.pitch_table) j["lyapunov"] = "pitch_table";  // absent: design_pitch
+  if (uses_pitch_table(s)) j["lyapunov"] = "pitch_table";  // absent: design_pitch
   return j;
 }
 

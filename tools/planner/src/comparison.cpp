@@ -117,9 +117,11 @@ Comparison run_comparison(const CompiledSite& site, const Scenario& scenario, do
     ExplicitReferenceGovernor erg(artifact);
     m.result = simulate(plant, controller, scenario, artifact.limits, site.simulation, &erg);
     m.safe = kept_limits(m.result);
-    if (m.result.stalled_at >= 0.0)
-      m.note = "stalled at " + fixed(m.result.stalled_at, 2) + " s, held by " + erg.describe(m.result.stalled_repelling) + " (margin set by " +
-               erg.describe(m.result.stalled_constraint) + ")";
+    if (m.result.stalled_at >= 0.0) {
+      const std::string gap = erg.describe_gap(m.result.stalled_applied, m.result.stalled_requested);
+      m.note = "stalled at " + fixed(m.result.stalled_at, 2) + " s, held by " + (gap.empty() ? erg.describe(m.result.stalled_repelling) : gap) +
+               " (margin set by " + erg.describe(m.result.stalled_constraint) + ")";
+    }
     m.compile_seconds = compile_seconds;
     c.methods.push_back(std::move(m));
   }

@@ -111,7 +111,7 @@ std::string summary_json(const RunDescription& run, const SimulationResult& resu
     j["stall"] = nullptr;
   } else {
     j["stall"] = {{"at", result.stalled_at},
-                  {"held_by", run.stalled_repelling},
+                  {"held_by", run.stalled_gap.empty() ? run.stalled_repelling : run.stalled_gap},
                   {"held_by_index", result.stalled_repelling},
                   {"applied", {result.stalled_applied(0), result.stalled_applied(1)}},
                   {"distance_to_reference", result.stalled_distance},
@@ -300,7 +300,9 @@ std::string terminal_table(const RunDescription& run, const SimulationResult& re
     const bool repelled = result.stalled_repelling >= 0;
     out << "  STALLED at t = " << fixed(result.stalled_at, 2) << " s, v = (" << fixed(result.stalled_applied(0) * kDegPerRad, 2) << ", "
         << fixed(result.stalled_applied(1) * kDegPerRad, 2) << ") deg, " << fixed(result.stalled_distance * kDegPerRad, 2) << " deg from r: held by "
-        << (repelled ? "the repulsion of " + run.stalled_repelling : std::string("the one-step check (nothing repels)"))
+        << (!run.stalled_gap.empty() ? "the " + run.stalled_gap + ": v waits at the gap's edge and the jump across keeps failing its check"
+            : repelled               ? "the repulsion of " + run.stalled_repelling
+                                     : std::string("the one-step check (nothing repels)"))
         << " (safety margin set by " << run.stalled_constraint << ")\n";
   }
   int stepped = 0;

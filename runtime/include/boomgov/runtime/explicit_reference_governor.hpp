@@ -65,6 +65,10 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   // load case's certified_pitch; an artifact built in code without cases restricts nothing).
   bool certified(double theta3v) const noexcept;
   const std::vector<std::array<double, 2>>& certified_pitch() const noexcept { return certified_pitch_[case_]; }
+  // Where v waits at an end of a gap of the certified pitch range with `requested` beyond its
+  // other end (a stall there is the jump across failing its check, not a repulsion):
+  // "gap crossing (LO .. HI deg)"; empty where v waits at no gap.
+  std::string describe_gap(const Vector2& v, const Vector2& requested) const;
 
  private:
   // One governor period of the inner loop with v held: x and, with integral action, xi, on the
@@ -80,8 +84,9 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   // A candidate in a gap between two certified intervals, or beyond it, moves to the gap's far end in the
   // direction of travel, so that v crosses the gap in one step and is never applied inside it;
   // but only from rest: until the crane x has settled at the near end (crossing_settled), the
-  // candidate stops there instead.
-  Vector2 across_gap(const Vector8& x, const Vector2& from, const Vector2& candidate) const noexcept;
+  // candidate stops there instead. With the predictive margin, also from wherever the prediction
+  // with the far end held is safe (predictive_safe).
+  Vector2 across_gap(const Vector8& x, const Vector2& xi, const Vector2& from, const Vector2& candidate) const noexcept;
 
   double with_torque(double geometric, const Vector8& x, const Vector2& v, int& limiting) const noexcept;
   // min(geometric, E(v)^2 - V_pitch(x - x_v, xi)): the tracking bound (tracking_bound.hpp).

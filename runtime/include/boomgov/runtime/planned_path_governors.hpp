@@ -46,6 +46,7 @@ class AssistedGovernor final : public ReferenceGovernor {
   GovernorOutput step(const Vector8& x, const Vector2& requested) noexcept override;
   GovernorOutput step(const Vector8& x, const Vector2& xi, const Vector2& requested) noexcept override;
   std::string describe(int limiting) const { return erg_.describe(limiting); }
+  std::string describe_gap(const Vector2& v, const Vector2& requested) const { return erg_.describe_gap(v, requested); }
   PayloadStatus set_payload(double mass, double accuracy) noexcept { return erg_.set_payload(mass, accuracy); }
 
  private:

@@ -8,6 +8,8 @@
 // Allocates nothing, throws nothing; the work is horizon / plant_step RK4 steps, at most
 // kMaxHorizonSteps.
 
+#include <limits>
+
 #include "boomgov/runtime/constraint_set.hpp"
 #include "boomgov/runtime/controller.hpp"
 #include "boomgov/runtime/tracking_bound.hpp"
@@ -38,6 +40,16 @@ struct PredictionLoop {
   // none when null.
   const TrackingBound* tracking = nullptr;
   int pitch_constraint = -1, tracking_index = -1;
+  // v's side of the gaps in the certified pitch range [rad]: v's certified interval, grown to the
+  // middle of each gap next to it (unbounded at the range's outer ends, which the pitch limits
+  // guard). Once the predicted boom is on v's side it must stay there, and it must be there at
+  // the horizon's end: the level sets certify the loop linearised at x_v, which is the loop of
+  // v's side only, and a boom swinging across the gap pumps the radial swing the pitch torque
+  // cannot reach near 90 deg (session 10's red team: v at 92 deg with the boom predicted at 72
+  // deg at the horizon's end, or v at 86 deg with the integrator carrying the boom to 96 deg and
+  // back, passed the cap, and the swing grew to 5.5-7 deg after the horizon).
+  double side_lo = -std::numeric_limits<double>::infinity();
+  double side_hi = std::numeric_limits<double>::infinity();
 };
 
 // The margin without the gain k: min(min over the samples and constraints of s |s|, the terminal

@@ -70,6 +70,7 @@ struct SimulationResult {
   int stalled_constraint = -1;                  // the constraint limiting it then
   int stalled_repelling = -1;                   // the field's largest repulsion then: what holds v
   Vector2 stalled_applied = Vector2::Zero();    // where v stopped [rad]
+  Vector2 stalled_requested = Vector2::Zero();  // the reference r it was held short of [rad]
   double stalled_distance = 0.0;                // |r - v| then [rad]
   bool infeasible_start = false;
   bool plant_failed = false;

@@ -66,12 +66,16 @@ struct CampaignSettings {
   double erg_k = 0.0;
   // Every site with the Lyapunov sets over the pitch range (compiler.lyapunov: pitch_table,
   // docs/erg.md); false: the design-pitch P (the same files as before the option).
-  bool pitch_table = false;
+  bool pitch_table = false;  // with `predictive` always on: uses_pitch_table
   // The planner-assisted governor (--governor assisted, campaign_assist.hpp): each maneuver
   // governed along a path planned for it, or by the plain ERG where no path was found (the
   // record says why). False: the plain ERG, the campaign as it was before (the same files).
   bool assisted = false;
 };
+
+// The predictive margin's terminal level sets must be certified at every applied pitch (docs/erg.md):
+// its sites get the pitch table whatever `pitch_table` says.
+inline bool uses_pitch_table(const CampaignSettings& s) { return s.pitch_table || s.predictive; }
 
 // The site as the campaign's governed runs compile it: declaring the uncertainty the settings
 // name (tighten_*), for which the compiler tightens the constraints (compiler/.../tightening.hpp).

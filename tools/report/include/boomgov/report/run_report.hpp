@@ -17,6 +17,7 @@ struct RunDescription {
   std::vector<std::string> warnings;  // what was not checked before the run (e.g. --allow-missing-site)
   double governor_period = 0.0;    // the period its steps must fit in [s]; 0 when there is no governor
   std::string stalled_repelling{};  // name of the constraint or obstacle whose repulsion held v at the stall
+  std::string stalled_gap{};        // "gap crossing (LO .. HI deg)" where v stalled waiting to cross a gap, else empty
 };
 
 std::string trajectory_csv(const SimulationResult& result);
