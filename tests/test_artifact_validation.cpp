@@ -160,7 +160,7 @@ TEST(ArtifactValidation, NumbersOutsideTheSiteRangesAreRefused) {
 TEST(ArtifactValidation, ThePredictiveMarginNeedsThePitchTable) {
   json j = paper_json();
   j["erg"]["margin"] = "predictive";
-  j["erg"]["horizon"] = 2.0;
+  j["erg"]["horizon"] = 2.5;
   EXPECT_REFUSED(reseal(j), "edited.json: erg.margin: predictive needs lyapunov.scheme pitch_table");
 }
 

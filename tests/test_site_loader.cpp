@@ -198,6 +198,9 @@ TEST(SiteLoader, SafetyMarginKindAndHorizon) {
   expect_refused(replace(site, "governor_period: 0.01", "governor_period: 0.01\n  margin: trajectory"), "erg.margin",
                  "must be 'lyapunov' or 'predictive', got 'trajectory'");
   expect_refused(replace(site, "governor_period: 0.01", "governor_period: 0.01\n  horizon: -1"), "erg.horizon", "must be positive");
+  // At least one swing period (2.006 s for the 1 m rope) with the predictive margin.
+  expect_refused(replace(site, "governor_period: 0.01", "governor_period: 0.01\n  margin: predictive\n  horizon: 1"), "erg.horizon",
+                 "must be at least one swing period of the rope");
   // The gain: at most 100 (session 7's red team broke the swing limit with k = 300-1000 in both modes).
   EXPECT_EQ(parse_site(replace(site, "  k: 30", "  k: 100"), "k.yaml").erg.k, 100.0);
   expect_refused(replace(site, "  k: 30", "  k: 400"), "erg.k", "must be at most 100");

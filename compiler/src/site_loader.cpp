@@ -606,6 +606,12 @@ Site parse_site(const std::string& yaml_text, const std::string& path) {
       // Checked with the predictive margin only (the Lyapunov margin predicts one period).
       const double horizon_steps = site.erg.horizon / timing.plant_step;
       const bool given = root["erg"] && root["erg"]["horizon"];
+      // At least one swing period: a shorter prediction ends before the swing's first rebound and
+      // hands it to the terminal level sets (session 10's red team: 0.5 and 1 s broke the limit).
+      if (site.erg.margin == SafetyMarginKind::predictive && site.erg.horizon < swing_period(site.crane) * (1.0 - 1e-12))
+        fail(ctx, given ? root["erg"]["horizon"] : root["erg"], "erg.horizon",
+             "must be at least one swing period of the rope (" + number_text(swing_period(site.crane)) + " s) with erg.margin predictive, got " +
+                 number_text(site.erg.horizon) + " s");
       if (site.erg.margin == SafetyMarginKind::predictive && !(horizon_steps >= 1.0 && horizon_steps <= kMaxHorizonSteps))
         fail(ctx, given ? root["erg"]["horizon"] : root["erg"], "erg.horizon",
              (given ? std::string() : "the default, one swing period (" + number_text(site.erg.horizon) + " s), ") + "must span 1 to " +

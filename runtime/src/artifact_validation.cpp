@@ -387,6 +387,12 @@ std::optional<FieldError> validate_artifact(const Artifact& a, double governor_p
     // The predictive margin's cap (the terminal state inside the level sets) certifies the time
     // after the horizon only where P certifies the loop at v: at every applied pitch, the pitch
     // table (session 10's red team broke the swing limit with the design pitch's P).
+    // At least one swing period, as the site loader: a shorter prediction ends before the swing's
+    // first rebound and hands it to the terminal level sets (red team: 0.5 and 1 s broke the limit).
+    const double swing_period = 2.0 * std::numbers::pi * std::sqrt(a.crane.rope_length / a.crane.gravity);
+    if (a.erg.margin == SafetyMarginKind::predictive && a.erg.horizon < swing_period * (1.0 - 1e-12))
+      refuse("erg.horizon", "must be at least one swing period of the rope (" + number_text(swing_period) + " s) with erg.margin predictive, got " +
+                                number_text(a.erg.horizon) + " s");
     if (a.erg.margin == SafetyMarginKind::predictive && a.lyapunov_scheme != LyapunovScheme::pitch_table)
       refuse("erg.margin", "predictive needs lyapunov.scheme pitch_table (the Lyapunov sets certified at every applied pitch), got " +
                                std::string(to_string(a.lyapunov_scheme)));

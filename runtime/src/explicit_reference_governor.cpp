@@ -334,13 +334,26 @@ bool ExplicitReferenceGovernor::predictive_safe(const Vector8& x, const Vector2&
   return step_margin(x, xi, v, ignored) >= 0.0;
 }
 
+// With the predictive margin the prediction alone: the one-step check's level sets are not kept
+// near the 90 deg gap by the nonlinear loop (session 10's red team: a jump the one-step check let
+// through left the boom across the gap, the swing 7.6 deg).
+bool ExplicitReferenceGovernor::candidate_safe(const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept {
+  return erg_.margin == SafetyMarginKind::predictive ? predictive_safe(x, xi, v) : one_step_safe(x, xi, v);
+}
+
+// The start's margin as the step law takes it (xi = 0): with the predictive margin the
+// prediction's (the level sets accepted starts whose prediction crosses the gap: red team).
+double ExplicitReferenceGovernor::start_margin(const Vector8& x0, const Vector2& v0, int& limiting) const noexcept {
+  return erg_.margin == SafetyMarginKind::predictive ? step_margin(x0, Vector2::Zero(), v0, limiting) : safety_margin(x0, v0, limiting);
+}
+
 GovernorOutput ExplicitReferenceGovernor::reset(const Vector8& x0, const Vector2& v0) noexcept {
   applied_ = v0;
   disturbance_.setZero();
   still_time_ = 0.0;
   int limiting = -1;
   const bool finite = x0.allFinite() && v0.allFinite();
-  const double margin = finite ? safety_margin(x0, v0, limiting) : -1.0;
+  const double margin = finite ? start_margin(x0, v0, limiting) : -1.0;
   infeasible_ = !finite || !constraints_.admissible(x0) || !torque_.admissible(controller(), x0, v0) || margin < 0.0 ||
                 !certified(v0(0));
   return {applied_, infeasible_ ? GovernorStatus::infeasible_start : GovernorStatus::ok, margin, limiting};
@@ -360,7 +373,7 @@ std::string ExplicitReferenceGovernor::start_problem(const Vector8& x0, const Ve
            number_text(payload_) + " kg (its inner loop is certified for applied pitch in " + ranges + " deg)";
   }
   int limiting = -1;
-  if (safety_margin(x0, v0, limiting) < 0.0)
+  if (start_margin(x0, v0, limiting) < 0.0)
     return "the dynamic safety margin is negative (set by " + describe(limiting) + "): the start is too close to it to govern";
   return {};
 }
@@ -386,7 +399,7 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
   // certified pitch range: a crossing goes through across_gap, from rest at the gap's edge (the
   // red team of issue 15: with eta = 1 rad, v leapt from 91.97 to 84 deg with the boom at 94.4).
   if (remaining > 0.0 && remaining <= erg_.eta && across_gap(x, xi, applied_, requested)(0) == requested(0) &&
-      certified(requested(0)) && (one_step_safe(x, xi, requested) || predictive_safe(x, xi, requested))) {
+      certified(requested(0)) && candidate_safe(x, xi, requested)) {
     // Inside the eta-ball the attraction shrinks linearly while a nearby constraint's repulsion
     // does not, so the field's equilibrium lies short of r; apply r itself once it passes the
     // one-step check (docs/erg.md).
@@ -409,7 +422,7 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
       // (A halved jump across a gap is the same jump: checked once.)
       if (depth > 0 && candidate == refused) continue;
       refused = candidate;
-      if (certified(candidate(0)) && (one_step_safe(x, xi, candidate) || predictive_safe(x, xi, candidate))) {
+      if (certified(candidate(0)) && candidate_safe(x, xi, candidate)) {
         applied_ = candidate;
         halvings = depth;
         break;

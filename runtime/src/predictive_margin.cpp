@@ -148,12 +148,22 @@ double predictive_margin(const PredictionLoop& loop, const PredictionGrid& grid,
     return std::min(best, -outside * outside);
   };
   bool on_side = outside_v_side(x) == 0.0;
+  // Within 0.5 deg of v, swing under 1 deg, rates under 2 deg/s (the gap's rest, as crossing it).
+  auto near_rest = [&](const Vector8& s) {
+    constexpr double kAngle = 0.5 * 3.14159265358979323846 / 180.0;
+    return std::abs(s(2) - v(0)) <= kAngle && std::abs(s(3) - v(1)) <= kAngle && s.head<2>().cwiseAbs().maxCoeff() <= 2.0 * kAngle &&
+           s.tail<4>().cwiseAbs().maxCoeff() <= 4.0 * kAngle;
+  };
   for (int i = 0; i < steps; ++i) {
     // Once the state lies so deep in every level set that its Lyapunov margin is at least the
     // smallest term so far, the rest of the horizon cannot lower the margin (each later term is
     // >= Gamma_i - V_i >= that margin, and so is the terminal state's): the state is the terminal
     // one from here. Checked at every kTerminalEvery-th controller sample.
-    if (i % (every * kTerminalEvery) == 0 && i > 0 && on_side && lyapunov_margin(loop, x, xi - xi_w, v, terminal, evaluated) >= best)
+    // Only from near rest at v, where the loop linearised at x_v is the loop: away from it the
+    // nonlinear loop leaves level sets near the 90 deg gap (session 10's red team: a cut 0.14 s
+    // before the boom crossed the gap read +0.32).
+    if (i % (every * kTerminalEvery) == 0 && i > 0 && on_side && near_rest(x) &&
+        lyapunov_margin(loop, x, xi - xi_w, v, terminal, evaluated) >= best)
       break;
     if (i % every == 0) {
       const Vector2 commanded = loop.controller.torque(x, v, xi);

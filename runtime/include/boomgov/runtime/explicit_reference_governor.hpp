@@ -81,6 +81,10 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   bool one_step_safe(const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept;
   // With erg.margin predictive: the predictive margin at (x, v) is >= 0 (false in lyapunov mode).
   bool predictive_safe(const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept;
+  // A candidate's check: the one-step check with the Lyapunov margin, the prediction with the predictive one.
+  bool candidate_safe(const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept;
+  // The margin reset() and start_problem() test: the step law's at xi = 0.
+  double start_margin(const Vector8& x0, const Vector2& v0, int& limiting) const noexcept;
   // A candidate in a gap between two certified intervals, or beyond it, moves to the gap's far end in the
   // direction of travel, so that v crosses the gap in one step and is never applied inside it;
   // but only from rest: until the crane x has settled at the near end (crossing_settled), the
