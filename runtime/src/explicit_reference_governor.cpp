@@ -396,13 +396,13 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
   int halvings = -1;
   bool waiting_at_gap = false;
   // r itself is applied from inside the eta-ball only where that is no crossing of a gap in the
-  // certified pitch range: a crossing goes through across_gap, from rest at the gap's edge (the
-  // red team of issue 15: with eta = 1 rad, v leapt from 91.97 to 84 deg with the boom at 94.4).
+  // certified pitch range: a crossing goes through across_gap, from the gap's edge (the red team
+  // of issue 15: with eta = 1 rad, v leapt from 91.97 to 84 deg with the boom at 94.4).
   if (remaining > 0.0 && remaining <= erg_.eta && across_gap(x, xi, applied_, requested)(0) == requested(0) &&
       certified(requested(0)) && candidate_safe(x, xi, requested)) {
     // Inside the eta-ball the attraction shrinks linearly while a nearby constraint's repulsion
     // does not, so the field's equilibrium lies short of r; apply r itself once it passes the
-    // one-step check (docs/erg.md).
+    // candidate's check (docs/erg.md).
     applied_ = requested;
     halvings = 0;
   } else if (remaining > 0.0) {

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "boomgov/runtime/integrator.hpp"
+#include "boomgov/runtime/units.hpp"
 
 namespace boomgov {
 namespace {
@@ -150,9 +151,8 @@ double predictive_margin(const PredictionLoop& loop, const PredictionGrid& grid,
   bool on_side = outside_v_side(x) == 0.0;
   // Within 0.5 deg of v, swing under 1 deg, rates under 2 deg/s (the gap's rest, as crossing it).
   auto near_rest = [&](const Vector8& s) {
-    constexpr double kAngle = 0.5 * 3.14159265358979323846 / 180.0;
-    return std::abs(s(2) - v(0)) <= kAngle && std::abs(s(3) - v(1)) <= kAngle && s.head<2>().cwiseAbs().maxCoeff() <= 2.0 * kAngle &&
-           s.tail<4>().cwiseAbs().maxCoeff() <= 4.0 * kAngle;
+    return std::abs(s(2) - v(0)) <= 0.5 * kDeg && std::abs(s(3) - v(1)) <= 0.5 * kDeg && s.head<2>().cwiseAbs().maxCoeff() <= 1.0 * kDeg &&
+           s.tail<4>().cwiseAbs().maxCoeff() <= 2.0 * kDeg;
   };
   for (int i = 0; i < steps; ++i) {
     // Once the state lies so deep in every level set that its Lyapunov margin is at least the
