@@ -151,8 +151,10 @@ Vector2 ExplicitReferenceGovernor::integral_equilibrium(const Vector2& v) const 
   return Vector2(disturbance_(0) / gain(0, 0), disturbance_(1) / gain(1, 1));
 }
 
-Vector2 ExplicitReferenceGovernor::across_gap(const Vector8& x, const Vector2& xi, const Vector2& from, const Vector2& candidate) const noexcept {
+Vector2 ExplicitReferenceGovernor::across_gap(const Vector8& x, const Vector2& xi, const Vector2& from, const Vector2& candidate,
+                                              bool& predicted_safe) const noexcept {
   Vector2 out = candidate;
+  predicted_safe = false;
   const std::vector<std::array<double, 2>>& intervals = certified_pitch_[case_];
   for (std::size_t i = 0; i + 1 < intervals.size(); ++i) {
     const double gap_lo = intervals[i][1], gap_hi = intervals[i + 1][0];
@@ -167,7 +169,10 @@ Vector2 ExplicitReferenceGovernor::across_gap(const Vector8& x, const Vector2& x
     // is its certificate (the constraints along the horizon, the far side's level sets at its
     // end), and it refuses the jump that rest alone guarded against (the boom degrees behind).
     out(0) = near;
-    if (from(0) == near && (crossing_settled(x, near) || predictive_safe(x, xi, Vector2(far, candidate(1))))) out(0) = far;
+    predicted_safe = false;
+    if (from(0) != near) continue;
+    if (crossing_settled(x, near)) out(0) = far;
+    else if ((predicted_safe = predictive_safe(x, xi, Vector2(far, candidate(1))))) out(0) = far;
   }
   return out;
 }
@@ -398,8 +403,9 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
   // r itself is applied from inside the eta-ball only where that is no crossing of a gap in the
   // certified pitch range: a crossing goes through across_gap, from the gap's edge (the red team
   // of issue 15: with eta = 1 rad, v leapt from 91.97 to 84 deg with the boom at 94.4).
-  if (remaining > 0.0 && remaining <= erg_.eta && across_gap(x, xi, applied_, requested)(0) == requested(0) &&
-      certified(requested(0)) && candidate_safe(x, xi, requested)) {
+  bool predicted = false;  // across_gap's jump already certified by the prediction (the candidate's own check)
+  if (remaining > 0.0 && remaining <= erg_.eta && across_gap(x, xi, applied_, requested, predicted)(0) == requested(0) &&
+      certified(requested(0)) && (predicted || candidate_safe(x, xi, requested))) {
     // Inside the eta-ball the attraction shrinks linearly while a nearby constraint's repulsion
     // does not, so the field's equilibrium lies short of r; apply r itself once it passes the
     // candidate's check (docs/erg.md).
@@ -416,13 +422,13 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
     halvings = kStepHeld;
     Vector2 refused = applied_;
     for (int depth = 0; depth <= kMaxStepHalvings && increment.squaredNorm() > 0.0; ++depth, increment *= 0.5) {
-      const Vector2 candidate = across_gap(x, xi, applied_, applied_ + increment);
+      const Vector2 candidate = across_gap(x, xi, applied_, applied_ + increment, predicted);
       // Waiting at a gap's edge for the crane to settle is a hold, not a stall: it ends by itself.
       if (depth == 0) waiting_at_gap = candidate(0) != applied_(0) + increment(0) && candidate(0) == applied_(0);
       // (A halved jump across a gap is the same jump: checked once.)
       if (depth > 0 && candidate == refused) continue;
       refused = candidate;
-      if (certified(candidate(0)) && candidate_safe(x, xi, candidate)) {
+      if (certified(candidate(0)) && (predicted || candidate_safe(x, xi, candidate))) {
         applied_ = candidate;
         halvings = depth;
         break;

@@ -89,8 +89,9 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   // direction of travel, so that v crosses the gap in one step and is never applied inside it;
   // but only from rest: until the crane x has settled at the near end (crossing_settled), the
   // candidate stops there instead. With the predictive margin, also from wherever the prediction
-  // with the far end held is safe (predictive_safe).
-  Vector2 across_gap(const Vector8& x, const Vector2& xi, const Vector2& from, const Vector2& candidate) const noexcept;
+  // with the far end held is safe (predictive_safe; predicted_safe then says so, the candidate's
+  // own check in predictive mode, so that the step does not predict it twice).
+  Vector2 across_gap(const Vector8& x, const Vector2& xi, const Vector2& from, const Vector2& candidate, bool& predicted_safe) const noexcept;
 
   double with_torque(double geometric, const Vector8& x, const Vector2& v, int& limiting) const noexcept;
   // min(geometric, E(v)^2 - V_pitch(x - x_v, xi)): the tracking bound (tracking_bound.hpp).
