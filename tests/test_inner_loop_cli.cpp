@@ -75,22 +75,32 @@ class InnerLoopCli : public ::testing::Test {
   struct Crossing {
     double t, lag;  // [s], [rad]
   };
-  static std::vector<Crossing> gap_crossings(const fs::path& csv_path, const std::string& label) {
+  // A trajectory CSV's rows (numbers; text cells read as 0) and its columns v3 and theta3.
+  struct Trajectory {
+    std::vector<std::vector<double>> rows;
+    std::size_t v3 = 0, theta3 = 0;
+  };
+  static Trajectory read_trajectory(const fs::path& csv_path) {
     std::istringstream csv(read(csv_path));
     std::string line;
     std::getline(csv, line);
     std::vector<std::string> header;
     for (std::istringstream cells(line); std::getline(cells, line, ',');) header.push_back(line);
     const auto column = [&](const std::string& name) { return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin()); };
-    const std::size_t v3 = column("applied_theta3"), theta3 = column("theta3");
-    EXPECT_LT(v3, header.size());
-    if (v3 >= header.size()) return {};
-    std::vector<std::vector<double>> rows;
+    Trajectory out{{}, column("applied_theta3"), column("theta3")};
+    EXPECT_LT(std::max(out.v3, out.theta3), header.size());
+    if (std::max(out.v3, out.theta3) >= header.size()) return {};
     while (std::getline(csv, line)) {
       std::vector<double> row;
       for (std::istringstream cells(line); std::getline(cells, line, ',');) row.push_back(std::atof(line.c_str()));
-      rows.push_back(row);
+      out.rows.push_back(row);
     }
+    return out;
+  }
+  static std::vector<Crossing> gap_crossings(const fs::path& csv_path, const std::string& label) {
+    const Trajectory trajectory = read_trajectory(csv_path);
+    const std::vector<std::vector<double>>& rows = trajectory.rows;
+    const std::size_t v3 = trajectory.v3, theta3 = trajectory.theta3;
     const double gap_lo = 89.0 * kDeg, gap_hi = 91.0 * kDeg;  // the paper crane's [89.03, 90.96] deg, rounded out
     std::vector<Crossing> out;
     for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -288,6 +298,37 @@ TEST_F(InnerLoopCli, ThePredictiveMarginKeepsTheBoomOnVsSideOfTheGap) {
     duration: 30
 )"), "erg");
     EXPECT_TRUE(reached(summary)) << (integral ? "integral action" : "") << summary;
+  }
+}
+
+// Session 10: with the Lyapunov margin, integral action and erg.k 100, a lift from 61 to 92.24 deg
+// brought v to the gap's edge (89.03 deg) with the boom 13 deg behind at 21 deg/s; the boom
+// overshot to 97.5 deg, across the gap, where the pitch/swing coupling has the other sign, and
+// the radial swing passed its limit (5.07 deg; 6.59 deg with the pitch table). The level set at
+// v now stops short of the gap's middle (the gap-side term, docs/erg.md "Certified pitch
+// range"): clean, reached, and the boom stays below the gap's middle while v is below the gap.
+TEST_F(InnerLoopCli, TheLyapunovMarginKeepsItsLevelSetOnVsSideOfTheGap) {
+  const std::string erg = "erg:\n  k: 30";
+  paper_.replace(paper_.find(erg), erg.size(), "erg:\n  k: 100");
+  paper_.replace(paper_.find("controller:"), 11, "controller:\n  integral: {enabled: true}");
+  const std::string paper = paper_;
+  for (const bool table : {false, true}) {
+#ifdef BOOMGOV_SANITIZED
+    if (table) continue;  // the pitch table's compile under the sanitizers: the Release suite runs it (CI's time budget)
+#endif
+    paper_ = paper;
+    if (table) paper_ += "compiler:\n  lyapunov: pitch_table\n";
+    const std::string summary = expect_clean(scenario(R"(    initial_state: [0, 0, 61 deg, 180 deg, 0, 0, 0, 0]
+    references:
+      - {target: [92.24 deg, 184.5 deg], at: 0}
+    duration: 30
+)"), "erg");
+    EXPECT_TRUE(reached(summary)) << (table ? "pitch table " : "") << summary;
+    const Trajectory trajectory = read_trajectory(dir_ / "erg" / "trajectory.csv");
+    double highest = 0.0;  // the boom's pitch while v is below the gap
+    for (const std::vector<double>& row : trajectory.rows)
+      if (row[trajectory.v3] < 89.5 * kDeg) highest = std::max(highest, row[trajectory.theta3]);
+    EXPECT_LT(highest, 90.0 * kDeg) << (table ? "pitch table: " : "design pitch: ") << highest / kDeg << " deg";  // the gap [89.03, 90.96] deg's middle
   }
 }
 

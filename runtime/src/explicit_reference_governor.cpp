@@ -83,6 +83,8 @@ ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact, c
   first_torque_ = static_cast<int>(names_.size() - torque_.size());
   tracking_index_ = static_cast<int>(names_.size());
   names_.push_back("tracking bound (|theta3 - v3| within what the gain holds the load over)");
+  gap_side_index_ = static_cast<int>(names_.size());
+  names_.push_back("gap side (|theta3 - v3| short of the 90 deg gap's middle)");
 }
 
 std::string ExplicitReferenceGovernor::describe(int limiting) const {
@@ -151,10 +153,19 @@ Vector2 ExplicitReferenceGovernor::integral_equilibrium(const Vector2& v) const 
   return Vector2(disturbance_(0) / gain(0, 0), disturbance_(1) / gain(1, 1));
 }
 
+double ExplicitReferenceGovernor::gap_side(double theta3v) const noexcept {
+  const std::vector<std::array<double, 2>>& intervals = certified_pitch_[case_];
+  double side = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < intervals.size(); ++i)
+    side = std::min(side, std::abs(theta3v - 0.5 * (intervals[i][1] + intervals[i + 1][0])));
+  return side;
+}
+
 Vector2 ExplicitReferenceGovernor::across_gap(const Vector8& x, const Vector2& xi, const Vector2& from, const Vector2& candidate,
-                                              bool& predicted_safe) const noexcept {
+                                              bool& predicted_safe, bool& from_rest) const noexcept {
   Vector2 out = candidate;
   predicted_safe = false;
+  from_rest = false;
   const std::vector<std::array<double, 2>>& intervals = certified_pitch_[case_];
   for (std::size_t i = 0; i + 1 < intervals.size(); ++i) {
     const double gap_lo = intervals[i][1], gap_hi = intervals[i + 1][0];
@@ -170,31 +181,55 @@ Vector2 ExplicitReferenceGovernor::across_gap(const Vector8& x, const Vector2& x
     // end), and it refuses the jump that rest alone guarded against (the boom degrees behind).
     out(0) = near;
     predicted_safe = false;
+    from_rest = false;
     if (from(0) != near) continue;
-    if (crossing_settled(x, near)) out(0) = far;
+    if ((from_rest = crossing_settled(x, near))) out(0) = far;
     else if ((predicted_safe = predictive_safe(x, xi, Vector2(far, candidate(1))))) out(0) = far;
   }
   return out;
 }
 
 double ExplicitReferenceGovernor::safety_margin(const Vector8& x, const Vector2& v, int& limiting) const noexcept {
-  ConstraintSet::Evaluated evaluated;
-  const double geometric = constraints_.margin(x, v, limiting, evaluated);
-  return with_torque(with_tracking(geometric, x, Vector2::Zero(), v, limiting), x, v, limiting);
+  return safety_margin(x, Vector2::Zero(), v, limiting);
 }
 
 double ExplicitReferenceGovernor::safety_margin(const Vector8& x, const Vector2& xi, const Vector2& v, int& limiting) const noexcept {
+  return level_set_margin(x, xi, v, false, limiting);
+}
+
+double ExplicitReferenceGovernor::level_set_margin(const Vector8& x, const Vector2& xi, const Vector2& v, bool gap_side_term,
+                                                   int& limiting) const noexcept {
   ConstraintSet::Evaluated evaluated;
   const double geometric = constraints_.margin(x, xi, v, limiting, evaluated);
-  return with_torque(with_tracking(geometric, x, xi, v, limiting), x, v, limiting);
+  return with_torque(with_tracking(geometric, x, xi, v, gap_side_term, limiting), x, v, limiting);
 }
 
 double ExplicitReferenceGovernor::with_tracking(double geometric, const Vector8& x, const Vector2& xi, const Vector2& v,
-                                                int& limiting) const noexcept {
+                                                bool gap_side_term, int& limiting) const noexcept {
   if (pitch_constraint_ < 0) return geometric;
-  const double m = tracking_[case_].margin(constraints_, static_cast<std::size_t>(pitch_constraint_), x, xi, v);
-  if (!(m < geometric)) return geometric;
-  limiting = tracking_index_;
+  double m = geometric;
+  const double pitch_form = constraints_.lyapunov_form(static_cast<std::size_t>(pitch_constraint_), x, xi, v);
+  const double bound = tracking_[case_].at(v(0));
+  if (bound * bound - pitch_form < m) {
+    m = bound * bound - pitch_form;
+    limiting = tracking_index_;
+  }
+  // The level sets certify the loop linearised at x_v, and near the gap around 90 deg that loop
+  // describes the crane on v's side only: the pitch/swing coupling m l L cos theta3 changes sign
+  // at 90 deg. A level set reaching past the gap's middle let the boom overshoot v at the gap's
+  // edge into the other side, where the swing is undamped and grew past its limit (session 10:
+  // 61 -> 92 deg, integral action, erg.k 100). So a candidate's set keeps |theta3 - v3| short of
+  // the middle: s^2 - V_pitch, s the distance from v3 to it (V_pitch >= e^2, as for the tracking
+  // bound). A check on the candidates, not a term of the step's margin: there it slowed v as s^2
+  // near every gap (the paper's scenario 26 % slower), while as a check every applied v has the
+  // same property.
+  if (gap_side_term) {
+    const double side = gap_side(v(0));
+    if (side * side - pitch_form < m) {
+      m = side * side - pitch_form;
+      limiting = gap_side_index_;
+    }
+  }
   return m;
 }
 
@@ -319,14 +354,17 @@ double ExplicitReferenceGovernor::step_margin(const Vector8& x, const Vector2& x
   return std::isfinite(margin) ? margin : std::numeric_limits<double>::lowest();
 }
 
-// With integral action the margin takes xi from the disturbance's equilibrium for v (eq I7).
-bool ExplicitReferenceGovernor::one_step_safe(const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept {
+// With integral action the margin takes xi from the disturbance's equilibrium for v (eq I7). The
+// check holds the gap side besides the margin (with_tracking); the jump across a gap from rest
+// (across_gap) is checked without it: the boom rests on the near side, which the far end's set
+// may not reach, and the candidates after the jump are refused until the boom has come over.
+bool ExplicitReferenceGovernor::one_step_safe(const Vector8& x, const Vector2& xi, const Vector2& v, bool jump) const noexcept {
   int ignored = -1;
   const Vector2 xi_w = integral_equilibrium(v);
-  if (safety_margin(x, xi - xi_w, v, ignored) < 0.0) return false;
+  if (level_set_margin(x, xi - xi_w, v, !jump, ignored) < 0.0) return false;
   Vector8 predicted = x;
   Vector2 predicted_xi = xi;
-  return predict(predicted, predicted_xi, v) && safety_margin(predicted, predicted_xi - xi_w, v, ignored) >= 0.0;
+  return predict(predicted, predicted_xi, v) && level_set_margin(predicted, predicted_xi - xi_w, v, !jump, ignored) >= 0.0;
 }
 
 // With the predictive margin a candidate the one-step check refuses is still safe to apply when
@@ -342,14 +380,16 @@ bool ExplicitReferenceGovernor::predictive_safe(const Vector8& x, const Vector2&
 // With the predictive margin the prediction alone: the one-step check's level sets are not kept
 // near the 90 deg gap by the nonlinear loop (session 10's red team: a jump the one-step check let
 // through left the boom across the gap, the swing 7.6 deg).
-bool ExplicitReferenceGovernor::candidate_safe(const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept {
-  return erg_.margin == SafetyMarginKind::predictive ? predictive_safe(x, xi, v) : one_step_safe(x, xi, v);
+bool ExplicitReferenceGovernor::candidate_safe(const Vector8& x, const Vector2& xi, const Vector2& v, bool jump) const noexcept {
+  return erg_.margin == SafetyMarginKind::predictive ? predictive_safe(x, xi, v) : one_step_safe(x, xi, v, jump);
 }
 
-// The start's margin as the step law takes it (xi = 0): with the predictive margin the
-// prediction's (the level sets accepted starts whose prediction crosses the gap: red team).
+// The start's margin as the step law takes it (xi = 0), with the gap side the candidates are held
+// to: with the predictive margin the prediction's (the level sets accepted starts whose prediction
+// crosses the gap: red team).
 double ExplicitReferenceGovernor::start_margin(const Vector8& x0, const Vector2& v0, int& limiting) const noexcept {
-  return erg_.margin == SafetyMarginKind::predictive ? step_margin(x0, Vector2::Zero(), v0, limiting) : safety_margin(x0, v0, limiting);
+  return erg_.margin == SafetyMarginKind::predictive ? step_margin(x0, Vector2::Zero(), v0, limiting)
+                                                     : level_set_margin(x0, Vector2::Zero(), v0, true, limiting);
 }
 
 GovernorOutput ExplicitReferenceGovernor::reset(const Vector8& x0, const Vector2& v0) noexcept {
@@ -404,8 +444,9 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
   // certified pitch range: a crossing goes through across_gap, from the gap's edge (the red team
   // of issue 15: with eta = 1 rad, v leapt from 91.97 to 84 deg with the boom at 94.4).
   bool predicted = false;  // across_gap's jump already certified by the prediction (the candidate's own check)
-  if (remaining > 0.0 && remaining <= erg_.eta && across_gap(x, xi, applied_, requested, predicted)(0) == requested(0) &&
-      certified(requested(0)) && (predicted || candidate_safe(x, xi, requested))) {
+  bool jump = false;       // across_gap's jump from rest
+  if (remaining > 0.0 && remaining <= erg_.eta && across_gap(x, xi, applied_, requested, predicted, jump)(0) == requested(0) &&
+      certified(requested(0)) && (predicted || candidate_safe(x, xi, requested, jump))) {
     // Inside the eta-ball the attraction shrinks linearly while a nearby constraint's repulsion
     // does not, so the field's equilibrium lies short of r; apply r itself once it passes the
     // candidate's check (docs/erg.md).
@@ -422,13 +463,13 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
     halvings = kStepHeld;
     Vector2 refused = applied_;
     for (int depth = 0; depth <= kMaxStepHalvings && increment.squaredNorm() > 0.0; ++depth, increment *= 0.5) {
-      const Vector2 candidate = across_gap(x, xi, applied_, applied_ + increment, predicted);
+      const Vector2 candidate = across_gap(x, xi, applied_, applied_ + increment, predicted, jump);
       // Waiting at a gap's edge for the crane to settle is a hold, not a stall: it ends by itself.
       if (depth == 0) waiting_at_gap = candidate(0) != applied_(0) + increment(0) && candidate(0) == applied_(0);
       // (A halved jump across a gap is the same jump: checked once.)
       if (depth > 0 && candidate == refused) continue;
       refused = candidate;
-      if (certified(candidate(0)) && (predicted || candidate_safe(x, xi, candidate))) {
+      if (certified(candidate(0)) && (predicted || candidate_safe(x, xi, candidate, jump))) {
         applied_ = candidate;
         halvings = depth;
         break;

@@ -77,25 +77,36 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   // With integral action: the integrator's value at the disturbance's equilibrium for v,
   // K_i(v)^-1 w (w the disturbance estimate); 0 without, or before the crane was first at rest.
   Vector2 integral_equilibrium(const Vector2& v) const noexcept;
-  // The one-step check: Delta(x, xi, v) >= 0 now and at the state predicted one period ahead.
-  bool one_step_safe(const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept;
+  // The one-step check: Delta(x, xi, v) >= 0 now and at the state predicted one period ahead,
+  // and there the gap side's term >= 0 (with_tracking) unless v is across_gap's jump from rest.
+  bool one_step_safe(const Vector8& x, const Vector2& xi, const Vector2& v, bool jump) const noexcept;
   // With erg.margin predictive: the predictive margin at (x, v) is >= 0 (false in lyapunov mode).
   bool predictive_safe(const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept;
   // A candidate's check: the one-step check with the Lyapunov margin, the prediction with the predictive one.
-  bool candidate_safe(const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept;
-  // The margin reset() and start_problem() test: the step law's at xi = 0.
+  bool candidate_safe(const Vector8& x, const Vector2& xi, const Vector2& v, bool jump) const noexcept;
+  // The margin reset() and start_problem() test: the step law's at xi = 0, with the gap side.
   double start_margin(const Vector8& x0, const Vector2& v0, int& limiting) const noexcept;
   // A candidate in a gap between two certified intervals, or beyond it, moves to the gap's far end in the
   // direction of travel, so that v crosses the gap in one step and is never applied inside it;
   // but only from rest: until the crane x has settled at the near end (crossing_settled), the
   // candidate stops there instead. With the predictive margin, also from wherever the prediction
   // with the far end held is safe (predictive_safe; predicted_safe then says so, the candidate's
-  // own check in predictive mode, so that the step does not predict it twice).
-  Vector2 across_gap(const Vector8& x, const Vector2& xi, const Vector2& from, const Vector2& candidate, bool& predicted_safe) const noexcept;
+  // own check in predictive mode, so that the step does not predict it twice). from_rest says
+  // the candidate is the jump from rest.
+  Vector2 across_gap(const Vector8& x, const Vector2& xi, const Vector2& from, const Vector2& candidate, bool& predicted_safe,
+                     bool& from_rest) const noexcept;
+  // The distance from applied pitch theta3v to the middle of the nearest gap between certified
+  // intervals (infinity without a gap): how far the level set at v may reach in pitch.
+  double gap_side(double theta3v) const noexcept;
 
   double with_torque(double geometric, const Vector8& x, const Vector2& v, int& limiting) const noexcept;
-  // min(geometric, E(v)^2 - V_pitch(x - x_v, xi)): the tracking bound (tracking_bound.hpp).
-  double with_tracking(double geometric, const Vector8& x, const Vector2& xi, const Vector2& v, int& limiting) const noexcept;
+  // safety_margin() (gap_side_term false) or the candidates' check of it, which adds the gap side
+  // (the jump across a gap from rest is checked without it).
+  double level_set_margin(const Vector8& x, const Vector2& xi, const Vector2& v, bool gap_side_term, int& limiting) const noexcept;
+  // min(geometric, E(v)^2 - V_pitch(x - x_v, xi), s(v)^2 - V_pitch): the tracking bound
+  // (tracking_bound.hpp) and, with gap_side_term, the gap side (s = gap_side(v3)).
+  double with_tracking(double geometric, const Vector8& x, const Vector2& xi, const Vector2& v, bool gap_side_term,
+                       int& limiting) const noexcept;
   // The inner loop's torque as the plant's actuators deliver it: saturated at limits.torque_max.
   Vector2 actuator_torque(const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept;
 
@@ -108,7 +119,7 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   std::vector<Controller> controllers_;
   std::vector<TrackingBound> tracking_;  // per load case, for its controller with the measured payload
   int pitch_constraint_ = -1;            // the stand-alone theta3 <= pitch_max: its P is V_pitch's
-  int first_torque_ = 0, tracking_index_ = 0;  // in names_: stand-alone, polygons, torque rows, tracking
+  int first_torque_ = 0, tracking_index_ = 0, gap_side_index_ = 0;  // in names_: stand-alone, polygons, torque rows, tracking, gap side
   std::vector<LoadCase> cases_;  // their payload cells only (no gains)
   double payload_accuracy_ = 0.0, payload_ = 0.0;
   std::size_t case_ = 0;
