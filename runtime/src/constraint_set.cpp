@@ -156,6 +156,17 @@ ConstraintSet::ConstraintSet(const Artifact& artifact)
   }
   if (use_table_) use_tables(artifact.lyapunov_tables);
   else shapes_per_node_ = static_cast<int>(shapes_.size());
+  for (Polygon& p : polygons_) {
+    double area2 = 0.0;  // twice the signed area
+    for (int l = 0; l < p.edge_count; ++l) {
+      const Vector2& a = vertices_[static_cast<std::size_t>(p.first_vertex + l)];
+      const Vector2& b = vertices_[static_cast<std::size_t>(p.first_vertex + (l + 1) % p.edge_count)];
+      area2 += a(0) * b(1) - a(1) * b(0);
+      const HalfPlane& h = edges_[static_cast<std::size_t>(p.first_edge + l)];
+      edge_terms_.push_back({h.beta_v, h.d, h.beta_v_norm, (b - a).norm(), {h.shape[0], h.shape[1]}, h.index});
+    }
+    p.orientation = area2 < 0.0 ? -1.0 : 1.0;
+  }
   const std::size_t per_node = static_cast<std::size_t>(shapes_per_node_);
   max_scale_.assign(static_cast<std::size_t>(node_count_) * per_node, 0.0);
   for (const HalfPlane& h : edges_) {
@@ -326,15 +337,27 @@ double ConstraintSet::lyapunov(const HalfPlane& h, const E& e, const double* q, 
   return row[0] * q[h.shape[0]] + row[1] * q[h.shape[1]];
 }
 
-// Delta_l = max(d - beta^T x_v, 0)^2 - V_l (eq 22, the sign kept; beta^T P^-1 beta = 1).
 template <typename E>
-double ConstraintSet::polygon_margin(std::size_t j, const Vector2& v, const E& e, const double* q, const double* scale) const noexcept {
+double ConstraintSet::edge_lyapunov(std::size_t edge, const E& e, const double* q, const double* scale) const noexcept {
+  const EdgeTerm& t = edge_terms_[edge];
+  if (t.shape[0] < 0) return lyapunov(edges_[edge], e, q, scale);
+  const double* row = scale + 2 * t.index;
+  return row[0] * q[t.shape[0]] + row[1] * q[t.shape[1]];
+}
+
+// Delta_l = max(d - beta^T x_v, 0)^2 - V_l (eq 22, the sign kept; beta^T P^-1 beta = 1). The
+// max stops at the first edge that reaches `enough`: the caller's minimum so far, which a
+// polygon at or above it cannot lower (exact; on a scanned site most pieces near v stop there).
+template <typename E>
+double ConstraintSet::polygon_margin(std::size_t j, const Vector2& v, const E& e, const double* q, const double* scale,
+                                     double enough) const noexcept {
   const Polygon& p = polygons_[j];
   double best = -std::numeric_limits<double>::infinity();
-  for (int l = 0; l < p.edge_count; ++l) {
-    const HalfPlane& h = edges_[static_cast<std::size_t>(p.first_edge + l)];
+  for (int l = 0; l < p.edge_count && best < enough; ++l) {
+    const std::size_t edge = static_cast<std::size_t>(p.first_edge + l);
+    const EdgeTerm& h = edge_terms_[edge];
     const double threshold = std::max(h.d - h.beta_v.dot(v), 0.0);
-    best = std::max(best, threshold * threshold - lyapunov(h, e, q, scale));
+    best = std::max(best, threshold * threshold - edge_lyapunov(edge, e, q, scale));
   }
   return best;
 }
@@ -342,23 +365,42 @@ double ConstraintSet::polygon_margin(std::size_t j, const Vector2& v, const E& e
 double ConstraintSet::polygon_distance(std::size_t j, const Vector2& v, Vector2& away) const noexcept {
   const Polygon& p = polygons_[j];
   bool inside = true;
-  double best = std::numeric_limits<double>::infinity();
-  for (int l = 0; l < p.edge_count; ++l) {
-    const HalfPlane& h = edges_[static_cast<std::size_t>(p.first_edge + l)];
-    inside = inside && h.d - h.beta_v.dot(v) < 0.0;
-    const Vector2& a = vertices_[static_cast<std::size_t>(p.first_vertex + l)];
-    const Vector2& b = vertices_[static_cast<std::size_t>(p.first_vertex + (l + 1) % p.edge_count)];
-    const Vector2 ab = b - a;
-    const double t = std::clamp((v - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-    const Vector2 offset = v - (a + t * ab);
-    const double distance = offset.norm();
-    if (distance < best) {
-      best = distance;
-      // On the boundary itself, the edge's outward normal.
-      away = distance > 0.0 ? Vector2(offset / distance) : Vector2(-h.beta_v / h.beta_v_norm);
+  double best = std::numeric_limits<double>::infinity();  // squared
+  Vector2 nearest_offset = Vector2::Zero();
+  int nearest_edge = p.first_edge;
+  // The nearest point of a convex polygon to a v outside it lies on an edge whose line has v on
+  // its outer side (at a vertex, on one of its two edges at least), so an edge with v more than
+  // kInner inside its line is not projected on: about half of them. Only where that leaves
+  // none (v inside) every edge is.
+  constexpr double kInner = 1e-9;  // [rad], far above the cross product's rounding
+  for (const bool skip_inner : {true, false}) {
+    for (int l = 0; l < p.edge_count; ++l) {
+      const Vector2& a = vertices_[static_cast<std::size_t>(p.first_vertex + l)];
+      const Vector2& b = vertices_[static_cast<std::size_t>(p.first_vertex + (l + 1) % p.edge_count)];
+      const Vector2 ab = b - a;
+      if (skip_inner) {
+        const EdgeTerm& h = edge_terms_[static_cast<std::size_t>(p.first_edge + l)];
+        inside = inside && h.d - h.beta_v.dot(v) < 0.0;
+        // |ab| times how far v lies outside the edge's line.
+        const double outward = p.orientation * (ab(1) * (v(0) - a(0)) - ab(0) * (v(1) - a(1)));
+        if (outward < -kInner * h.edge_length) continue;
+      }
+      const double t = std::clamp((v - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      const Vector2 offset = v - (a + t * ab);
+      const double squared = offset.squaredNorm();  // one square root per piece, not per edge
+      if (squared < best) {
+        best = squared;
+        nearest_offset = offset;
+        nearest_edge = p.first_edge + l;
+      }
     }
+    if (best < std::numeric_limits<double>::infinity()) break;
   }
-  return inside ? 0.0 : best;
+  const double distance = std::sqrt(best);
+  // On the boundary itself, the edge's outward normal.
+  const EdgeTerm& h = edge_terms_[static_cast<std::size_t>(nearest_edge)];
+  away = distance > 0.0 ? Vector2(nearest_offset / distance) : Vector2(-h.beta_v / h.beta_v_norm);
+  return inside ? 0.0 : distance;
 }
 
 double ConstraintSet::margin(const Vector8& x, const Vector2& v, int& limiting, Evaluated& evaluated) const noexcept {
@@ -395,7 +437,7 @@ double ConstraintSet::margin_of(const E& e, const Vector2& v, int& limiting, Eva
   }
   const int n = static_cast<int>(constraints_.size());
   auto visit = [&](std::size_t j) {
-    const double m = polygon_margin(j, v, e, q, scale);
+    const double m = polygon_margin(j, v, e, q, scale, best);
     if (m < best) {
       best = m;
       limiting = n + static_cast<int>(j);

@@ -48,6 +48,7 @@ class ConstraintSet {
   struct Polygon {
     int first_edge = 0, edge_count = 0;  // edge l joins vertex l to vertex l + 1
     int first_vertex = 0;
+    double orientation = 1.0;  // +1: the vertices run counter-clockwise in (theta3, theta4), -1: clockwise
   };
   struct Disc {
     Vector2 centre = Vector2::Zero();
@@ -132,8 +133,11 @@ class ConstraintSet {
   // `scale`: the node's row of scalings (scales_ + node * 2 * half-planes).
   template <typename E>
   double lyapunov(const HalfPlane& h, const E& e, const double* q, const double* scale) const noexcept;
+  // lyapunov() of edge `edge` from edge_terms_ (edges_ only where it has no shapes).
   template <typename E>
-  double polygon_margin(std::size_t j, const Vector2& v, const E& e, const double* q, const double* scale) const noexcept;
+  double edge_lyapunov(std::size_t edge, const E& e, const double* q, const double* scale) const noexcept;
+  template <typename E>
+  double polygon_margin(std::size_t j, const Vector2& v, const E& e, const double* q, const double* scale, double enough) const noexcept;
   int cell_of(const Vector2& v) const noexcept;
   // The node's row of scalings: two per half-plane, constraints then edges.
   const double* node_scales(int node) const noexcept {
@@ -155,6 +159,16 @@ class ConstraintSet {
   std::vector<HalfPlane> constraints_, edges_;
   std::vector<Polygon> polygons_;
   std::vector<Disc> discs_;  // per polygon, for polygon_distance_bound
+  // What the margin and the distances read of each edge, contiguous: a HalfPlane carries its
+  // 8 x 8 and 10 x 10 P (1.4 kB), and walking edges_ missed the cache on a scanned site.
+  struct EdgeTerm {
+    Vector2 beta_v;
+    double d, beta_v_norm;
+    double edge_length;  // |vertex l + 1 - vertex l|
+    int shape[2];
+    int index;
+  };
+  std::vector<EdgeTerm> edge_terms_;
   std::vector<Vector2> vertices_;
   // Bound of V over every edge: sum_s max_scale[node][s] q_s + full_lambda |e|^2.
   std::vector<double> max_scale_;
