@@ -102,6 +102,44 @@ TEST(ConstraintSet, PolygonsLeftOutAreFartherThanTheRepulsionReaches) {
   }
 }
 
+// A piece's distance (the field's D_j and its direction) against every edge's segment, v
+// inside a piece included: the skipped edges (v well inside their line) never hold the nearest
+// point, and the one square root per piece changes no value.
+TEST(ConstraintSet, PolygonDistanceEqualsTheNearestSegment) {
+  const Artifact& a = testing::paper_artifact();
+  const ConstraintSet set(a);
+  std::mt19937 rng(13);
+  int inside = 0;
+  for (std::size_t j = 0; j < a.polygons.size(); ++j) {
+    const std::vector<Vector2>& corners = a.polygons[j].vertices;
+    Vector2 lo = corners.front(), hi = corners.front();
+    for (const Vector2& c : corners) lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
+    const Vector2 centre = 0.5 * (lo + hi), half = 0.5 * (hi - lo) + Vector2::Constant(0.05);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    for (int n = 0; n < 400; ++n) {
+      const Vector2 v = centre + Vector2(unit(rng) * 2.0 * half(0), unit(rng) * 2.0 * half(1));
+      double nearest = std::numeric_limits<double>::infinity();
+      Vector2 point = Vector2::Zero();
+      for (std::size_t l = 0; l < corners.size(); ++l) {
+        const Vector2& p0 = corners[l];
+        const Vector2 d = corners[(l + 1) % corners.size()] - p0;
+        const Vector2 q = p0 + std::clamp((v - p0).dot(d) / d.squaredNorm(), 0.0, 1.0) * d;
+        if ((v - q).norm() < nearest) nearest = (v - q).norm(), point = q;
+      }
+      Vector2 away;
+      const double distance = set.polygon_distance(j, v, away);
+      if (distance == 0.0) {
+        ++inside;
+        continue;  // (inside by the half-planes, which the compiler draws through these corners)
+      }
+      ASSERT_NEAR(distance, nearest, 1e-12) << "polygon " << j << " at v = " << v.transpose();
+      EXPECT_NEAR(away.norm(), 1.0, 1e-12);
+      EXPECT_NEAR(away.dot(v - point), nearest, 1e-9) << "polygon " << j << " at v = " << v.transpose();
+    }
+  }
+  EXPECT_GT(inside, 0);  // the draw reaches inside the pieces too
+}
+
 // The field's list: each group's pieces contiguous, and every polygon left out farther than
 // near_distance (>= zeta: it would not repel).
 TEST(ConstraintSet, NearListsGroupsContiguouslyAndLeavesOutOnlyFarPolygons) {
