@@ -187,6 +187,14 @@ TEST(PaperScenario, ARefusedStartSaysWhy) {
             std::string::npos)
       << why;
   EXPECT_NE(why.find(number_text(certified[0][1] / kDeg, "%.2f")), std::string::npos) << why;
+  // Just outside an end, where two decimals would print the refused pitch as the end itself
+  // (red team, session 10: "90.96 deg is not certified ... 90.96 .. 126.87"): four decimals.
+  const double below_end = certified[1][0] - 1e-5;
+  Vector8 at_end = start;
+  at_end(2) = below_end;
+  const std::string edge = erg.start_problem(at_end, Vector2(below_end, start(3)));
+  EXPECT_NE(edge.find("applied pitch " + number_text(below_end / kDeg, "%.4f") + " deg"), std::string::npos) << edge;
+  EXPECT_NE(edge.find(number_text(certified[1][0] / kDeg, "%.4f") + " .. "), std::string::npos) << edge;
 
   const Vector8 not_finite = Vector8::Constant(std::nan(""));
   EXPECT_EQ(erg.start_problem(not_finite, v0), "the state or the applied reference is not finite");

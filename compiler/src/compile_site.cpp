@@ -371,18 +371,19 @@ void certify_inner_loop(const Site& site, const std::vector<CertifiedLoadCase>& 
                        " kg lies outside crane.payload_range");
     const CertifiedLoadCase& c = cases[static_cast<std::size_t>(k)];
     const std::string gain = c.load_case.gain_schedule.empty() ? "fixed K" : "scheduled K";
-    std::string range;
-    for (const PitchInterval& i : c.certificate.certified)
-      range += (range.empty() ? "" : ", ") + number_text(i.lo / kDeg, "%.2f") + " .. " + number_text(i.hi / kDeg, "%.2f") + " deg";
+    std::vector<std::array<double, 2>> certified;
+    for (const PitchInterval& i : c.certificate.certified) certified.push_back({i.lo, i.hi});
     std::vector<std::pair<std::string, double>> points{{"initial_state", sc.initial_state(2)}};
     for (std::size_t r = 0; r < sc.references.size(); ++r)
       points.push_back({"references[" + std::to_string(r) + "].target", sc.references[r].target(0)});
     for (const auto& [field, pitch] : points)
-      if (!c.certificate.contains(pitch))
-        throw InputError(site.path + ": scenarios[" + std::to_string(s) + "]." + field + ": pitch " + number_text(pitch / kDeg, "%.2f") +
-                         " deg lies where the inner loop is not certified stable (" + gain + " certified on " + range +
+      if (!c.certificate.contains(pitch)) {
+        const auto [pitch_text, range] = refused_pitch_text(pitch, certified);
+        throw InputError(site.path + ": scenarios[" + std::to_string(s) + "]." + field + ": pitch " + pitch_text +
+                         " deg lies where the inner loop is not certified stable (" + gain + " certified on " + range + " deg" +
                          (declared ? " for true payloads " + payloads_text(c) : "") + " at compiler.stability_margin " +
                          number_text(margin, "%g") + " 1/s)" + remedy);
+      }
   }
 }
 

@@ -411,11 +411,9 @@ std::string ExplicitReferenceGovernor::start_problem(const Vector8& x0, const Ve
   if (!torque_.admissible(controller(), x0, v0))
     return "the torque the inner loop commands at the start exceeds limits.torque (the tightened limit)";
   if (!certified(v0(0))) {
-    std::string ranges;
-    for (const auto& [lo, hi] : certified_pitch())
-      ranges += (ranges.empty() ? "" : ", ") + number_text(lo * kDegPerRad, "%.2f") + " .. " + number_text(hi * kDegPerRad, "%.2f");
-    return "applied pitch " + number_text(v0(0) * kDegPerRad, "%.2f") + " deg is not certified for the payload " +
-           number_text(payload_) + " kg (its inner loop is certified for applied pitch in " + ranges + " deg)";
+    const auto [pitch, ranges] = refused_pitch_text(v0(0), certified_pitch());
+    return "applied pitch " + pitch + " deg is not certified for the payload " + number_text(payload_) +
+           " kg (its inner loop is certified for applied pitch in " + ranges + " deg)";
   }
   int limiting = -1;
   if (start_margin(x0, v0, limiting) < 0.0)
