@@ -317,7 +317,7 @@ TEST_F(InnerLoopCli, TheLyapunovMarginKeepsItsLevelSetOnVsSideOfTheGap) {
     if (table) continue;  // the pitch table's compile under the sanitizers: the Release suite runs it (CI's time budget)
 #endif
     paper_ = paper;
-    if (table) paper_ += "compiler:\n  lyapunov: pitch_table\n";
+    if (table) paper_.insert(paper_.find("scenarios:"), "compiler:\n  lyapunov: pitch_table\n\n");
     const std::string summary = expect_clean(scenario(R"(    initial_state: [0, 0, 61 deg, 180 deg, 0, 0, 0, 0]
     references:
       - {target: [92.24 deg, 184.5 deg], at: 0}
@@ -330,6 +330,29 @@ TEST_F(InnerLoopCli, TheLyapunovMarginKeepsItsLevelSetOnVsSideOfTheGap) {
       if (row[trajectory.v3] < 89.5 * kDeg) highest = std::max(highest, row[trajectory.theta3]);
     EXPECT_LT(highest, 90.0 * kDeg) << (table ? "pitch table: " : "design pitch: ") << highest / kDeg << " deg";  // the gap [89.03, 90.96] deg's middle
   }
+}
+
+// Session 11's red team: with compiler.stability_margin 0.005 the gap narrows to [89.51, 90.49]
+// deg and its edges are barely damped; a lift down from 115 deg (integral action, erg.k 100) broke
+// the swing limit before the gap side (6.54 deg). Now it is clean, and v stalls above the gap while
+// the load's 1 deg swing decays too slowly for the level set at v to stay on v's side: the stall
+// names the gap side as what refuses v's steps (terminal and summary.json), not "nothing".
+TEST_F(InnerLoopCli, AStallHeldByTheGapSideNamesIt) {
+  const std::string erg = "erg:\n  k: 30";
+  paper_.replace(paper_.find(erg), erg.size(), "erg:\n  k: 100");
+  paper_.replace(paper_.find("controller:"), 11, "controller:\n  integral: {enabled: true}");
+  paper_.insert(paper_.find("scenarios:"), "compiler:\n  stability_margin: 0.005\n\n");
+  const fs::path s = scenario(R"(    initial_state: [0, 0, 115 deg, 180 deg, 0, 0, 0, 0]
+    references:
+      - {target: [61 deg, 175 deg], at: 0}
+    duration: 60
+)");
+  const fs::path out = dir_ / "stall";
+  const Result r = boomgov("run " + s.string() + " --scenario case -o " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;  // no violation
+  EXPECT_NE(r.output.find("STALLED"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("it refuses v's steps on gap side ("), std::string::npos) << r.output;
+  EXPECT_NE(read(out / "summary.json").find("\"refused_by\": \"gap side ("), std::string::npos) << read(out / "summary.json");
 }
 
 // Session 9's red team (M4): without integral action a payload measured to 5 % leaves the boom off

@@ -184,7 +184,7 @@ Vector2 ExplicitReferenceGovernor::across_gap(const Vector8& x, const Vector2& x
     from_rest = false;
     if (from(0) != near) continue;
     if ((from_rest = crossing_settled(x, near))) out(0) = far;
-    else if ((predicted_safe = predictive_safe(x, xi, Vector2(far, candidate(1))))) out(0) = far;
+    else if (int ignored = -1; (predicted_safe = predictive_safe(x, xi, Vector2(far, candidate(1)), ignored))) out(0) = far;
   }
   return out;
 }
@@ -358,30 +358,30 @@ double ExplicitReferenceGovernor::step_margin(const Vector8& x, const Vector2& x
 // check holds the gap side besides the margin (with_tracking); the jump across a gap from rest
 // (across_gap) is checked without it: the boom rests on the near side, which the far end's set
 // may not reach, and the candidates after the jump are refused until the boom has come over.
-bool ExplicitReferenceGovernor::one_step_safe(const Vector8& x, const Vector2& xi, const Vector2& v, bool jump) const noexcept {
-  int ignored = -1;
+bool ExplicitReferenceGovernor::one_step_safe(const Vector8& x, const Vector2& xi, const Vector2& v, bool jump, int& refused) const noexcept {
   const Vector2 xi_w = integral_equilibrium(v);
-  if (level_set_margin(x, xi - xi_w, v, !jump, ignored) < 0.0) return false;
+  if (level_set_margin(x, xi - xi_w, v, !jump, refused) < 0.0) return false;
   Vector8 predicted = x;
   Vector2 predicted_xi = xi;
-  return predict(predicted, predicted_xi, v) && level_set_margin(predicted, predicted_xi - xi_w, v, !jump, ignored) >= 0.0;
+  if (!predict(predicted, predicted_xi, v)) return refused = -1, false;
+  return level_set_margin(predicted, predicted_xi - xi_w, v, !jump, refused) >= 0.0;
 }
 
 // With the predictive margin a candidate the one-step check refuses is still safe to apply when
 // the prediction from x with it held is: the constraints hold along the horizon and the terminal
 // state lies in every level set, a certificate for all time by itself (docs/erg.md). One more
 // prediction per refused candidate; never used with the Lyapunov margin (the paper's check alone).
-bool ExplicitReferenceGovernor::predictive_safe(const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept {
+bool ExplicitReferenceGovernor::predictive_safe(const Vector8& x, const Vector2& xi, const Vector2& v, int& refused) const noexcept {
+  refused = -1;
   if (erg_.margin != SafetyMarginKind::predictive) return false;
-  int ignored = -1;
-  return step_margin(x, xi, v, ignored) >= 0.0;
+  return step_margin(x, xi, v, refused) >= 0.0;
 }
 
 // With the predictive margin the prediction alone: the one-step check's level sets are not kept
 // near the 90 deg gap by the nonlinear loop (session 10's red team: a jump the one-step check let
 // through left the boom across the gap, the swing 7.6 deg).
-bool ExplicitReferenceGovernor::candidate_safe(const Vector8& x, const Vector2& xi, const Vector2& v, bool jump) const noexcept {
-  return erg_.margin == SafetyMarginKind::predictive ? predictive_safe(x, xi, v) : one_step_safe(x, xi, v, jump);
+bool ExplicitReferenceGovernor::candidate_safe(const Vector8& x, const Vector2& xi, const Vector2& v, bool jump, int& refused) const noexcept {
+  return erg_.margin == SafetyMarginKind::predictive ? predictive_safe(x, xi, v, refused) : one_step_safe(x, xi, v, jump, refused);
 }
 
 // The start's margin as the step law takes it (xi = 0), with the gap side the candidates are held
@@ -437,6 +437,7 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
   const double remaining = (requested - applied_).norm();
   GovernorStatus status = GovernorStatus::ok;
   int halvings = -1;
+  int refused_by = -1;  // the constraint whose check refused the last candidate tried
   bool waiting_at_gap = false;
   // r itself is applied from inside the eta-ball only where that is no crossing of a gap in the
   // certified pitch range: a crossing goes through across_gap, from the gap's edge (the red team
@@ -444,7 +445,7 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
   bool predicted = false;  // across_gap's jump already certified by the prediction (the candidate's own check)
   bool jump = false;       // across_gap's jump from rest
   if (remaining > 0.0 && remaining <= erg_.eta && across_gap(x, xi, applied_, requested, predicted, jump)(0) == requested(0) &&
-      certified(requested(0)) && (predicted || candidate_safe(x, xi, requested, jump))) {
+      certified(requested(0)) && (predicted || candidate_safe(x, xi, requested, jump, refused_by))) {
     // Inside the eta-ball the attraction shrinks linearly while a nearby constraint's repulsion
     // does not, so the field's equilibrium lies short of r; apply r itself once it passes the
     // candidate's check (docs/erg.md).
@@ -467,7 +468,8 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
       // (A halved jump across a gap is the same jump: checked once.)
       if (depth > 0 && candidate == refused) continue;
       refused = candidate;
-      if (certified(candidate(0)) && (predicted || candidate_safe(x, xi, candidate, jump))) {
+      if (!certified(candidate(0))) continue;
+      if (predicted || candidate_safe(x, xi, candidate, jump, refused_by)) {
         applied_ = candidate;
         halvings = depth;
         break;
@@ -481,7 +483,7 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
   else
     still_time_ = 0.0;
   if (still_time_ >= erg_.stall_time) status = GovernorStatus::stalled;
-  return {applied_, status, margin, limiting, halvings, repelling};
+  return {applied_, status, margin, limiting, halvings, repelling, halvings == kStepHeld ? refused_by : -1};
 }
 
 }  // namespace boomgov

@@ -88,8 +88,10 @@ void run(const RunOptions& options) {
   if (governor != nullptr) description.governor_period = artifact.timing.governor_period();
   if (erg) description.stalled_constraint = erg->describe(result.stalled_constraint);
   if (erg) description.stalled_repelling = erg->describe(result.stalled_repelling);
+  if (erg) description.stalled_refused = erg->describe(result.stalled_refused);
   if (assisted) description.stalled_constraint = assisted->describe(result.stalled_constraint);
   if (assisted) description.stalled_repelling = assisted->describe(result.stalled_repelling);
+  if (assisted) description.stalled_refused = assisted->describe(result.stalled_refused);
   if (result.stalled_at >= 0.0 && erg) description.stalled_gap = erg->describe_gap(result.stalled_applied, result.stalled_requested);
   if (result.stalled_at >= 0.0 && assisted) description.stalled_gap = assisted->describe_gap(result.stalled_applied, result.stalled_requested);
   const std::vector<std::string> figures{"joint_space.svg", "time_series.svg", "operational_space.svg"};

@@ -169,6 +169,7 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
   // governor's reset, advanced at the control period from the sample the controller sees.
   Vector2 xi = Vector2::Zero();
 
+  int last_refused = -1;  // the check's refusal at the last held governor step
   for (long step = 0; step <= steps && !result.infeasible_start; ++step) {
     const double t = static_cast<double>(step) * h;
     const Vector2 requested = schedule.update(t, x, applied);
@@ -184,10 +185,12 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
             std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
         if (governed.status == GovernorStatus::holding) ++result.governor_holding_steps;
         if (governed.halvings >= 0 && governed.halvings <= kStepHeld) ++result.governor_steps[static_cast<std::size_t>(governed.halvings)];
+        if (governed.halvings == kStepHeld) last_refused = governed.refused_constraint;
         if (governed.status == GovernorStatus::stalled && result.stalled_at < 0.0) {
           result.stalled_at = t;
           result.stalled_constraint = governed.limiting_constraint;
           result.stalled_repelling = governed.repelling_constraint;
+          result.stalled_refused = last_refused;
           result.stalled_applied = governed.applied;
           result.stalled_requested = requested;
           result.stalled_distance = (requested - governed.applied).norm();

@@ -53,7 +53,7 @@ std::string stall_reason(const Artifact& a, const ExplicitReferenceGovernor& erg
   if (std::string gap = erg.describe_gap(v, goal); !gap.empty()) return gap;  // of the lift's payload's certified range
   const ReferenceClearance clearance = reference_clearance(a, v);
   const std::string near = erg.describe(clearance.nearest) + " at " + fixed(clearance.distance / kDeg, 2) + " deg";
-  if (2 * holding > samples) return "one-step check (nearest: " + near + ")";
+  if (2 * holding > samples) return "one-step check (refusing on " + erg.describe(r.stalled_refused) + "; nearest: " + near + ")";
   return "field at rest (nearest: " + near + ")";
 }
 

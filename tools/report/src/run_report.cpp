@@ -113,6 +113,8 @@ std::string summary_json(const RunDescription& run, const SimulationResult& resu
     j["stall"] = {{"at", result.stalled_at},
                   {"held_by", run.stalled_gap.empty() ? run.stalled_repelling : run.stalled_gap},
                   {"held_by_index", result.stalled_repelling},
+                  {"refused_by", run.stalled_refused.empty() ? std::string("none") : run.stalled_refused},
+                  {"refused_by_index", result.stalled_refused},
                   {"applied", {result.stalled_applied(0), result.stalled_applied(1)}},
                   {"distance_to_reference", result.stalled_distance},
                   {"margin_set_by", run.stalled_constraint}};
@@ -302,7 +304,8 @@ std::string terminal_table(const RunDescription& run, const SimulationResult& re
         << fixed(result.stalled_applied(1) * kDegPerRad, 2) << ") deg, " << fixed(result.stalled_distance * kDegPerRad, 2) << " deg from r: held by "
         << (!run.stalled_gap.empty() ? "the " + run.stalled_gap + ": v waits at the gap's edge and the jump across keeps failing its check"
             : repelled               ? "the repulsion of " + run.stalled_repelling
-                                     : std::string("the one-step check (nothing repels)"))
+                                     : "the one-step check (nothing repels; it refuses v's steps on " +
+                                           (run.stalled_refused.empty() ? std::string("none") : run.stalled_refused) + ")")
         << " (safety margin set by " << run.stalled_constraint << ")\n";
   }
   int stepped = 0;

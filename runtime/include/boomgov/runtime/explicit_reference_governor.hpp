@@ -79,11 +79,12 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   Vector2 integral_equilibrium(const Vector2& v) const noexcept;
   // The one-step check: Delta(x, xi, v) >= 0 now and at the state predicted one period ahead,
   // and there the gap side's term >= 0 (with_tracking) unless v is across_gap's jump from rest.
-  bool one_step_safe(const Vector8& x, const Vector2& xi, const Vector2& v, bool jump) const noexcept;
+  // refused: the constraint of the check that failed (limiting_constraint's numbering; -1 where the prediction failed).
+  bool one_step_safe(const Vector8& x, const Vector2& xi, const Vector2& v, bool jump, int& refused) const noexcept;
   // With erg.margin predictive: the predictive margin at (x, v) is >= 0 (false in lyapunov mode).
-  bool predictive_safe(const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept;
+  bool predictive_safe(const Vector8& x, const Vector2& xi, const Vector2& v, int& refused) const noexcept;
   // A candidate's check: the one-step check with the Lyapunov margin, the prediction with the predictive one.
-  bool candidate_safe(const Vector8& x, const Vector2& xi, const Vector2& v, bool jump) const noexcept;
+  bool candidate_safe(const Vector8& x, const Vector2& xi, const Vector2& v, bool jump, int& refused) const noexcept;
   // The margin reset() and start_problem() test: the step law's at xi = 0, with the gap side.
   double start_margin(const Vector8& x0, const Vector2& v0, int& limiting) const noexcept;
   // A candidate in a gap between two certified intervals, or beyond it, moves to the gap's far end in the

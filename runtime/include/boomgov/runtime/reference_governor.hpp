@@ -34,6 +34,9 @@ struct GovernorOutput {
   // The navigation field's largest repulsion at the v stepped from (limiting_constraint's
   // numbering; -1 if nothing repels): what balances the attraction when v stalls.
   int repelling_constraint = -1;
+  // A held step (halvings kStepHeld): the constraint whose check refused the last length tried
+  // (the same numbering, the gap side's row included; -1 otherwise, or where no check ran).
+  int refused_constraint = -1;
 };
 
 class ReferenceGovernor {

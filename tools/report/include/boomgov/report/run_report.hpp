@@ -18,6 +18,7 @@ struct RunDescription {
   double governor_period = 0.0;    // the period its steps must fit in [s]; 0 when there is no governor
   std::string stalled_repelling{};  // name of the constraint or obstacle whose repulsion held v at the stall
   std::string stalled_gap{};        // "gap crossing (LO .. HI deg)" where v stalled waiting to cross a gap, else empty
+  std::string stalled_refused{};    // name of the constraint whose check refused v's last held step before the stall ("none")
 };
 
 std::string trajectory_csv(const SimulationResult& result);
