@@ -62,6 +62,12 @@ class InnerLoopCli : public ::testing::Test {
     EXPECT_EQ(v.exit_code, 0) << v.output;
     return summary;
   }
+  // The paper's site with integral action and erg.k 100 (the gap side's red-team settings).
+  void integral_action_at_erg_k100() {
+    const std::string erg = "erg:\n  k: 30";
+    paper_.replace(paper_.find(erg), erg.size(), "erg:\n  k: 100");
+    paper_.replace(paper_.find("controller:"), 11, "controller:\n  integral: {enabled: true}");
+  }
   static bool reached(const std::string& summary) { return summary.find("\"reached\": false") == std::string::npos; }
   void expect_refused(const fs::path& s, const std::string& field) {
     const Result r = boomgov("compile " + s.string() + " -o " + (dir_ / "a.json").string());
@@ -308,9 +314,7 @@ TEST_F(InnerLoopCli, ThePredictiveMarginKeepsTheBoomOnVsSideOfTheGap) {
 // v now stops short of the gap's middle (the gap-side term, docs/erg.md "Certified pitch
 // range"): clean, reached, and the boom stays below the gap's middle while v is below the gap.
 TEST_F(InnerLoopCli, TheLyapunovMarginKeepsItsLevelSetOnVsSideOfTheGap) {
-  const std::string erg = "erg:\n  k: 30";
-  paper_.replace(paper_.find(erg), erg.size(), "erg:\n  k: 100");
-  paper_.replace(paper_.find("controller:"), 11, "controller:\n  integral: {enabled: true}");
+  integral_action_at_erg_k100();
   const std::string paper = paper_;
   for (const bool table : {false, true}) {
 #ifdef BOOMGOV_SANITIZED
@@ -338,9 +342,7 @@ TEST_F(InnerLoopCli, TheLyapunovMarginKeepsItsLevelSetOnVsSideOfTheGap) {
 // the load's 1 deg swing decays too slowly for the level set at v to stay on v's side: the stall
 // names the gap side as what refuses v's steps (terminal and summary.json), not "nothing".
 TEST_F(InnerLoopCli, AStallHeldByTheGapSideNamesIt) {
-  const std::string erg = "erg:\n  k: 30";
-  paper_.replace(paper_.find(erg), erg.size(), "erg:\n  k: 100");
-  paper_.replace(paper_.find("controller:"), 11, "controller:\n  integral: {enabled: true}");
+  integral_action_at_erg_k100();
   paper_.insert(paper_.find("scenarios:"), "compiler:\n  stability_margin: 0.005\n\n");
   const fs::path s = scenario(R"(    initial_state: [0, 0, 115 deg, 180 deg, 0, 0, 0, 0]
     references:

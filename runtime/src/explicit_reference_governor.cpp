@@ -153,12 +153,21 @@ Vector2 ExplicitReferenceGovernor::integral_equilibrium(const Vector2& v) const 
   return Vector2(disturbance_(0) / gain(0, 0), disturbance_(1) / gain(1, 1));
 }
 
-double ExplicitReferenceGovernor::gap_side(double theta3v) const noexcept {
+std::array<double, 2> ExplicitReferenceGovernor::v_side(double theta3v) const noexcept {
+  constexpr double kOpen = std::numeric_limits<double>::infinity();
+  std::array<double, 2> side{-kOpen, kOpen};
   const std::vector<std::array<double, 2>>& intervals = certified_pitch_[case_];
-  double side = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i + 1 < intervals.size(); ++i)
-    side = std::min(side, std::abs(theta3v - 0.5 * (intervals[i][1] + intervals[i + 1][0])));
+  for (std::size_t i = 0; i < intervals.size(); ++i) {
+    if (theta3v < intervals[i][0] || theta3v > intervals[i][1]) continue;
+    if (i > 0) side[0] = 0.5 * (intervals[i - 1][1] + intervals[i][0]);
+    if (i + 1 < intervals.size()) side[1] = 0.5 * (intervals[i][1] + intervals[i + 1][0]);
+  }
   return side;
+}
+
+double ExplicitReferenceGovernor::gap_side(double theta3v) const noexcept {
+  const auto [lo, hi] = v_side(theta3v);
+  return std::min(theta3v - lo, hi - theta3v);
 }
 
 Vector2 ExplicitReferenceGovernor::across_gap(const Vector8& x, const Vector2& xi, const Vector2& from, const Vector2& candidate,
@@ -342,12 +351,8 @@ double ExplicitReferenceGovernor::step_margin(const Vector8& x, const Vector2& x
   if (erg_.margin != SafetyMarginKind::predictive) return safety_margin(x, xi - xi_w, v, limiting);
   PredictionLoop loop{constraints_, torque_, controller(), prediction_model_, torque_max_, disturbance_,
                       pitch_constraint_ < 0 ? nullptr : &tracking_[case_], pitch_constraint_, tracking_index_};
-  const std::vector<std::array<double, 2>>& intervals = certified_pitch();
-  for (std::size_t i = 0; i < intervals.size(); ++i) {
-    if (v(0) < intervals[i][0] || v(0) > intervals[i][1]) continue;
-    if (i > 0) loop.side_lo = 0.5 * (intervals[i - 1][1] + intervals[i][0]);
-    if (i + 1 < intervals.size()) loop.side_hi = 0.5 * (intervals[i][1] + intervals[i + 1][0]);
-  }
+  const auto [side_lo, side_hi] = v_side(v(0));
+  loop.side_lo = side_lo, loop.side_hi = side_hi;
   // A prediction that leaves the model's domain is no certificate: the lowest finite margin (the
   // trajectory CSV and its readers take finite numbers only).
   const double margin = erg_.k * predictive_margin(loop, horizon_, x, xi, xi_w, v, limiting);

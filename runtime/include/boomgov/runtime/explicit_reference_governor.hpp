@@ -96,8 +96,11 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   // the candidate is the jump from rest.
   Vector2 across_gap(const Vector8& x, const Vector2& xi, const Vector2& from, const Vector2& candidate, bool& predicted_safe,
                      bool& from_rest) const noexcept;
-  // The distance from applied pitch theta3v to the middle of the nearest gap between certified
-  // intervals (infinity without a gap): how far the level set at v may reach in pitch.
+  // v's side of the gaps: the certified interval holding theta3v grown to the middle of each gap
+  // next to it (unbounded at the range's outer ends, and everywhere for an uncertified theta3v).
+  std::array<double, 2> v_side(double theta3v) const noexcept;
+  // The distance from theta3v to the nearer end of v_side: how far the level set at v may reach
+  // in pitch (infinity without a gap next to it).
   double gap_side(double theta3v) const noexcept;
 
   double with_torque(double geometric, const Vector8& x, const Vector2& v, int& limiting) const noexcept;
