@@ -46,4 +46,18 @@ inline const CompiledSite& paper_site() {
 }
 inline const Artifact& paper_artifact() { return paper_site().artifact; }
 
+#ifndef BOOMGOV_PAPER_ARTIFACT_ONLY
+// The paper's site with the paper's own Lyapunov scheme (compiler.lyapunov: design_pitch): one P
+// per constraint designed at 60 deg, no tables; what tests of the constraints' own P use.
+inline const CompiledSite& design_pitch_paper_site() {
+  static const CompiledSite compiled = [] {
+    Site site = load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
+    site.compiler.pitch_table = false;
+    CompileReport report;
+    return compile_site(site, report);
+  }();
+  return compiled;
+}
+#endif
+
 }  // namespace boomgov::testing

@@ -19,8 +19,13 @@ inline constexpr double kPayloadLo = 1.75, kPayloadHi = 5.25, kPayloadAccuracy =
 inline constexpr double kSecondReferencePitch = 76.0 * 3.14159265358979323846 / 180.0;
 inline constexpr double kSecondReferenceYaw = -66.0 * 3.14159265358979323846 / 180.0;
 
+// With the paper's Lyapunov scheme (one node per case, compiler.lyapunov: design_pitch): what these
+// tests check is the payload's handling, which the scheme does not change, and the 12 cases'
+// chains of the default would cost 4 s of compile per test program (over a minute under the
+// sanitizers). The default's chains per case: PitchTable.EveryLoadCasesChainCertifiesItsOwnLoops.
 inline Site payload_paper_site_description() {
   Site site = load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
+  site.compiler.pitch_table = false;
   site.payload = {kPayloadLo, kPayloadHi, kPayloadAccuracy, true};
   site.scenarios.at(0).references.at(1).target = Vector2(kSecondReferencePitch, kSecondReferenceYaw);
   return site;

@@ -158,7 +158,7 @@ TEST(ArtifactValidation, NumbersOutsideTheSiteRangesAreRefused) {
 // certifies the loop at v (docs/erg.md, "Predictive margin"): an artifact of the design pitch's
 // P switched to it is refused, as the compiler refuses the site (SiteLoader).
 TEST(ArtifactValidation, ThePredictiveMarginNeedsThePitchTable) {
-  json j = paper_json();
+  json j = json::parse(serialize_compiled_site(testing::design_pitch_paper_site()));
   j["erg"]["margin"] = "predictive";
   j["erg"]["horizon"] = 2.5;
   EXPECT_REFUSED(reseal(j), "edited.json: erg.margin: predictive needs lyapunov.scheme pitch_table");

@@ -145,6 +145,10 @@ TEST(Campaign, HeavyLoadsDoNotLetVLeadTheBoomIntoASag) {
   s.threads = 2;
   s.mass_scale_min = 2.2, s.mass_scale_max = 2.8;
   s.payload_accuracy = 0.0;
+  // Its site declares 1 .. 2.8 x the payload (47 load cases): the default's tables take 50 s to
+  // compile, which the sanitizers would make ten minutes; there the design pitch's one node per
+  // case (the sag happened with both schemes, docs/erg.md "Tracking bound").
+  s.pitch_table = kScale == 1;
   const CampaignResult r = run_campaign(s);
   const CampaignTotals t = totals(r);
   ASSERT_EQ(t.maneuvers, 4);

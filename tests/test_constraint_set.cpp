@@ -56,7 +56,7 @@ constexpr int kStates = 50000;
 #endif
 
 TEST(ConstraintSet, MarginEqualsBruteForceEverywhere) {
-  const Artifact& a = testing::paper_artifact();
+  const Artifact& a = testing::design_pitch_paper_site().artifact;  // the constraints' own P (tables: PitchTable)
   const ConstraintSet set(a);
   EXPECT_GT(set.shape_count(), 0) << "the compiler's P should be block scalings of a few shapes";
   std::mt19937 rng(42);

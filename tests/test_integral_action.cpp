@@ -129,7 +129,11 @@ TEST(IntegralAction, TheArtifactCarriesTheAugmentedLoopAndRoundTrips) {
 }
 
 TEST(IntegralAction, TheMarginIsTheAugmentedOneWithBlocksOf5) {
-  const Artifact& a = testing::integral_site().artifact;
+  Site site = testing::integral_paper_site();
+  site.compiler.pitch_table = false;  // the constraints' own P_augmented (the tables' margin: PitchTable)
+  CompileReport report;
+  const CompiledSite compiled = compile_site(site, report);
+  const Artifact& a = compiled.artifact;
   const ConstraintSet set(a);
   EXPECT_TRUE(set.integral());
   EXPECT_GT(set.shape_count(), 0);

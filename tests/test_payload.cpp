@@ -36,6 +36,8 @@ std::string with_crane_fields(const std::string& fields, bool second_reference_m
   }
   const std::string anchor = "  payload_mass: 3.5\n";
   text.replace(text.find(anchor), anchor.size(), anchor + fields);
+  // The paper's Lyapunov scheme, as payload_site.hpp says why (these sites compile per run).
+  text.insert(text.find("scenarios:"), "compiler:\n  lyapunov: design_pitch\n");
   return text;
 }
 

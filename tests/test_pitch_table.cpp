@@ -238,13 +238,117 @@ TEST(PitchTable, TheMarginIsTheServingNodesAndEditsAreRefused) {
   EXPECT_LE(erg.certified_pitch()[0][1], node["certified"][1].get<double>());
 }
 
+// The default scheme with a payload range: a chain of nodes per load case, each node's P
+// certifying a decrease of every true payload's loop of its case across its serving interval
+// (the full 8 x 8 P, five payloads between the lightest and the heaviest, three pitches), the
+// serving intervals adjoining inside the certified ones; neighbouring cases share nodes (the
+// compiler recertifies a neighbour's node before designing one, docs/compiler.md s.6b).
+TEST(PitchTable, EveryLoadCasesChainCertifiesItsOwnLoops) {
+  Site site = testing::payload_paper_site_description();
+  site.compiler.pitch_table = true;  // the default
+  CompileReport report;
+  const CompiledSite compiled = compile_site(site, report);
+  const Artifact& a = compiled.artifact;
+  ASSERT_EQ(a.lyapunov_scheme, LyapunovScheme::pitch_table);
+  ASSERT_GT(a.load_cases.size(), 1u);
+  ASSERT_EQ(a.lyapunov_tables.size(), a.load_cases.size());
+  std::vector<const LinearConstraint*> sample;
+  for (const LinearConstraint& c : a.constraints) sample.push_back(&c);
+  for (std::size_t i = 0; i < a.edges.size(); i += kSanitized ? 150 : 50) sample.push_back(&a.edges[i]);
+  std::size_t shared = 0, nodes = 0;
+  for (std::size_t k = 0; k < a.load_cases.size(); k += kSanitized ? 5 : 1) {
+    const LyapunovTable& t = a.lyapunov_tables[k];
+    EXPECT_TRUE(t.uncertified.empty()) << "case " << k;
+    const std::vector<double> designed = a.load_case_loop_payloads(k);
+    ASSERT_EQ(designed.size(), 3u);
+    std::vector<double> payloads = designed;
+    for (int i = 1; i <= 2; ++i) payloads.push_back(designed[1] + (designed[2] - designed[1]) * i / 3.0);
+    for (std::size_t i = 0; i < t.nodes.size(); ++i) {
+      const LyapunovNode& n = t.nodes[i];
+      if (i > 0) {
+        EXPECT_GT(n.pitch, t.nodes[i - 1].pitch) << "case " << k;
+        EXPECT_EQ(n.serves[0], t.nodes[i - 1].serves[1]) << "case " << k;
+      }
+      EXPECT_LE(n.serves[0], n.serves[1]);
+      for (const LyapunovNode& m : k > 0 ? a.lyapunov_tables[k - 1].nodes : std::vector<LyapunovNode>{})
+        if (m.pitch == n.pitch && m.Q.front() == n.Q.front()) ++shared;
+      ++nodes;
+      // Where it serves inside the case's certified intervals (beyond them, in the gap and
+      // past the ends, the governor applies no v).
+      for (const auto& [certified_lo, certified_hi] : a.load_cases[k].certified_pitch) {
+        const double lo = std::max(n.serves[0], certified_lo), hi = std::min(n.serves[1], certified_hi);
+        if (lo > hi) continue;
+        EXPECT_GE(lo, n.certified[0] - 1e-12) << "case " << k << ", node " << n.pitch / kDeg;
+        EXPECT_LE(hi, n.certified[1] + 1e-12) << "case " << k << ", node " << n.pitch / kDeg;
+        for (const double m : payloads) {
+          const Controller loop = a.load_case_loop(k, m);
+          for (int j = 0; j <= 2; ++j) {
+            const double theta = lo + (hi - lo) * j / 2;
+            const Eigen::MatrixXd A = closed_loop(loop, theta);
+            for (const LinearConstraint* c : sample) {
+              const Eigen::MatrixXd P = node_P(t, n, c->beta, 4);
+              ASSERT_LT(largest_eigenvalue(A.transpose() * P + P * A), 0.0)
+                  << c->name << ", case " << k << ", true payload " << m << " kg, node " << n.pitch / kDeg << " deg, pitch " << theta / kDeg;
+            }
+          }
+        }
+      }
+    }
+  }
+  std::printf("%zu of %zu nodes are their neighbouring case's\n", shared, nodes);
+  if (!kSanitized) {
+    EXPECT_GT(shared, 0u);
+  }
+}
+
+// Why the table is the default (docs/erg.md, "Why it is the default"; session 11's red team F1):
+// the paper's site with a 10 kg payload and integral action, lifted from 95 to 120 deg at the
+// paper's erg.k. The design pitch's P, not a level set of that loop at 120 deg, let the boom
+// coast past v into the ground; the default's table keeps it clear and reaches the goal.
+TEST(PitchTable, AHeavyLiftKeepsTheGroundWhereTheDesignPitchsPBrokeIt) {
+  std::string yaml = paper_text();
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const std::size_t at = yaml.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    yaml.replace(at, from.size(), to);
+  };
+  replace("  payload_mass: 3.5", "  payload_mass: 10");
+  replace("    input: [1, 1]\n", "    input: [1, 1]\n  integral: {enabled: true}\n");
+  yaml.erase(yaml.find("scenarios:"));
+  const std::string lift = "  - name: lift\n    initial_state: [0, 0, 95 deg, 180 deg, 0, 0, 0, 0]\n"
+                           "    references:\n      - {target: [120 deg, 184.5 deg], at: 0}\n    duration: 30\n";
+  for (const bool table : {true, false}) {
+    if (kSanitized && !table) continue;
+    const std::string text = yaml + (table ? "" : "compiler:\n  lyapunov: design_pitch\n") + "scenarios:\n" + lift;
+    CompileReport report;
+    const CompiledSite compiled = compile_site(parse_site(text, "heavy_lift.yaml"), report);
+    const Artifact& a = compiled.artifact;
+    EXPECT_EQ(a.lyapunov_scheme, table ? LyapunovScheme::pitch_table : LyapunovScheme::design_pitch);
+    bool warned = false;
+    for (const std::string& w : report.warnings) warned |= w.find("compiler.lyapunov: design_pitch") != std::string::npos;
+    EXPECT_EQ(warned, !table) << "compile warns of the design pitch's P";
+    ExplicitReferenceGovernor erg(a);
+    const SimulationResult r = simulate(CraneModel{a.crane, PlantModel::exact}, a.controller(), *compiled.find_scenario("lift"), a.limits,
+                                        compiled.simulation, &erg);
+    ASSERT_FALSE(r.plant_failed) << r.failure;
+    if (table) {
+      EXPECT_TRUE(r.violations.empty()) << r.violations.size() << " violations with the table";
+      EXPECT_TRUE(r.references.at(0).reached);
+    } else {
+      EXPECT_FALSE(r.violations.empty()) << "the design pitch's P kept the ground (the reason for the default is gone)";
+    }
+  }
+}
+
 // Per load case (docs/erg.md, "Lyapunov sets per load case"): the paper's site declaring 0.5 ..
 // 1.5 x its payload measured to 5 % gets one design_pitch table per case, its node's P common to
 // the case's loops (its gain with every true payload it stands for) and certified over its
 // interval for each, where the nominal payload's P is not; the margin with a case selected is
 // the one of that case's P; a stripped or edited table is refused.
 TEST(LyapunovSets, EveryLoadCaseHasItsOwnCertifiedOnItsLoop) {
-  const CompiledSite& compiled = testing::payload_paper_site();
+  Site site = testing::payload_paper_site_description();  // the scheme of one node per case
+  CompileReport report;
+  const CompiledSite compiled = compile_site(site, report);
   const Artifact& a = compiled.artifact;
   ASSERT_GT(a.load_cases.size(), 1u);
   ASSERT_EQ(a.lyapunov_tables.size(), a.load_cases.size());

@@ -185,9 +185,10 @@ TEST(SiteLoader, SafetyMarginKindAndHorizon) {
   const Site p = parse_site(replace(site, "governor_period: 0.01", "governor_period: 0.01\n  margin: predictive"), "p.yaml");
   EXPECT_EQ(p.erg.margin, SafetyMarginKind::predictive);
   EXPECT_DOUBLE_EQ(p.erg.horizon, plain.erg.horizon);
-  // Its terminal level sets must be certified at every applied pitch: the pitch table, by
-  // default, and design_pitch asked for is refused.
-  EXPECT_FALSE(plain.compiler.pitch_table);
+  // Its terminal level sets must be certified at every applied pitch: the pitch table (every
+  // site's default), and design_pitch asked for is refused.
+  EXPECT_TRUE(plain.compiler.pitch_table);
+  EXPECT_FALSE(parse_site(site + "compiler:\n  lyapunov: design_pitch\n", "p.yaml").compiler.pitch_table);
   EXPECT_TRUE(p.compiler.pitch_table);
   expect_refused(replace(site, "governor_period: 0.01", "governor_period: 0.01\n  margin: predictive") + "compiler:\n  lyapunov: design_pitch\n",
                  "compiler.lyapunov", "must be pitch_table with erg.margin predictive");

@@ -274,6 +274,16 @@ void lyapunov_matrices(const Site& site, const Controller& controller, Artifact&
     }
   }
   report.seconds_certify = seconds_since(t);
+  if (!site.compiler.pitch_table) {
+    std::array<double, 2> everywhere = {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+    for (const std::vector<LinearConstraint>* list : {&a.constraints, &a.edges})
+      for (const LinearConstraint& c : *list)
+        everywhere = {std::max(everywhere[0], c.certified_pitch[0]), std::min(everywhere[1], c.certified_pitch[1])};
+    report.warnings.push_back(site.path + ": compiler.lyapunov: design_pitch (the paper's scheme): its P certify the loop's decrease only for applied pitch " +
+                              number_text(everywhere[0] / kDeg, "%.2f") + " .. " + number_text(everywhere[1] / kDeg, "%.2f") +
+                              " deg; elsewhere the margin is a heuristic, and heavy payloads have broken limits with it (docs/robustness.md); "
+                              "the default, pitch_table, certifies every applied pitch");
+  }
 
   // 6b. The Lyapunov shapes per load case (docs/erg.md, "Lyapunov sets per load case"): for the
   // design_pitch scheme one node at the design pitch, with pitch_table the nodes over every pitch
@@ -310,7 +320,8 @@ void lyapunov_matrices(const Site& site, const Controller& controller, Artifact&
     LyapunovTable table;
     std::string error;
     const bool designed = site.compiler.pitch_table
-                              ? design_pitch_table<N>(loops, keys, cover, settings, table, error)
+                              ? design_pitch_table<N>(loops, keys, cover, settings, table, error,
+                                                      a.lyapunov_tables.empty() ? nullptr : &a.lyapunov_tables.back())
                               : design_pitch_node<N>(loops, keys, {cover.front()[0], cover.back()[1]}, settings, table, error);
     if (!designed) throw InputError(field + error);
     for (const UncertifiedPitch& u : table.uncertified)

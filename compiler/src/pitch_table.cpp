@@ -63,10 +63,7 @@ class TableDesigner {
       error_ = "the closed loop near pitch " + degrees(p) + " deg does not decouple into the two blocks";
       return std::nullopt;
     }
-    // Key by key: its shape, then its interval (scanned outwards on the step, each end bisected
-    // to 1e-7 rad on the certified side); the node's interval is their intersection. `reach`:
-    // a pitch the interval must contain (the previous node's edge), else the node is given up
-    // as soon as a key misses it.
+    // Key by key: its shape, then its interval; the node's interval is their intersection.
     n.certified = {lo, hi};
     for (std::size_t k = 0; k < keys_.size(); ++k) {
       BlockVector direction = BlockVector::Zero();
@@ -78,36 +75,57 @@ class TableDesigner {
         return std::nullopt;
       }
       n.Q.push_back(Eigen::MatrixXd(Q));
-      auto certified = [&](double theta) {
-        for (const Matrix& loop : loops_at_(theta)) {
-          const Block a = diagonal_block<N>(loop, keys_[k].block);
-          const Block L = a * Q + Q * a.transpose();
-          if (!(Eigen::SelfAdjointEigenSolver<Block>(0.5 * (L + L.transpose()), Eigen::EigenvaluesOnly).eigenvalues().maxCoeff() < 0.0))
-            return false;
-        }
-        return true;
-      };
-      if (!certified(p)) return std::nullopt;
-      auto end = [&](double sign, double limit) {
-        double inside = p;
-        for (;;) {
-          const double next = inside + sign * settings_.step;
-          if (sign * (next - limit) >= 0.0) return certified(limit) ? limit : bisect(inside, limit, certified);
-          if (!certified(next)) return bisect(inside, next, certified);
-          inside = next;
-        }
-      };
-      n.certified[0] = end(-1.0, n.certified[0]);
-      if (reach && *reach < n.certified[0]) return std::nullopt;
-      n.certified[1] = end(1.0, n.certified[1]);
-      if (reach && *reach > n.certified[1]) return std::nullopt;
+      if (!narrow_to_certified(k, Q, p, n.certified, reach)) return std::nullopt;
     }
+    return n;
+  }
+
+  // `seed` (a neighbouring load case's node) with its shapes kept and its interval recertified
+  // on these loops within [lo, hi]; nullopt where a shape does not certify them at its pitch or
+  // the interval misses `reach`. Checking costs eigenvalues where designing costs max-det solves.
+  std::optional<LyapunovNode> reuse(const LyapunovNode& seed, double lo, double hi, std::optional<double> reach = std::nullopt) {
+    if (seed.pitch < lo || seed.pitch > hi || seed.Q.size() != keys_.size()) return std::nullopt;
+    LyapunovNode n = seed;
+    n.certified = {lo, hi};
+    for (std::size_t k = 0; k < keys_.size(); ++k)
+      if (!narrow_to_certified(k, Block(seed.Q[k]), seed.pitch, n.certified, reach)) return std::nullopt;
     return n;
   }
 
   const std::string& error() const { return error_; }
 
  private:
+  // Narrows `certified` to the applied pitches around p where key k's shape Q certifies every
+  // loop (scanned outwards on the step, each end bisected to 1e-7 rad on the certified side);
+  // false where it does not certify at p, or (given `reach`, a pitch the interval must contain:
+  // the previous node's edge) as soon as the interval misses it.
+  bool narrow_to_certified(std::size_t k, const Block& Q, double p, std::array<double, 2>& certified,
+                           std::optional<double> reach) const {
+    auto certifies = [&](double theta) {
+      for (const Matrix& loop : loops_at_(theta)) {
+        const Block a = diagonal_block<N>(loop, keys_[k].block);
+        const Block L = a * Q + Q * a.transpose();
+        if (!(Eigen::SelfAdjointEigenSolver<Block>(0.5 * (L + L.transpose()), Eigen::EigenvaluesOnly).eigenvalues().maxCoeff() < 0.0))
+          return false;
+      }
+      return true;
+    };
+    if (!certifies(p)) return false;
+    auto end = [&](double sign, double limit) {
+      double inside = p;
+      for (;;) {
+        const double next = inside + sign * settings_.step;
+        if (sign * (next - limit) >= 0.0) return certifies(limit) ? limit : bisect(inside, limit, certifies);
+        if (!certifies(next)) return bisect(inside, next, certifies);
+        inside = next;
+      }
+    };
+    certified[0] = end(-1.0, certified[0]);
+    if (reach && *reach < certified[0]) return false;
+    certified[1] = end(1.0, certified[1]);
+    return !(reach && *reach > certified[1]);
+  }
+
   template <typename F>
   static double bisect(double inside, double outside, const F& certified) {
     while (std::abs(outside - inside) > 1e-7) {
@@ -160,7 +178,8 @@ bool design_pitch_node(const std::function<std::vector<Eigen::Matrix<double, N, 
 template <int N>
 bool design_pitch_table(const std::function<std::vector<Eigen::Matrix<double, N, N>>(double)>& loops_at,
                         const std::vector<LyapunovShapeKey>& keys, const std::vector<std::array<double, 2>>& cover,
-                        const PitchTableSettings& settings, LyapunovTable& table, std::string& error) {
+                        const PitchTableSettings& settings, LyapunovTable& table, std::string& error,
+                        const LyapunovTable* neighbour) {
   table = LyapunovTable{};
   table.keys = keys;
   TableDesigner<N> designer(loops_at, keys, settings);
@@ -205,8 +224,23 @@ bool design_pitch_table(const std::function<std::vector<Eigen::Matrix<double, N,
           break;
         }
         std::optional<LyapunovNode> next;
+        // The neighbouring case's nodes first: those beyond the current one (the chain stays in
+        // the order of pitch, which the serving intervals rely on) certified at the edge or placed
+        // within twice the widest design interval beyond it; the one reaching farthest.
+        if (neighbour)
+          for (const LyapunovNode& seed : neighbour->nodes) {
+            if (!(direction * (seed.pitch - current.pitch) > 0.0)) continue;
+            const bool at_edge = seed.certified[0] <= edge && edge <= seed.certified[1];
+            const double ahead = direction * (seed.pitch - edge);
+            if (!at_edge && !(ahead > 0.0 && ahead <= 2.0 * settings.max_half_width)) continue;
+            std::optional<LyapunovNode> n = designer.reuse(seed, lo, hi, edge);
+            if (!n || !(direction > 0.0 ? n->certified[1] > edge + 1e-9 : n->certified[0] < edge - 1e-9)) continue;
+            if (!next || direction * ((direction > 0.0 ? n->certified[1] : n->certified[0]) -
+                                      (direction > 0.0 ? next->certified[1] : next->certified[0])) > 0.0)
+              next = n;
+          }
         w = std::min(2.0 * w, settings.max_half_width);
-        for (int k = 0; k < 10 && !next; ++k, w *= 0.5) {
+        for (int k = 0; k < 10 && !next; ++k, w *= 0.5) {  // (skipped when a neighbour's node serves)
           const double p = direction > 0.0 ? std::min(limit, edge + w) : std::max(limit, edge - w);
           std::optional<LyapunovNode> n = designer.node(p, w, lo, hi, edge);
           if (!n) continue;
@@ -260,8 +294,8 @@ template bool design_pitch_node<8>(const std::function<std::vector<Matrix8>(doub
 template bool design_pitch_node<10>(const std::function<std::vector<Matrix10>(double)>&, const std::vector<LyapunovShapeKey>&,
                                     const std::array<double, 2>&, const PitchTableSettings&, LyapunovTable&, std::string&);
 template bool design_pitch_table<8>(const std::function<std::vector<Matrix8>(double)>&, const std::vector<LyapunovShapeKey>&,
-                                    const std::vector<std::array<double, 2>>&, const PitchTableSettings&, LyapunovTable&, std::string&);
+                                    const std::vector<std::array<double, 2>>&, const PitchTableSettings&, LyapunovTable&, std::string&, const LyapunovTable*);
 template bool design_pitch_table<10>(const std::function<std::vector<Matrix10>(double)>&, const std::vector<LyapunovShapeKey>&,
-                                     const std::vector<std::array<double, 2>>&, const PitchTableSettings&, LyapunovTable&, std::string&);
+                                     const std::vector<std::array<double, 2>>&, const PitchTableSettings&, LyapunovTable&, std::string&, const LyapunovTable*);
 
 }  // namespace boomgov

@@ -35,7 +35,7 @@ struct CampaignOptions {
   double payload_accuracy_pct = 5.0;
   std::string margin = "lyapunov";
   std::string governor = "erg";
-  std::string lyapunov;  // empty: design_pitch with the Lyapunov margin, pitch_table with the predictive one
+  std::string lyapunov = "pitch_table";
   std::string output = "out/campaign";
   std::string shard;  // "K/N"
   bool mpi = false;
@@ -118,7 +118,7 @@ void run(CampaignOptions options) {
   // The predictive margin needs the pitch table (as the site loader rules): its default there.
   if (s.predictive && options.lyapunov == "design_pitch")
     throw InputError("--lyapunov design_pitch: the predictive margin needs pitch_table (its terminal level sets certified at every applied pitch)");
-  s.pitch_table = options.lyapunov == "pitch_table";  // and with the predictive margin whatever it says (uses_pitch_table)
+  s.pitch_table = options.lyapunov != "design_pitch";
   s.noise_angle = options.noise_angle_deg * deg;
   s.noise_rate = options.noise_rate_deg * deg;
   s.tighten_noise = options.tighten_noise_deg * deg;
@@ -235,9 +235,10 @@ void add_campaign_command(CLI::App& app) {
       ->check(CLI::IsMember({"lyapunov", "predictive"}))
       ->capture_default_str();
   cmd->add_option("--lyapunov", o->lyapunov,
-                  "Every site's Lyapunov matrices (compiler.lyapunov): design_pitch (one P per constraint, the paper's; the default with "
-                  "--margin lyapunov) or pitch_table (over the pitch range, docs/erg.md; the default with, and required by, --margin predictive)")
-      ->check(CLI::IsMember({"design_pitch", "pitch_table"}));
+                  "Every site's Lyapunov matrices (compiler.lyapunov): pitch_table (certified over the pitch range, docs/erg.md; required by "
+                  "--margin predictive) or design_pitch (one P per constraint designed at 60 deg, the paper's)")
+      ->check(CLI::IsMember({"design_pitch", "pitch_table"}))
+      ->capture_default_str();
   cmd->add_option("--governor", o->governor,
                   "erg (the plain governor) or assisted (each maneuver governed along a path planned for it, as 'run --governor assisted'; "
                   "the plain governor where no path is found, recorded)")

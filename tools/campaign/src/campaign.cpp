@@ -539,7 +539,7 @@ std::string campaign_json(const CampaignResult& result) {
   // Only with the assisted governor (absent: the plain ERG), so that a plain campaign's summary
   // is the one it always was.
   if (s.assisted) j["settings"]["governor"] = "assisted";
-  if (uses_pitch_table(s)) j["settings"]["lyapunov"] = "pitch_table";  // absent: design_pitch
+  j["settings"]["lyapunov"] = uses_pitch_table(s) ? "pitch_table" : "design_pitch";
   j["sites_compiled"] = result.sites_compiled;
   j["sites_rejected"] = result.sites_rejected;
   j["rejections"] = result.rejections;

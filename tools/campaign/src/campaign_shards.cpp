@@ -23,7 +23,7 @@ json settings_json(const CampaignSettings& s) {
           {"integral", s.integral}, {"predictive", s.predictive}, {"erg_k", s.erg_k}};
   // Only with the assisted governor: a plain campaign's shard file is the one it always was.
   if (s.assisted) j["governor"] = "assisted";
-  if (uses_pitch_table(s)) j["lyapunov"] = "pitch_table";  // absent: design_pitch
+  j["lyapunov"] = uses_pitch_table(s) ? "pitch_table" : "design_pitch";  // absent (before session 12): design_pitch
   return j;
 }
 
@@ -82,9 +82,12 @@ CampaignSettings parse_settings(const json& j) {
     if (field<std::string>(j, "governor", w) != "assisted") throw FieldError{"settings.governor", "expected \"assisted\" (absent: the plain ERG)"};
     s.assisted = true;
   }
+  s.pitch_table = false;  // absent: a shard written before pitch_table was the default
   if (j.contains("lyapunov")) {
-    if (field<std::string>(j, "lyapunov", w) != "pitch_table") throw FieldError{"settings.lyapunov", "expected \"pitch_table\" (absent: design_pitch)"};
-    s.pitch_table = true;
+    const std::string scheme = field<std::string>(j, "lyapunov", w);
+    if (scheme != "pitch_table" && scheme != "design_pitch")
+      throw FieldError{"settings.lyapunov", "expected \"pitch_table\" or \"design_pitch\", got \"" + scheme + "\""};
+    s.pitch_table = scheme == "pitch_table";
   }
   return s;
 }

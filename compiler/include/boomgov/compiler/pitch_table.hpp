@@ -33,10 +33,14 @@ std::vector<LyapunovShapeKey> shape_keys(const Artifact& artifact, int block_siz
 // one per true payload; a node certifies where every one of them decreases.
 // False with a message when a node's max-det problem has no solution or the loop does not
 // decouple; pitches the nodes cannot certify are listed in `uncertified`, with the reason.
+// `neighbour`: a neighbouring load case's table (same keys), whose nodes are tried first, their
+// shapes kept and their intervals recertified on these loops: neighbouring cases' loops differ
+// little, and recertifying costs eigenvalues where designing a node costs max-det solves.
 template <int N>
 bool design_pitch_table(const std::function<std::vector<Eigen::Matrix<double, N, N>>(double)>& loops_at,
                         const std::vector<LyapunovShapeKey>& keys, const std::vector<std::array<double, 2>>& cover,
-                        const PitchTableSettings& settings, LyapunovTable& table, std::string& error);
+                        const PitchTableSettings& settings, LyapunovTable& table, std::string& error,
+                        const LyapunovTable* neighbour = nullptr);
 
 // The design_pitch scheme for one load case: one node at settings.design_pitch, its certified
 // interval scanned within the hull `cover`, serving all of it.

@@ -58,10 +58,10 @@ struct CompilerSettings {
   // Embed the images of the boom, hook block and ballast arm (docs/compiler.md s.1b). Off only to
   // show what the load's images alone let through.
   bool body_images = true;
-  // Lyapunov sets over the applied pitch (compiler.lyapunov: pitch_table; docs/erg.md "Lyapunov
-  // sets over the pitch range"), or one P per constraint at controller.design_pitch
-  // (design_pitch, the default: the paper's scheme; why it stays the default is said there).
-  bool pitch_table = false;
+  // Lyapunov sets over the applied pitch (pitch_table, the default; docs/erg.md "Lyapunov sets
+  // over the pitch range"), or one P per constraint at controller.design_pitch (design_pitch: the
+  // paper's scheme, certified only near the design pitch; heavy payloads break limits with it).
+  bool pitch_table = true;
 };
 
 // A scanned site's octree (docs/formats.md, "scan"): its boxes are appended to Site::obstacles

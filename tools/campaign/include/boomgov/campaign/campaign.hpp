@@ -64,9 +64,9 @@ struct CampaignSettings {
   // gain erg.k (0: the site's own, the paper's 30).
   bool predictive = false;
   double erg_k = 0.0;
-  // Every site with the Lyapunov sets over the pitch range (compiler.lyapunov: pitch_table,
-  // docs/erg.md); false: the design-pitch P (the same files as before the option).
-  bool pitch_table = false;  // with `predictive` always on: uses_pitch_table
+  // Every site with the Lyapunov sets over the pitch range (compiler.lyapunov: pitch_table, the
+  // sites' default, docs/erg.md); false: the design-pitch P (the paper's scheme).
+  bool pitch_table = true;  // with `predictive` always on: uses_pitch_table
   // The planner-assisted governor (--governor assisted, campaign_assist.hpp): each maneuver
   // governed along a path planned for it, or by the plain ERG where no path was found (the
   // record says why). False: the plain ERG, the campaign as it was before (the same files).
