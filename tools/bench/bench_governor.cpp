@@ -112,24 +112,24 @@ void BM_SafetyMarginAndNavigationFieldTorqueLimited(benchmark::State& state) {
 }
 BENCHMARK(BM_SafetyMarginAndNavigationFieldTorqueLimited);
 
-// The same steps with the Lyapunov sets over the pitch range (compiler.lyapunov: pitch_table):
-// the margin also finds the node serving v (a binary search over ~200 nodes) and its scalings.
-const Artifact& pitch_table_artifact() {
+// The same steps with the paper's Lyapunov scheme (compiler.lyapunov: design_pitch): every
+// constraint's own P, where the default (the pitch table, BM_SafetyMarginAndNavigationField)
+// also finds the node serving v (a binary search over 25 nodes) and its scalings.
+const Artifact& design_pitch_artifact() {
   static const Artifact artifact = [] {
     Site site = load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
-    site.compiler.pitch_table = true;
+    site.compiler.pitch_table = false;
     CompileReport report;
     return compile_site(site, report).artifact;
   }();
   return artifact;
 }
 
-void BM_SafetyMarginAndNavigationFieldPitchTable(benchmark::State& state) {
-  ExplicitReferenceGovernor erg(pitch_table_artifact());
+void BM_SafetyMarginAndNavigationFieldDesignPitch(benchmark::State& state) {
+  ExplicitReferenceGovernor erg(design_pitch_artifact());
   margin_and_field(state, erg, paper_samples());
-  state.counters["nodes"] = static_cast<double>(pitch_table_artifact().lyapunov_tables.at(0).nodes.size());
 }
-BENCHMARK(BM_SafetyMarginAndNavigationFieldPitchTable);
+BENCHMARK(BM_SafetyMarginAndNavigationFieldDesignPitch);
 
 // Every shipped site, on the steps of its first scenario's governed run (issue 15 item 6: the
 // margin + field median <= 1 us on every one).
