@@ -54,6 +54,29 @@ TEST(Campaign, BoundedRandomCampaignHasNoViolation) {
   EXPECT_GE(beyond, t.maneuvers / 5) << campaign_table(r);
 }
 
+// A maneuver that neither stalls nor reaches its goal says how its run ended (the red team's L3
+// of session 10: such rows had no reason): cut short at 8 s, most lifts are still on their way.
+TEST(Campaign, AnUnreachedManeuverWithoutAStallSaysHowItEnded) {
+  CampaignSettings s;
+  s.seed = 1;
+  s.sites = 3;
+  s.maneuvers_per_site = 4;
+  s.duration = 8.0;
+  s.threads = 2;
+  const CampaignResult r = run_campaign(s);
+  int on_its_way = 0, unreached = 0;
+  for (const ManeuverRecord& m : r.maneuvers) {
+    if (m.stalled || m.reached || !m.ran) continue;
+    ++unreached;
+    EXPECT_EQ(m.stall_reason.rfind("not reached: ", 0), 0u) << m.stall_reason;
+    EXPECT_NE(m.stall_reason.find(" deg from r, the boom "), std::string::npos) << m.stall_reason;
+    on_its_way += m.stall_reason.rfind("not reached: v still on its way", 0) == 0;
+  }
+  EXPECT_GT(unreached, 0) << campaign_table(r);
+  EXPECT_GT(on_its_way, 0) << campaign_table(r);
+  EXPECT_NE(campaign_table(r).find("unreached without a stall: "), std::string::npos) << campaign_table(r);
+}
+
 // The predictive margin (erg.margin: predictive, docs/erg.md) on random sites, whole pitch range:
 // nothing breaks, and the settings reach every site. (A prediction over the horizon every step:
 // about 4 s a maneuver here, so a few, and none under the sanitizers, whose suite runs the

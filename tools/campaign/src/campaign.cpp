@@ -40,6 +40,27 @@ std::uint64_t mix(std::uint64_t seed, std::uint64_t index) {
   return g.next();
 }
 
+double wrap(double angle) { return std::remainder(angle, 2.0 * std::numbers::pi); }
+
+// Where a run that neither stalled nor reached its goal stood at its end: v still on its way, v
+// at r with the crane not yet within the reach tolerance, or v held short of r (for less than the
+// stall time). The kind is the text before " (", as for stalls.
+std::string unreached_reason(const Artifact& a, const SimulationResult& r) {
+  if (r.samples.empty()) return "not reached";
+  const TrajectorySample& last = r.samples.back();
+  auto apart = [](const Vector2& p, const Vector2& q) { return std::hypot(p(0) - q(0), wrap(p(1) - q(1))); };
+  const Vector2 boom(last.x(2), last.x(3));
+  double moved = 0.0;  // v's path over the last stall_time
+  for (std::size_t i = r.samples.size() - 1; i > 0 && r.samples[i].time > last.time - a.erg.stall_time; --i)
+    moved += apart(r.samples[i].applied, r.samples[i - 1].applied);
+  const double to_r = apart(last.applied, last.requested);
+  const std::string where = " (v " + fixed(to_r / kDeg, 2) + " deg from r, the boom " + fixed(apart(boom, last.applied) / kDeg, 2) +
+                            " deg from v, swing " + fixed(std::hypot(last.x(0), last.x(1)) / kDeg, 2) + " deg at the end)";
+  if (to_r < 1e-6) return "not reached: v at r, the crane still settling" + where;
+  if (moved > 0.0) return "not reached: v still on its way" + where;
+  return "not reached: v held short of r" + where;
+}
+
 // Why a stalled run stopped, from the samples of its last stall_time before the stall.
 std::string stall_reason(const Artifact& a, const ExplicitReferenceGovernor& erg, const SimulationResult& r) {
   int holding = 0, samples = 0;
@@ -53,11 +74,15 @@ std::string stall_reason(const Artifact& a, const ExplicitReferenceGovernor& erg
   if (std::string gap = erg.describe_gap(v, goal); !gap.empty()) return gap;  // of the lift's payload's certified range
   const ReferenceClearance clearance = reference_clearance(a, v);
   const std::string near = erg.describe(clearance.nearest) + " at " + fixed(clearance.distance / kDeg, 2) + " deg";
-  if (2 * holding > samples) return "one-step check (refusing on " + erg.describe(r.stalled_refused) + "; nearest: " + near + ")";
+  if (2 * holding > samples) {
+    // The refusing check is the one of the step the stall was declared at; most held samples
+    // of the window may have held for another (or a step that halved may not name one).
+    const std::string refusing = r.stalled_refused >= 0 ? "refusing on " + erg.describe(r.stalled_refused) + "; " : std::string();
+    return "one-step check (" + refusing + "nearest: " + near + ")";
+  }
   return "field at rest (nearest: " + near + ")";
 }
 
-double wrap(double angle) { return std::remainder(angle, 2.0 * std::numbers::pi); }
 
 struct SiteOutcome {
   int compiled = 0, rejected = 0, warnings = 0;
@@ -143,7 +168,11 @@ SimulationResult run_one(const Artifact& artifact, const CraneModel& plant, doub
     r = simulate(plant, controller, scenario, artifact.limits, settings, &erg, conditions);
   }
   stalled_name = {};
-  if (r.stalled_at >= 0.0) stalled_name = {erg.describe(r.stalled_constraint), stall_reason(artifact, erg, r)};
+  if (r.stalled_at >= 0.0) {
+    stalled_name = {erg.describe(r.stalled_constraint), stall_reason(artifact, erg, r)};
+  } else if (!r.infeasible_start && !r.plant_failed && !r.references.empty() && r.references.front().time_to_within < 0.0) {
+    stalled_name.reason = unreached_reason(artifact, r);
+  }
   return r;
 }
 
@@ -156,10 +185,10 @@ void fill(ManeuverRecord& m, const SimulationResult& r, const StallNames& stalle
     m.reached = m.time_to_goal >= 0.0;
   }
   m.stalled = r.stalled_at >= 0.0;
+  m.stall_reason = stalled_name.reason;  // a stall's, or an unreached run's end (unreached_reason)
   if (m.stalled) {
     m.stalled_at = r.stalled_at;
     m.stalled_constraint = stalled_name.constraint;
-    m.stall_reason = stalled_name.reason;
     for (const TrajectorySample& sample : r.samples)
       if (sample.time <= r.stalled_at + 1e-9) m.stalled_pitch = sample.applied(0), m.stalled_yaw = sample.applied(1);
   }
@@ -619,6 +648,13 @@ std::string campaign_table(const CampaignResult& result) {
   if (!reasons.empty()) {
     out << "\n  stalls:";
     for (const auto& [reason, count] : reasons) out << " " << count << " " << reason << ";";
+  }
+  std::map<std::string, int> unreached;  // neither stalled nor reached, by how the run ended
+  for (const ManeuverRecord& m : result.maneuvers)
+    if (!m.stalled && !m.reached && !m.stall_reason.empty()) ++unreached[m.stall_reason.substr(0, m.stall_reason.find(" ("))];
+  if (!unreached.empty()) {
+    out << "\n  unreached without a stall:";
+    for (const auto& [reason, count] : unreached) out << " " << count << " " << reason << ";";
   }
   out << "\n  " << confidence_statement(t) << "\n";
   if (result.settings.assisted) {
