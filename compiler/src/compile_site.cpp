@@ -671,11 +671,11 @@ CompiledSite compile_site(const Site& declared, CompileReport& report, const Com
     const double payload = site.scenarios[s].payload > 0.0 ? site.scenarios[s].payload : site.crane.payload_mass;
     if (governor.set_payload(payload, 0.0) != PayloadStatus::ok)
       throw InputError(site.path + ": scenarios[" + std::to_string(s) + "].payload: " + a.payload_problem(payload, 0.0));
-    const GovernorOutput out = governor.reset(x0, Vector2(x0(2), x0(3)));
-    if (out.status == GovernorStatus::infeasible_start)
-      throw InputError(where + "the governor refuses this start: " +
-                       (out.limiting_constraint >= 0 ? governor.describe(out.limiting_constraint) + " (safety margin " + number_text(out.safety_margin, "%.3g") + ")"
-                                          : std::string("it violates a constraint")));
+    // The governor's own words (start_problem: the test that refused it, not only the margin's
+    // limiting constraint, which a start refused for its pitch or torque would misname).
+    const Vector2 v0(x0(2), x0(3));
+    if (governor.reset(x0, v0).status == GovernorStatus::infeasible_start)
+      throw InputError(where + "the governor refuses this start: " + governor.start_problem(x0, v0));
   }
   report.seconds_total = seconds_since(start);
   return {std::move(a), site.simulation, site.scenarios};
