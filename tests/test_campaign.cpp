@@ -59,7 +59,7 @@ TEST(Campaign, BoundedRandomCampaignHasNoViolation) {
 TEST(Campaign, AnUnreachedManeuverWithoutAStallSaysHowItEnded) {
   CampaignSettings s;
   s.seed = 1;
-  s.sites = 3;
+  s.sites = kScale == 1 ? 3 : 1;
   s.maneuvers_per_site = 4;
   s.duration = 8.0;
   s.threads = 2;
@@ -117,6 +117,7 @@ TEST(Campaign, IntegralActionWithAPayloadErrorBreaksNothing) {
   s.threads = 2;
   s.mass_scale_min = 0.9, s.mass_scale_max = 1.1;
   s.integral = true;
+  s.pitch_table = kScale == 1;  // the sanitizers: the design pitch's nodes, as HeavyLoads says why
   const CampaignResult r = run_campaign(s);
   const CampaignTotals t = totals(r);
   EXPECT_EQ(t.with_violation, 0) << campaign_table(r);
@@ -145,6 +146,7 @@ TEST(Campaign, IntegralActionNearTheGapReachesMoreAndBreaksLess) {
   s.mass_scale_min = 0.9, s.mass_scale_max = 1.1;
   const CampaignTotals off = totals(run_campaign(s));
   s.integral = true;
+  s.pitch_table = kScale == 1;  // the sanitizers: the design pitch's nodes, as HeavyLoads says why
   const CampaignResult r = run_campaign(s);
   const CampaignTotals on = totals(r);
   std::printf("mass 0.9..1.1, pitch 60..120 deg: reached %d / %d without integral action (%d with a violation), %d / %d with (%d)\n",
@@ -170,7 +172,10 @@ TEST(Campaign, HeavyLoadsDoNotLetVLeadTheBoomIntoASag) {
   s.payload_accuracy = 0.0;
   // Its site declares 1 .. 2.8 x the payload (47 load cases): the default's tables take 50 s to
   // compile, which the sanitizers would make ten minutes; there the design pitch's one node per
-  // case (the sag happened with both schemes, docs/erg.md "Tracking bound").
+  // case (the sag happened with both schemes, docs/erg.md "Tracking bound"). The max-det solves
+  // of the tables run about 20 times slower under the sanitizers (the paper site's 0.27 s, 5.3 s),
+  // so the campaigns of several load cases below do the same there; the table with integral
+  // action stays covered there by PredictiveMargin.WithIntegralAction.
   s.pitch_table = kScale == 1;
   const CampaignResult r = run_campaign(s);
   const CampaignTotals t = totals(r);

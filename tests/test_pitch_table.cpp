@@ -246,6 +246,7 @@ TEST(PitchTable, TheMarginIsTheServingNodesAndEditsAreRefused) {
 TEST(PitchTable, EveryLoadCasesChainCertifiesItsOwnLoops) {
   Site site = testing::payload_paper_site_description();
   site.compiler.pitch_table = true;  // the default
+  if (kSanitized) site.payload.lo = 3.2, site.payload.hi = 3.8;  // fewer cases: each table's solves are ~20 x slower there
   CompileReport report;
   const CompiledSite compiled = compile_site(site, report);
   const Artifact& a = compiled.artifact;
