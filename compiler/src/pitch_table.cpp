@@ -216,8 +216,10 @@ bool design_pitch_table(const std::function<std::vector<Eigen::Matrix<double, N,
       LyapunovNode current = *first;
       double w = std::max(settings.step, 0.5 * (first->certified[1] - first->certified[0]));
       const double limit = direction > 0.0 ? hi : lo;
+      // A node's end in the chain's direction: how far it certifies.
+      auto far_end = [direction](const LyapunovNode& n) { return direction > 0.0 ? n.certified[1] : n.certified[0]; };
       for (;;) {
-        const double edge = direction > 0.0 ? current.certified[1] : current.certified[0];
+        const double edge = far_end(current);
         if (direction * (limit - edge) <= 1e-9) break;
         if (static_cast<int>(nodes.size()) >= settings.max_nodes) {
           uncertified(std::min(edge, limit), std::max(edge, limit), "the node budget (" + std::to_string(settings.max_nodes) + " nodes) is spent");
@@ -234,10 +236,8 @@ bool design_pitch_table(const std::function<std::vector<Eigen::Matrix<double, N,
             const double ahead = direction * (seed.pitch - edge);
             if (!at_edge && !(ahead > 0.0 && ahead <= 2.0 * settings.max_half_width)) continue;
             std::optional<LyapunovNode> n = designer.reuse(seed, lo, hi, edge);
-            if (!n || !(direction > 0.0 ? n->certified[1] > edge + 1e-9 : n->certified[0] < edge - 1e-9)) continue;
-            if (!next || direction * ((direction > 0.0 ? n->certified[1] : n->certified[0]) -
-                                      (direction > 0.0 ? next->certified[1] : next->certified[0])) > 0.0)
-              next = n;
+            if (!n || !(direction * (far_end(*n) - edge) > 1e-9)) continue;
+            if (!next || direction * (far_end(*n) - far_end(*next)) > 0.0) next = n;
           }
         w = std::min(2.0 * w, settings.max_half_width);
         for (int k = 0; k < 10 && !next; ++k, w *= 0.5) {  // (skipped when a neighbour's node serves)
@@ -245,7 +245,7 @@ bool design_pitch_table(const std::function<std::vector<Eigen::Matrix<double, N,
           std::optional<LyapunovNode> n = designer.node(p, w, lo, hi, edge);
           if (!n) continue;
           const bool overlaps = direction > 0.0 ? n->certified[0] <= edge : n->certified[1] >= edge;
-          const bool beyond = direction > 0.0 ? n->certified[1] > edge + 1e-9 : n->certified[0] < edge - 1e-9;
+          const bool beyond = direction * (far_end(*n) - edge) > 1e-9;
           if (overlaps && beyond) next = n;
         }
         if (!next) {
