@@ -1,26 +1,33 @@
 // The tracking bound (runtime/.../tracking_bound.hpp, docs/erg.md "Tracking bound"): E(v) is
 // the largest pitch error (on its 0.25 deg step, up to 30 deg) over which the loop's secant
-// stiffness keeps half of its linear stiffness on both sides; heavier loads on the same gain
-// shrink it.
+// stiffness stays within 25 % of its linear stiffness on both sides; heavier loads on the same
+// gain shrink it; a heavy load's fast descent, which broke the swing limit while the bound kept
+// only half the stiffness, keeps it.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
+#include "boomgov/compiler/compile_site.hpp"
+#include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/runtime/crane_model.hpp"
+#include "boomgov/runtime/explicit_reference_governor.hpp"
 #include "boomgov/runtime/tracking_bound.hpp"
 #include "boomgov/runtime/units.hpp"
+#include "boomgov/simulation/simulator.hpp"
 #include "paper_artifact.hpp"
 
 namespace boomgov {
 namespace {
 
-// Whether the secant stiffness at error e (both signs) keeps half of the linear one at v.
+// Whether the secant stiffness at error e (both signs) lies within 25 % of the linear one at v.
 bool holds(const Controller& c, double v, double e) {
   const double gain = c.gain_at(v)(0, 2);
   const double held = equilibrium_input(c.model, v)(0);
   auto secant = [&](double d) { return (equilibrium_input(c.model, v + d)(0) - held) / d; };
   const double linear = gain + 0.5 * (secant(1e-6) + secant(-1e-6));
-  return gain + secant(e) >= 0.5 * linear && gain + secant(-e) >= 0.5 * linear;
+  return std::abs(gain + secant(e) - linear) <= 0.25 * linear && std::abs(gain + secant(-e) - linear) <= 0.25 * linear;
 }
 
 TEST(TrackingBound, IsTheLargestErrorTheGainHoldsTheLoadOver) {
@@ -64,11 +71,51 @@ TEST(TrackingBound, HeavierLoadsOnTheSameGainShrinkIt) {
       previous[k] = at[k];
     }
   }
-  // The paper's own load on its gain: at least 23 deg everywhere (the paper run's largest lag is
-  // 10.3 deg, so the bound never sets its margin: its trajectory is byte for byte the same).
+  // The paper's own load on its gain: at least 11.5 deg everywhere (11.5 at 85-92 deg, 30 below
+  // 45 deg), above the paper run's largest lag of 10.3 deg near the gap: the bound sets the run's
+  // margin in 18 of its 12 000 steps and leaves its figures as they were to 0.01 s.
   TrackingBound paper(a.limits.theta3_min, a.limits.theta3_max);
   paper.compute(a.controller());
-  for (double v = a.limits.theta3_min; v <= 126 * kDeg; v += kDeg) EXPECT_GE(paper.at(v), 23 * kDeg) << v / kDeg;
+  for (double v = a.limits.theta3_min; v <= 126 * kDeg; v += kDeg) EXPECT_GE(paper.at(v), 11.5 * kDeg - 1e-9) << v / kDeg;
+}
+
+// Session 12's red team, B3: the paper's site with 30 kg, the swing weights lowered to 100 (rates
+// 10), erg.k 100, from rest at 122.8 deg down to 10.5 deg. With the bound that kept half the
+// stiffness v ran 10-14 deg ahead, the boom overshot the held v by as much, outside where the
+// node's linearisation holds, and the swing reached 5.05 deg against its 5 deg limit; within 25 %
+// of the stiffness the swing peaks at 3.7 deg. (The compile of its 30 kg table costs 3 s, a
+// minute under the sanitizers: Release only.)
+TEST(TrackingBound, AHeavyFastDescentKeepsTheSwingLimit) {
+#ifdef BOOMGOV_SANITIZED
+  GTEST_SKIP() << "a 3 s compile, about a minute under the sanitizers (docs/robustness.md, Sanitizers)";
+#endif
+  std::ifstream in(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const std::size_t at = yaml.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    yaml.replace(at, from.size(), to);
+  };
+  replace("  payload_mass: 3.5", "  payload_mass: 30");
+  replace("    state: [1e4, 1e4, 1e3, 1e3, 1e3, 1e3, 1e3, 1e3]", "    state: [100, 100, 1e3, 1e3, 10, 10, 1e3, 1e3]");
+  replace("  k: 30\n", "  k: 100\n");
+  yaml.erase(yaml.find("scenarios:"));
+  yaml += "scenarios:\n  - name: down\n    initial_state: [0, 0, 2.142848579344017, 180 deg, 0, 0, 0, 0]\n"
+          "    references:\n      - {target: [10.5 deg, 180 deg], at: 0}\n    duration: 40\n";
+  CompileReport report;
+  const CompiledSite compiled = compile_site(parse_site(yaml, "heavy_descent.yaml"), report);
+  const Artifact& a = compiled.artifact;
+  ExplicitReferenceGovernor erg(a);
+  const SimulationResult r = simulate(CraneModel{a.crane, PlantModel::exact}, a.controller(), *compiled.find_scenario("down"), a.limits,
+                                      compiled.simulation, &erg);
+  ASSERT_FALSE(r.plant_failed) << r.failure;
+  EXPECT_TRUE(r.violations.empty()) << r.violations.size() << " violations, peak swing " << r.peak_theta1 / kDeg << " deg";
+  EXPECT_LT(r.peak_theta1, 4.5 * kDeg) << "the swing within half a degree of its limit";
+  // Not frozen: v reaches the edge of this loop's gap (certified 10-68.5 and 106.4-126.9 deg) in
+  // 2.5 s, as with the old bound, and waits there for the weakly damped swing to settle.
+  EXPECT_LT(r.theta3_min, 108 * kDeg);
 }
 
 }  // namespace

@@ -17,11 +17,12 @@ void TrackingBound::compute(const Controller& controller) noexcept {
     const double held = equilibrium_input(controller.model, v)(0);
     auto secant = [&](double e) { return (equilibrium_input(controller.model, v + e)(0) - held) / e; };
     // The net stiffness of the loop linearised at v (central difference), which the certified
-    // loop has positive; E keeps at least kStiffnessShare of it.
+    // loop has positive; within E the secant stays within kStiffnessTolerance of it.
     const double linear = gain + 0.5 * (secant(1e-6) + secant(-1e-6));
+    auto within = [&](double e) { return std::abs(gain + secant(e) - linear) <= kStiffnessTolerance * linear; };
     double bound = 0.0;
     for (double e = kErrorStep; e <= kMaxError + 1e-12 && linear > 0.0; e += kErrorStep) {
-      if (gain + secant(e) < kStiffnessShare * linear || gain + secant(-e) < kStiffnessShare * linear) break;
+      if (!within(e) || !within(-e)) break;
       bound = e;
     }
     bound_[i] = bound;
