@@ -136,9 +136,12 @@ TEST(Campaign, IntegralActionWithAPayloadErrorBreaksNothing) {
 // action, not yet clean (one maneuver of 36 puts the load 10.6 mm into a box: a payload 6.5 %
 // heavier than the model, beyond 90 deg; docs/robustness.md).
 TEST(Campaign, IntegralActionNearTheGapReachesMoreAndBreaksLess) {
+#ifdef BOOMGOV_SANITIZED
+  GTEST_SKIP() << "a statistic over seeded maneuvers, run by the Release suite (docs/robustness.md, Sanitizers)";
+#endif
   CampaignSettings s;
   s.seed = 5;
-  s.sites = 8 / kScale + 1;
+  s.sites = 9;
   s.maneuvers_per_site = 4;
   s.duration = 60.0;
   s.threads = 2;
@@ -146,7 +149,6 @@ TEST(Campaign, IntegralActionNearTheGapReachesMoreAndBreaksLess) {
   s.mass_scale_min = 0.9, s.mass_scale_max = 1.1;
   const CampaignTotals off = totals(run_campaign(s));
   s.integral = true;
-  s.pitch_table = kScale == 1;  // the sanitizers: the design pitch's nodes, as HeavyLoads says why
   const CampaignResult r = run_campaign(s);
   const CampaignTotals on = totals(r);
   std::printf("mass 0.9..1.1, pitch 60..120 deg: reached %d / %d without integral action (%d with a violation), %d / %d with (%d)\n",
@@ -202,9 +204,12 @@ TEST(Campaign, PitchOptionNarrowsTheDraw) {
 }
 
 TEST(Campaign, RepeatsForASeedWhateverTheThreadCount) {
+#ifdef BOOMGOV_SANITIZED
+  GTEST_SKIP() << "the same rows whatever the threads and shards: the code's logic, run by the Release suite; CampaignShards.OneShardThreeShardsMergedAndTwoThreadsGiveTheSameManeuvers runs threads and shards under the sanitizers";
+#endif
   CampaignSettings s;
   s.seed = 7;
-  s.sites = kScale > 1 ? 2 : 3;  // still fewer sites than the 3 threads
+  s.sites = 3;  // fewer sites than the 3 threads
   s.maneuvers_per_site = 2;
   s.duration = 15.0;
   s.wind = 0.3;

@@ -104,6 +104,9 @@ TEST(CampaignShards, OneShardThreeShardsMergedAndTwoThreadsGiveTheSameManeuvers)
 // maneuver's seed (campaign_assist.hpp): threads and shards give the same rows, and the shard
 // file carries its fields (the planning time too, bit for bit: summary.json sums it).
 TEST(CampaignShards, TheAssistedCampaignIsTheSameWholeShardedAndThreaded) {
+#ifdef BOOMGOV_SANITIZED
+  GTEST_SKIP() << "the same rows whatever the threads and shards: the code's logic, run by the Release suite; CampaignAssist.ReachesWhatThePlainGovernorStallsOn runs the assisted governor and CampaignShards.OneShardThreeShardsMergedAndTwoThreadsGiveTheSameManeuvers runs threads and shards under the sanitizers";
+#endif
   CampaignSettings whole = small_campaign();
   whole.assisted = true;
   const CampaignResult one = run_campaign(whole);

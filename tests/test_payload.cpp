@@ -194,15 +194,18 @@ TEST(Payload, AHeavyPayloadMeasuredExactlyLeavesNoSteadyPitchOffset) {
 TEST(Payload, RunRefusesAPayloadOutsideTheRangeInOneLine) {
   const fs::path dir = fs::temp_directory_path() / ("boomgov_payload_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const fs::path site = dir / "ranged.yaml";
-  std::ofstream(site) << with_crane_fields("  payload_range: [1.75, 5.25]\n", true);
+  std::ofstream(dir / "ranged.yaml") << with_crane_fields("  payload_range: [1.75, 5.25]\n", true);
+  // Compiled once (12 load cases: a minute under the sanitizers for each `run` of the site file).
+  const fs::path site = dir / "ranged.json";
+  const testing::Result compiled = testing::boomgov("compile '" + (dir / "ranged.yaml").string() + "' -o '" + site.string() + "' -q");
+  ASSERT_EQ(compiled.exit_code, 0) << compiled.output;
   auto refused = [&](const std::string& args, const std::string& line) {
     const testing::Result r = testing::boomgov("run '" + site.string() + "' " + args + " -o '" + (dir / "out").string() + "'");
     EXPECT_EQ(r.exit_code, 2) << r.output;
     EXPECT_NE(r.output.find(line), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(dir / "out")) << "a refused run wrote its directory";
   };
-  refused("--payload 9", "ranged.yaml: --payload: payload 9 kg lies outside the range 1.75 .. 5.25 kg this artifact was compiled for (crane.payload_range)");
+  refused("--payload 9", "ranged.json: --payload: payload 9 kg lies outside the range 1.75 .. 5.25 kg this artifact was compiled for (crane.payload_range)");
   refused("--payload 4 --payload-accuracy 8",
           "--payload-accuracy: payload accuracy 8 % is worse than the 5 % this artifact was certified for (crane.payload_accuracy)");
   // The paper's site declares no range: its nominal payload only.
@@ -252,6 +255,9 @@ constexpr int kSites = 4;
 // Payloads drawn over 0.5 .. 1.5 x, told to the runtime as a 5 % load cell measures them, on
 // random sites declaring that range, starts and goals on both sides of 90 deg: no violation.
 TEST(Payload, CampaignOverHalfToOneAndAHalfTimesMeasuredToFivePercentIsSafe) {
+#ifdef BOOMGOV_SANITIZED
+  GTEST_SKIP() << "a statistic over seeded maneuvers, run by the Release suite (docs/robustness.md, Sanitizers)";
+#endif
   campaign::CampaignSettings s;
   s.seed = 14;
   s.sites = kSites;
