@@ -1,8 +1,8 @@
 // The tracking bound (runtime/.../tracking_bound.hpp, docs/erg.md "Tracking bound"): E(v) is
 // the largest pitch error (on its 0.25 deg step, up to 30 deg) over which the loop's secant
-// stiffness stays within 25 % of its linear stiffness on both sides; heavier loads on the same
-// gain shrink it; a heavy load's fast descent, which broke the swing limit while the bound kept
-// only half the stiffness, keeps it.
+// stiffness keeps half of its linear stiffness on both sides, and beyond 90 deg stays within 20 %
+// of it; heavier loads on the same gain shrink it; a heavy load's fast descent beyond 90 deg,
+// which broke the swing limit while the bound kept only half the stiffness, keeps it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -21,13 +21,19 @@
 namespace boomgov {
 namespace {
 
-// Whether the secant stiffness at error e (both signs) lies within 25 % of the linear one at v.
+// Whether the secant stiffness at error e (both signs) keeps half of the linear one at v, and
+// beyond 90 deg lies within 20 % of it.
 bool holds(const Controller& c, double v, double e) {
   const double gain = c.gain_at(v)(0, 2);
   const double held = equilibrium_input(c.model, v)(0);
   auto secant = [&](double d) { return (equilibrium_input(c.model, v + d)(0) - held) / d; };
   const double linear = gain + 0.5 * (secant(1e-6) + secant(-1e-6));
-  return std::abs(gain + secant(e) - linear) <= 0.25 * linear && std::abs(gain + secant(-e) - linear) <= 0.25 * linear;
+  for (const double d : {e, -e}) {
+    const double k = gain + secant(d);
+    if (k < 0.5 * linear) return false;
+    if (v > 90 * kDeg + 1e-9 && std::abs(k - linear) > 0.2 * linear) return false;  // (at 90 deg itself: either rule)
+  }
+  return true;
 }
 
 TEST(TrackingBound, IsTheLargestErrorTheGainHoldsTheLoadOver) {
@@ -71,19 +77,20 @@ TEST(TrackingBound, HeavierLoadsOnTheSameGainShrinkIt) {
       previous[k] = at[k];
     }
   }
-  // The paper's own load on its gain: at least 11.5 deg everywhere (11.5 at 85-92 deg, 30 below
-  // 45 deg), above the paper run's largest lag of 10.3 deg near the gap: the bound sets the run's
-  // margin in 18 of its 12 000 steps and leaves its figures as they were to 0.01 s.
+  // The paper's own load on its gain: at least 23 deg below 90 deg, more than the paper run's
+  // largest lag of 10.3 deg, and beyond it at least 9.25 deg (at 90-95 deg; 11 at its start, 105
+  // deg): the paper run is byte for byte what it was with half the stiffness everywhere.
   TrackingBound paper(a.limits.theta3_min, a.limits.theta3_max);
   paper.compute(a.controller());
-  for (double v = a.limits.theta3_min; v <= 126 * kDeg; v += kDeg) EXPECT_GE(paper.at(v), 11.5 * kDeg - 1e-9) << v / kDeg;
+  for (double v = a.limits.theta3_min; v <= 126 * kDeg; v += kDeg)
+    EXPECT_GE(paper.at(v), (v < 89.5 * kDeg ? 23.0 : 9.25) * kDeg - 1e-9) << v / kDeg;
 }
 
 // Session 12's red team, B3: the paper's site with 30 kg, the swing weights lowered to 100 (rates
 // 10), erg.k 100, from rest at 122.8 deg down to 10.5 deg. With the bound that kept half the
 // stiffness v ran 10-14 deg ahead, the boom overshot the held v by as much, outside where the
-// node's linearisation holds, and the swing reached 5.05 deg against its 5 deg limit; within 25 %
-// of the stiffness the swing peaks at 3.7 deg. (The compile of its 30 kg table costs 3 s, a
+// node's linearisation holds, and the swing reached 5.05 deg against its 5 deg limit; within 20 %
+// of the stiffness beyond 90 deg the swing peaks at 3.25 deg. (The compile of its 30 kg table costs 3 s, a
 // minute under the sanitizers: Release only.)
 TEST(TrackingBound, AHeavyFastDescentKeepsTheSwingLimit) {
 #ifdef BOOMGOV_SANITIZED
@@ -112,7 +119,7 @@ TEST(TrackingBound, AHeavyFastDescentKeepsTheSwingLimit) {
                                       compiled.simulation, &erg);
   ASSERT_FALSE(r.plant_failed) << r.failure;
   EXPECT_TRUE(r.violations.empty()) << r.violations.size() << " violations, peak swing " << r.peak_theta1 / kDeg << " deg";
-  EXPECT_LT(r.peak_theta1, 4.5 * kDeg) << "the swing within half a degree of its limit";
+  EXPECT_LT(r.peak_theta1, 4.0 * kDeg) << "the swing within a degree of its limit";
   // Not frozen: v reaches the edge of this loop's gap (certified 10-68.5 and 106.4-126.9 deg) in
   // 2.5 s, as with the old bound, and waits there for the weakly damped swing to settle.
   EXPECT_LT(r.theta3_min, 108 * kDeg);

@@ -17,9 +17,15 @@ void TrackingBound::compute(const Controller& controller) noexcept {
     const double held = equilibrium_input(controller.model, v)(0);
     auto secant = [&](double e) { return (equilibrium_input(controller.model, v + e)(0) - held) / e; };
     // The net stiffness of the loop linearised at v (central difference), which the certified
-    // loop has positive; within E the secant stays within kStiffnessTolerance of it.
+    // loop has positive. Within E the secant keeps kStiffnessShare of it; beyond 90 deg, where
+    // gravity restores the boom and a heavy one swings past a held v, it also stays within
+    // kStiffnessTolerance of it (docs/erg.md, "Tracking bound").
     const double linear = gain + 0.5 * (secant(1e-6) + secant(-1e-6));
-    auto within = [&](double e) { return std::abs(gain + secant(e) - linear) <= kStiffnessTolerance * linear; };
+    const bool restoring = v > 0.5 * 3.14159265358979323846;
+    auto within = [&](double e) {
+      const double k = gain + secant(e);
+      return restoring ? std::abs(k - linear) <= kStiffnessTolerance * linear : k >= kStiffnessShare * linear;
+    };
     double bound = 0.0;
     for (double e = kErrorStep; e <= kMaxError + 1e-12 && linear > 0.0; e += kErrorStep) {
       if (!within(e) || !within(-e)) break;

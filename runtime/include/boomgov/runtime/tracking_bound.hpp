@@ -6,13 +6,14 @@
 // K_33 + (u_eq3(v + e) - u_eq3(v)) / e stays positive. A heavy load (or a weak pitch weight)
 // makes it change sign 20-30 deg from v: the nonlinear loop has a second rest there, where the
 // certificate of the loop linearised at x_v says nothing, and the governor, whose level sets
-// allowed the lag, held v while the swing grew past its limit. Short of that rest the boom still
-// overshoots a held v where the secant is far from the stiffness the level sets were certified
-// with (a heavy load on a weak gain, session 12's red team B1-B6). The bound E(v) is the largest
-// error up to which the secant stiffness stays within 25 % of the loop's linear stiffness
-// K_33 + du_eq3/dtheta3 (gravity's part of it is negative below 90 deg) on both sides; the
-// governor adds E(v)^2 - V_pitch(x - x_v) to its margin (V_pitch >= e^2), so v never leads the
-// boom by more than E.
+// allowed the lag, held v while the swing grew past its limit. The bound E(v) is the largest
+// error up to which the secant stiffness keeps at least half of the loop's linear stiffness
+// K_33 + du_eq3/dtheta3 (gravity's part of it is negative below 90 deg) on both sides; beyond 90
+// deg it also stays within 20 % of it: there gravity restores the boom, a heavy one on a weak
+// gain is a lightly damped pendulum around a held v, and with half the stiffness it overshot v by
+// as much as v had led, where the level sets no longer describe it (session 12's red team,
+// B1-B6). The governor adds E(v)^2 - V_pitch(x - x_v) to its margin (V_pitch >= e^2), so v never
+// leads the boom by more than E.
 
 #include <vector>
 
@@ -26,7 +27,8 @@ class TrackingBound {
   static constexpr double kStep = 0.017453292519943295;       // 1 deg: the grid over the pitch limits
   static constexpr double kErrorStep = 0.004363323129985824;  // 0.25 deg: the error searched
   static constexpr double kMaxError = 0.5235987755982988;     // 30 deg: the bound's cap
-  static constexpr double kStiffnessTolerance = 0.25;         // how far the secant may move from the linear stiffness
+  static constexpr double kStiffnessShare = 0.5;              // the share of the linear stiffness the secant keeps
+  static constexpr double kStiffnessTolerance = 0.2;          // beyond 90 deg: how far it may move from it
 
   // Sized for [theta3_min, theta3_max] (allocates); compute() fills it.
   TrackingBound(double theta3_min, double theta3_max);
