@@ -362,6 +362,27 @@ TEST_F(InnerLoopCli, AStallHeldByTheGapSideNamesIt) {
 // across it stalls at its edge, the jump failing its check from where the boom rests; `run` blamed
 // the swing constraint that set the margin. The stall now names the gap, on the terminal and in
 // summary.json (the campaign's reason, from the same ExplicitReferenceGovernor::describe_gap).
+// Session 13's red team: a descent from 121.7 deg to 10.5 deg, 0.5 deg above pitch_min, at erg.k
+// 100 stalls at rest 4.7 deg short of it, held by pitch_min's repulsion (erg.delta). Its stall
+// named as refusing v's steps the gap side, which had refused a step near 90 deg 15 s before: a
+// stall names a refusal only when the step before it was held.
+TEST_F(InnerLoopCli, AStallAtRestNamesNoRefusal) {
+  const std::string erg = "erg:\n  k: 30";
+  paper_.replace(paper_.find(erg), erg.size(), "erg:\n  k: 100");
+  const fs::path s = scenario(R"(    initial_state: [0, 0, 121.67 deg, 180 deg, 0, 0, 0, 0]
+    references:
+      - {target: [10.5 deg, 180 deg], at: 0}
+    duration: 30
+)");
+  const fs::path out = dir_ / "stall";
+  const Result r = boomgov("run " + s.string() + " --scenario case -o " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("STALLED"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("held by the repulsion of pitch_min"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("refuses v's steps"), std::string::npos) << r.output;
+  EXPECT_NE(read(out / "summary.json").find("\"refused_by\": \"none\""), std::string::npos) << read(out / "summary.json");
+}
+
 TEST_F(InnerLoopCli, AStallAtTheGapsEdgeNamesTheGap) {
 #ifdef BOOMGOV_SANITIZED
   GTEST_SKIP() << "a payload range's twelve load cases under the sanitizers: the Release suite runs it (CI's time budget)";

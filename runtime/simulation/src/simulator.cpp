@@ -169,7 +169,10 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
   // governor's reset, advanced at the control period from the sample the controller sees.
   Vector2 xi = Vector2::Zero();
 
-  int last_refused = -1;  // the check's refusal at the last held governor step
+  // The check's refusal at the last governor step if it was held (-1 after a step taken): a stall
+  // names a refusal only when refusals, not the field at rest, kept v still (session 13's red
+  // team: a stall at rest by pitch_min named a gap-side refusal of 15 s before).
+  int last_refused = -1;
   for (long step = 0; step <= steps && !result.infeasible_start; ++step) {
     const double t = static_cast<double>(step) * h;
     const Vector2 requested = schedule.update(t, x, applied);
@@ -185,7 +188,7 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
             std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
         if (governed.status == GovernorStatus::holding) ++result.governor_holding_steps;
         if (governed.halvings >= 0 && governed.halvings <= kStepHeld) ++result.governor_steps[static_cast<std::size_t>(governed.halvings)];
-        if (governed.halvings == kStepHeld) last_refused = governed.refused_constraint;
+        last_refused = governed.halvings == kStepHeld ? governed.refused_constraint : -1;
         if (governed.status == GovernorStatus::stalled && result.stalled_at < 0.0) {
           result.stalled_at = t;
           result.stalled_constraint = governed.limiting_constraint;

@@ -69,7 +69,7 @@ struct SimulationResult {
   double stalled_at = -1.0;                     // first time the governor reported stalled [s]
   int stalled_constraint = -1;                  // the constraint limiting it then
   int stalled_repelling = -1;                   // the field's largest repulsion then: what holds v
-  int stalled_refused = -1;                     // the constraint whose check refused the last held step before it (-1 none)
+  int stalled_refused = -1;                     // the constraint whose check refused the step before it, if held (-1 none)
   Vector2 stalled_applied = Vector2::Zero();    // where v stopped [rad]
   Vector2 stalled_requested = Vector2::Zero();  // the reference r it was held short of [rad]
   double stalled_distance = 0.0;                // |r - v| then [rad]
