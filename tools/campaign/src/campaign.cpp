@@ -424,6 +424,9 @@ CampaignResult run_campaign(const CampaignSettings& settings, const CampaignProg
       if (progress) progress(done, count, violations);
     }
   };
+  // At once too: a heavy site's tables can take minutes before its first maneuver (session 13's
+  // red team saw nothing at all for 400 s).
+  if (progress) progress(0, count, 0);
   int threads = settings.threads > 0 ? settings.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::min(threads, std::max(1, count));
   std::vector<std::thread> pool;

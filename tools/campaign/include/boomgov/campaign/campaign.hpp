@@ -142,7 +142,8 @@ struct CampaignResult {
   ConstraintTightening tightening;  // applied, when asked for (every site has the same crane and limits)
 };
 
-// progress(done, total) after each site, from a worker thread (serialised). Precondition
+// progress(done, total) at the start (0 done) and after each site, from a worker thread
+// (serialised). Precondition
 // (docs/api.md "Errors"): 0 <= shard_index < shard_count, which the command checks (--shard K/N);
 // a violation is a bug: std::invalid_argument.
 using CampaignProgress = std::function<void(int done_sites, int total_sites, int violations)>;
