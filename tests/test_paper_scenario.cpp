@@ -75,6 +75,8 @@ void expect_safe_and_reached(const SimulationResult& r) {
 TEST(PaperScenario, GovernedOnTheExactPlantIsSafeAndReachesBothReferences) {
   const SimulationResult r = run(PlantModel::exact, true, false);
   expect_safe_and_reached(r);
+  // The state never leaves the level set at v: the governor's argument holds at every step.
+  EXPECT_EQ(r.governor_negative_margin_steps, 0);
   std::printf("exact plant: reference 1 within 0.5 deg after %.2f s, settled %.2f s; reference 2 %.2f s / %.2f s; "
               "peak swing %.2f / %.2f deg\n",
               r.references[0].time_to_within, r.references[0].time_to_settled, r.references[1].time_to_within,

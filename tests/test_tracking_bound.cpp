@@ -86,43 +86,48 @@ TEST(TrackingBound, HeavierLoadsOnTheSameGainShrinkIt) {
     EXPECT_GE(paper.at(v), (v < 89.5 * kDeg ? 23.0 : 9.25) * kDeg - 1e-9) << v / kDeg;
 }
 
-// Session 12's red team, B3: the paper's site with 30 kg, the swing weights lowered to 100 (rates
-// 10), erg.k 100, from rest at 122.8 deg down to 10.5 deg. With the bound that kept half the
-// stiffness v ran 10-14 deg ahead, the boom overshot the held v by as much, outside where the
-// node's linearisation holds, and the swing reached 5.05 deg against its 5 deg limit; within 20 %
-// of the stiffness beyond 90 deg the swing peaks at 3.25 deg. (The compile of its 30 kg table costs 3 s, a
-// minute under the sanitizers: Release only.)
+// Session 12's red team, B3 and B4: the paper's site with 30 or 40 kg, the swing weights lowered
+// to 100 (rates 10), erg.k 100, from rest at 122.8 deg down to 10.5 deg. With the bound that kept
+// half the stiffness v ran 10-14 deg ahead, the boom overshot the held v by as much, outside where
+// the node's linearisation holds (the margin negative in 305 and 420 governor steps), and the
+// swing reached 5.05 and 5.04 deg against its 5 deg limit; within 20 % of the stiffness beyond 90
+// deg the swing peaks at 3.25 and 3.40 deg, the state outside a level set in 0 and 85 steps.
+// (Their tables compile in 3-4 s, a minute or more under the sanitizers: Release only.)
 TEST(TrackingBound, AHeavyFastDescentKeepsTheSwingLimit) {
 #ifdef BOOMGOV_SANITIZED
-  GTEST_SKIP() << "a 3 s compile, about a minute under the sanitizers (docs/robustness.md, Sanitizers)";
+  GTEST_SKIP() << "3-4 s compiles, minutes under the sanitizers (docs/robustness.md, Sanitizers)";
 #endif
   std::ifstream in(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml");
   std::stringstream text;
   text << in.rdbuf();
-  std::string yaml = text.str();
-  auto replace = [&](const std::string& from, const std::string& to) {
-    const std::size_t at = yaml.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    yaml.replace(at, from.size(), to);
-  };
-  replace("  payload_mass: 3.5", "  payload_mass: 30");
-  replace("    state: [1e4, 1e4, 1e3, 1e3, 1e3, 1e3, 1e3, 1e3]", "    state: [100, 100, 1e3, 1e3, 10, 10, 1e3, 1e3]");
-  replace("  k: 30\n", "  k: 100\n");
-  yaml.erase(yaml.find("scenarios:"));
-  yaml += "scenarios:\n  - name: down\n    initial_state: [0, 0, 2.142848579344017, 180 deg, 0, 0, 0, 0]\n"
-          "    references:\n      - {target: [10.5 deg, 180 deg], at: 0}\n    duration: 40\n";
-  CompileReport report;
-  const CompiledSite compiled = compile_site(parse_site(yaml, "heavy_descent.yaml"), report);
-  const Artifact& a = compiled.artifact;
-  ExplicitReferenceGovernor erg(a);
-  const SimulationResult r = simulate(CraneModel{a.crane, PlantModel::exact}, a.controller(), *compiled.find_scenario("down"), a.limits,
-                                      compiled.simulation, &erg);
-  ASSERT_FALSE(r.plant_failed) << r.failure;
-  EXPECT_TRUE(r.violations.empty()) << r.violations.size() << " violations, peak swing " << r.peak_theta1 / kDeg << " deg";
-  EXPECT_LT(r.peak_theta1, 4.0 * kDeg) << "the swing within a degree of its limit";
-  // Not frozen: v reaches the edge of this loop's gap (certified 10-68.5 and 106.4-126.9 deg) in
-  // 2.5 s, as with the old bound, and waits there for the weakly damped swing to settle.
-  EXPECT_LT(r.theta3_min, 108 * kDeg);
+  for (const int payload : {30, 40}) {
+    std::string yaml = text.str();
+    auto replace = [&](const std::string& from, const std::string& to) {
+      const std::size_t at = yaml.find(from);
+      ASSERT_NE(at, std::string::npos) << from;
+      yaml.replace(at, from.size(), to);
+    };
+    replace("  payload_mass: 3.5", "  payload_mass: " + std::to_string(payload));
+    replace("    state: [1e4, 1e4, 1e3, 1e3, 1e3, 1e3, 1e3, 1e3]", "    state: [100, 100, 1e3, 1e3, 10, 10, 1e3, 1e3]");
+    replace("  k: 30\n", "  k: 100\n");
+    yaml.erase(yaml.find("scenarios:"));
+    yaml += "scenarios:\n  - name: down\n    initial_state: [0, 0, 2.142848579344017, 180 deg, 0, 0, 0, 0]\n"
+            "    references:\n      - {target: [10.5 deg, 180 deg], at: 0}\n    duration: 40\n";
+    CompileReport report;
+    const CompiledSite compiled = compile_site(parse_site(yaml, "heavy_descent.yaml"), report);
+    const Artifact& a = compiled.artifact;
+    ExplicitReferenceGovernor erg(a);
+    const SimulationResult r = simulate(CraneModel{a.crane, PlantModel::exact}, a.controller(), *compiled.find_scenario("down"),
+                                        a.limits, compiled.simulation, &erg);
+    ASSERT_FALSE(r.plant_failed) << r.failure;
+    EXPECT_TRUE(r.violations.empty()) << payload << " kg: " << r.violations.size() << " violations, peak swing " << r.peak_theta1 / kDeg << " deg";
+    EXPECT_LT(r.peak_theta1, 4.0 * kDeg) << payload << " kg: the swing within a degree of its limit";
+    EXPECT_LT(r.governor_negative_margin_steps, payload == 30 ? 1 : 200) << payload << " kg";
+    // Not frozen: v reaches the edge of this loop's gap (at 30 kg certified 10-68.5 and
+    // 106.4-126.9 deg) in seconds, as with the old bound, and waits there for the weakly damped
+    // swing to settle.
+    EXPECT_LT(r.theta3_min, 108 * kDeg) << payload << " kg";
+  }
 }
 
 }  // namespace

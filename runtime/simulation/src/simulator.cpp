@@ -173,6 +173,8 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
   // names a refusal only when refusals, not the field at rest, kept v still (session 13's red
   // team: a stall at rest by pitch_min named a gap-side refusal of 15 s before).
   int last_refused = -1;
+  const double governor_period = h * settings.timing.governor_every;
+  double negative_since = -1.0;  // when the current run of negative margins began [s]
   for (long step = 0; step <= steps && !result.infeasible_start; ++step) {
     const double t = static_cast<double>(step) * h;
     const Vector2 requested = schedule.update(t, x, applied);
@@ -187,6 +189,13 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
         result.governor_step_seconds.push_back(
             std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
         if (governed.status == GovernorStatus::holding) ++result.governor_holding_steps;
+        if (governed.safety_margin < 0.0) {
+          ++result.governor_negative_margin_steps;
+          if (negative_since < 0.0) negative_since = t;
+          result.governor_negative_margin_longest = std::max(result.governor_negative_margin_longest, t - negative_since + governor_period);
+        } else {
+          negative_since = -1.0;
+        }
         if (governed.halvings >= 0 && governed.halvings <= kStepHeld) ++result.governor_steps[static_cast<std::size_t>(governed.halvings)];
         last_refused = governed.halvings == kStepHeld ? governed.refused_constraint : -1;
         if (governed.status == GovernorStatus::stalled && result.stalled_at < 0.0) {

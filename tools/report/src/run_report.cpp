@@ -102,6 +102,8 @@ std::string summary_json(const RunDescription& run, const SimulationResult& resu
   j["violation_count"] = result.violations.size();
   const auto& steps = result.governor_step_seconds;
   j["governor_holding_steps"] = result.governor_holding_steps;
+  j["governor_negative_margin"] = {{"steps", result.governor_negative_margin_steps},
+                                   {"longest_s", result.governor_negative_margin_longest}};
   j["governor_steps"] = {{"full", result.governor_steps[0]},
                          {"halved", std::vector<int>(result.governor_steps.begin() + 1, result.governor_steps.begin() + kStepHeld)},
                          {"held", result.governor_steps[kStepHeld]}};
@@ -320,6 +322,10 @@ std::string terminal_table(const RunDescription& run, const SimulationResult& re
     out << "  governor steps: " << result.governor_steps[0] << " full, " << halved << " halved (" << depths << " after 1.."
         << kMaxStepHalvings << " halvings), " << result.governor_steps[kStepHeld] << " held\n";
   }
+  if (result.governor_negative_margin_steps > 0)
+    out << "  safety margin negative in " << result.governor_negative_margin_steps << " governor steps (longest "
+        << fixed(result.governor_negative_margin_longest, 2)
+        << " s): the state was outside a level set at v, where the governor's argument does not hold\n";
   const auto& steps = result.governor_step_seconds;
   if (!steps.empty()) {
     const double worst = *std::max_element(steps.begin(), steps.end());

@@ -63,6 +63,11 @@ struct SimulationResult {
   double theta3_min = 0.0, theta3_max = 0.0;    // seen [rad]
   std::vector<double> governor_step_seconds;    // wall time of each governor step
   int governor_holding_steps = 0;               // steps whose candidate failed the check
+  // Steps whose dynamic safety margin was negative: the state outside a level set at v, where the
+  // governor's argument (the sets invariant while v is held) does not hold; and the longest run
+  // of them [s]. No limit need break there, but nothing certifies it either.
+  int governor_negative_margin_steps = 0;
+  double governor_negative_margin_longest = 0.0;
   // Governor steps by the step taken (GovernorOutput::halvings): [0] the full step, [k] halved k
   // times, [kStepHeld] v held.
   std::array<int, kStepHeld + 1> governor_steps{};
