@@ -143,9 +143,8 @@ struct CampaignResult {
 };
 
 // progress(done, total) at the start (0 done) and after each site, from a worker thread
-// (serialised). Precondition
-// (docs/api.md "Errors"): 0 <= shard_index < shard_count, which the command checks (--shard K/N);
-// a violation is a bug: std::invalid_argument.
+// (serialised). Precondition (docs/api.md "Errors"): 0 <= shard_index < shard_count, which the
+// command checks (--shard K/N); a violation is a bug: std::invalid_argument.
 using CampaignProgress = std::function<void(int done_sites, int total_sites, int violations)>;
 CampaignResult run_campaign(const CampaignSettings& settings, const CampaignProgress& progress = {});
 
