@@ -186,12 +186,17 @@ TEST_F(Cli, CampaignWritesItsFilesAndRefusesBadRanges) {
   r = boomgov("campaign --tighten-wind 5 -o " + (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("leaves nothing of limits.swing"), std::string::npos) << r.output;
-#ifndef BOOMGOV_SANITIZED  // each of these compiles 40 sites, or tightens for a 50 % error: minutes under ASan
   // A campaign that runs nothing proves nothing (red team F5, session 5): below every site's
-  // pitch range no start and goal is feasible.
+  // pitch range no start and goal is feasible; inside the 90 deg gap none is certified. Either is
+  // the crane's doing, not the layout's: one compile a site, not twenty (session 13's red team).
   r = boomgov("campaign --sites 2 --maneuvers-per-site 2 --pitch 0 5 -q -o " + (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("campaign: no maneuver ran (0 sites compiled, "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("campaign: no maneuver ran (0 sites compiled, 2 drawn and rejected"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("most sites: --pitch lies outside the site's pitch limits"), std::string::npos) << r.output;
+  r = boomgov("campaign --sites 2 --maneuvers-per-site 2 --pitch 89.3 90.7 -q -o " + (dir_ / "bad").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("most sites: no pitch drawn in the range is certified for every payload"), std::string::npos) << r.output;
+#ifndef BOOMGOV_SANITIZED  // tightens for a 50 % error: minutes under ASan
   // Robust mode over 0.5 .. 1.5 x: one measurement to +-50 % leaves no swing range.
   r = boomgov("campaign --payload-unknown --mass-scale 0.5 1.5 --integral -o " + (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;

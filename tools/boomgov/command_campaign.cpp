@@ -54,9 +54,15 @@ void parse_shard(const std::string& text, campaign::CampaignSettings& s) {
 void refuse_empty(const campaign::CampaignResult& result) {
   const campaign::CampaignTotals t = campaign::totals(result);
   if (t.ran > 0) return;
+  // The commonest reason a site was rejected, which is what to change.
+  std::string why;
+  int most = 0;
+  for (const auto& [reason, n] : result.rejections)
+    if (n > most) most = n, why = reason;
   throw InputError("campaign: no maneuver ran (" + std::to_string(result.sites_compiled) + " sites compiled, " +
                    std::to_string(result.sites_rejected) + " drawn and rejected, " + std::to_string(t.maneuvers) +
-                   " maneuvers drawn): the options leave no feasible site or start and goal; nothing written");
+                   " maneuvers drawn): the options leave no feasible site or start and goal" +
+                   (why.empty() ? std::string() : "; most sites: " + why) + "; nothing written");
 }
 
 void write_campaign(const std::string& output, const campaign::CampaignResult& result, bool with_shard) {

@@ -107,9 +107,14 @@ bool certified_for_every_payload(const Artifact& a, double pitch) {
 // every box; both at pitches where the inner loop is certified stable for every payload the
 // site declares (the governor applies no other), drawn over the site's whole pitch range up to
 // the ground.
+// `structural`: set when no layout of the site could give a pair (the pitch range the draw asks
+// for is empty, or the inner loop is certified nowhere in it for every payload: the crane's and
+// its payloads' doing, which every layout shares), empty otherwise.
 std::vector<Pair> sample_pairs(const CampaignSettings& s, const Artifact& artifact, ExplicitReferenceGovernor& erg,
-                               SplitMix64& random) {
+                               SplitMix64& random, std::string& structural) {
   std::vector<Pair> pairs;
+  structural.clear();
+  bool any_certified = false;
   const CraneModel model{artifact.crane, PlantModel::exact};
   auto clear_of_boxes = [&](const Vector2& v) {
     const Vector3 load = load_position(model, Vector4(0.0, 0.0, v(0), v(1)));
@@ -123,7 +128,10 @@ std::vector<Pair> sample_pairs(const CampaignSettings& s, const Artifact& artifa
   double pitch_hi = std::min(s.pitch_max, artifact.limits.theta3_max);
   for (const LinearConstraint& c : artifact.constraints)
     if (c.kind == ConstraintKind::ground) pitch_hi = std::min(pitch_hi, c.d);
-  if (!(pitch_hi > pitch_lo)) return pairs;
+  if (!(pitch_hi > pitch_lo)) {
+    structural = "--pitch lies outside the site's pitch limits (up to the ground)";
+    return pairs;
+  }
   auto draw = [&] {
     const double yaw = random.uniform(-std::numbers::pi, std::numbers::pi);
     const double pitch = random.uniform(pitch_lo, pitch_hi);
@@ -132,15 +140,18 @@ std::vector<Pair> sample_pairs(const CampaignSettings& s, const Artifact& artifa
   const int tries = 200 * s.maneuvers_per_site;
   for (int t = 0; t < tries && static_cast<int>(pairs.size()) < s.maneuvers_per_site; ++t) {
     const Vector2 start = draw(), goal = draw();
+    const bool certified[2] = {certified_for_every_payload(artifact, start(0)), certified_for_every_payload(artifact, goal(0))};
+    any_certified = any_certified || certified[0] || certified[1];
     if (std::abs(goal(0) - start(0)) < 10 * kDeg && std::abs(wrap(goal(1) - start(1))) < 10 * kDeg) continue;
     if (!clear_of_boxes(start) || !clear_of_boxes(goal)) continue;
-    if (!certified_for_every_payload(artifact, start(0)) || !certified_for_every_payload(artifact, goal(0))) continue;
+    if (!certified[0] || !certified[1]) continue;
     if (reference_clearance(artifact, goal).distance < 1.2 * artifact.erg.delta) continue;
     if (reference_clearance(artifact, start).distance <= 0.0) continue;
     int limiting = -1;
     if (erg.safety_margin(equilibrium_state(start), start, limiting) <= 0.0) continue;
     pairs.push_back({start, goal});
   }
+  if (!any_certified) structural = "no pitch drawn in the range is certified for every payload: --pitch lies where the inner loop is not";
   return pairs;
 }
 
@@ -233,9 +244,16 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
     }
     SplitMix64 random(mix(seed, 77));
     ExplicitReferenceGovernor sampler(governed);
-    const std::vector<Pair> pairs = sample_pairs(s, governed, sampler, random);
+    std::string structural;
+    const std::vector<Pair> pairs = sample_pairs(s, governed, sampler, random, structural);
     if (pairs.empty()) {
       ++out.rejected;
+      // Another layout would fail the same way, after another compile (session 13's red team:
+      // --pitch 80 126 at 2-6 x the payload ran 20 compiles a site and printed nothing for minutes).
+      if (!structural.empty()) {
+        ++out.rejections[structural];
+        break;
+      }
       ++out.rejections["no start and goal pair drawn that the governor accepts"];
       continue;
     }
