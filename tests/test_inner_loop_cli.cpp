@@ -357,11 +357,6 @@ TEST_F(InnerLoopCli, AStallHeldByTheGapSideNamesIt) {
   EXPECT_NE(read(out / "summary.json").find("\"refused_by\": \"gap side ("), std::string::npos) << read(out / "summary.json");
 }
 
-// Session 9's red team (M4): without integral action a payload measured to 5 % leaves the boom off
-// v, the gap around 90 deg widens (16-24 deg on the paper's crane declaring 0.5-1.5 x) and a lift
-// across it stalls at its edge, the jump failing its check from where the boom rests; `run` blamed
-// the swing constraint that set the margin. The stall now names the gap, on the terminal and in
-// summary.json (the campaign's reason, from the same ExplicitReferenceGovernor::describe_gap).
 // Session 13's red team: a descent from 121.7 deg to 10.5 deg, 0.5 deg above pitch_min, at erg.k
 // 100 stalls at rest 4.7 deg short of it, held by pitch_min's repulsion (erg.delta). Its stall
 // named as refusing v's steps the gap side, which had refused a step near 90 deg 15 s before: a
@@ -383,6 +378,11 @@ TEST_F(InnerLoopCli, AStallAtRestNamesNoRefusal) {
   EXPECT_NE(read(out / "summary.json").find("\"refused_by\": \"none\""), std::string::npos) << read(out / "summary.json");
 }
 
+// Session 9's red team (M4): without integral action a payload measured to 5 % leaves the boom off
+// v, the gap around 90 deg widens (16-24 deg on the paper's crane declaring 0.5-1.5 x) and a lift
+// across it stalls at its edge, the jump failing its check from where the boom rests; `run` blamed
+// the swing constraint that set the margin. The stall now names the gap, on the terminal and in
+// summary.json (the campaign's reason, from the same ExplicitReferenceGovernor::describe_gap).
 TEST_F(InnerLoopCli, AStallAtTheGapsEdgeNamesTheGap) {
 #ifdef BOOMGOV_SANITIZED
   GTEST_SKIP() << "a payload range's twelve load cases under the sanitizers: the Release suite runs it (CI's time budget)";
