@@ -276,8 +276,11 @@ TEST_F(InnerLoopCli, WithThePredictiveMarginVCrossesTheGapWithoutWaitingForRest)
     }
     const std::vector<Crossing> crossings = gap_crossings(dir_ / "erg" / "trajectory.csv", label);
     ASSERT_EQ(crossings.size(), 1u) << label;
-    // The rest rule would have waited for the boom within 0.5 deg of the edge.
-    EXPECT_GT(crossings[0].lag, (heavy ? 1.0 : 5.0) * kDeg) << label << ": the crossing waited for rest";
+    // The rest rule would have waited for the boom within 0.5 deg of the edge. (The paper's jump
+    // came with the boom 8.0 deg behind until the polygons' predictive term became the polygon's
+    // own slack: v now runs ahead in yaw first and jumps with the boom 2.2 deg behind, 2 s sooner
+    // at reference 1.)
+    EXPECT_GT(crossings[0].lag, 1.0 * kDeg) << label << ": the crossing waited for rest";
   }
 }
 

@@ -79,15 +79,22 @@ double predictive_margin(const PredictionLoop& loop, const PredictionGrid& grid,
       limiting = index;
     }
   };
-  // Polygon j (the union of its edges' outer half-planes): the largest of its edges' terms.
+  // Polygon j (the union of its edges' outer half-planes): one term from the polygon's own slack,
+  // its largest edge slack, at the sample and at v. The state is outside exactly where that slack
+  // is >= 0, and between samples it is no lower than the largest of the edges' allowances' lower
+  // bounds. Not the largest of the edges' own terms: each of those is capped by its edge's slack
+  // at v, so a v just past the end of an edge (0.4 deg from its line, 24 deg from the polygon)
+  // capped the polygon at (0.4 deg)^2 with the boom far from it, and v stopped there (yard_behind,
+  // docs/erg.md "Predictive margin"). Where the term is >= 0 it is >= every edge's term.
   auto polygon = [&](int j, const Vector8& x) {
     const ConstraintSet::Polygon& p = polygons[static_cast<std::size_t>(j)];
-    double c = -std::numeric_limits<double>::infinity();
-    for (int l = 0; l < p.edge_count && c < best; ++l) {
+    double s = -std::numeric_limits<double>::infinity(), s_v = s;
+    for (int l = 0; l < p.edge_count; ++l) {
       const ConstraintSet::HalfPlane& h = edges[static_cast<std::size_t>(p.first_edge + l)];
-      c = std::max(c, term(sampled_slack(h, x, half_step), h.d - h.beta.dot(xv)));
+      s = std::max(s, sampled_slack(h, x, half_step));
+      s_v = std::max(s_v, h.d - h.beta.dot(xv));
     }
-    take(c, n + j);
+    take(term(s, s_v), n + j);
   };
   auto visit = [&](const ConstraintSet::Evaluated& list, const Vector8& x) {
     if (list.all && list.begin == nullptr) {
