@@ -83,6 +83,7 @@ boomgov_add_test(planner LINK boomgov::planner boomgov::compiler boomgov::runtim
 boomgov_add_test(plan_cli CLI LINK nlohmann_json::nlohmann_json)
 boomgov_add_test(octree LINK boomgov::compiler)
 boomgov_add_test(trajectory_reader LINK boomgov::report)
+boomgov_add_test(run_report LINK boomgov::report)
 boomgov_add_test(verify LINK boomgov::verify boomgov::report boomgov::compiler boomgov::runtime)
 boomgov_add_test(verify_cli CLI)
 # This one builds octrees directly to feed the reader.

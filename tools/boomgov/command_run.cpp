@@ -86,6 +86,7 @@ void run(const RunOptions& options) {
                                      scenario->duration, "", loaded.warnings};
   if (options.gain_schedule) description.governor += " (gain scheduled)";
   if (governor != nullptr) description.governor_period = artifact.timing.governor_period();
+  description.predictive_margin = artifact.erg.margin == SafetyMarginKind::predictive;
   if (erg) description.stalled_constraint = erg->describe(result.stalled_constraint);
   if (erg) description.stalled_repelling = erg->describe(result.stalled_repelling);
   if (erg) description.stalled_refused = erg->describe(result.stalled_refused);

@@ -325,7 +325,10 @@ std::string terminal_table(const RunDescription& run, const SimulationResult& re
   if (result.governor_negative_margin_steps > 0)
     out << "  safety margin negative in " << result.governor_negative_margin_steps << " governor steps (longest "
         << fixed(result.governor_negative_margin_longest, 2)
-        << " s): the state was outside a level set at v, where the governor's argument does not hold\n";
+        << (run.predictive_margin
+                ? " s): the prediction from the state with v held broke a constraint, left v's side of the gap or ended outside a"
+                  " level set, where the governor's argument does not hold\n"
+                : " s): the state was outside a level set at v, where the governor's argument does not hold\n");
   const auto& steps = result.governor_step_seconds;
   if (!steps.empty()) {
     const double worst = *std::max_element(steps.begin(), steps.end());

@@ -19,6 +19,7 @@ struct RunDescription {
   std::string stalled_repelling{};  // name of the constraint or obstacle whose repulsion held v at the stall
   std::string stalled_gap{};        // "gap crossing (LO .. HI deg)" where v stalled waiting to cross a gap, else empty
   std::string stalled_refused{};    // name of the constraint whose check refused v's last held step before the stall ("none")
+  bool predictive_margin = false;   // erg.margin: predictive (what a negative margin means differs)
 };
 
 std::string trajectory_csv(const SimulationResult& result);
