@@ -162,6 +162,8 @@ TEST(CampaignShards, TheShardFileIsLossless) {
   m.stalled = true, m.stalled_at = 7.5, m.stalled_pitch = 1.2, m.stalled_yaw = -0.4;
   m.stalled_constraint = "polygon 3 (box0, box1)";
   m.stall_reason = "field at rest (nearest: polygon 3 (box0, box1) at 2.10 deg)";
+  for (ManeuverRecord& other : stalled.maneuvers) other.negative_margin_steps = 0;
+  m.negative_margin_steps = 42;  // steps outside the governor's argument (run's governor_negative_margin)
   // Rejected draws and why (rare too): summed by reason in the merge, printed in the table.
   stalled.sites_rejected = 3;
   stalled.rejections = {{"obstacles[#] (box#): contains the crane's pivot", 2}, {"no start and goal pair drawn that the governor accepts", 1}};
@@ -175,6 +177,11 @@ TEST(CampaignShards, TheShardFileIsLossless) {
             std::string::npos)
       << campaign_table(merged);
   EXPECT_NE(campaign_csv(merged).find(m.stall_reason), std::string::npos);
+  EXPECT_NE(campaign_csv(merged).find(",worst_torque_nm,negative_margin_steps\n"), std::string::npos);
+  EXPECT_EQ(summary["negative_margin"]["maneuvers"], 1);
+  EXPECT_EQ(summary["negative_margin"]["steps"], 42);
+  EXPECT_NE(campaign_table(merged).find("  safety margin negative in 1 maneuvers (42 governor steps)"), std::string::npos)
+      << campaign_table(merged);
   EXPECT_EQ(campaign_csv(merged), campaign_csv(expected));
   EXPECT_EQ(campaign_json(merged), campaign_json(expected));
   // A broken file is refused in one line naming the file and the field, the result untouched.

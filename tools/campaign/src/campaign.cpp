@@ -219,6 +219,7 @@ void fill(ManeuverRecord& m, const SimulationResult& r, const StallNames& stalle
   for (const double c : r.min_clearance) m.min_clearance = std::min(m.min_clearance, c);
   m.peak_swing = std::max(r.peak_theta1, r.peak_theta2);
   m.peak_u3 = r.peak_u3, m.peak_u4 = r.peak_u4;
+  m.negative_margin_steps = r.governor_negative_margin_steps;
 }
 
 SiteOutcome run_site(const CampaignSettings& s, int site_index) {
@@ -473,6 +474,8 @@ CampaignTotals totals(const CampaignResult& result) {
     t.plant_failed += m.plant_failed;
     t.with_violation += m.violations > 0;
     t.violation_events += m.violations;
+    t.with_negative_margin += m.negative_margin_steps > 0;
+    t.negative_margin_steps += m.negative_margin_steps;
     t.worst_swing = std::max(t.worst_swing, m.worst_swing);
     t.worst_pitch = std::max(t.worst_pitch, m.worst_pitch);
     t.worst_obstacle = std::max(t.worst_obstacle, m.worst_obstacle);
@@ -545,7 +548,7 @@ std::string campaign_csv(const CampaignResult& result) {
          "stalled_pitch_rad,stalled_yaw_rad,stalled_constraint,plant_failed,violations,violation_kinds,"
          "worst_swing_rad,worst_pitch_rad,worst_obstacle_m,worst_ground_m,min_clearance_m,peak_swing_rad,"
          "reached_untightened,time_to_goal_untightened_s,violations_untightened,stall_reason,peak_u3_nm,peak_u4_nm,"
-         "worst_torque_nm";
+         "worst_torque_nm,negative_margin_steps";
   // The assisted governor's columns, last and only with it: the plain campaign's file is as it was.
   const bool assisted = result.settings.assisted;
   out << (assisted ? ",assist,assist_reason,plan_retried,escape_rad,path_length_rad\n" : "\n");
@@ -560,7 +563,8 @@ std::string campaign_csv(const CampaignResult& result) {
         << fixed(m.worst_pitch, 7) << ',' << fixed(m.worst_obstacle, 6) << ',' << fixed(m.worst_ground, 6) << ','
         << fixed(m.min_clearance > 1e299 ? -1.0 : m.min_clearance, 5) << ',' << fixed(m.peak_swing, 6) << ','
         << m.reached_untightened << ',' << fixed(m.time_to_goal_untightened, 3) << ',' << m.violations_untightened << ','
-        << csv_field(m.stall_reason) << ',' << fixed(m.peak_u3, 4) << ',' << fixed(m.peak_u4, 4) << ',' << fixed(m.worst_torque, 6);
+        << csv_field(m.stall_reason) << ',' << fixed(m.peak_u3, 4) << ',' << fixed(m.peak_u4, 4) << ',' << fixed(m.worst_torque, 6) << ','
+        << m.negative_margin_steps;
     if (assisted)
       out << ',' << m.assist << ',' << csv_field(m.assist_reason) << ',' << m.plan_retried << ',' << fixed(m.escape, 5) << ','
           << fixed(m.path_length, 5);
@@ -602,6 +606,7 @@ std::string campaign_json(const CampaignResult& result) {
   j["plant_failed"] = t.plant_failed;
   j["maneuvers_with_violation"] = t.with_violation;
   j["violation_events"] = t.violation_events;
+  j["negative_margin"] = {{"maneuvers", t.with_negative_margin}, {"steps", t.negative_margin_steps}};
   j["violation_rate"] = t.maneuvers > 0 ? static_cast<double>(t.with_violation) / t.maneuvers : 0.0;
   j["violation_rate_bound"] = {{"confidence", 0.95}, {"upper", t.violation_rate_bound_95}, {"trials", t.ran},
                                {"method", "exact binomial (Clopper-Pearson), one-sided"},
@@ -677,6 +682,9 @@ std::string campaign_table(const CampaignResult& result) {
     out << "\n  unreached without a stall:";
     for (const auto& [reason, count] : unreached) out << " " << count << " " << reason << ";";
   }
+  if (t.with_negative_margin > 0)
+    out << "\n  safety margin negative in " << t.with_negative_margin << " maneuvers (" << t.negative_margin_steps
+        << " governor steps): where the governor's argument does not hold (no limit need break)";
   out << "\n  " << confidence_statement(t) << "\n";
   if (result.settings.assisted) {
     out << "  assisted: " << t.along_path << " along a planned path (" << t.escaped << " with an escape from a start nearer than delta, "

@@ -110,6 +110,7 @@ void each_field(Record& m, bool assisted, Visit&& visit) {
   visit("compared", m.compared), visit("reached_untightened", m.reached_untightened);
   visit("time_to_goal_untightened", m.time_to_goal_untightened), visit("violations_untightened", m.violations_untightened);
   visit("peak_u3", m.peak_u3), visit("peak_u4", m.peak_u4), visit("worst_torque", m.worst_torque);
+  visit("negative_margin_steps", m.negative_margin_steps);
   if (assisted) {
     visit("assist", m.assist), visit("assist_reason", m.assist_reason), visit("plan_retried", m.plan_retried), visit("escape", m.escape);
     visit("path_length", m.path_length), visit("plan_seconds", m.plan_seconds);

@@ -117,6 +117,7 @@ struct ManeuverRecord {
   double peak_swing = 0;                       // [rad]
   double peak_u3 = 0, peak_u4 = 0;             // commanded torque peaks [N m]
   double worst_torque = 0;                     // largest excess over a torque limit [N m]
+  int negative_margin_steps = 0;               // governor steps with a negative safety margin (run's governor_negative_margin)
   // With tightening: the same maneuver on the untightened artifact.
   bool compared = false, reached_untightened = false;
   double time_to_goal_untightened = -1;
@@ -150,6 +151,8 @@ CampaignResult run_campaign(const CampaignSettings& settings, const CampaignProg
 
 struct CampaignTotals {
   int maneuvers = 0, ran = 0, reached = 0, stalled = 0, plant_failed = 0, with_violation = 0, violation_events = 0;
+  int with_negative_margin = 0;  // maneuvers with a governor step whose safety margin was negative
+  long negative_margin_steps = 0;
   double worst_swing = 0, worst_pitch = 0, worst_obstacle = 0, worst_ground = 0, worst_torque = 0;
   double peak_u3 = 0, peak_u4 = 0;  // over every maneuver [N m]
   double mean_time_to_goal = 0, median_time_to_goal = 0;
