@@ -81,8 +81,8 @@ double predictive_margin(const PredictionLoop& loop, const PredictionGrid& grid,
   };
   // Polygon j (the union of its edges' outer half-planes): one term from the polygon's own slack,
   // its largest edge slack, at the sample and at v. The state is outside exactly where that slack
-  // is >= 0, and between samples it is no lower than the largest of the edges' allowances' lower
-  // bounds. Not the largest of the edges' own terms: each of those is capped by its edge's slack
+  // is >= 0, and between samples it is no lower than the largest of the edges' slacks less their
+  // allowances. Not the largest of the edges' own terms: each of those is capped by its edge's slack
   // at v, so a v just past the end of an edge (0.4 deg from its line, 24 deg from the polygon)
   // capped the polygon at (0.4 deg)^2 with the boom far from it, and v stopped there (yard_behind,
   // docs/erg.md "Predictive margin"). Where the term is >= 0 it is >= every edge's term.
