@@ -189,7 +189,7 @@ TEST(CampaignShards, TheShardFileIsLossless) {
   untouched.sites_compiled = -7;
   std::string error;
   EXPECT_FALSE(parse_shard_json("{}", "s0/shard.json", untouched, error));
-  EXPECT_EQ(error, "s0/shard.json: format: expected \"boomgov-campaign-shard/1\"");
+  EXPECT_EQ(error, "s0/shard.json: format: expected \"boomgov-campaign-shard/2\"");
   EXPECT_FALSE(parse_shard_json("not json", "s0/shard.json", untouched, error));
   EXPECT_EQ(error, "s0/shard.json: not JSON");
   nlohmann::json j = nlohmann::json::parse(text);

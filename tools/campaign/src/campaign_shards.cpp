@@ -121,7 +121,7 @@ void each_field(Record& m, bool assisted, Visit&& visit) {
 
 std::string shard_json(const CampaignResult& r) {
   json j;
-  j["format"] = "boomgov-campaign-shard/1";
+  j["format"] = "boomgov-campaign-shard/2";
   j["settings"] = settings_json(r.settings);
   j["shard"] = {{"index", r.settings.shard_index}, {"count", r.settings.shard_count}};
   j["sites_compiled"] = r.sites_compiled;
@@ -144,8 +144,8 @@ std::string shard_json(const CampaignResult& r) {
 namespace {
 
 CampaignResult read_shard(const json& j) {
-  if (!j.is_object() || j.value("format", std::string()) != "boomgov-campaign-shard/1")
-    throw FieldError{"format", "expected \"boomgov-campaign-shard/1\""};
+  if (!j.is_object() || j.value("format", std::string()) != "boomgov-campaign-shard/2")
+    throw FieldError{"format", "expected \"boomgov-campaign-shard/2\""};
   CampaignResult r;
   r.settings = parse_settings(j.contains("settings") ? j["settings"] : json());
   r.settings.shard_index = field<int>(j.value("shard", json()), "index", "shard");

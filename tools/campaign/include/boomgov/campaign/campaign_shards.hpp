@@ -13,7 +13,7 @@ namespace boomgov::campaign {
 
 // A shard's result, losslessly (every double to round-trip precision): what `boomgov campaign
 // --shard K/N` writes as shard.json beside its maneuvers.csv and summary.json, and what an MPI
-// rank sends to rank 0. Format "boomgov-campaign-shard/1" (docs/formats.md).
+// rank sends to rank 0. Format "boomgov-campaign-shard/2" (docs/formats.md).
 std::string shard_json(const CampaignResult& result);
 // False, with `error` one line "WHERE: FIELD: PROBLEM" (WHERE names the text: its file, or the
 // rank that sent it) and `out` as it was, when a field is missing or wrong (docs/api.md "Errors").
