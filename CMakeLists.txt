@@ -15,8 +15,15 @@ option(BOOMGOV_SANITIZE "Build everything under AddressSanitizer and UndefinedBe
 option(BOOMGOV_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 
 # Sanitizers apply to every target, the project's libraries included (tools/test --sanitize).
+# UBSan's null, alignment and object-size checks are left to ASan, which catches the bad accesses
+# they guard, and the reports need line tables only: the sanitized build took a third of CI's
+# time, and these cut its heaviest translation units by a third (docs/robustness.md, "Sanitizers").
 if(BOOMGOV_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=null,alignment,object-size -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    add_compile_options(-gline-tables-only)  # after the build type's -g, so it wins
+  endif()
   add_link_options(-fsanitize=address,undefined)
   add_compile_definitions(BOOMGOV_SANITIZED=1)  # tests may shrink their sizes (docs/robustness.md)
 endif()

@@ -22,11 +22,12 @@ using testing::boomgov;
 using testing::read;
 using testing::Result;
 
-// Sanitized builds run the campaigns with 3 sites, one per shard (docs/robustness.md, "Sanitizers").
+// Sanitized builds run the campaigns with 3 sites, one per shard, and 8 s lifts (docs/robustness.md,
+// "Sanitizers"): what is compared, rows whatever the split, does not depend on either.
 #ifdef BOOMGOV_SANITIZED
-constexpr int kSites = 3, kCliSites = 3;
+constexpr int kSites = 3, kCliSites = 3, kDuration = 8;
 #else
-constexpr int kSites = 5, kCliSites = 4;
+constexpr int kSites = 5, kCliSites = 4, kDuration = 15;
 #endif
 
 CampaignSettings small_campaign() {
@@ -34,7 +35,7 @@ CampaignSettings small_campaign() {
   s.seed = 11;
   s.sites = kSites;
   s.maneuvers_per_site = 2;
-  s.duration = 15.0;
+  s.duration = kDuration;
   s.wind = 0.3;
   s.gust = 0.1;
   s.threads = 1;
@@ -280,7 +281,7 @@ class CampaignCli : public ::testing::Test {
 };
 
 const std::string kCampaign =
-    "campaign --seed 4 --sites " + std::to_string(kCliSites) + " --maneuvers-per-site 2 --duration 15 -q";
+    "campaign --seed 4 --sites " + std::to_string(kCliSites) + " --maneuvers-per-site 2 --duration " + std::to_string(kDuration) + " -q";
 
 TEST_F(CampaignCli, ShardsMergedWriteTheUnshardedFiles) {
   Result whole = boomgov(kCampaign + " --threads 1 -o " + (dir_ / "whole").string());

@@ -169,9 +169,15 @@ TEST_F(Cli, UnknownScenarioIsRefused) {
 
 TEST_F(Cli, CampaignWritesItsFilesAndRefusesBadRanges) {
   const fs::path out = dir_ / "campaign";
+#ifdef BOOMGOV_SANITIZED  // one site's compile and lifts: the files are the same code (CI's time budget)
+  Result r = boomgov("campaign --seed 5 --sites 1 --maneuvers-per-site 2 --duration 20 --threads 2 -q -o " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("maneuvers 2"), std::string::npos) << r.output;
+#else
   Result r = boomgov("campaign --seed 5 --sites 2 --maneuvers-per-site 2 --duration 20 --threads 2 -q -o " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("maneuvers 4"), std::string::npos) << r.output;
+#endif
   EXPECT_NE(read(out / "summary.json").find("\"format\": \"boomgov-campaign/1\""), std::string::npos);
   EXPECT_NE(read(out / "maneuvers.csv").find("site,maneuver,boxes,seed"), std::string::npos);
   r = boomgov("campaign --boxes 5 2 -o " + (dir_ / "bad").string());

@@ -4,6 +4,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "boomgov/runtime/explicit_reference_governor.hpp"
@@ -132,6 +133,55 @@ TEST(PlantConditions, MismatchedPayloadAndRopeAreTheTrueLoad) {
   const SimulationResult nominal = paper_run(nullptr), mismatched = paper_run(nullptr, &p);
   EXPECT_NEAR(nominal.samples.front().load(2) - mismatched.samples.front().load(2), 0.1, 1e-9);
   EXPECT_FALSE(mismatched.plant_failed);
+}
+
+// SimulationSettings::stop_at_rest (the campaigns' early end, docs/robustness.md): a payload 10 %
+// heavier than the controller's leaves the boom off r for good; the run that stops at rest ends
+// well before its duration with what the full run ends with, and with gusts it never stops.
+TEST(AtRest, ARunEndsOnceNothingChangesWithWhatTheFullRunEndsWith) {
+  const CompiledSite& site = testing::paper_site();
+  const Artifact& a = site.artifact;
+  CraneModel plant{a.crane, PlantModel::exact};
+  plant.parameters.payload_mass *= 1.1;
+  const Scenario& paper = *site.find_scenario("paper");
+  Scenario s;
+  s.initial_state = paper.initial_state;
+  const Vector2 start(paper.initial_state(2), paper.initial_state(3));
+  s.references = {{start + Vector2(0.0, 10.0 * std::numbers::pi / 180), ReferenceTrigger::at_time, 0.0}};
+  s.duration = 60.0;
+  auto run = [&](double stop_at_rest, const PlantConditions& conditions) {
+    SimulationSettings settings = site.simulation;
+    settings.stop_at_rest = stop_at_rest;
+    ExplicitReferenceGovernor erg(a);
+    return simulate(plant, a.controller(), s, a.limits, settings, &erg, conditions);
+  };
+  const SimulationResult full = run(0.0, {}), stopped = run(a.erg.stall_time + 1.0, {});
+  EXPECT_FALSE(full.stopped_at_rest);
+  EXPECT_EQ(full.end_time, 60.0);
+  ASSERT_TRUE(stopped.stopped_at_rest);
+  EXPECT_LT(stopped.end_time, 40.0);
+  ASSERT_EQ(stopped.references.size(), 1u);
+  EXPECT_FALSE(full.references[0].reached);
+  EXPECT_EQ(stopped.references[0].time_to_within, full.references[0].time_to_within);
+  EXPECT_EQ(stopped.references[0].reached, full.references[0].reached);
+  EXPECT_EQ(stopped.violations.size(), full.violations.size());
+  EXPECT_EQ(stopped.peak_theta1, full.peak_theta1);
+  EXPECT_EQ(stopped.peak_theta2, full.peak_theta2);
+  EXPECT_EQ(stopped.theta3_min, full.theta3_min);
+  EXPECT_EQ(stopped.theta3_max, full.theta3_max);
+  ASSERT_EQ(stopped.min_clearance.size(), full.min_clearance.size());
+  for (std::size_t b = 0; b < full.min_clearance.size(); ++b) EXPECT_EQ(stopped.min_clearance[b], full.min_clearance[b]);
+  // Where it stopped is where the full run ends: the boom off r by the payload's sag.
+  const TrajectorySample &at_stop = stopped.samples.back(), &at_end = full.samples.back();
+  EXPECT_LT((at_stop.x - at_end.x).cwiseAbs().maxCoeff(), 1e-5);
+  EXPECT_EQ(at_stop.applied, at_end.applied);
+  EXPECT_GT(std::abs(at_end.x(2) - at_end.requested(0)), site.simulation.reach_tolerance);
+  std::printf("stopped at rest at %.2f s of 60, the boom's pitch %.2f deg off r\n", stopped.end_time,
+              std::abs(at_end.requested(0) - at_end.x(2)) * 180 / std::numbers::pi);
+
+  PlantConditions gusts;
+  gusts.wind = {0.0, 0.05, 0.0, 7};
+  EXPECT_FALSE(run(a.erg.stall_time + 1.0, gusts).stopped_at_rest);
 }
 
 }  // namespace

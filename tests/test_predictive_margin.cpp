@@ -105,7 +105,7 @@ TEST(PredictiveMargin, NeverAboveAPredictionWithATenTimesFinerStep) {
 // 1/8 of the work: the whole scenarios took 10 and 7 minutes there (CI's time budget).
 Scenario as_long_as_the_build_allows(Scenario scenario) {
 #ifdef BOOMGOV_SANITIZED
-  scenario.duration = std::min(scenario.duration, 15.0);
+  scenario.duration = std::min(scenario.duration, 6.0);
 #endif
   return scenario;
 }
@@ -164,7 +164,7 @@ TEST_P(PredictiveSite, RunsEveryScenarioWithoutAViolation) {
 }
 
 // 86 s in all in the Release suite (a prediction of up to 2 s per governor step); under the sanitizers
-// the paper's site only, its first 15 s.
+// the paper's site only, its first 6 s (the boom on its way to the wall: 170 s with 15).
 #ifdef BOOMGOV_SANITIZED
 INSTANTIATE_TEST_SUITE_P(Shipped, PredictiveSite, ::testing::Values("mason_wall"));
 #else

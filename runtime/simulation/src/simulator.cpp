@@ -73,6 +73,15 @@ class ReferenceSchedule {
     return requested_;
   }
   std::vector<ReferenceOutcome> take() { return std::move(outcomes_); }
+  bool all_requested() const { return active_ + 1 == static_cast<int>(scenario_.references.size()); }
+  // Whether the boom lies within `band` of a reach tolerance's edge for the active reference
+  // (at rest there, rounding could still carry it across).
+  bool at_tolerance_edge(const Vector8& x, double band) const {
+    if (active_ < 0) return false;
+    const Vector2& r = outcomes_[static_cast<std::size_t>(active_)].target;
+    return std::abs(std::abs(x(2) - r(0)) - settings_.reach_tolerance) <= band ||
+           std::abs(std::abs(x(3) - r(1)) - settings_.reach_tolerance) <= band;
+  }
   bool all_reached() const {
     for (const ReferenceOutcome& o : outcomes_)
       if (!o.reached) return false;
@@ -175,6 +184,11 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
   int last_refused = -1;
   const double governor_period = h * settings.timing.governor_every;
   double negative_since = -1.0;  // when the current run of negative margins began [s]
+  // stop_at_rest: the state, integrator and v the run has stayed near since rest_since.
+  const bool may_rest = settings.stop_at_rest > 0.0 && !(conditions.wind.gust > 0.0) && !noise.active();
+  double rest_since = 0.0;
+  Vector8 rest_x = x;
+  Vector2 rest_xi = Vector2::Zero(), rest_v = applied;
   for (long step = 0; step <= steps && !result.infeasible_start; ++step) {
     const double t = static_cast<double>(step) * h;
     const Vector2 requested = schedule.update(t, x, applied);
@@ -211,6 +225,21 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
         governed.applied = requested;
       }
       applied = governed.applied;
+      if (may_rest) {
+        constexpr double kBound = SimulationResult::kAtRest;
+        const bool still = (x - rest_x).cwiseAbs().maxCoeff() <= kBound && (xi - rest_xi).cwiseAbs().maxCoeff() <= kBound &&
+                           (applied - rest_v).cwiseAbs().maxCoeff() <= kBound && schedule.all_requested() &&
+                           !schedule.at_tolerance_edge(x, 100.0 * kBound);
+        if (!still) {
+          rest_since = t, rest_x = x, rest_xi = xi, rest_v = applied;
+        } else if (t - rest_since >= settings.stop_at_rest - 1e-12) {
+          result.stopped_at_rest = true;
+          result.samples.push_back({t, x, u, applied, requested, load_position(plant, x.head<4>()), governed.status,
+                                    governed.safety_margin, governed.limiting_constraint, xi});
+          result.end_time = t;
+          break;
+        }
+      }
     }
     if (step % settings.timing.control_every == 0) {
       commanded = controller.torque(measured, applied, xi);

@@ -56,6 +56,7 @@ std::string unreached_reason(const Artifact& a, const SimulationResult& r) {
   const double to_r = apart(last.applied, last.requested);
   const std::string where = " (v " + fixed(to_r / kDeg, 2) + " deg from r, the boom " + fixed(apart(boom, last.applied) / kDeg, 2) +
                             " deg from v, swing " + fixed(std::hypot(last.x(0), last.x(1)) / kDeg, 2) + " deg at the end)";
+  if (to_r < 1e-6 && r.stopped_at_rest) return "not reached: v at r, the crane at rest off it" + where;
   if (to_r < 1e-6) return "not reached: v at r, the crane still settling" + where;
   if (moved > 0.0) return "not reached: v still on its way" + where;
   return "not reached: v held short of r" + where;
@@ -294,6 +295,10 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
       scenario.duration = s.duration;
       SimulationSettings settings = site.simulation;
       settings.stop_when_reached = true;
+      // Unreached lifts at rest end too (most of a campaign's time with a payload error and no
+      // integral action went into repeating a settled state until `duration`); past the stall time,
+      // so that a stall is declared first.
+      settings.stop_at_rest = governed.erg.stall_time + settings.settle_hold;
       // A steady wind holds the load deflected by atan(F / (m g)): "settled" allows for it.
       const double deflection = std::atan((s.wind + s.gust) / (p.payload_mass * p.gravity));
       settings.settle_swing = std::max(settings.settle_swing, 1.5 * deflection + 2.0 * s.noise_angle);

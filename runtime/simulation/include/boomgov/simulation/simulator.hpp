@@ -24,6 +24,13 @@ struct SimulationSettings {
   double settle_hold = 1.0;      // [s] the settled condition must hold this long
   // End the run once every reference is reached (campaigns; not part of the artifact).
   bool stop_when_reached = false;
+  // End the run once nothing will change any more (campaigns; 0: never): every reference
+  // requested, neither gusts nor noise, and for this long [s] the state, the integrator and v
+  // held still within SimulationResult's at-rest bounds, the boom not at a reach tolerance's
+  // edge. The loop is then at its equilibrium for v, and the rest of the run would only repeat
+  // it: a goal not within the tolerance by then is never reached. Longer than the governor's
+  // stall time, so that a stall is declared before it.
+  double stop_at_rest = 0.0;
 };
 
 struct TrajectorySample {
@@ -78,6 +85,10 @@ struct SimulationResult {
   Vector2 stalled_applied = Vector2::Zero();    // where v stopped [rad]
   Vector2 stalled_requested = Vector2::Zero();  // the reference r it was held short of [rad]
   double stalled_distance = 0.0;                // |r - v| then [rad]
+  // The run ended early at rest (SimulationSettings::stop_at_rest): within kAtRest of one state
+  // (angles [rad], rates [rad/s]), integrator and v for that long.
+  bool stopped_at_rest = false;
+  static constexpr double kAtRest = 1e-6;
   bool infeasible_start = false;
   bool plant_failed = false;
   std::string failure;
