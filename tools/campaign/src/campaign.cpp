@@ -295,9 +295,9 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
       scenario.duration = s.duration;
       SimulationSettings settings = site.simulation;
       settings.stop_when_reached = true;
-      // Unreached lifts at rest end too (most of a campaign's time with a payload error and no
-      // integral action went into repeating a settled state until `duration`); past the stall time,
-      // so that a stall is declared first.
+      // A lift at rest short of its goal ends too (a payload error without integral action leaves
+      // the boom off r for good: the rest of `duration` would repeat that state); after the stall
+      // time, so that a stall is declared first.
       settings.stop_at_rest = governed.erg.stall_time + settings.settle_hold;
       // A steady wind holds the load deflected by atan(F / (m g)): "settled" allows for it.
       const double deflection = std::atan((s.wind + s.gust) / (p.payload_mass * p.gravity));
