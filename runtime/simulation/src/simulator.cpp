@@ -229,6 +229,7 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
         constexpr double kBound = SimulationResult::kAtRest;
         const bool still = (x - rest_x).cwiseAbs().maxCoeff() <= kBound && (xi - rest_xi).cwiseAbs().maxCoeff() <= kBound &&
                            (applied - rest_v).cwiseAbs().maxCoeff() <= kBound && schedule.all_requested() &&
+                           governed.status != GovernorStatus::holding &&
                            !schedule.at_tolerance_edge(x, 100.0 * kBound);
         if (!still) {
           rest_since = t, rest_x = x, rest_xi = xi, rest_v = applied;

@@ -56,7 +56,8 @@ std::string unreached_reason(const Artifact& a, const SimulationResult& r) {
   const double to_r = apart(last.applied, last.requested);
   const std::string where = " (v " + fixed(to_r / kDeg, 2) + " deg from r, the boom " + fixed(apart(boom, last.applied) / kDeg, 2) +
                             " deg from v, swing " + fixed(std::hypot(last.x(0), last.x(1)) / kDeg, 2) + " deg at the end)";
-  if (to_r < 1e-6 && r.stopped_at_rest) return "not reached: v at r, the crane at rest off it" + where;
+  // At rest v moves less than 1e-6 rad in 6 s: held, not on its way, whatever the last samples' rounding.
+  if (r.stopped_at_rest) return (to_r < 1e-6 ? "not reached: v at r, the crane at rest off it" : "not reached: v held short of r") + where;
   if (to_r < 1e-6) return "not reached: v at r, the crane still settling" + where;
   if (moved > 0.0) return "not reached: v still on its way" + where;
   return "not reached: v held short of r" + where;

@@ -26,10 +26,11 @@ struct SimulationSettings {
   bool stop_when_reached = false;
   // End the run once nothing will change any more (campaigns; 0: never): every reference
   // requested, neither gusts nor noise, and for this long [s] the state, the integrator and v
-  // held still within SimulationResult's at-rest bounds, the boom not at a reach tolerance's
-  // edge. The loop is then at its equilibrium for v, and the rest of the run would only repeat
-  // it: a goal not within the tolerance by then is never reached. Longer than the governor's
-  // stall time, so that a stall is declared before it.
+  // held still within SimulationResult's at-rest bounds, the governor not holding (a held or
+  // waiting v may yet move as the state converges), the boom not at a reach tolerance's edge.
+  // The loop is then at its equilibrium for v, and the rest of the run would only repeat it: a
+  // goal not within the tolerance by then is never reached. Longer than the governor's stall
+  // time, so that a stall is declared before it (v still, not holding: the stall clock runs).
   double stop_at_rest = 0.0;
 };
 
