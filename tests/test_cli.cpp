@@ -167,17 +167,18 @@ TEST_F(Cli, UnknownScenarioIsRefused) {
   EXPECT_NE(r.output.find("no scenario named 'nope'"), std::string::npos) << r.output;
 }
 
+#ifdef BOOMGOV_SANITIZED
+constexpr int kCampaignSites = 1;  // one site's compile and lifts: the files are the same code (CI's time budget)
+#else
+constexpr int kCampaignSites = 2;
+#endif
+
 TEST_F(Cli, CampaignWritesItsFilesAndRefusesBadRanges) {
   const fs::path out = dir_ / "campaign";
-#ifdef BOOMGOV_SANITIZED  // one site's compile and lifts: the files are the same code (CI's time budget)
-  Result r = boomgov("campaign --seed 5 --sites 1 --maneuvers-per-site 2 --duration 20 --threads 2 -q -o " + out.string());
+  Result r = boomgov("campaign --seed 5 --sites " + std::to_string(kCampaignSites) +
+                     " --maneuvers-per-site 2 --duration 20 --threads 2 -q -o " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("maneuvers 2"), std::string::npos) << r.output;
-#else
-  Result r = boomgov("campaign --seed 5 --sites 2 --maneuvers-per-site 2 --duration 20 --threads 2 -q -o " + out.string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("maneuvers 4"), std::string::npos) << r.output;
-#endif
+  EXPECT_NE(r.output.find("maneuvers " + std::to_string(2 * kCampaignSites)), std::string::npos) << r.output;
   EXPECT_NE(read(out / "summary.json").find("\"format\": \"boomgov-campaign/1\""), std::string::npos);
   EXPECT_NE(read(out / "maneuvers.csv").find("site,maneuver,boxes,seed"), std::string::npos);
   r = boomgov("campaign --boxes 5 2 -o " + (dir_ / "bad").string());
