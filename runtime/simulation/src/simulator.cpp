@@ -234,11 +234,7 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
         if (!still) {
           rest_since = t, rest_x = x, rest_xi = xi, rest_v = applied;
         } else if (t - rest_since >= settings.stop_at_rest - 1e-12) {
-          result.stopped_at_rest = true;
-          result.samples.push_back({t, x, u, applied, requested, load_position(plant, x.head<4>()), governed.status,
-                                    governed.safety_margin, governed.limiting_constraint, xi});
-          result.end_time = t;
-          break;
+          result.stopped_at_rest = true;  // this step is the run's last (recorded, then the loop ends)
         }
       }
     }
@@ -267,12 +263,12 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
       result.min_clearance[b] = std::min(result.min_clearance[b], clearance);
       violations.check(box_slots[b], -clearance, t);
     }
-    if (step % settings.record_every == 0 || step == steps) {
+    if (step % settings.record_every == 0 || step == steps || result.stopped_at_rest) {
       result.samples.push_back({t, x, u, applied, requested, load, governed.status, governed.safety_margin,
                                 governed.limiting_constraint, xi});
     }
     result.end_time = t;
-    if (step == steps) break;
+    if (step == steps || result.stopped_at_rest) break;
     const bool stepped = wind.active() ? rk4_step(plant, x, u, wind.force(t), h) : rk4_step(plant, x, u, h);
     if (!stepped) {
       result.plant_failed = true;
