@@ -96,7 +96,7 @@ TEST(NoAllocation, GovernorStepWithThePredictiveMargin) {
     artifact.erg.horizon = 2.0;
     if (torque_limited) {
       artifact.limits.torque_max(0) = 84.0;
-      for (const double sign : {1.0, -1.0}) artifact.torque_constraints.push_back({0, sign, 84.0, artifact.constraints[0].P, {0.0, 0.0}});
+      for (const double sign : {1.0, -1.0}) artifact.torque_constraints.push_back({0, sign, 84.0, artifact.constraints[0].P, Matrix10::Identity(), {0.0, 0.0}});
     }
     ASSERT_EQ(ExplicitReferenceGovernor(artifact).prediction_grid().steps, 2000);
     const GovernedSteps steps = govern_paper_scenario(artifact, 200);
@@ -125,7 +125,7 @@ TEST(NoAllocation, GovernorStepWithThePitchTable) {
 TEST(NoAllocation, GovernorStepWithTorqueLimits) {
   Artifact artifact = testing::paper_artifact();
   artifact.limits.torque_max(0) = 84.0;
-  for (const double sign : {1.0, -1.0}) artifact.torque_constraints.push_back({0, sign, 84.0, artifact.constraints[0].P, {0.0, 0.0}});
+  for (const double sign : {1.0, -1.0}) artifact.torque_constraints.push_back({0, sign, 84.0, artifact.constraints[0].P, Matrix10::Identity(), {0.0, 0.0}});
   EXPECT_EQ(govern_paper_scenario(artifact, 500).allocations, 0u);
 }
 

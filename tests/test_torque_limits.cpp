@@ -5,6 +5,7 @@
 // a target the actuator cannot hold.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -14,7 +15,10 @@
 
 #include "boomgov/compiler/compile_site.hpp"
 #include "boomgov/compiler/site_loader.hpp"
+#include "boomgov/runtime/closed_loop.hpp"
+#include "boomgov/runtime/constraint_set.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "boomgov/runtime/lyapunov_table.hpp"
 #include "boomgov/runtime/torque_constraints.hpp"
 #include "boomgov/report/run_report.hpp"
 #include "boomgov/report/trajectory_reader.hpp"
@@ -31,6 +35,21 @@ const CompiledSite& torque_site() {
   static const CompiledSite compiled = [] {
     CompileReport report;
     return compile_site(load_site(kSite), report);
+  }();
+  return compiled;
+}
+
+// The torque-limited site with integral action in its inner loop (docs/erg.md "Integral action").
+const CompiledSite& integral_torque_site() {
+  static const CompiledSite compiled = [] {
+    std::ifstream in(kSite);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string yaml = text.str();
+    const std::string anchor = "    input: [1, 1]\n";
+    yaml.insert(yaml.find(anchor) + anchor.size(), "  integral: {enabled: true}\n");
+    CompileReport report;
+    return compile_site(parse_site(yaml, "mason_wall_torque_integral.yaml"), report);
   }();
   return compiled;
 }
@@ -104,27 +123,88 @@ TEST(TorqueLimits, ABindingLimitHoldsOnlyWithTheGovernorsTorqueConstraints) {
 }
 
 TEST(TorqueLimits, ANonNegativeMarginKeepsTheCommandedTorqueWithinTheLimit) {
-  // Delta_t >= 0 puts x in an ellipsoid inside the half-space of the limit, whatever v:
-  // sampled over pitch (both sides of 90 deg), yaw, swing and rates.
-  const Artifact& a = torque_site().artifact;
-  const TorqueConstraintSet set(a);
-  const Controller c = a.controller();
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> pitch(a.limits.theta3_min, a.limits.theta3_max), unit(-1.0, 1.0);
-  int inside = 0;
-  for (int k = 0; k < 20000; ++k) {
-    const Vector2 v(pitch(rng), 3.0 * unit(rng));
-    Vector8 x = equilibrium_state(v);
-    const double scale = 0.5 * std::abs(unit(rng));
-    for (int i = 0; i < 8; ++i) x(i) += scale * unit(rng);
-    int limiting = -1;
-    if (set.margin(c, x, v, limiting) < 0.0) continue;
-    ++inside;
-    const Vector2 u = c.torque(x, v);
-    ASSERT_LE(std::abs(u(0)), a.limits.torque_max(0) * (1.0 + 1e-12)) << "v " << v.transpose() << " x " << x.transpose();
-    ASSERT_LE(std::abs(u(1)), a.limits.torque_max(1) * (1.0 + 1e-12)) << "v " << v.transpose() << " x " << x.transpose();
+  // Delta_t >= 0 puts the state in an ellipsoid inside the half-space of the limit, whatever v
+  // and whichever node serves it: sampled over pitch (both sides of 90 deg), yaw, swing, rates
+  // and, with integral action, the integrator (u = -K e - K_i xi + u_eq).
+  for (const CompiledSite* site : {&torque_site(), &integral_torque_site()}) {
+    const Artifact& a = site->artifact;
+    const TorqueConstraintSet set(a);
+    const ConstraintSet constraints(a);
+    const Controller c = a.controller();
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> pitch(a.limits.theta3_min, a.limits.theta3_max), unit(-1.0, 1.0);
+    int inside = 0;
+    for (int k = 0; k < 20000; ++k) {
+      const Vector2 v(pitch(rng), 3.0 * unit(rng));
+      Vector8 x = equilibrium_state(v);
+      const double scale = 0.5 * std::abs(unit(rng));
+      for (int i = 0; i < 8; ++i) x(i) += scale * unit(rng);
+      const Vector2 xi = a.integral.enabled ? Vector2(scale * unit(rng), scale * unit(rng)) : Vector2::Zero();
+      int limiting = -1;
+      if (set.margin(c, x, xi, Vector2::Zero(), v, constraints.node_of(v), limiting) < 0.0) continue;
+      ++inside;
+      const Vector2 u = c.torque(x, v, xi);
+      ASSERT_LE(std::abs(u(0)), a.limits.torque_max(0) * (1.0 + 1e-12)) << "v " << v.transpose() << " x " << x.transpose();
+      ASSERT_LE(std::abs(u(1)), a.limits.torque_max(1) * (1.0 + 1e-12)) << "v " << v.transpose() << " x " << x.transpose();
+    }
+    EXPECT_GT(inside, 1000) << a.integral.enabled;  // the test looked at states inside the sets, not only outside
   }
-  EXPECT_GT(inside, 1000);  // the test looked at states inside the sets, not only outside
+}
+
+TEST(TorqueLimits, EveryRowsLyapunovMatrixCertifiesTheLoopWhereverItsNodeServes) {
+  // The torque rows take their P from the Lyapunov table's node serving v, so a decrease
+  // A^T P + P A < 0 holds at every applied pitch the governor may use, not only around the
+  // design pitch (where the row's own P certifies 54-61 deg of the 10-127 deg range); with
+  // integral action on the augmented loop. Checked on a 0.25 deg grid over each case's certified
+  // pitch, for every true payload of the case.
+  for (const CompiledSite* site : {&torque_site(), &integral_torque_site()}) {
+    const Artifact& a = site->artifact;
+    ASSERT_FALSE(a.lyapunov_tables.empty());
+    const TorqueConstraintSet set(a);
+    ConstraintSet constraints(a);
+    int checked = 0;
+    for (std::size_t k = 0; k < a.load_cases.size(); ++k) {
+      constraints.select_load_case(k);
+      for (const double m : a.load_case_loop_payloads(k)) {
+        const Controller loop = a.load_case_loop(k, m);
+        for (const auto& [lo, hi] : a.load_cases[k].certified_pitch)
+          for (double th = lo; th <= hi; th += 0.25 * kPi / 180.0) {
+            const int node = constraints.node_of(Vector2(th, 0.0));
+            const Eigen::MatrixXd A = a.integral.enabled ? Eigen::MatrixXd(augmented_closed_loop(loop, th)) : Eigen::MatrixXd(closed_loop(loop, th));
+            const Eigen::Index n = A.rows();
+            for (std::size_t t = 0; t < set.size(); ++t) {
+              const Eigen::MatrixXd P = set.lyapunov_matrix(t, node).topLeftCorner(n, n);
+              const Eigen::MatrixXd L = A.transpose() * P + P * A;
+              ASSERT_LT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (L + L.transpose())).eigenvalues().maxCoeff(), 0.0)
+                  << "row " << t << " at " << th * 180.0 / kPi << " deg, case " << k << (a.integral.enabled ? ", integral action" : "");
+              ++checked;
+            }
+          }
+      }
+    }
+    EXPECT_GT(checked, 1000);
+  }
+}
+
+TEST(TorqueLimits, WithIntegralActionAHeavierPayloadReachesBothReferencesWithinTheLimits) {
+  // Integral action removes the pitch offset a payload 10 % heavier than compiled leaves; the
+  // integrator's torque is part of the commanded one, so the torque rows are of (x - x_v, xi):
+  // no plant step commands beyond a limit, and both references are reached.
+  const CompiledSite& site = integral_torque_site();
+  const Artifact& a = site.artifact;
+  ASSERT_TRUE(a.integral.enabled);
+  ASSERT_EQ(a.torque_constraints.size(), 4u);
+  CraneModel plant{a.crane, PlantModel::exact};
+  plant.parameters.payload_mass *= 1.1;
+  ExplicitReferenceGovernor erg(a);
+  const SimulationResult r = simulate(plant, a.controller(), *site.find_scenario("paper"), a.limits, site.simulation, &erg);
+  EXPECT_FALSE(r.plant_failed) << r.failure;
+  for (const ViolationEvent& v : r.violations)
+    ADD_FAILURE() << to_string(v.kind) << " " << v.name << " violated from " << v.start << " to " << v.end << " s, worst " << v.worst;
+  EXPECT_LE(r.peak_u3, a.limits.torque_max(0));
+  EXPECT_LE(r.peak_u4, a.limits.torque_max(1));
+  ASSERT_EQ(r.references.size(), 2u);
+  for (const ReferenceOutcome& o : r.references) EXPECT_TRUE(o.reached) << o.target.transpose();
 }
 
 TEST(TorqueLimits, TheMarginFollowsTheController) {
@@ -136,8 +216,10 @@ TEST(TorqueLimits, TheMarginFollowsTheController) {
   heavy.model.parameters.payload_mass *= 1.2;
   const Vector2 v(80.0 * 3.14159265358979 / 180.0, 0.0);
   const Vector8 x = equilibrium_state(v);
+  const int node = ConstraintSet(a).node_of(v);
   int l1 = -1, l2 = -1;
-  EXPECT_LT(set.margin(heavy, x, v, l1), set.margin(light, x, v, l2));
+  EXPECT_LT(set.margin(heavy, x, Vector2::Zero(), Vector2::Zero(), v, node, l1),
+            set.margin(light, x, Vector2::Zero(), Vector2::Zero(), v, node, l2));
 }
 
 TEST(TorqueLimits, TheFieldsStaticDistanceNeverExceedsTheTrueOneAndPointsAway) {
@@ -217,6 +299,21 @@ TEST(TorqueLimits, ArtifactRoundTripsAndRefusesAMangledTorqueConstraint) {
   refused([](Artifact& b) { b.torque_constraints[0].limit *= 2.0; }, "torque_constraints[0].limit");
   refused([](Artifact& b) { b.torque_constraints[0].P *= 2.0; }, "torque_constraints[0].P");
   refused([](Artifact& b) { b.torque_constraints[1].sign = b.torque_constraints[0].sign; }, "torque_constraints[1]");
+  // The Lyapunov table must hold the shapes the torque rows take their P from.
+  refused([](Artifact& b) {
+    const Eigen::VectorXd n = torque_normal(b.controller(), b.design_pitch, 1, 1.0, false);
+    const int key = b.lyapunov_tables.front().key_of(1, shape_direction(block_part(n, 1, 4)));
+    for (LyapunovTable& t : b.lyapunov_tables) t.keys[static_cast<std::size_t>(key)].direction = {0.0, 0.0, 0.0, 1.0};
+  }, "torque_constraints[2]");
+  // With integral action P is the augmented one, normalised on the augmented normal.
+  const Artifact& integral = integral_torque_site().artifact;
+  ASSERT_TRUE(parse_artifact(serialize_artifact(integral, nlohmann::json::object()), "t.json", back, error)) << error;
+  for (std::size_t t = 0; t < back.torque_constraints.size(); ++t)
+    EXPECT_EQ(back.torque_constraints[t].P_augmented, integral.torque_constraints[t].P_augmented);
+  Artifact bad = integral;
+  bad.torque_constraints[0].P_augmented *= 2.0;
+  EXPECT_FALSE(parse_artifact(serialize_artifact(bad, nlohmann::json::object()), "t.json", back, error));
+  EXPECT_NE(error.find("torque_constraints[0].P"), std::string::npos) << error;
 }
 
 TEST(TorqueLimits, ATargetTheActuatorCannotHoldIsRefused) {

@@ -183,15 +183,19 @@ void lyapunov_matrices(const Site& site, const Controller& controller, Artifact&
   LyapunovDesignerN<N> designer(design_loop, a.decay_rate, a.q_max);
   const std::size_t total = a.constraints.size() + a.edges.size();
   std::size_t done = 0;
-  auto design = [&](LinearConstraint& c) {
+  // The P of a unit direction of the loop's state (x - x_v [, xi]).
+  auto design_direction = [&](const Vector& beta, const std::string& name) -> Matrix {
     LyapunovMatrixN<N> m;
     std::string error;
-    Vector beta = Vector::Zero();
-    beta.template head<8>() = c.beta;
-    if (!designer.design(beta, m, error)) throw InputError(site.path + ": compiler: " + c.name + ": " + error);
-    P_of<N>(c) = m.P;
+    if (!designer.design(beta, m, error)) throw InputError(site.path + ": compiler: " + name + ": " + error);
     report.worst_lyapunov_eigenvalue = std::max(report.worst_lyapunov_eigenvalue, m.certificate.lyapunov_max_eigenvalue);
     report.worst_duality_gap = std::max(report.worst_duality_gap, m.certificate.duality_gap);
+    return m.P;
+  };
+  auto design = [&](LinearConstraint& c) {
+    Vector beta = Vector::Zero();
+    beta.template head<8>() = c.beta;
+    P_of<N>(c) = design_direction(beta, c.name);
     if (progress && ++done % 64 == 0) progress("lyapunov", done, total);
   };
   for (LinearConstraint& c : a.constraints) design(c);
@@ -246,31 +250,28 @@ void lyapunov_matrices(const Site& site, const Controller& controller, Artifact&
   for (LinearConstraint& c : a.constraints) certify(c);
   for (LinearConstraint& c : a.edges) certify(c);
   // Torque limits (docs/erg.md, "Torque limits"): each sign of each limit gets the P of the unit
-  // direction of its normal -sign K_i at the design point, designed and certified as above; the
-  // normal and the offset themselves are the runtime controller's at every v. (Of x alone: with
-  // integral action u also depends on xi, and the site is refused before this.)
-  if constexpr (N == 8) {
-    const Matrix28 design_gain = controller.gain_at(a.design_pitch);
-    const Vector2 torque_max = a.constrained_limits().torque_max;  // less the tightening
-    for (int input = 0; input < 2; ++input) {
-      if (!std::isfinite(a.limits.torque_max(input))) continue;
-      const std::string field = site.path + ": limits.torque." + (input == 0 ? "u3" : "u4") + ": ";
-      for (const double sign : {1.0, -1.0}) {
-        LinearConstraint c;
-        c.name = std::string(sign < 0.0 ? "-" : "") + (input == 0 ? "u3" : "u4") + " <= limit";
-        const Vector8 b = -sign * design_gain.row(input).transpose();
-        if (!(b.norm() > 0.0)) throw InputError(field + "the gain at design_pitch does not act on this input");
-        c.beta = b / b.norm();
-        design(c);
-        certify(c);
-        TorqueConstraint tc;
-        tc.input = input;
-        tc.sign = sign;
-        tc.limit = torque_max(input);
-        tc.P = c.P;
-        tc.certified_pitch = c.certified_pitch;
-        a.torque_constraints.push_back(tc);
-      }
+  // direction of its normal -sign (K_i [, K_i,xi]) at the design point (torque_normal), designed
+  // and certified as above; the normal and the offset themselves are the runtime controller's at
+  // every v.
+  const Vector2 torque_max = a.constrained_limits().torque_max;  // less the tightening
+  for (int input = 0; input < 2; ++input) {
+    if (!std::isfinite(a.limits.torque_max(input))) continue;
+    const std::string field = site.path + ": limits.torque." + (input == 0 ? "u3" : "u4") + ": ";
+    for (const double sign : {1.0, -1.0}) {
+      const Vector b = torque_normal(controller, a.design_pitch, input, sign, N == 10);
+      if (!(b.norm() > 0.0)) throw InputError(field + "the gain at design_pitch does not act on this input");
+      LinearConstraint c;  // (its beta unused: certify() reads P)
+      c.name = std::string(sign < 0.0 ? "-" : "") + (input == 0 ? "u3" : "u4") + " <= limit";
+      P_of<N>(c) = design_direction(b / b.norm(), c.name);
+      certify(c);
+      TorqueConstraint tc;
+      tc.input = input;
+      tc.sign = sign;
+      tc.limit = torque_max(input);
+      tc.P = c.P;
+      tc.P_augmented = c.P_augmented;
+      tc.certified_pitch = c.certified_pitch;
+      a.torque_constraints.push_back(tc);
     }
   }
   report.seconds_certify = seconds_since(t);
@@ -652,8 +653,6 @@ CompiledSite compile_site(const Site& declared, CompileReport& report, const Com
 
   // 5-6. Lyapunov matrices at the design point, and the pitch range each certifies: of the
   // loop's state x, or with integral action of the augmented (x, xi) (docs/erg.md).
-  if (controller.integral.enabled && a.limits.torque_limited())
-    throw InputError(site.path + ": limits.torque: torque limits are not supported together with controller.integral yet");
   if (controller.integral.enabled)
     lyapunov_matrices<10>(site, controller, a, report, progress);
   else

@@ -9,6 +9,7 @@
 
 #include "boomgov/compiler/lyapunov_design.hpp"
 #include "boomgov/runtime/closed_loop.hpp"
+#include "boomgov/runtime/torque_constraints.hpp"
 #include "boomgov/runtime/units.hpp"
 
 namespace boomgov {
@@ -145,14 +146,19 @@ class TableDesigner {
 
 std::vector<LyapunovShapeKey> shape_keys(const Artifact& artifact, int block_size) {
   LyapunovTable table;
-  auto add = [&](const LinearConstraint& c) {
+  auto add = [&](const Eigen::VectorXd& beta) {
     for (int b = 0; b < 2; ++b) {
-      std::vector<double> direction = shape_direction(block_part(c.beta, b, block_size));
+      std::vector<double> direction = shape_direction(block_part(beta, b, block_size));
       if (table.key_of(b, direction) < 0) table.keys.push_back({b, std::move(direction)});
     }
   };
-  for (const LinearConstraint& c : artifact.constraints) add(c);
-  for (const LinearConstraint& c : artifact.edges) add(c);
+  for (const LinearConstraint& c : artifact.constraints) add(c.beta);
+  for (const LinearConstraint& c : artifact.edges) add(c.beta);
+  // The torque rows' design normals (TorqueConstraintSet takes their P from the nodes); of the
+  // augmented state with integral action.
+  const Controller nominal = artifact.controller();
+  for (const TorqueConstraint& t : artifact.torque_constraints)
+    add(torque_normal(nominal, artifact.design_pitch, t.input, t.sign, block_size == 5));
   return table.keys;
 }
 

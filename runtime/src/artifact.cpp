@@ -155,7 +155,8 @@ json to_json(const Artifact& a) {
     j["torque_constraints"] = json::array();
     for (const TorqueConstraint& t : a.torque_constraints)
       j["torque_constraints"].push_back({{"input", t.input == 0 ? "u3" : "u4"}, {"sign", t.sign}, {"limit", t.limit},
-                                         {"P", matrix_json<8, 8>(t.P)}, {"certified_pitch", {t.certified_pitch[0], t.certified_pitch[1]}}});
+                                         {"P", a.integral.enabled ? matrix_json<10, 10>(t.P_augmented) : matrix_json<8, 8>(t.P)},
+                                         {"certified_pitch", {t.certified_pitch[0], t.certified_pitch[1]}}});
   }
   j["swing_margin"] = {{"horizontal", a.swing_margin_horizontal}, {"vertical", a.swing_margin_vertical}};
   j["lyapunov"] = {{"decay_rate", a.decay_rate}, {"q_max", a.q_max}};
@@ -362,8 +363,16 @@ Artifact from_json(const json& j, double& governor_period) {
       t.input = input == "u3" ? 0 : 1;
       t.sign = number(torque[i], "sign", tp);
       t.limit = number(torque[i], "limit", tp);
-      t.P = matrix<8, 8>(at(torque[i], "P", tp), tp + ".P");
-      if ((t.P - t.P.transpose()).cwiseAbs().maxCoeff() > 1e-9 * t.P.cwiseAbs().maxCoeff()) throw FieldError{tp + ".P", "must be symmetric"};
+      // With integral action P is the 10 x 10 of the augmented error (x - x_v, xi).
+      bool symmetric = true;
+      if (a.integral.enabled) {
+        t.P_augmented = matrix<10, 10>(at(torque[i], "P", tp), tp + ".P");
+        symmetric = (t.P_augmented - t.P_augmented.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * t.P_augmented.cwiseAbs().maxCoeff();
+      } else {
+        t.P = matrix<8, 8>(at(torque[i], "P", tp), tp + ".P");
+        symmetric = (t.P - t.P.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * t.P.cwiseAbs().maxCoeff();
+      }
+      if (!symmetric) throw FieldError{tp + ".P", "must be symmetric"};
       const Vector2 range = vector<2>(at(torque[i], "certified_pitch", tp), tp + ".certified_pitch");
       t.certified_pitch = {range(0), range(1)};
       a.torque_constraints.push_back(t);

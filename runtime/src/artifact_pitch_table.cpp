@@ -6,6 +6,7 @@
 #include "boomgov/runtime/artifact_fields.hpp"
 #include "boomgov/runtime/closed_loop.hpp"
 #include "boomgov/runtime/constraint_set.hpp"
+#include "boomgov/runtime/torque_constraints.hpp"
 
 namespace boomgov {
 
@@ -156,16 +157,26 @@ void check_lyapunov_tables(const Artifact& a) {
     const LyapunovShapeKey& key = keys[k];
     if (key.direction.empty()) continue;
     const Eigen::VectorXd d = Eigen::Map<const Eigen::VectorXd>(key.direction.data(), static_cast<Eigen::Index>(key.direction.size()));
-    if (shape_direction(d) != key.direction || !(std::abs(d.norm() - 1.0) <= 1e-9))
+    // (Within rounding: normalising a unit vector again may move its last bits.)
+    const std::vector<double> canonical = shape_direction(d);
+    bool same = canonical.size() == key.direction.size();
+    for (std::size_t i = 0; same && i < canonical.size(); ++i) same = std::abs(canonical[i] - key.direction[i]) <= 1e-12;
+    if (!same || !(std::abs(d.norm() - 1.0) <= 1e-9))
       refuse(join(indexed("lyapunov.keys", k), "direction"), "must be a unit vector whose first non-zero entry is positive");
   }
-  auto keyed = [&](const LinearConstraint& c, const std::string& field) {
+  auto keyed = [&](const Eigen::VectorXd& beta, const std::string& field) {
     for (int b = 0; b < 2; ++b)
-      if (tables.front().key_of(b, shape_direction(block_part(c.beta, b, size))) < 0)
-        refuse(field + ".beta", "its block " + std::to_string(b + 1) + " has no shape in lyapunov.keys");
+      if (tables.front().key_of(b, shape_direction(block_part(beta, b, size))) < 0)
+        refuse(field, "its block " + std::to_string(b + 1) + " has no shape in lyapunov.keys");
   };
-  for (std::size_t i = 0; i < a.constraints.size(); ++i) keyed(a.constraints[i], indexed("constraints", i));
-  for (std::size_t i = 0; i < a.edges.size(); ++i) keyed(a.edges[i], indexed("edges", i));
+  for (std::size_t i = 0; i < a.constraints.size(); ++i) keyed(a.constraints[i].beta, indexed("constraints", i) + ".beta");
+  for (std::size_t i = 0; i < a.edges.size(); ++i) keyed(a.edges[i].beta, indexed("edges", i) + ".beta");
+  // A torque row takes its P from the nodes for its design normal (TorqueConstraintSet).
+  const Controller nominal = a.controller();
+  for (std::size_t i = 0; i < a.torque_constraints.size(); ++i) {
+    const TorqueConstraint& t = a.torque_constraints[i];
+    keyed(torque_normal(nominal, a.design_pitch, t.input, t.sign, a.integral.enabled), indexed("torque_constraints", i));
+  }
   const bool table = a.lyapunov_scheme == LyapunovScheme::pitch_table;
   for (std::size_t c = 0; c < tables.size(); ++c) {
     const LyapunovTable& t = tables[c];

@@ -16,6 +16,7 @@
 #include "boomgov/runtime/closed_loop.hpp"
 #include "boomgov/runtime/parameter_ranges.hpp"
 #include "boomgov/runtime/predictive_margin.hpp"
+#include "boomgov/runtime/torque_constraints.hpp"
 #include "boomgov/runtime/units.hpp"
 
 namespace boomgov {
@@ -177,26 +178,29 @@ void check_controller(const Artifact& a) {
   nonnegative(a.swing_margin_vertical, "swing_margin.vertical");
 }
 
-// Every constraint: P symmetric (checked while reading) positive definite, beta^T P^-1 beta = 1,
-// certified over a pitch range inside the limits.
-// With integral action the P is the augmented one, normalised on [beta; 0].
+// A P (symmetric, checked while reading) positive definite, normalised to beta^T P^-1 beta = 1
+// for its unit direction beta, certified over a pitch range inside the limits.
+template <int N>
+void check_lyapunov_matrix(const Eigen::Matrix<double, N, N>& P, const Eigen::Matrix<double, N, 1>& beta,
+                           const std::array<double, 2>& certified_pitch, const SafetyLimits& l, const std::string& field) {
+  const Eigen::LLT<Eigen::Matrix<double, N, N>> cholesky(P);
+  if (cholesky.info() != Eigen::Success) refuse(field + ".P", "must be positive definite (its Cholesky factorisation fails)");
+  const double level = beta.dot(cholesky.solve(beta));
+  if (!(std::abs(level - 1.0) <= 1e-6)) refuse(field + ".P", "must be normalised, beta^T P^-1 beta = 1 (got " + number_text(level) + ")");
+  if (!(certified_pitch[0] <= certified_pitch[1]) || !within(certified_pitch[0], l.theta3_min, l.theta3_max) ||
+      !within(certified_pitch[1], l.theta3_min, l.theta3_max))
+    refuse(field + ".certified_pitch", "must be an increasing range inside the pitch limits");
+}
+
+// Every constraint's P, as above; with integral action the augmented one, normalised on [beta; 0].
 void check_lyapunov(const LinearConstraint& c, const SafetyLimits& l, const std::string& field, bool integral) {
-  double level = 0.0;
   if (integral) {
-    const Eigen::LLT<Matrix10> cholesky(c.P_augmented);
-    if (cholesky.info() != Eigen::Success) refuse(field + ".P", "must be positive definite (its Cholesky factorisation fails)");
     Vector10 beta = Vector10::Zero();
     beta.head<8>() = c.beta;
-    level = beta.dot(cholesky.solve(beta));
+    check_lyapunov_matrix<10>(c.P_augmented, beta, c.certified_pitch, l, field);
   } else {
-    const Eigen::LLT<Matrix8> cholesky(c.P);
-    if (cholesky.info() != Eigen::Success) refuse(field + ".P", "must be positive definite (its Cholesky factorisation fails)");
-    level = c.beta.dot(cholesky.solve(c.beta));
+    check_lyapunov_matrix<8>(c.P, c.beta, c.certified_pitch, l, field);
   }
-  if (!(std::abs(level - 1.0) <= 1e-6)) refuse(field + ".P", "must be normalised, beta^T P^-1 beta = 1 (got " + number_text(level) + ")");
-  if (!(c.certified_pitch[0] <= c.certified_pitch[1]) || !within(c.certified_pitch[0], l.theta3_min, l.theta3_max) ||
-      !within(c.certified_pitch[1], l.theta3_min, l.theta3_max))
-    refuse(field + ".certified_pitch", "must be an increasing range inside the pitch limits");
 }
 
 Vector8 unit(int index, double sign) {
@@ -325,12 +329,10 @@ void check_polygons(const Artifact& a, const std::set<std::string>& kept_obstacl
 
 // The torque constraints are those compile_site writes from limits.torque: both signs of each
 // limit, once each, the limit copied; P positive definite and normalised for the unit direction
-// of -sign K_i at the design pitch (docs/erg.md, "Torque limits").
+// of its normal -sign (K_i [, K_i,xi]) at the design pitch (docs/erg.md, "Torque limits").
 void check_torque_constraints(const Artifact& a) {
-  // Their P is of x alone: with integral action u also depends on xi (not compiled yet).
-  if (a.integral.enabled && !a.torque_constraints.empty()) refuse("torque_constraints", "are not supported with controller.integral");
   int count[2][2] = {{0, 0}, {0, 0}};
-  const Matrix28 K = a.controller().gain_at(a.design_pitch);
+  const Controller controller = a.controller();
   for (std::size_t i = 0; i < a.torque_constraints.size(); ++i) {
     const TorqueConstraint& t = a.torque_constraints[i];
     const std::string field = indexed("torque_constraints", i);
@@ -339,13 +341,10 @@ void check_torque_constraints(const Artifact& a) {
     const double limit = a.constrained_limits().torque_max(t.input);  // less the tightening
     if (!same(t.limit, limit)) refuse(field + ".limit", "must be limits.torque's less tightening's (" + number_text(limit) + ")");
     if (++count[t.input][t.sign > 0.0] > 1) refuse(field, "a second constraint with the same input and sign");
-    const Vector8 b = -t.sign * K.row(t.input).transpose();
+    const Eigen::VectorXd b = torque_normal(controller, a.design_pitch, t.input, t.sign, a.integral.enabled);
     if (!(b.norm() > 0.0)) refuse(field, "the gain at design_pitch does not act on this input");
-    LinearConstraint c;
-    c.beta = b / b.norm();
-    c.P = t.P;
-    c.certified_pitch = t.certified_pitch;
-    check_lyapunov(c, a.limits, field, false);
+    if (a.integral.enabled) check_lyapunov_matrix<10>(t.P_augmented, b / b.norm(), t.certified_pitch, a.limits, field);
+    else check_lyapunov_matrix<8>(t.P, b / b.norm(), t.certified_pitch, a.limits, field);
   }
   for (int i = 0; i < 2; ++i)
     if (!std::isinf(a.limits.torque_max(i)) && (count[i][0] != 1 || count[i][1] != 1))

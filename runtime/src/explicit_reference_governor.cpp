@@ -210,7 +210,7 @@ double ExplicitReferenceGovernor::level_set_margin(const Vector8& x, const Vecto
                                                    int& limiting) const noexcept {
   ConstraintSet::Evaluated evaluated;
   const double geometric = constraints_.margin(x, xi, v, limiting, evaluated);
-  return with_torque(with_tracking(geometric, x, xi, v, gap_side_term, limiting), x, v, limiting);
+  return with_torque(with_tracking(geometric, x, xi, v, gap_side_term, limiting), x, xi, v, limiting);
 }
 
 double ExplicitReferenceGovernor::with_tracking(double geometric, const Vector8& x, const Vector2& xi, const Vector2& v,
@@ -242,12 +242,13 @@ double ExplicitReferenceGovernor::with_tracking(double geometric, const Vector8&
   return m;
 }
 
-// k min(geometric, the torque constraints' margin): the latter of x alone (a torque-limited
-// artifact has no integral action, artifact_validation).
-double ExplicitReferenceGovernor::with_torque(double geometric, const Vector8& x, const Vector2& v, int& limiting) const noexcept {
+// k min(geometric, the torque constraints' margin), the latter on (x, xi) with the P of the node
+// serving v, as the geometric one.
+double ExplicitReferenceGovernor::with_torque(double geometric, const Vector8& x, const Vector2& xi, const Vector2& v,
+                                              int& limiting) const noexcept {
   if (torque_.empty()) return erg_.k * geometric;
   int row = -1;
-  const double torque = torque_.margin(controller(), x, v, row);
+  const double torque = torque_.margin(controller(), x, xi, Vector2::Zero(), v, constraints_.node_of(v), row);
   if (torque < geometric) limiting = first_torque_ + row;
   return erg_.k * std::min(geometric, torque);
 }
@@ -404,7 +405,7 @@ GovernorOutput ExplicitReferenceGovernor::reset(const Vector8& x0, const Vector2
   int limiting = -1;
   const bool finite = x0.allFinite() && v0.allFinite();
   const double margin = finite ? start_margin(x0, v0, limiting) : -1.0;
-  infeasible_ = !finite || !constraints_.admissible(x0) || !torque_.admissible(controller(), x0, v0) || margin < 0.0 ||
+  infeasible_ = !finite || !constraints_.admissible(x0) || !torque_.admissible(controller(), x0, Vector2::Zero(), v0) || margin < 0.0 ||
                 !certified(v0(0));
   return {applied_, infeasible_ ? GovernorStatus::infeasible_start : GovernorStatus::ok, margin, limiting};
 }
@@ -413,7 +414,7 @@ GovernorOutput ExplicitReferenceGovernor::reset(const Vector8& x0, const Vector2
 std::string ExplicitReferenceGovernor::start_problem(const Vector8& x0, const Vector2& v0) const {
   if (!x0.allFinite() || !v0.allFinite()) return "the state or the applied reference is not finite";
   if (const int violated = constraints_.violated(x0); violated >= 0) return "the state violates " + describe(violated);
-  if (!torque_.admissible(controller(), x0, v0))
+  if (!torque_.admissible(controller(), x0, Vector2::Zero(), v0))
     return "the torque the inner loop commands at the start exceeds limits.torque (the tightened limit)";
   if (!certified(v0(0))) {
     const auto [pitch, ranges] = refused_pitch_text(v0(0), certified_pitch());

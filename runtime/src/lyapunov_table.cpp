@@ -30,10 +30,32 @@ int LyapunovTable::key_of(int block, const std::vector<double>& direction) const
   return -1;
 }
 
-Eigen::VectorXd block_part(const Eigen::Matrix<double, 8, 1>& beta, int block, int size) {
+Eigen::VectorXd block_part(const Eigen::VectorXd& beta, int block, int size) {
   Eigen::VectorXd part = Eigen::VectorXd::Zero(size);
-  for (int i = 0; i < 4; ++i) part(i) = beta(2 * i + block);
+  const int entries = std::min(size, static_cast<int>(beta.size() / 2));
+  for (int i = 0; i < entries; ++i) part(i) = beta(2 * i + block);
   return part;
+}
+
+Eigen::MatrixXd node_lyapunov_matrix(const LyapunovTable& table, const LyapunovNode& node, const Eigen::VectorXd& beta) {
+  const int n = static_cast<int>(beta.size() / 2);
+  int key[2];
+  double a[2], c[2], norm2 = 0.0;
+  for (int b = 0; b < 2; ++b) {
+    const Eigen::VectorXd part = block_part(beta, b, n);
+    key[b] = table.key_of(b, shape_direction(part));
+    if (key[b] < 0 || static_cast<std::size_t>(key[b]) >= node.Q.size() || node.Q[static_cast<std::size_t>(key[b])].rows() != n) return {};
+    a[b] = part.dot(node.Q[static_cast<std::size_t>(key[b])] * part);
+    norm2 += part.squaredNorm();
+  }
+  lyapunov_coefficients(a, norm2, c);
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  for (int b = 0; b < 2; ++b) {
+    const Eigen::MatrixXd S = node.Q[static_cast<std::size_t>(key[b])].inverse();
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) P(2 * i + b, 2 * j + b) = c[b] * 0.5 * (S(i, j) + S(j, i));
+  }
+  return P;
 }
 
 void block_scalings(const double a[2], double beta_norm2, double s[2]) noexcept {

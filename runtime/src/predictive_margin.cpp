@@ -34,12 +34,15 @@ double sampled_slack(const ConstraintSet::HalfPlane& h, const Vector8& x, double
 
 constexpr int kTerminalEvery = 50;  // controller samples between checks for an early terminal state
 
-// The level-set margin (without k) at (x, xi - xi_w), torque rows included, and its constraint.
-double lyapunov_margin(const PredictionLoop& loop, const Vector8& x, const Vector2& xi, const Vector2& v, int& limiting,
-                       ConstraintSet::Evaluated& evaluated) noexcept {
-  double lyapunov = loop.constraints.margin(x, xi, v, limiting, evaluated);
+// The level-set margin (without k) about the rest (x_v, xi_w) the model's disturbance estimate
+// holds the integrator at: the sets at (x, xi - xi_w), the torque rows about the torque commanded
+// there (u_eq(v) - K_i xi_w), torque rows included; and its constraint.
+double lyapunov_margin(const PredictionLoop& loop, const Vector8& x, const Vector2& xi, const Vector2& xi_w, const Vector2& v,
+                       int& limiting, ConstraintSet::Evaluated& evaluated) noexcept {
+  const Vector2 offset = xi - xi_w;
+  double lyapunov = loop.constraints.margin(x, offset, v, limiting, evaluated);
   if (loop.tracking != nullptr) {
-    const double m = loop.tracking->margin(loop.constraints, static_cast<std::size_t>(loop.pitch_constraint), x, xi, v);
+    const double m = loop.tracking->margin(loop.constraints, static_cast<std::size_t>(loop.pitch_constraint), x, offset, v);
     if (m < lyapunov) {
       lyapunov = m;
       limiting = loop.tracking_index;
@@ -47,7 +50,7 @@ double lyapunov_margin(const PredictionLoop& loop, const Vector8& x, const Vecto
   }
   if (!loop.torque.empty()) {
     int row = -1;
-    const double torque = loop.torque.margin(loop.controller, x, v, row);
+    const double torque = loop.torque.margin(loop.controller, x, xi, xi_w, v, loop.constraints.node_of(v), row);
     if (torque < lyapunov) {
       lyapunov = torque;
       limiting = static_cast<int>(loop.constraints.constraints().size() + loop.constraints.polygon_count()) + row;
@@ -123,16 +126,17 @@ double predictive_margin(const PredictionLoop& loop, const PredictionGrid& grid,
   // allowance), normalised by sqrt(b^T P^-1 b), b = -sign K_i, as Gamma_t is.
   const std::vector<TorqueConstraintSet::Row>& rows = loop.torque.rows();
   Vector2 at_rest = Vector2::Zero();
-  if (!rows.empty()) at_rest = loop.controller.torque(xv, v);  // u_eq(v)
+  double normaliser[TorqueConstraintSet::kMaxRows] = {0.0, 0.0, 0.0, 0.0};
+  if (!rows.empty()) {
+    at_rest = loop.controller.torque(xv, v);  // u_eq(v)
+    loop.torque.normalisers(loop.controller, v, loop.constraints.node_of(v), normaliser);
+  }
   auto torque_sample = [&](const Vector2& commanded) {
-    if (rows.empty()) return;
-    const Matrix28 K = loop.controller.gain_at(v(0));
     for (std::size_t t = 0; t < rows.size(); ++t) {
       const TorqueConstraintSet::Row& r = rows[t];
-      const Vector8 b = -r.sign * K.row(r.input).transpose();
-      const double level = b.dot(r.P_inverse * b);
+      const double level = normaliser[t];
       const double slack = r.limit - r.sign * commanded(r.input), slack_v = r.limit - r.sign * at_rest(r.input);
-      const double c = level > 0.0 ? term(slack / std::sqrt(level), slack_v / std::sqrt(level))
+      const double c = level > 0.0 ? term(slack / level, slack_v / level)
                                    : (slack >= 0.0 ? std::numeric_limits<double>::infinity() : -1.0);
       take(c, first_torque + static_cast<int>(t));
     }
@@ -170,7 +174,7 @@ double predictive_margin(const PredictionLoop& loop, const PredictionGrid& grid,
     // nonlinear loop leaves level sets near the 90 deg gap (session 10's red team: a cut 0.14 s
     // before the boom crossed the gap read +0.32).
     if (i % (every * kTerminalEvery) == 0 && i > 0 && on_side && near_rest(x) &&
-        lyapunov_margin(loop, x, xi - xi_w, v, terminal, evaluated) >= best)
+        lyapunov_margin(loop, x, xi, xi_w, v, terminal, evaluated) >= best)
       break;
     if (i % every == 0) {
       const Vector2 commanded = loop.controller.torque(x, v, xi);
@@ -189,7 +193,7 @@ double predictive_margin(const PredictionLoop& loop, const PredictionGrid& grid,
   if (!on_side) return off_v_side(outside_v_side(x));
   // The terminal state's Lyapunov margin (eqs 22-24, I6-I7, torque rows): inside every level set
   // the loop with v held stays for all later time, so the constraints hold beyond the horizon.
-  const double lyapunov = lyapunov_margin(loop, x, xi - xi_w, v, terminal, evaluated);
+  const double lyapunov = lyapunov_margin(loop, x, xi, xi_w, v, terminal, evaluated);
   if (lyapunov < margin) {
     margin = lyapunov;
     limiting = terminal;

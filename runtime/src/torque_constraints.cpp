@@ -5,37 +5,96 @@
 #include <cmath>
 #include <limits>
 
+#include "boomgov/runtime/lyapunov_table.hpp"
+
 namespace boomgov {
 
-TorqueConstraintSet::TorqueConstraintSet(const Artifact& artifact) {
+Eigen::VectorXd torque_normal(const Controller& controller, double theta3, int input, double sign, bool integral) {
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(integral ? 10 : 8);
+  b.head<8>() = -sign * controller.gain_at(theta3).row(input).transpose();
+  if (integral) b.tail<2>() = -sign * controller.integral_gain_at(theta3).row(input).transpose();
+  return b;
+}
+
+namespace {
+
+// P (8 x 8 or 10 x 10) padded to the augmented state's 10 x 10, and its inverse padded alike.
+void padded(const Eigen::MatrixXd& P, Matrix10& out, Matrix10& inverse) {
+  const Eigen::Index n = P.rows();
+  out = Matrix10::Zero();
+  inverse = Matrix10::Zero();
+  out.topLeftCorner(n, n) = P;
+  inverse.topLeftCorner(n, n) = P.inverse();
+}
+
+}  // namespace
+
+TorqueConstraintSet::TorqueConstraintSet(const Artifact& artifact) : integral_(artifact.integral.enabled) {
+  std::vector<Eigen::MatrixXd> own;
   for (const TorqueConstraint& c : artifact.torque_constraints) {
     if (rows_.size() == kMaxRows) break;  // validation allows no more (both signs of two inputs)
-    Row r;
-    r.input = c.input;
-    r.sign = c.sign;
-    r.limit = c.limit;
-    r.P = c.P;
-    r.P_inverse = c.P.inverse();
-    rows_.push_back(r);
+    rows_.push_back({c.input, c.sign, c.limit});
+    own.push_back(integral_ ? Eigen::MatrixXd(c.P_augmented) : Eigen::MatrixXd(c.P));
+  }
+  // The nodes in ConstraintSet's numbering: the load cases' tables one after another.
+  std::vector<std::pair<const LyapunovTable*, const LyapunovNode*>> nodes;
+  for (const LyapunovTable& t : artifact.lyapunov_tables)
+    for (const LyapunovNode& n : t.nodes) nodes.emplace_back(&t, &n);
+  node_count_ = std::max<int>(1, static_cast<int>(nodes.size()));
+  P_.resize(static_cast<std::size_t>(node_count_) * rows_.size());
+  P_inverse_.resize(P_.size());
+  const Controller nominal = artifact.controller();
+  for (std::size_t t = 0; t < rows_.size(); ++t) {
+    const Eigen::VectorXd b = torque_normal(nominal, artifact.design_pitch, rows_[t].input, rows_[t].sign, integral_);
+    for (int node = 0; node < node_count_; ++node) {
+      // The node's P of the design normal's direction (any P certified at v bounds the
+      // torque; the design normal keeps it tight); the row's own P where the table has none of
+      // that direction (an artifact built in code: the loader refuses one from a file).
+      Eigen::MatrixXd P;
+      if (!nodes.empty() && b.norm() > 0.0)
+        P = node_lyapunov_matrix(*nodes[static_cast<std::size_t>(node)].first, *nodes[static_cast<std::size_t>(node)].second, b / b.norm());
+      if (P.size() == 0) P = own[t];
+      padded(P, P_[index(t, node)], P_inverse_[index(t, node)]);
+    }
   }
 }
 
-double TorqueConstraintSet::margin(const Controller& controller, const Vector8& x, const Vector2& v, int& limiting) const noexcept {
+void TorqueConstraintSet::normals(const Controller& controller, double v3, Vector10* out) const noexcept {
+  const Matrix28 K = controller.gain_at(v3);
+  const Matrix2 K_xi = integral_ ? controller.integral_gain_at(v3) : Matrix2::Zero();
+  for (std::size_t t = 0; t < rows_.size(); ++t) {
+    const Row& r = rows_[t];
+    out[t].head<8>() = -r.sign * K.row(r.input).transpose();
+    out[t].tail<2>() = -r.sign * K_xi.row(r.input).transpose();
+  }
+}
+
+void TorqueConstraintSet::normalisers(const Controller& controller, const Vector2& v, int node, double* out) const noexcept {
+  Vector10 b[kMaxRows];
+  normals(controller, v(0), b);
+  for (std::size_t t = 0; t < rows_.size(); ++t) out[t] = std::sqrt(std::max(b[t].dot(P_inverse_[index(t, node)] * b[t]), 0.0));
+}
+
+double TorqueConstraintSet::margin(const Controller& controller, const Vector8& x, const Vector2& xi, const Vector2& xi_rest,
+                                   const Vector2& v, int node, int& limiting) const noexcept {
   limiting = -1;
   double best = std::numeric_limits<double>::infinity();
   if (rows_.empty()) return best;
   const Vector8 xv = equilibrium_state(v);
-  const Matrix28 K = controller.gain_at(v(0));
-  const Vector2 at_rest = controller.torque(xv, v);  // u_eq(v), through the controller
-  const Vector8 e = x - xv;
+  // The torque commanded at the rest (x_v, xi_rest), through the controller: u_eq(v) - K_i xi_rest.
+  const Vector2 at_rest = integral_ ? controller.torque(xv, v, xi_rest) : controller.torque(xv, v);
+  Vector10 z;
+  z << x - xv, integral_ ? Vector2(xi - xi_rest) : Vector2::Zero();
+  Vector10 b[kMaxRows];
+  normals(controller, v(0), b);
   for (std::size_t t = 0; t < rows_.size(); ++t) {
     const Row& r = rows_[t];
-    const Vector8 b = -r.sign * K.row(r.input).transpose();
-    const double level = b.dot(r.P_inverse * b);
+    const std::size_t i = index(t, node);
+    const double level = b[t].dot(P_inverse_[i] * b[t]);
     const double slack = std::max(r.limit - r.sign * at_rest(r.input), 0.0);
-    // A row with no dependence on x (a zero gain row) holds or fails by its slack alone.
-    const double m = level > 0.0 ? slack * slack / level - e.dot(r.P * e)
-                                 : (slack > 0.0 ? std::numeric_limits<double>::infinity() : -e.dot(r.P * e));
+    const double form = z.dot(P_[i] * z);
+    // A row with no dependence on the state (a zero gain row) holds or fails by its slack alone.
+    const double m = level > 0.0 ? slack * slack / level - form : (slack > 0.0 ? std::numeric_limits<double>::infinity() : -form);
     if (m < best) {
       best = m;
       limiting = static_cast<int>(t);
@@ -69,9 +128,9 @@ void TorqueConstraintSet::static_distances(const Controller& controller, const V
   }
 }
 
-bool TorqueConstraintSet::admissible(const Controller& controller, const Vector8& x, const Vector2& v) const noexcept {
+bool TorqueConstraintSet::admissible(const Controller& controller, const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept {
   if (rows_.empty()) return true;
-  const Vector2 u = controller.torque(x, v);
+  const Vector2 u = integral_ ? controller.torque(x, v, xi) : controller.torque(x, v);
   for (const Row& r : rows_)
     if (r.sign * u(r.input) > r.limit) return false;
   return true;

@@ -25,7 +25,8 @@ struct PitchTableSettings {
   int max_nodes = 400;
 };
 
-// The keys of every constraint's and edge's blocks (block_size 4, or 5 with integral action).
+// The keys of every constraint's, edge's and torque row's blocks (block_size 4, or 5 with integral
+// action; a torque row's of its design normal, torque_normal).
 std::vector<LyapunovShapeKey> shape_keys(const Artifact& artifact, int block_size);
 
 // `cover`: the applied pitches to certify (increasing, disjoint: a load case's certified

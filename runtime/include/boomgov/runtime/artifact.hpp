@@ -44,16 +44,20 @@ struct LinearConstraint {
 };
 
 // An actuator limit as a governor constraint (docs/erg.md, "Torque limits"): sign * u_i <= limit,
-// with u = -K(v3) (x - x_v) + u_eq(v) the inner loop's torque, affine in x for a given v. Its
-// normal and offset depend on v, so the runtime evaluates them through the Controller; only the
-// Lyapunov matrix is compiled.
+// with u = -K(v3) (x - x_v) - K_i(v3) xi + u_eq(v) the inner loop's torque, affine in the state
+// (x, xi) for a given v. Its normal and offset depend on v, so the runtime evaluates them through
+// the Controller; only the Lyapunov matrix is compiled.
 struct TorqueConstraint {
   int input = 0;      // 0: u3 (pitch), 1: u4 (yaw)
   double sign = 1.0;  // +1: u_i <= limit, -1: -u_i <= limit
   double limit = 0.0; // [N m], limits.torque's
-  // Designed at design_pitch for the unit direction b = -sign K_i(design_pitch) / |K_i|, normalised
-  // b^T P^-1 b = 1 as every other constraint's.
+  // Designed at design_pitch for the unit direction of the normal b = -sign K_i(design_pitch)
+  // (torque_normal), normalised b^T P^-1 b = 1 as every other constraint's. With Lyapunov tables
+  // the runtime takes the P of that direction at the node serving v instead.
   Matrix8 P = Matrix8::Identity();
+  // With integral action (Artifact::integral), instead of P: of the augmented (x - x_v, xi), for
+  // the normal b = -sign (K_i, K_i,xi) at design_pitch.
+  Matrix10 P_augmented = Matrix10::Identity();
   std::array<double, 2> certified_pitch = {0.0, 0.0};
 };
 

@@ -103,7 +103,7 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   // in pitch (infinity without a gap next to it).
   double gap_side(double theta3v) const noexcept;
 
-  double with_torque(double geometric, const Vector8& x, const Vector2& v, int& limiting) const noexcept;
+  double with_torque(double geometric, const Vector8& x, const Vector2& xi, const Vector2& v, int& limiting) const noexcept;
   // safety_margin() (gap_side_term false) or the candidates' check of it, which adds the gap side
   // (the jump across a gap from rest is checked without it).
   double level_set_margin(const Vector8& x, const Vector2& xi, const Vector2& v, bool gap_side_term, int& limiting) const noexcept;

@@ -66,7 +66,15 @@ void lyapunov_coefficients(const double a[2], double beta_norm2, double c[2]) no
 // The direction of beta's part in block b (n = 4 or 5 entries), canonical: unit, first non-zero entry
 // positive; empty when the part is zero.
 std::vector<double> shape_direction(const Eigen::VectorXd& part);
-// beta's part in block b, with `size` entries (5 with integral action: the integrator's row is 0).
-Eigen::VectorXd block_part(const Eigen::Matrix<double, 8, 1>& beta, int block, int size);
+// beta's part in block b, with `size` entries: beta's entries 2 i + b. Of an 8-entry beta (a
+// constraint of x) with size 5 (integral action) the integrator's entry is 0; a 10-entry beta
+// (a normal of the augmented state, as a torque constraint's) gives it.
+Eigen::VectorXd block_part(const Eigen::VectorXd& beta, int block, int size);
+
+// The whole P (beta.size() square: 8, or 10 on the augmented state) that `node` gives the
+// direction beta, normalised to beta^T P^-1 beta = 1: P = sum_b c_b E_b Q_kb^-1 E_b^T with k_b
+// the key of beta's part in block b and c_b from lyapunov_coefficients, the P the constraint set's
+// block forms evaluate. Empty (0 x 0) when a part has no key in the table.
+Eigen::MatrixXd node_lyapunov_matrix(const LyapunovTable& table, const LyapunovNode& node, const Eigen::VectorXd& beta);
 
 }  // namespace boomgov
