@@ -162,12 +162,19 @@ TEST(NoAllocation, PayloadCaseSwitch) {
 
 // With integral action: the controller's integrator, the augmented margin (blocks of 5) and the
 // prediction that carries xi allocate nothing either.
-// Both margins: the predictive one advances xi over its horizon.
+// Both margins: the predictive one advances xi over its horizon; with and without torque limits
+// (their rows on the augmented state).
 TEST(NoAllocation, GovernorStepWithIntegralAction) {
+ for (const bool torque_limited : {false, true})
  for (const SafetyMarginKind kind : {SafetyMarginKind::lyapunov, SafetyMarginKind::predictive}) {
   const CompiledSite& site = testing::integral_site();
   Artifact artifact = site.artifact;
   artifact.erg.margin = kind;
+  if (torque_limited) {
+    artifact.limits.torque_max(0) = 95.0;
+    for (const double sign : {1.0, -1.0})
+      artifact.torque_constraints.push_back({0, sign, 95.0, Matrix8::Identity(), artifact.constraints[0].P_augmented, {0.0, 0.0}});
+  }
   ASSERT_TRUE(artifact.integral.enabled);
   const Controller controller = artifact.controller();
   ExplicitReferenceGovernor erg(artifact);
@@ -190,7 +197,7 @@ TEST(NoAllocation, GovernorStepWithIntegralAction) {
     }
     allocations += guard.count();
   }
-  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(allocations, 0u) << (torque_limited ? "with torque limits" : "");
   EXPECT_GT(xi.norm(), 0.0);
  }
 }

@@ -59,6 +59,12 @@ TorqueConstraintSet::TorqueConstraintSet(const Artifact& artifact) : integral_(a
   }
 }
 
+double TorqueConstraintSet::form(const Matrix10& M, const Vector10& z) const noexcept {
+  // Without integral action only the 8 x 8 corner is non-zero.
+  if (integral_) return z.dot(M * z);
+  return z.head<8>().dot(M.topLeftCorner<8, 8>() * z.head<8>());
+}
+
 void TorqueConstraintSet::normals(const Controller& controller, double v3, Vector10* out) const noexcept {
   const Matrix28 K = controller.gain_at(v3);
   const Matrix2 K_xi = integral_ ? controller.integral_gain_at(v3) : Matrix2::Zero();
@@ -72,7 +78,7 @@ void TorqueConstraintSet::normals(const Controller& controller, double v3, Vecto
 void TorqueConstraintSet::normalisers(const Controller& controller, const Vector2& v, int node, double* out) const noexcept {
   Vector10 b[kMaxRows];
   normals(controller, v(0), b);
-  for (std::size_t t = 0; t < rows_.size(); ++t) out[t] = std::sqrt(std::max(b[t].dot(P_inverse_[index(t, node)] * b[t]), 0.0));
+  for (std::size_t t = 0; t < rows_.size(); ++t) out[t] = std::sqrt(std::max(form(P_inverse_[index(t, node)], b[t]), 0.0));
 }
 
 double TorqueConstraintSet::margin(const Controller& controller, const Vector8& x, const Vector2& xi, const Vector2& xi_rest,
@@ -90,11 +96,11 @@ double TorqueConstraintSet::margin(const Controller& controller, const Vector8& 
   for (std::size_t t = 0; t < rows_.size(); ++t) {
     const Row& r = rows_[t];
     const std::size_t i = index(t, node);
-    const double level = b[t].dot(P_inverse_[i] * b[t]);
+    const double level = form(P_inverse_[i], b[t]);
     const double slack = std::max(r.limit - r.sign * at_rest(r.input), 0.0);
-    const double form = z.dot(P_[i] * z);
+    const double V = form(P_[i], z);
     // A row with no dependence on the state (a zero gain row) holds or fails by its slack alone.
-    const double m = level > 0.0 ? slack * slack / level - form : (slack > 0.0 ? std::numeric_limits<double>::infinity() : -form);
+    const double m = level > 0.0 ? slack * slack / level - V : (slack > 0.0 ? std::numeric_limits<double>::infinity() : -V);
     if (m < best) {
       best = m;
       limiting = static_cast<int>(t);

@@ -72,6 +72,8 @@ class TorqueConstraintSet {
   }
   // b(v) of every row at v3, padded to the augmented state (zeros for xi without integral action).
   void normals(const Controller& controller, double v3, Vector10* out) const noexcept;
+  // z^T M z of a padded matrix.
+  double form(const Matrix10& M, const Vector10& z) const noexcept;
 
   bool integral_ = false;
   int node_count_ = 1;
