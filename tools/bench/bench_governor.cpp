@@ -112,6 +112,26 @@ void BM_SafetyMarginAndNavigationFieldTorqueLimited(benchmark::State& state) {
 }
 BENCHMARK(BM_SafetyMarginAndNavigationFieldTorqueLimited);
 
+// The torque-limited site with integral action: the torque rows on the augmented state (x, xi).
+void BM_SafetyMarginAndNavigationFieldTorqueLimitedIntegral(benchmark::State& state) {
+  static const Artifact artifact = [] {
+    Site site = load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall_torque.yaml");
+    site.controller.weights.integral = kDefaultIntegralWeights;
+    CompileReport report;
+    return compile_site(site, report).artifact;
+  }();
+  ExplicitReferenceGovernor erg(artifact);
+  const std::vector<Sample>& samples = bench::integral_samples();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Sample& s = samples[i++ % samples.size()];
+    int limiting = -1, repelling = -1;
+    benchmark::DoNotOptimize(erg.safety_margin(s.x, s.xi, s.v, limiting));
+    benchmark::DoNotOptimize(erg.navigation_field(s.r, s.v, repelling));
+  }
+}
+BENCHMARK(BM_SafetyMarginAndNavigationFieldTorqueLimitedIntegral);
+
 // The same steps with the paper's Lyapunov scheme (compiler.lyapunov: design_pitch): every
 // constraint's own P, where the default (the pitch table, BM_SafetyMarginAndNavigationField)
 // also finds the node serving v (a binary search over 25 nodes) and its scalings.
