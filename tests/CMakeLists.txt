@@ -54,7 +54,7 @@ endfunction()
 
 boomgov_add_test(artifact LINK boomgov::compiler boomgov::simulation boomgov::runtime)
 boomgov_add_test(artifact_validation LINK boomgov::campaign boomgov::compiler boomgov::simulation boomgov::runtime)
-boomgov_add_test(artifact_trust_cli CLI LINK nlohmann_json::nlohmann_json)
+boomgov_add_test(artifact_trust_cli CLI LINK nlohmann_json::nlohmann_json boomgov::runtime)
 boomgov_add_test(cli CLI)
 boomgov_add_test(constraint_set LINK boomgov::compiler boomgov::runtime)
 boomgov_add_test(crane_model LINK boomgov::design boomgov::simulation boomgov::runtime)

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "boomgov/runtime/artifact.hpp"
 #include "cli_runner.hpp"
 
 namespace {
@@ -73,6 +74,38 @@ TEST_F(TrustCli, StaleArtifactIsRefusedFromAnotherDirectory) {
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "r1"));
   EXPECT_FALSE(fs::exists(dir_ / "r2"));
+}
+
+// Red team (session 16): the torque site compiled, its u3 limit raised to 1000 N m in limits and
+// in both u3 torque constraints alike and the artifact re-sealed (its hash recomputed, as anyone
+// can): validation cannot tell it from a compiled one, the site check can (the site, unchanged,
+// says 100 N m). The fresh artifact runs.
+TEST_F(TrustCli, AnArtifactEditedAndResealedDisagreesWithItsSite) {
+  write(dir_ / "sites/torque.yaml", read(fs::path(BOOMGOV_SOURCE_DIR) / "sites/mason_wall_torque.yaml") + kShortScenario);
+  ASSERT_EQ(boomgov_in(dir_, "compile sites/torque.yaml -o a.json -q").exit_code, 0);
+  Result r = boomgov_in(dir_, "run a.json --scenario short -o fresh");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  boomgov::Artifact a;
+  std::string error;
+  ASSERT_TRUE(boomgov::parse_artifact(read(dir_ / "a.json"), "a.json", a, error)) << error;
+  a.limits.torque_max(0) = 1000.0;
+  for (boomgov::TorqueConstraint& t : a.torque_constraints)
+    if (t.input == 0) t.limit = 1000.0;
+  // The simulator's sections as compiled (serialize_compiled_site's), the artifact's own re-written.
+  const nlohmann::json original = nlohmann::json::parse(read(dir_ / "a.json"));
+  nlohmann::json sections;
+  sections["scenarios"] = original["scenarios"];
+  for (const char* key : {"record_every", "reach_tolerance", "settle_swing", "settle_hold"})
+    sections["simulation"][key] = original["simulation"][key];
+  const std::string edited = boomgov::serialize_artifact(a, sections);
+  boomgov::Artifact back;
+  ASSERT_TRUE(boomgov::parse_artifact(edited, "b.json", back, error)) << "validation alone refuses it: " << error;
+  write(dir_ / "b.json", edited);
+  r = boomgov_in(dir_, "run b.json --scenario short -o edited");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("b.json: limits.torque.u3: 1000 here, 100 in its site"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "edited"));
 }
 
 // Red team: `current.yaml -> v1.yaml`, compiled, then repointed to an edited v2.yaml: stale (the

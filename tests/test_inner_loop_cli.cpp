@@ -419,7 +419,13 @@ TEST_F(InnerLoopCli, RunExitsThreeOnABrokenLimitAndFourOnAFailedPlant) {
   compiled.artifact.timing.control_every = 100;
   compiled.artifact.timing.governor_every = 100;  // erg.governor_period is written from it
   std::ofstream(dir_ / "b.json") << boomgov::serialize_compiled_site(compiled);
-  const Result failed = boomgov("run " + (dir_ / "b.json").string() + " --governor none -o " + (dir_ / "failed").string());
+  // Beside its site such an edit is refused (the site says 1 ms); run unchecked, without it.
+  const Result edited = boomgov("run " + (dir_ / "b.json").string() + " --governor none -o " + (dir_ / "edited").string());
+  EXPECT_EQ(edited.exit_code, 2) << edited.output;
+  EXPECT_NE(edited.output.find("simulation.control_every: 100 here, 1 in its site"), std::string::npos) << edited.output;
+  fs::rename(s, dir_ / "moved.yaml");
+  const Result failed =
+      boomgov("run " + (dir_ / "b.json").string() + " --allow-missing-site --governor none -o " + (dir_ / "failed").string());
   EXPECT_EQ(failed.exit_code, 4) << failed.output;
   EXPECT_NE(failed.output.find("domain"), std::string::npos) << failed.output;
 }
