@@ -62,6 +62,17 @@ SimulationResult run(const Artifact& governed_by, bool governed) {
                   governed ? &erg : nullptr);
 }
 
+// No limit broken at any plant step, the torque peaks within the limits, both references reached.
+void expect_clean_and_reached(const SimulationResult& r, const Artifact& a) {
+  EXPECT_FALSE(r.plant_failed) << r.failure;
+  for (const ViolationEvent& v : r.violations)
+    ADD_FAILURE() << to_string(v.kind) << " " << v.name << " violated from " << v.start << " to " << v.end << " s, worst " << v.worst;
+  EXPECT_LE(r.peak_u3, a.limits.torque_max(0));
+  EXPECT_LE(r.peak_u4, a.limits.torque_max(1));
+  ASSERT_EQ(r.references.size(), 2u);
+  for (const ReferenceOutcome& o : r.references) EXPECT_TRUE(o.reached) << o.target.transpose();
+}
+
 int torque_violations(const SimulationResult& r) {
   int n = 0;
   for (const ViolationEvent& v : r.violations) n += v.kind == ViolationKind::torque;
@@ -87,13 +98,7 @@ TEST(TorqueLimits, TheSiteIsTorqueLimitedBetweenTheStaticNeedAndTheUngovernedPea
 TEST(TorqueLimits, GovernedNoTorqueViolationAtAnyPlantStepAndBothReferencesReached) {
   const Artifact& a = torque_site().artifact;
   const SimulationResult r = run(a, true);
-  EXPECT_FALSE(r.plant_failed) << r.failure;
-  for (const ViolationEvent& v : r.violations)
-    ADD_FAILURE() << to_string(v.kind) << " " << v.name << " violated from " << v.start << " to " << v.end << " s, worst " << v.worst;
-  EXPECT_LE(r.peak_u3, a.limits.torque_max(0));
-  EXPECT_LE(r.peak_u4, a.limits.torque_max(1));
-  ASSERT_EQ(r.references.size(), 2u);
-  for (const ReferenceOutcome& o : r.references) EXPECT_TRUE(o.reached) << o.target.transpose();
+  expect_clean_and_reached(r, a);
 }
 
 TEST(TorqueLimits, ABindingLimitHoldsOnlyWithTheGovernorsTorqueConstraints) {
@@ -198,13 +203,7 @@ TEST(TorqueLimits, WithIntegralActionAHeavierPayloadReachesBothReferencesWithinT
   plant.parameters.payload_mass *= 1.1;
   ExplicitReferenceGovernor erg(a);
   const SimulationResult r = simulate(plant, a.controller(), *site.find_scenario("paper"), a.limits, site.simulation, &erg);
-  EXPECT_FALSE(r.plant_failed) << r.failure;
-  for (const ViolationEvent& v : r.violations)
-    ADD_FAILURE() << to_string(v.kind) << " " << v.name << " violated from " << v.start << " to " << v.end << " s, worst " << v.worst;
-  EXPECT_LE(r.peak_u3, a.limits.torque_max(0));
-  EXPECT_LE(r.peak_u4, a.limits.torque_max(1));
-  ASSERT_EQ(r.references.size(), 2u);
-  for (const ReferenceOutcome& o : r.references) EXPECT_TRUE(o.reached) << o.target.transpose();
+  expect_clean_and_reached(r, a);
 }
 
 TEST(TorqueLimits, TheMarginFollowsTheController) {

@@ -67,9 +67,8 @@ void BM_GovernorStepWithPredictionIntegral(benchmark::State& state) {
 }
 BENCHMARK(BM_GovernorStepWithPredictionIntegral);
 
-void BM_SafetyMarginAndNavigationFieldIntegral(benchmark::State& state) {
-  const Artifact& a = bench::integral_paper_site().artifact;
-  ExplicitReferenceGovernor erg(a);
+// The margin + field with the integrator's state, on the integral paper run's steps.
+void margin_and_field_integral(benchmark::State& state, const ExplicitReferenceGovernor& erg) {
   const std::vector<Sample>& samples = bench::integral_samples();
   std::size_t i = 0;
   for (auto _ : state) {
@@ -78,6 +77,10 @@ void BM_SafetyMarginAndNavigationFieldIntegral(benchmark::State& state) {
     benchmark::DoNotOptimize(erg.safety_margin(s.x, s.xi, s.v, limiting));
     benchmark::DoNotOptimize(erg.navigation_field(s.r, s.v, repelling));
   }
+}
+
+void BM_SafetyMarginAndNavigationFieldIntegral(benchmark::State& state) {
+  margin_and_field_integral(state, ExplicitReferenceGovernor(bench::integral_paper_site().artifact));
 }
 BENCHMARK(BM_SafetyMarginAndNavigationFieldIntegral);
 
@@ -120,15 +123,7 @@ void BM_SafetyMarginAndNavigationFieldTorqueLimitedIntegral(benchmark::State& st
     CompileReport report;
     return compile_site(site, report).artifact;
   }();
-  ExplicitReferenceGovernor erg(artifact);
-  const std::vector<Sample>& samples = bench::integral_samples();
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const Sample& s = samples[i++ % samples.size()];
-    int limiting = -1, repelling = -1;
-    benchmark::DoNotOptimize(erg.safety_margin(s.x, s.xi, s.v, limiting));
-    benchmark::DoNotOptimize(erg.navigation_field(s.r, s.v, repelling));
-  }
+  margin_and_field_integral(state, ExplicitReferenceGovernor(artifact));
 }
 BENCHMARK(BM_SafetyMarginAndNavigationFieldTorqueLimitedIntegral);
 
