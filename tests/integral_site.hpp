@@ -12,17 +12,21 @@
 
 namespace boomgov::testing {
 
-// The paper's site text with `controller.integral: {enabled: true}` added (and `extra`, YAML
-// lines of the controller mapping, e.g. "  integral: {enabled: true, limit: 0.5}\n" instead).
-inline Site integral_paper_site(const std::string& integral = "  integral: {enabled: true}\n") {
-  const std::string path = std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml";
-  std::ifstream in(path);
+// A shipped site's text (sites/NAME.yaml) with `controller.integral: {enabled: true}` added (or
+// `integral`, YAML lines of the controller mapping, e.g. "  integral: {enabled: true, limit: 0.5}\n").
+inline Site with_integral_action(const std::string& name, const std::string& integral = "  integral: {enabled: true}\n") {
+  std::ifstream in(std::string(BOOMGOV_SOURCE_DIR) + "/sites/" + name + ".yaml");
   std::stringstream text;
   text << in.rdbuf();
   std::string yaml = text.str();
   const std::string anchor = "    input: [1, 1]\n";
   yaml.insert(yaml.find(anchor) + anchor.size(), integral);
-  return parse_site(yaml, "mason_wall_integral.yaml");
+  return parse_site(yaml, name + "_integral.yaml");
+}
+
+// The paper's site with integral action.
+inline Site integral_paper_site(const std::string& integral = "  integral: {enabled: true}\n") {
+  return with_integral_action("mason_wall", integral);
 }
 
 inline const CompiledSite& integral_site() {

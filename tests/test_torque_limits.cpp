@@ -24,6 +24,7 @@
 #include "boomgov/report/trajectory_reader.hpp"
 #include "boomgov/simulation/compiled_site.hpp"
 #include "boomgov/verify/verify.hpp"
+#include "integral_site.hpp"
 
 namespace boomgov {
 namespace {
@@ -42,14 +43,8 @@ const CompiledSite& torque_site() {
 // The torque-limited site with integral action in its inner loop (docs/erg.md "Integral action").
 const CompiledSite& integral_torque_site() {
   static const CompiledSite compiled = [] {
-    std::ifstream in(kSite);
-    std::stringstream text;
-    text << in.rdbuf();
-    std::string yaml = text.str();
-    const std::string anchor = "    input: [1, 1]\n";
-    yaml.insert(yaml.find(anchor) + anchor.size(), "  integral: {enabled: true}\n");
     CompileReport report;
-    return compile_site(parse_site(yaml, "mason_wall_torque_integral.yaml"), report);
+    return compile_site(testing::with_integral_action("mason_wall_torque"), report);
   }();
   return compiled;
 }
@@ -300,7 +295,7 @@ TEST(TorqueLimits, ArtifactRoundTripsAndRefusesAMangledTorqueConstraint) {
   refused([](Artifact& b) { b.torque_constraints[1].sign = b.torque_constraints[0].sign; }, "torque_constraints[1]");
   // The Lyapunov table must hold the shapes the torque rows take their P from.
   refused([](Artifact& b) {
-    const Eigen::VectorXd n = torque_normal(b.controller(), b.design_pitch, 1, 1.0, false);
+    const Eigen::VectorXd n = design_torque_normal(b, 1, 1.0);
     const int key = b.lyapunov_tables.front().key_of(1, shape_direction(block_part(n, 1, 4)));
     for (LyapunovTable& t : b.lyapunov_tables) t.keys[static_cast<std::size_t>(key)].direction = {0.0, 0.0, 0.0, 1.0};
   }, "torque_constraints[2]");

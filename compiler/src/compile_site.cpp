@@ -250,7 +250,7 @@ void lyapunov_matrices(const Site& site, const Controller& controller, Artifact&
   for (LinearConstraint& c : a.constraints) certify(c);
   for (LinearConstraint& c : a.edges) certify(c);
   // Torque limits (docs/erg.md, "Torque limits"): each sign of each limit gets the P of the unit
-  // direction of its normal -sign (K_i [, K_i,xi]) at the design point (torque_normal), designed
+  // direction of its normal -sign (K_i [, K_i,xi]) at the design point (design_torque_normal), designed
   // and certified as above; the normal and the offset themselves are the runtime controller's at
   // every v.
   const Vector2 torque_max = a.constrained_limits().torque_max;  // less the tightening
@@ -258,7 +258,7 @@ void lyapunov_matrices(const Site& site, const Controller& controller, Artifact&
     if (!std::isfinite(a.limits.torque_max(input))) continue;
     const std::string field = site.path + ": limits.torque." + (input == 0 ? "u3" : "u4") + ": ";
     for (const double sign : {1.0, -1.0}) {
-      const Vector b = torque_normal(controller, a.design_pitch, input, sign, N == 10);
+      const Vector b = design_torque_normal(a, input, sign);  // (a.controller() is `controller`)
       if (!(b.norm() > 0.0)) throw InputError(field + "the gain at design_pitch does not act on this input");
       LinearConstraint c;  // (its beta unused: certify() reads P)
       c.name = std::string(sign < 0.0 ? "-" : "") + (input == 0 ? "u3" : "u4") + " <= limit";

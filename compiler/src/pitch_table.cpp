@@ -154,11 +154,8 @@ std::vector<LyapunovShapeKey> shape_keys(const Artifact& artifact, int block_siz
   };
   for (const LinearConstraint& c : artifact.constraints) add(c.beta);
   for (const LinearConstraint& c : artifact.edges) add(c.beta);
-  // The torque rows' design normals (TorqueConstraintSet takes their P from the nodes); of the
-  // augmented state with integral action.
-  const Controller nominal = artifact.controller();
-  for (const TorqueConstraint& t : artifact.torque_constraints)
-    add(torque_normal(nominal, artifact.design_pitch, t.input, t.sign, block_size == 5));
+  // The torque rows' design normals (TorqueConstraintSet takes their P from the nodes).
+  for (const TorqueConstraint& t : artifact.torque_constraints) add(design_torque_normal(artifact, t.input, t.sign));
   return table.keys;
 }
 

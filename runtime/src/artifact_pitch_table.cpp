@@ -172,10 +172,9 @@ void check_lyapunov_tables(const Artifact& a) {
   for (std::size_t i = 0; i < a.constraints.size(); ++i) keyed(a.constraints[i].beta, indexed("constraints", i) + ".beta");
   for (std::size_t i = 0; i < a.edges.size(); ++i) keyed(a.edges[i].beta, indexed("edges", i) + ".beta");
   // A torque row takes its P from the nodes for its design normal (TorqueConstraintSet).
-  const Controller nominal = a.controller();
   for (std::size_t i = 0; i < a.torque_constraints.size(); ++i) {
     const TorqueConstraint& t = a.torque_constraints[i];
-    keyed(torque_normal(nominal, a.design_pitch, t.input, t.sign, a.integral.enabled), indexed("torque_constraints", i));
+    keyed(design_torque_normal(a, t.input, t.sign), indexed("torque_constraints", i));
   }
   const bool table = a.lyapunov_scheme == LyapunovScheme::pitch_table;
   for (std::size_t c = 0; c < tables.size(); ++c) {

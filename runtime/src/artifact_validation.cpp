@@ -332,7 +332,6 @@ void check_polygons(const Artifact& a, const std::set<std::string>& kept_obstacl
 // of its normal -sign (K_i [, K_i,xi]) at the design pitch (docs/erg.md, "Torque limits").
 void check_torque_constraints(const Artifact& a) {
   int count[2][2] = {{0, 0}, {0, 0}};
-  const Controller controller = a.controller();
   for (std::size_t i = 0; i < a.torque_constraints.size(); ++i) {
     const TorqueConstraint& t = a.torque_constraints[i];
     const std::string field = indexed("torque_constraints", i);
@@ -341,7 +340,7 @@ void check_torque_constraints(const Artifact& a) {
     const double limit = a.constrained_limits().torque_max(t.input);  // less the tightening
     if (!same(t.limit, limit)) refuse(field + ".limit", "must be limits.torque's less tightening's (" + number_text(limit) + ")");
     if (++count[t.input][t.sign > 0.0] > 1) refuse(field, "a second constraint with the same input and sign");
-    const Eigen::VectorXd b = torque_normal(controller, a.design_pitch, t.input, t.sign, a.integral.enabled);
+    const Eigen::VectorXd b = design_torque_normal(a, t.input, t.sign);
     if (!(b.norm() > 0.0)) refuse(field, "the gain at design_pitch does not act on this input");
     if (a.integral.enabled) check_lyapunov_matrix<10>(t.P_augmented, b / b.norm(), t.certified_pitch, a.limits, field);
     else check_lyapunov_matrix<8>(t.P, b / b.norm(), t.certified_pitch, a.limits, field);

@@ -16,6 +16,10 @@ Eigen::VectorXd torque_normal(const Controller& controller, double theta3, int i
   return b;
 }
 
+Eigen::VectorXd design_torque_normal(const Artifact& artifact, int input, double sign) {
+  return torque_normal(artifact.controller(), artifact.design_pitch, input, sign, artifact.integral.enabled);
+}
+
 namespace {
 
 // P (8 x 8 or 10 x 10) padded to the augmented state's 10 x 10, and its inverse padded alike.
@@ -43,9 +47,8 @@ TorqueConstraintSet::TorqueConstraintSet(const Artifact& artifact) : integral_(a
   node_count_ = std::max<int>(1, static_cast<int>(nodes.size()));
   P_.resize(static_cast<std::size_t>(node_count_) * rows_.size());
   P_inverse_.resize(P_.size());
-  const Controller nominal = artifact.controller();
   for (std::size_t t = 0; t < rows_.size(); ++t) {
-    const Eigen::VectorXd b = torque_normal(nominal, artifact.design_pitch, rows_[t].input, rows_[t].sign, integral_);
+    const Eigen::VectorXd b = design_torque_normal(artifact, rows_[t].input, rows_[t].sign);
     for (int node = 0; node < node_count_; ++node) {
       // The node's P of the design normal's direction (any P certified at v bounds the
       // torque; the design normal keeps it tight); the row's own P where the table has none of
@@ -88,7 +91,7 @@ double TorqueConstraintSet::margin(const Controller& controller, const Vector8& 
   if (rows_.empty()) return best;
   const Vector8 xv = equilibrium_state(v);
   // The torque commanded at the rest (x_v, xi_rest), through the controller: u_eq(v) - K_i xi_rest.
-  const Vector2 at_rest = integral_ ? controller.torque(xv, v, xi_rest) : controller.torque(xv, v);
+  const Vector2 at_rest = controller.torque(xv, v, xi_rest);
   Vector10 z;
   z << x - xv, integral_ ? Vector2(xi - xi_rest) : Vector2::Zero();
   Vector10 b[kMaxRows];
@@ -136,7 +139,7 @@ void TorqueConstraintSet::static_distances(const Controller& controller, const V
 
 bool TorqueConstraintSet::admissible(const Controller& controller, const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept {
   if (rows_.empty()) return true;
-  const Vector2 u = integral_ ? controller.torque(x, v, xi) : controller.torque(x, v);
+  const Vector2 u = controller.torque(x, v, xi);
   for (const Row& r : rows_)
     if (r.sign * u(r.input) > r.limit) return false;
   return true;

@@ -26,7 +26,7 @@ struct PitchTableSettings {
 };
 
 // The keys of every constraint's, edge's and torque row's blocks (block_size 4, or 5 with integral
-// action; a torque row's of its design normal, torque_normal).
+// action; a torque row's of its design normal, design_torque_normal).
 std::vector<LyapunovShapeKey> shape_keys(const Artifact& artifact, int block_size);
 
 // `cover`: the applied pitches to certify (increasing, disjoint: a load case's certified

@@ -52,7 +52,7 @@ struct TorqueConstraint {
   double sign = 1.0;  // +1: u_i <= limit, -1: -u_i <= limit
   double limit = 0.0; // [N m], limits.torque's
   // Designed at design_pitch for the unit direction of the normal b = -sign K_i(design_pitch)
-  // (torque_normal), normalised b^T P^-1 b = 1 as every other constraint's. With Lyapunov tables
+  // (design_torque_normal), normalised b^T P^-1 b = 1 as every other constraint's. With Lyapunov tables
   // the runtime takes the P of that direction at the node serving v instead.
   Matrix8 P = Matrix8::Identity();
   // With integral action (Artifact::integral), instead of P: of the augmented (x - x_v, xi), for

@@ -21,6 +21,11 @@ namespace boomgov {
 // (8 entries), with integral action followed by -sign K_i,xi(theta3)'s row (10 entries, the
 // augmented state's order: x, then xi3, xi4).
 Eigen::VectorXd torque_normal(const Controller& controller, double theta3, int input, double sign, bool integral);
+// A torque row's design normal: torque_normal of the artifact's nominal controller at
+// design_pitch (with integral action on the augmented state). Its direction picks the row's P,
+// compiled at the design point and keyed in the Lyapunov tables: the compiler, the loader and
+// the runtime all take it from here, so that the keys match.
+Eigen::VectorXd design_torque_normal(const Artifact& artifact, int input, double sign);
 
 class TorqueConstraintSet {
  public:
