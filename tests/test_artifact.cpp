@@ -193,18 +193,18 @@ TEST(Artifact, NewerSchemaIsRefused) {
   EXPECT_NE(error.find("schema_version: " + next + " is newer"), std::string::npos) << error;
 }
 
-// Schema 6 may carry the load cases' Lyapunov tables, which a schema-5 runtime would not read
-// (using the nominal payload's P for every case): an older file is refused with a line that
-// says to recompile.
+// Schema 7 keys the torque rows' P in the Lyapunov tables, whose torque rows a schema-6 file
+// lacks (its torque P certified only around the design pitch): an older file is refused with a
+// line that says to recompile.
 TEST(Artifact, OlderSchemaIsRefused) {
   std::string text = serialize_compiled_site(testing::paper_site());
-  const auto at = text.find("\"schema_version\": 6");
+  const auto at = text.find("\"schema_version\": 7");
   ASSERT_NE(at, std::string::npos);
-  text.replace(at, 19, "\"schema_version\": 5");
+  text.replace(at, 19, "\"schema_version\": 6");
   Artifact out;
   std::string error;
   EXPECT_FALSE(parse_artifact(text, "old.json", out, error));
-  EXPECT_NE(error.find("old.json: schema_version: 5 is older than this runtime supports (6): recompile the site"), std::string::npos)
+  EXPECT_NE(error.find("old.json: schema_version: 6 is older than this runtime supports (7): recompile the site"), std::string::npos)
       << error;
 }
 

@@ -28,7 +28,9 @@ namespace boomgov {
 //    the declared uncertainty and the tightening compiled for it.
 // 5: lyapunov.pitch_table (the nominal loop's Lyapunov shapes over the pitch range).
 // 6: lyapunov.scheme and lyapunov.load_cases: the Lyapunov shapes per load case.
-inline constexpr int kArtifactSchemaVersion = 6;
+// 7: the torque rows' design normals among lyapunov.keys (their P from the node serving v), and
+//    torque_constraints[].P 10 x 10 with integral action.
+inline constexpr int kArtifactSchemaVersion = 7;
 
 // beta^T x <= d, x the crane state (paper eqs 8-13 and the polygon edges' half-planes).
 struct LinearConstraint {
