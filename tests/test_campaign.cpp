@@ -259,9 +259,10 @@ TEST(Tightening, AbsorbsTheWindItWasDerivedFor) {
 }
 
 TEST(Tightening, PreventsTheViolationsTheNominalGovernorMakesInWind) {
-  // Site 7 of the seed-3 campaign under 1.0 N + 0.4 N gusts (docs/robustness.md): as compiled,
-  // the wind pushes the swing past its limit by more than a degree (a margin far above any
-  // rounding difference between compilers); tightened for 1.4 N, nothing is broken.
+  // Site 7 of the seed-3 campaign under 0.7 N + 0.3 N gusts (docs/robustness.md): as compiled,
+  // the wind pushes the swing past its limit by more than a degree (4.7 deg; a margin far above
+  // any rounding difference between compilers); tightened for 1 N, nothing is broken. (1.4 N is
+  // refused since session 17: the swing margin's L1 gain takes 4.9 of the 5 deg at the median pitch.)
   CampaignSettings s;
   s.payload_accuracy = 0.0;  // the payload measured exactly: the wind alone
   s.seed = 3;
@@ -270,13 +271,13 @@ TEST(Tightening, PreventsTheViolationsTheNominalGovernorMakesInWind) {
   s.maneuvers_per_site = 5;
   s.duration = 60.0;
   s.threads = 1;
-  s.wind = 1.0;
-  s.gust = 0.4;
+  s.wind = 0.7;
+  s.gust = 0.3;
   const CampaignResult nominal = run_campaign(s);
   const CampaignTotals n = totals(nominal);
   EXPECT_GE(n.with_violation, 1) << campaign_table(nominal);
   EXPECT_GT(n.worst_swing, 0.5 * kDeg) << campaign_table(nominal);
-  s.tighten_force = 1.4;
+  s.tighten_force = 1.0;
   const CampaignResult tight = run_campaign(s);
   const CampaignTotals t = totals(tight);
   ASSERT_GT(t.maneuvers, 0);

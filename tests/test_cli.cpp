@@ -192,7 +192,7 @@ TEST_F(Cli, CampaignWritesItsFilesAndRefusesBadRanges) {
   }
   r = boomgov("campaign --tighten-wind 5 -o " + (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("leaves nothing of limits.swing"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the declared uncertainty swings the load"), std::string::npos) << r.output;
   // A campaign that runs nothing proves nothing (red team F5, session 5): below every site's
   // pitch range no start and goal is feasible; inside the 90 deg gap none is certified. Either is
   // the crane's doing, not the layout's: one compile a site, not twenty (session 13's red team).
@@ -207,7 +207,7 @@ TEST_F(Cli, CampaignWritesItsFilesAndRefusesBadRanges) {
   // Robust mode over 0.5 .. 1.5 x: one measurement to +-50 % leaves no swing range.
   r = boomgov("campaign --payload-unknown --mass-scale 0.5 1.5 --integral -o " + (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("--payload-unknown with --mass-scale: the swing margin for the declared uncertainty"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--payload-unknown with --mass-scale: the declared uncertainty swings the load"), std::string::npos) << r.output;
 #endif
   r = boomgov("campaign --payload-unknown --mass-scale 0.4 1.5 -o " + (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;

@@ -20,6 +20,13 @@
 namespace boomgov {
 namespace {
 
+// Sanitized builds sweep the gust's frequency coarser (docs/robustness.md, "Sanitizers").
+#ifdef BOOMGOV_SANITIZED
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+
 Site paper() { return load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml"); }
 
 // Horizontal reach l sqrt(2) (tm - tm') plus the difference of the rises (exact kinematics).
@@ -52,14 +59,20 @@ TEST(Tightening, ATighteningThatLeavesAlmostNothingIsWarnedOf) {
             std::string::npos)
       << warnings[0];
   EXPECT_NE(warnings[1].find("leaves 20 N m of limits.torque.u3 (100 N m"), std::string::npos) << warnings[1];
-  // compile_site reports them (the paper's start and references lie too near the wall for so much wind).
+  // compile_site reports them: a yaw range whose ends lose 80 % of it to the wind's yaw offset
+  // (the paper's start and references lie too near the wall for a wind's load radius).
   Site windy = paper();
-  windy.uncertainty.wind_mean = 1.49;
+  windy.uncertainty.wind_mean = 0.5;
+  windy.limits.yaw_min = -170.0 * kDeg;
+  windy.limits.yaw_max = 170.0 * kDeg;
+  const double yaw_taken = tightening_for(windy).yaw;
+  windy.limits.yaw_min = -yaw_taken / 0.8;
+  windy.limits.yaw_max = yaw_taken / 0.8;
   windy.scenarios.clear();
   CompileReport report;
   compile_site(windy, report);
   bool warned = false;
-  for (const std::string& w : report.warnings) warned |= w.find("of limits.swing") != std::string::npos;
+  for (const std::string& w : report.warnings) warned |= w.find("of limits.yaw's range") != std::string::npos;
   EXPECT_TRUE(warned);
 }
 
@@ -90,15 +103,18 @@ TEST(Tightening, RopeToleranceGrowsTheLoadByItsShare) {
   EXPECT_DOUBLE_EQ(t.load_radius, 0.1 * site.crane.rope_length);
 }
 
-TEST(Tightening, WindIsTwiceTheDeflectionAndThePeakOffset) {
+// The wind's swing margin is the loop's L1 gain, at least the pendulum's step bound, within half
+// the swing limit (the least damped pitches left out); its pitch and yaw margins the peak offsets.
+TEST(Tightening, WindIsAtLeastTwiceTheDeflectionAndThePeakOffset) {
   Site site = paper();
   site.limits.yaw_min = -170.0 * kDeg;
   site.limits.yaw_max = 170.0 * kDeg;
-  site.uncertainty.wind_mean = 0.6;
-  site.uncertainty.wind_gust = 0.4;
+  site.uncertainty.wind_mean = 0.3;
+  site.uncertainty.wind_gust = 0.2;
   const ConstraintTightening t = tightening_for(site);
   const double mg = site.crane.payload_mass * site.crane.gravity;
-  EXPECT_NEAR(t.swing, 2.0 * std::atan(1.0 / mg), 1e-15);
+  EXPECT_GT(t.swing, 2.0 * std::atan(0.5 / mg));  // the lightly damped pitches kept swing more
+  EXPECT_LT(t.swing, 0.55 * site.limits.swing);
   EXPECT_GT(t.pitch, 0.0);  // the inner loop gives way to a force
   EXPECT_GT(t.yaw, 0.0);           // the yaw range declared above
   // The lightly damped pitches near 90 deg are left out: the stability margin is raised.
@@ -115,7 +131,7 @@ TEST(Tightening, WindIsTwiceTheDeflectionAndThePeakOffset) {
 
 TEST(Tightening, UnderWindTheGovernorAppliesNoLightlyDampedPitch) {
   Site site = paper();
-  site.scenarios.front().references[1].target(0) = 80.0 * kDeg;  // 88 deg is too near 90 deg under wind
+  site.scenarios.front().references[1].target(0) = 76.0 * kDeg;  // 88 deg is too near 90 deg under wind
   CompileReport report;
   const Artifact calm = compile_site(site, report).artifact;
   site.uncertainty.wind_mean = 0.3;
@@ -129,16 +145,67 @@ TEST(Tightening, UnderWindTheGovernorAppliesNoLightlyDampedPitch) {
   EXPECT_GT(windy.tightening.load_radius, 0.0);
 }
 
+// Each loop's wind swing is at least its true payload's pendulum step bound: the lightest true
+// payload the site declares swings furthest.
 TEST(Tightening, TheLightestDeclaredPayloadSetsTheWindsSwingMargin) {
   Site site = paper();
   site.uncertainty.wind_mean = 0.3;
-  const double nominal = tightening_for(site).swing;
   site.payload = {2.0, 5.0, 0.05, true};  // measured 2..5 kg to 5 %: the lightest true load 2 / 1.05 kg
-  const double with_wind = tightening_for(site).swing;
-  site.uncertainty.wind_mean = 0.0;
-  const double without = tightening_for(site).swing;  // the payload error's own swing
-  EXPECT_NEAR(with_wind - without, 2.0 * std::atan(0.3 / (2.0 / 1.05 * site.crane.gravity)), 1e-12);
-  EXPECT_GT(with_wind - without, nominal);
+  const double lightest = 2.0 / 1.05, floor = 2.0 * std::atan(0.3 / (lightest * site.crane.gravity));
+  const Controller controller = design_controller(site, 2.0, schedules_gain(site));
+  const DisturbanceOffsets light = disturbance_offsets(site, controller, lightest, 40.0 * kDeg);
+  EXPECT_GE(light.angles.head<2>().maxCoeff(), floor);
+  EXPECT_GT(floor, 2.0 * std::atan(0.3 / (site.crane.payload_mass * site.crane.gravity)));
+  EXPECT_GE(tightening_for(site).swing, floor);
+}
+
+// A gust at the loop's swing frequency pumps the load: near the certified gap, where the loop
+// damps the swing little, beyond the pendulum's step bound 2 atan(F / (m g)) (which the swing
+// margin was until session 17: 1.0 deg for 0.3 N, against 4.9 deg at 85 deg). The swing margin is
+// the loop's L1 gain, which bounds every time course: the worst sinusoid of the declared bound,
+// on the nonlinear crane held at the edges of the certified range, stays within it.
+TEST(Tightening, AGustAtTheSwingFrequencyStaysWithinTheSwingMargin) {
+  for (const bool integral : {false, true}) {
+    Site site = paper();
+    site.scenarios.front().references[1].target(0) = 76.0 * kDeg;  // 88 deg is too near 90 deg under wind
+    if (integral) site.controller.weights.integral = kDefaultIntegralWeights;
+    site.uncertainty.wind_gust = 0.3;
+    CompileReport report;
+    const Artifact artifact = compile_site(site, report).artifact;
+    const ConstraintTightening t = tightening_for(site);
+    ASSERT_EQ(artifact.load_cases.at(0).certified_pitch.size(), 2u);
+    const Controller controller = design_controller(site, site.crane.payload_mass, schedules_gain(site));
+    const double F = site.uncertainty.wind_gust;
+    const double step_bound = 2.0 * std::atan(F / (site.crane.payload_mass * site.crane.gravity));
+    double worst = 0.0;
+    const auto& certified = artifact.load_cases.at(0).certified_pitch;
+    for (const double pitch : {40.0 * kDeg, certified[0][1] - 0.2 * kDeg, certified[1][0] + 0.2 * kDeg}) {
+      const double bound = disturbance_offsets(site, controller, site.crane.payload_mass, pitch).angles.head<2>().maxCoeff();
+      const Vector2 v(pitch, 0.0);
+      double peak = 0.0;
+      for (int axis = 0; axis < 2; ++axis)
+        for (double hz = 0.30; hz <= 0.60; hz += kSanitized ? 0.03 : 0.01) {
+          Vector8 x = equilibrium_state(v);
+          Vector2 u = Vector2::Zero(), xi = Vector2::Zero();
+          constexpr double h = 2e-3;
+          for (int k = 0; k < 15000; ++k) {  // 30 s: the response has settled into the gust's period
+            if (k % 5 == 0) {                 // the 10 ms control period
+              u = controller.torque(x, v, xi);
+              xi = controller.integrate(xi, x, v);
+            }
+            peak = std::max({peak, std::abs(x(0)), std::abs(x(1))});
+            const Vector3 force = F * std::sin(2.0 * std::numbers::pi * hz * k * h) * Vector3::Unit(axis);
+            ASSERT_TRUE(rk4_step(controller.model, x, u, force, h));
+          }
+        }
+      std::printf("integral %d, pitch %.2f deg: worst gust's swing %.3f deg, bound %.3f, swing margin %.3f, step bound %.3f\n", integral,
+                  pitch / kDeg, peak / kDeg, bound / kDeg, t.swing / kDeg, step_bound / kDeg);
+      EXPECT_LE(peak, bound);
+      EXPECT_LE(bound, t.swing);
+      worst = std::max(worst, peak);
+    }
+    EXPECT_GT(worst, 1.5 * step_bound);  // the step bound alone would not hold it
+  }
 }
 
 // A payload measured to +-a is declared uncertainty: the feed-forward holds the measured weight,
@@ -271,7 +338,7 @@ TEST(Tightening, AMarginLargerThanALimitIsRefusedWithOneLine) {
     tightening_for(site);
     FAIL() << "5 N leaves no swing range";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("mason_wall.yaml: uncertainty: the swing margin"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("mason_wall.yaml: uncertainty: the declared uncertainty swings the load"), std::string::npos) << e.what();
   }
 }
 

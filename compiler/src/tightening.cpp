@@ -76,6 +76,10 @@ std::vector<Gains> peak_gains(const ReferenceLoop& loop, const Inputs& inputs) {
 // pitch range (tests/test_tightening.cpp, APayloadErrorMovesTheNonlinearCrane...); 10 % is added.
 constexpr double kNonlinearAllowance = 0.1;
 
+// The pitch grid of the tightening's samples, and the finer one between a kept sample and one
+// the stability margin leaves out.
+constexpr double kRefineStep = 0.05 * kDeg;
+
 // What the declared uncertainty can do to that loop at applied pitch v3 (yaw 0), every source at
 // its bound, through the loop linearised at x_v with the true payload (reference_loop; with
 // integral action the augmented loop, which leaves no offset at rest):
@@ -119,18 +123,16 @@ Response disturbed(const Controller& controller, double truth, const DeclaredUnc
   if (controller.integral.enabled && u.noise_angle > 0.0)
     for (int i = 0; i < 2; ++i) add(noise_through_gain, u.noise_angle * Eigen::Matrix<double, 10, 1>::Unit(8 + i));
   if (payload_force > 0.0) add(payload, load_force(2, payload_force));
-  Response r;
+  Response r, wind_response;
   if (inputs.cols() == 0) return r;
   const std::vector<Gains> g = peak_gains(loop, inputs);
-  for (std::size_t k = 0; k < g.size(); ++k) {
-    if (kinds[k] == payload) {
-      r += g[k].step;
-    } else {
-      Response any = g[k].any;
-      if (kinds[k] == wind) any.angles.head<2>().setZero();  // the wind's swing is bounded apart (tightening_for)
-      r += any;
-    }
-  }
+  for (std::size_t k = 0; k < g.size(); ++k) (kinds[k] == wind ? wind_response : r) += kinds[k] == payload ? g[k].step : g[k].any;
+  // The swing's L1 gain covers a gust at the loop's swing frequency, which pumps the load beyond
+  // the pendulum's step bound 2 atan(F / (m g)) wherever the loop damps the swing little (4.7 deg
+  // for 1 N at 75 deg on the paper's crane against 3.3). That bound stays a floor: it is the
+  // nonlinear pendulum's, while the L1 gain is the linearised loop's.
+  if (force > 0.0) wind_response.angles.head<2>() = wind_response.angles.head<2>().cwiseMax(2.0 * std::atan(force / (truth * loop.plant.parameters.gravity)));
+  r += wind_response;
   // The commanded torque also carries -K n itself, beyond the loop's response to it.
   r.torque += noise_input;
   return r;
@@ -161,7 +163,7 @@ ConstraintTightening tightening_for(const Site& site) {
   const double accuracy = site.payload.declared ? site.payload.accuracy : 0.0;
   if (!u.declared() && accuracy == 0.0) return t;
   const CraneParameters& c = site.crane;
-  const double force = u.wind_mean + u.wind_gust, noise = u.noise_angle;
+  const double noise = u.noise_angle;
 
   // The loops the runtime may close: per measured payload its controller, on the plants with the
   // lightest and the heaviest true payload the measurement stands for.
@@ -174,68 +176,95 @@ ConstraintTightening tightening_for(const Site& site) {
       for (const double e : {accuracy, -accuracy}) loops.push_back({k, measured / (1.0 + e)});
   }
 
-  // Swing. A force F on the load of a pendulum at rest deflects it by atan(F / (m g)); applied
-  // as a step to an undamped pendulum it swings to twice that, and the inner loop only damps the
-  // swing, so 2 atan(F / (m g)) bounds the swing the model does not predict. Noise on the angles
-  // adds its bound once: the governor may believe the swing is that much smaller. The payload
-  // error and the noise fed through the gain swing the load as the loop's response says (below).
-  // The lightest true payload the site declares swings furthest: measured lo, true lo / (1 + a).
-  const double lightest = site.payload.declared ? site.payload.lo / (1.0 + accuracy) : c.payload_mass;
-  const double wind_swing = 2.0 * std::atan(force / (lightest * c.gravity)) + noise;
-
   // Pitch, yaw and torque: the peak offsets of the loop's response (disturbed), the largest over
   // the loops, at every pitch where the loop is certified (the governor applies no other,
   // docs/erg.md). The pitch limits see it near the ends of the range (within 20 deg), a yaw range,
   // the obstacles and the torque limits anywhere in it.
   // Near 90 deg the loop is barely damped (the certified gap) and the gain grows without bound
   // as the decay rate falls: there the stability margin is raised until the largest tip offset
-  // is at most twice the median one, which leaves the lightly damped pitches out of the
-  // certified range (the governor crosses them as it crosses the gap).
+  // is at most twice the median one, and the largest swing answer at most half of limits.swing
+  // (three quarters where the median pitch's answer is more than half; more is refused): the
+  // motion keeps at least half of the limit, or a quarter.
+  // This leaves the lightly damped pitches out of the certified range (the governor crosses them
+  // as it crosses the gap).
   struct Sample {
-    double pitch, decay, tip;
+    double pitch, decay, tip, swing;
     Response response;
   };
-  std::vector<Sample> samples;
-  for (double pitch = site.limits.pitch_min; pitch <= pitch_ceiling(site) + 1e-12; pitch += kDeg) {
-    double decay = std::numeric_limits<double>::infinity();
-    for (const LoopPlant& l : loops) decay = std::min(decay, continuous_decay_rate(l, pitch));
-    if (decay < site.compiler.stability_margin) continue;
-    Sample s{pitch, decay, 0.0, {}};
+  auto sample_at = [&](double pitch) {
+    Sample s{pitch, std::numeric_limits<double>::infinity(), 0.0, 0.0, {}};
+    for (const LoopPlant& l : loops) s.decay = std::min(s.decay, continuous_decay_rate(l, pitch));
+    if (s.decay < site.compiler.stability_margin) return s;
     for (const LoopPlant& l : loops) s.response.take_max(disturbed(l.controller, l.true_payload, u, pitch));
     // The tip moves L dp along the boom's pitch circle and L sin(theta3) dy around the mast.
     s.tip = c.boom_length * std::hypot(s.response.angles(2), std::sin(pitch) * s.response.angles(3));
-    samples.push_back(s);
-  }
+    s.swing = s.response.angles.head<2>().maxCoeff();
+    return s;
+  };
+  const double ceiling = pitch_ceiling(site);
+  std::vector<Sample> samples;
+  for (double pitch = site.limits.pitch_min; pitch <= ceiling + 1e-12; pitch += kDeg)
+    if (Sample s = sample_at(pitch); s.decay >= site.compiler.stability_margin) samples.push_back(s);
   double pitch_end = 0.0, yaw_any = 0.0, tip_any = 0.0, swing_any = 0.0;
   Vector2 torque_any = Vector2::Zero();
+  auto take = [&](const Sample& s) {
+    if (s.pitch - site.limits.pitch_min <= 20.0 * kDeg || site.limits.pitch_max - s.pitch <= 20.0 * kDeg)
+      pitch_end = std::max(pitch_end, s.response.angles(2));
+    yaw_any = std::max(yaw_any, s.response.angles(3));
+    tip_any = std::max(tip_any, s.tip);
+    swing_any = std::max(swing_any, s.swing);
+    torque_any = torque_any.cwiseMax(s.response.torque);
+  };
   if (!samples.empty()) {
-    std::vector<double> tips;
-    for (const Sample& s : samples) tips.push_back(s.tip);
-    std::nth_element(tips.begin(), tips.begin() + static_cast<std::ptrdiff_t>(tips.size() / 2), tips.end());
-    const double budget = 2.0 * tips[tips.size() / 2];
-    std::sort(samples.begin(), samples.end(), [](const Sample& a, const Sample& b) { return a.decay < b.decay; });
-    // Drop the least damped pitches while any kept one exceeds the budget.
+    auto median = [&](double Sample::*field) {
+      std::vector<double> values;
+      for (const Sample& s : samples) values.push_back(s.*field);
+      std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2), values.end());
+      return values[values.size() / 2];
+    };
+    const double tip_budget = 2.0 * median(&Sample::tip), swing_median = median(&Sample::swing);
+    const double half = 0.5 * site.limits.swing - noise, most = (1.0 - kTightRoom) * site.limits.swing - noise;
+    if (swing_median > most)
+      throw InputError(site.path + ": uncertainty: the declared uncertainty swings the load " + number_text((swing_median + noise) / kDeg, "%.3g") +
+                       " deg at the median pitch, more than " + number_text(100.0 * (1.0 - kTightRoom), "%g") + " % of limits.swing (" +
+                       number_text(site.limits.swing / kDeg, "%.3g") + " deg): declare less uncertainty, or measure it");
+    const double swing_budget = swing_median <= half ? half : most;
+    std::vector<Sample> by_decay = samples;
+    std::sort(by_decay.begin(), by_decay.end(), [](const Sample& a, const Sample& b) { return a.decay < b.decay; });
+    // Drop the least damped pitches while any kept one exceeds a budget.
     std::size_t first = 0;
-    for (std::size_t i = samples.size(); i-- > 0;)
-      if (samples[i].tip > budget) {
+    for (std::size_t i = by_decay.size(); i-- > 0;)
+      if (by_decay[i].tip > tip_budget || by_decay[i].swing > swing_budget) {
         first = i + 1;
         break;
       }
-    if (first == samples.size())
+    if (first == by_decay.size())
       throw InputError(site.path + ": uncertainty: the declared uncertainty leaves no pitch where the inner loop damps it enough "
-                       "(the best damped pitch still moves the boom's tip more than twice the median)");
-    if (first > 0) t.stability_margin = 0.5 * (samples[first - 1].decay + samples[first].decay);
-    for (std::size_t i = first; i < samples.size(); ++i) {
-      const Sample& s = samples[i];
-      if (s.pitch - site.limits.pitch_min <= 20.0 * kDeg || site.limits.pitch_max - s.pitch <= 20.0 * kDeg)
-        pitch_end = std::max(pitch_end, s.response.angles(2));
-      yaw_any = std::max(yaw_any, s.response.angles(3));
-      tip_any = std::max(tip_any, s.tip);
-      swing_any = std::max(swing_any, s.response.angles.head<2>().maxCoeff());
-      torque_any = torque_any.cwiseMax(s.response.torque);
-    }
+                       "(the best damped pitch still moves the boom's tip more than twice the median, or swings the load beyond the budget)");
+    if (first > 0) t.stability_margin = 0.5 * (by_decay[first - 1].decay + by_decay[first].decay);
+    const double margin = std::max(site.compiler.stability_margin, t.stability_margin);
+    // Every sample the margin keeps, and between a kept sample and a neighbour it does not keep
+    // (or the range's ceiling) every 0.05 deg the margin certifies: the answer grows steeply
+    // towards the least damped pitches, so the 1 deg grid alone misses up to 6 % of it there.
+    std::vector<double> kept;
+    for (const Sample& s : samples)
+      if (s.decay >= margin) {
+        take(s);
+        kept.push_back(s.pitch);
+      }
+    auto is_kept = [&](double pitch) {
+      return std::any_of(kept.begin(), kept.end(), [&](double k) { return std::abs(k - pitch) < 1e-9; });
+    };
+    for (const double p : kept)
+      for (const double side : {-1.0, 1.0}) {
+        const double reach = side > 0.0 ? std::min(kDeg, ceiling - p) : std::min(kDeg, p - site.limits.pitch_min);
+        if (reach <= 0.0 || (reach == kDeg && is_kept(p + side * kDeg))) continue;
+        for (double d = kRefineStep; d < reach + 1e-12; d += kRefineStep)
+          if (const Sample s = sample_at(p + side * d); s.decay >= margin) take(s);
+      }
   }
-  t.swing = wind_swing + swing_any;
+  // Noise on the angles adds its bound once: the governor may believe the swing that much smaller.
+  t.swing = swing_any + noise;
   if (t.swing >= site.limits.swing)
     throw InputError(site.path + ": uncertainty: the swing margin for the declared uncertainty (" + number_text(t.swing / kDeg, "%.3g") +
                      " deg) leaves nothing of limits.swing (" + number_text(site.limits.swing / kDeg, "%.3g") + " deg)");

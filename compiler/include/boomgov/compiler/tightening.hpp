@@ -16,8 +16,8 @@ namespace boomgov {
 // How far the site's declared uncertainty can move the loop the runtime closes with `controller`
 // (designed for the measured payload) on the plant carrying `truth` [kg], v = (theta3v, 0): the
 // peak offsets of the four angles (swing theta1, theta2, pitch, yaw) [rad] and of the two
-// commanded torques [N m], from the wind (pitch, yaw and torque only: its swing is bounded apart),
-// the noise fed through the gain and the payload's error, each at its bound (docs/robustness.md).
+// commanded torques [N m], from the wind (its swing at least the pendulum's step bound), the noise
+// fed through the gain and the payload's error, each at its bound (docs/robustness.md).
 // tightening_for takes the largest over the loops and the certified pitches.
 struct DisturbanceOffsets {
   Vector4 angles = Vector4::Zero();
