@@ -236,6 +236,9 @@ TEST(CampaignShards, MergeRefusesWhatIsNotOneCampaign) {
   other.settings.seed = 12;
   EXPECT_EQ(merge_refusal({a, other}), "shard 1 has other settings than shard 0: not one campaign");
   other = b;
+  other.settings.gust_band_lo = 0.4;  // and the band comes back from the shard file
+  EXPECT_EQ(merge_refusal({a, parsed(shard_json(other))}), "shard 1 has other settings than shard 0: not one campaign");
+  other = b;
   other.settings.shard_count = 3;
   EXPECT_EQ(merge_refusal({a, other}), "shard 1 is one of 3 shards, another one of 2");
   EXPECT_EQ(merge_refusal({}), "no shard to merge");

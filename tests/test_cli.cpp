@@ -190,6 +190,9 @@ TEST_F(Cli, CampaignWritesItsFilesAndRefusesBadRanges) {
     EXPECT_EQ(r.exit_code, 2) << option << ": " << r.output;
     EXPECT_NE(r.output.find("must be a finite number"), std::string::npos) << option << ": " << r.output;
   }
+  r = boomgov("campaign --gust-band 1 0.5 -o " + (dir_ / "bad").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--gust-band: expected LO HI [Hz] with 0 < LO <= HI <= 100"), std::string::npos) << r.output;
   r = boomgov("campaign --tighten-wind 5 -o " + (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("the declared uncertainty swings the load"), std::string::npos) << r.output;

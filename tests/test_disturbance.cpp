@@ -33,6 +33,18 @@ TEST(Wind, GustsStayWithinTheirBoundAndRepeatForASeed) {
   EXPECT_EQ(WindField(WindSettings{}).force(3.0), Vector3::Zero());
 }
 
+// A band of one frequency makes the gust periodic at it: every mode repeats after 1 / f.
+TEST(Wind, AGustBandOfOneFrequencyRepeatsAtItsPeriod) {
+  const WindField wind(WindSettings{0.2, 0.5, 0.0, 9, 0.5, 0.5});
+  double largest = 0.0;
+  for (double t = 0.0; t < 20.0; t += 0.01) {
+    EXPECT_NEAR((wind.force(t) - wind.force(t + 2.0)).norm(), 0.0, 1e-9) << t;
+    largest = std::max(largest, (wind.force(t) - 0.2 * Vector3::UnitX()).norm());
+  }
+  EXPECT_LE(largest, 0.5 + 1e-12);
+  EXPECT_GT(largest, 0.2);
+}
+
 TEST(Wind, IsTheGeneralisedForceOfAForceOnThePayload) {
   // xdot with F minus xdot without = [0; M^-1 J(q)^T F], J at the true yaw.
   const CraneModel model{CraneParameters{}, PlantModel::exact};

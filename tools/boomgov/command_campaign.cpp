@@ -28,7 +28,7 @@ namespace {
 struct CampaignOptions {
   campaign::CampaignSettings settings;
   std::vector<int> boxes{1, 8};
-  std::vector<double> mass_scale{1.0, 1.0}, rope_scale{1.0, 1.0};
+  std::vector<double> mass_scale{1.0, 1.0}, rope_scale{1.0, 1.0}, gust_band{0.05, 1.0};
   std::vector<double> pitch_deg;  // empty: the site's whole pitch range
   std::vector<double> torque_limit;  // U3 U4 [N m], empty: none
   double noise_angle_deg = 0.0, noise_rate_deg = 0.0, tighten_noise_deg = 0.0, tighten_noise_rate_deg = 0.0, tighten_rope_pct = 0.0;
@@ -88,6 +88,7 @@ void run(CampaignOptions options) {
       {"--duration", {s.duration}},
       {"--wind", {s.wind}},
       {"--gust", {s.gust}},
+      {"--gust-band", options.gust_band},
       {"--noise-angle", {options.noise_angle_deg}},
       {"--noise-rate", {options.noise_rate_deg}},
       {"--tighten-wind", {s.tighten_force}},
@@ -104,6 +105,9 @@ void run(CampaignOptions options) {
     throw InputError("--mass-scale: expected LO HI with 0 < LO <= HI");
   if (options.rope_scale.size() != 2 || options.rope_scale[0] <= 0.0 || options.rope_scale[1] < options.rope_scale[0])
     throw InputError("--rope-scale: expected LO HI with 0 < LO <= HI");
+  if (options.gust_band.size() != 2 || options.gust_band[0] <= 0.0 || options.gust_band[1] < options.gust_band[0] || options.gust_band[1] > 100.0)
+    throw InputError("--gust-band: expected LO HI [Hz] with 0 < LO <= HI <= 100");
+  s.gust_band_lo = options.gust_band[0], s.gust_band_hi = options.gust_band[1];
   if (!options.pitch_deg.empty()) {
     if (options.pitch_deg.size() != 2 || !(options.pitch_deg[0] < options.pitch_deg[1]) || options.pitch_deg[0] < 0.0 ||
         options.pitch_deg[1] > 180.0)
@@ -229,6 +233,7 @@ void add_campaign_command(CLI::App& app) {
   cmd->add_option("--rope-scale", o->rope_scale, "Plant rope length / compiled one, uniform in LO HI")->expected(2)->capture_default_str();
   cmd->add_option("--wind", s.wind, "Mean wind force on the payload, uniform in [0, F] per maneuver [N]")->check(CLI::Range(0.0, 1e3))->capture_default_str();
   cmd->add_option("--gust", s.gust, "Gust bound on top of the mean wind [N]")->check(CLI::Range(0.0, 1e3))->capture_default_str();
+  cmd->add_option("--gust-band", o->gust_band, "The gust's frequencies, uniform in LO HI [Hz] (a narrow band at the swing frequency, ~0.5 Hz, pumps the load most)")->expected(2)->capture_default_str();
   cmd->add_option("--noise-angle", o->noise_angle_deg, "Measured angle noise bound (uniform) [deg]")->check(CLI::Range(0.0, 10.0))->capture_default_str();
   cmd->add_option("--noise-rate", o->noise_rate_deg, "Measured rate noise bound (uniform) [deg/s]")->check(CLI::Range(0.0, 100.0))->capture_default_str();
   cmd->add_option("--tighten-wind", s.tighten_force, "The sites declare this wind bound (mean + gust) [N]: the compiler tightens for it")->check(CLI::Range(0.0, 1e3))->capture_default_str();

@@ -16,9 +16,9 @@ WindField::WindField(const WindSettings& settings) noexcept
     const auto i = static_cast<std::size_t>(k);
     weight_[i] = random.uniform(0.5, 1.0);
     total += weight_[i];
-    omega_along_[i] = 2.0 * std::numbers::pi * random.uniform(0.05, 1.0);
+    omega_along_[i] = 2.0 * std::numbers::pi * random.uniform(settings.band_lo, settings.band_hi);
     phase_along_[i] = 2.0 * std::numbers::pi * random.uniform();
-    omega_across_[i] = 2.0 * std::numbers::pi * random.uniform(0.05, 1.0);
+    omega_across_[i] = 2.0 * std::numbers::pi * random.uniform(settings.band_lo, settings.band_hi);
     phase_across_[i] = 2.0 * std::numbers::pi * random.uniform();
   }
   // Each component is bounded by gust/sqrt(2), so the gust vector is bounded by gust.

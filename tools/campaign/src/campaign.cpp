@@ -276,7 +276,7 @@ SiteOutcome run_site(const CampaignSettings& s, int site_index) {
       m.gust = s.gust;
       m.wind_direction = g.uniform(-std::numbers::pi, std::numbers::pi);
       PlantConditions conditions;
-      conditions.wind = {m.wind, m.gust, m.wind_direction, g.next()};
+      conditions.wind = {m.wind, m.gust, m.wind_direction, g.next(), s.gust_band_lo, s.gust_band_hi};
       conditions.noise = {s.noise_angle, s.noise_rate, g.next()};
       CraneParameters p = nominal.crane;
       p.payload_mass = nominal_payload * m.mass_scale;
@@ -599,6 +599,7 @@ std::string campaign_json(const CampaignResult& result) {
   // Only with the assisted governor (absent: the plain ERG), so that a plain campaign's summary
   // is the one it always was.
   if (s.assisted) j["settings"]["governor"] = "assisted";
+  if (!default_gust_band(s)) j["settings"]["gust_band_hz"] = {s.gust_band_lo, s.gust_band_hi};
   j["settings"]["lyapunov"] = uses_pitch_table(s) ? "pitch_table" : "design_pitch";
   j["sites_compiled"] = result.sites_compiled;
   j["sites_rejected"] = result.sites_rejected;

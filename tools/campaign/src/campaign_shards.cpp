@@ -23,6 +23,7 @@ json settings_json(const CampaignSettings& s) {
           {"integral", s.integral}, {"predictive", s.predictive}, {"erg_k", s.erg_k}};
   // Only with the assisted governor: a plain campaign's shard file is the one it always was.
   if (s.assisted) j["governor"] = "assisted";
+  if (!default_gust_band(s)) j["gust_band"] = {s.gust_band_lo, s.gust_band_hi};  // absent: the default band
   j["lyapunov"] = uses_pitch_table(s) ? "pitch_table" : "design_pitch";  // absent (before session 12): design_pitch
   return j;
 }
@@ -81,6 +82,11 @@ CampaignSettings parse_settings(const json& j) {
   if (j.contains("governor")) {
     if (field<std::string>(j, "governor", w) != "assisted") throw FieldError{"settings.governor", "expected \"assisted\" (absent: the plain ERG)"};
     s.assisted = true;
+  }
+  if (j.contains("gust_band")) {
+    const auto band = field<std::vector<double>>(j, "gust_band", w);
+    if (band.size() != 2) throw FieldError{"settings.gust_band", "expected [lo, hi] Hz"};
+    s.gust_band_lo = band[0], s.gust_band_hi = band[1];
   }
   s.pitch_table = false;  // absent: a shard written before pitch_table was the default
   if (j.contains("lyapunov")) {

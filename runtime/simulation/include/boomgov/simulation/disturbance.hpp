@@ -15,6 +15,9 @@ struct WindSettings {
   double gust = 0.0;       // bound on the gust part: |F(t) - mean| <= gust [N]
   double direction = 0.0;  // azimuth the mean wind blows towards, crane frame [rad]
   std::uint64_t seed = 1;  // gust frequencies and phases
+  // The gust's frequencies are drawn uniformly in [band_lo, band_hi] [Hz]; the default spans the
+  // pendulum's 0.5 Hz. A narrow band at the loop's swing frequency is the worst gust for the swing.
+  double band_lo = 0.05, band_hi = 1.0;
 };
 
 struct NoiseSettings {
@@ -48,7 +51,8 @@ class SplitMix64 {
 };
 
 // Wind force F(t) in the crane frame (horizontal): mean + gusts, where the gust is a sum of
-// sinusoids with seeded frequencies (0.05..1 Hz, the pendulum's 0.5 Hz inside) and phases along
+// sinusoids with seeded frequencies (in the settings' band, by default 0.05..1 Hz, the pendulum's
+// 0.5 Hz inside) and phases along
 // and across the mean direction, scaled so that |F(t) - mean| <= gust for every t.
 class WindField {
  public:
