@@ -228,16 +228,18 @@ ConstraintTightening tightening_for(const Site& site) {
       throw InputError(site.path + ": uncertainty: the declared uncertainty swings the load " + number_text((swing_median + noise) / kDeg, "%.3g") +
                        " deg at the median pitch, more than " + number_text(100.0 * (1.0 - kTightRoom), "%g") + " % of limits.swing (" +
                        number_text(site.limits.swing / kDeg, "%.3g") + " deg): declare less uncertainty, or measure it");
-    const double swing_budget = swing_median <= half ? half : most;
     std::vector<Sample> by_decay = samples;
     std::sort(by_decay.begin(), by_decay.end(), [](const Sample& a, const Sample& b) { return a.decay < b.decay; });
-    // Drop the least damped pitches while any kept one exceeds a budget.
-    std::size_t first = 0;
-    for (std::size_t i = by_decay.size(); i-- > 0;)
-      if (by_decay[i].tip > tip_budget || by_decay[i].swing > swing_budget) {
-        first = i + 1;
-        break;
-      }
+    // Drop the least damped pitches while any kept one exceeds a budget. The swing answer need
+    // not fall as the damping rises (with integral action the least damped mode is the
+    // integrator's), so where half of the limit keeps no pitch three quarters are tried.
+    auto first_kept = [&](double swing_budget) {
+      for (std::size_t i = by_decay.size(); i-- > 0;)
+        if (by_decay[i].tip > tip_budget || by_decay[i].swing > swing_budget) return i + 1;
+      return std::size_t{0};
+    };
+    std::size_t first = swing_median <= half ? first_kept(half) : by_decay.size();
+    if (first == by_decay.size()) first = first_kept(most);
     if (first == by_decay.size())
       throw InputError(site.path + ": uncertainty: the declared uncertainty leaves no pitch where the inner loop damps it enough "
                        "(the best damped pitch still moves the boom's tip more than twice the median, or swings the load beyond the budget)");
