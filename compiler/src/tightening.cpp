@@ -183,8 +183,8 @@ ConstraintTightening tightening_for(const Site& site) {
   // Near 90 deg the loop is barely damped (the certified gap) and the gain grows without bound
   // as the decay rate falls: there the stability margin is raised until the largest tip offset
   // is at most twice the median one, and the largest swing answer at most half of limits.swing
-  // (three quarters where the median pitch's answer is more than half; more is refused): the
-  // motion keeps at least half of the limit, or a quarter.
+  // (three quarters where the median pitch's answer is more than half or half keeps no pitch; a
+  // median beyond is refused): the motion keeps at least half of the limit, or a quarter.
   // This leaves the lightly damped pitches out of the certified range (the governor crosses them
   // as it crosses the gap).
   struct Sample {
