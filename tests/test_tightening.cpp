@@ -159,6 +159,34 @@ TEST(Tightening, TheLightestDeclaredPayloadSetsTheWindsSwingMargin) {
   EXPECT_GE(tightening_for(site).swing, floor);
 }
 
+// Every source declared at once, with integral action (seven inputs of the loop): the loop's
+// answer at a pitch is at least each source's alone, and the swing margin at least the wind's
+// step bound plus the noise. (Until session 17 the seventh input overflowed a fixed-size matrix:
+// the loop's gravity read 0 and the margin came out as the noise alone, or as 180 deg.)
+TEST(Tightening, EverySourceAtOnceAnswersAtLeastAsMuchAsEachAlone) {
+  Site all = paper();
+  all.controller.weights.integral = kDefaultIntegralWeights;
+  all.payload = {3.0, 4.0, 0.05, true};
+  all.uncertainty.wind_mean = 0.2;
+  all.uncertainty.noise_angle = 0.1 * kDeg;
+  Site wind = all, noise = all;
+  wind.uncertainty.noise_angle = 0.0;
+  noise.uncertainty.wind_mean = 0.0;
+  const Controller controller = design_controller(all, 3.0, schedules_gain(all));
+  for (const double pitch : {20.0 * kDeg, 60.0 * kDeg, 110.0 * kDeg}) {
+    const DisturbanceOffsets both = disturbance_offsets(all, controller, 3.0 / 1.05, pitch);
+    for (const Site& alone : {wind, noise}) {
+      const DisturbanceOffsets one = disturbance_offsets(alone, controller, 3.0 / 1.05, pitch);
+      for (int i = 0; i < 4; ++i) EXPECT_GE(both.angles(i), one.angles(i)) << i;
+      for (int i = 0; i < 2; ++i) EXPECT_GE(both.torque(i), one.torque(i)) << i;
+    }
+  }
+  const ConstraintTightening t = tightening_for(all);
+  EXPECT_GE(t.swing, 2.0 * std::atan(0.2 / (3.0 / 1.05 * all.crane.gravity)) + 0.1 * kDeg);
+  EXPECT_LE(t.swing, 0.8 * all.limits.swing);
+  EXPECT_GT(t.load_radius, 0.0);
+}
+
 // A gust at the loop's swing frequency pumps the load: near the certified gap, where the loop
 // damps the swing little, beyond the pendulum's step bound 2 atan(F / (m g)) (which the swing
 // margin was until session 17: 1.0 deg for 0.3 N, against 4.9 deg at 85 deg). The swing margin is

@@ -45,7 +45,11 @@ struct Gains {
 // modes are slower; trapezoid rule) until every response has decayed to 1e-5 of its peak (the
 // L1 norm's tail left out is then below 1e-5 of it; a step response's peak comes before).
 constexpr double kResponseStep = 0.01, kResponseLongest = 2000.0;  // [s]
-using Inputs = Eigen::Matrix<double, 10, Eigen::Dynamic, 0, 10, 5>;  // one column per input
+// One column per input: up to 7 (the wind on two axes, the noise through the gain on two, with
+// integral action the noise on the two integrators, the payload). A fixed maximum of 5 columns
+// here overflowed into the stack with all of them declared (session 17): the loop's gravity read 0
+// and the tightening came out as the noise alone.
+using Inputs = Eigen::Matrix<double, 10, Eigen::Dynamic>;
 
 std::vector<Gains> peak_gains(const ReferenceLoop& loop, const Inputs& inputs) {
   const Matrix10 propagator = (loop.closed * kResponseStep).exp();
