@@ -345,6 +345,8 @@ std::string payloads_text(const CertifiedLoadCase& c) {
 void certify_inner_loop(const Site& site, const std::vector<CertifiedLoadCase>& cases, Artifact& a) {
   const double period = control_period(site), margin = site.compiler.stability_margin;
   const bool declared = site.payload.declared || cases.size() > 1;
+  // The tightening may have raised the margin (docs/robustness.md): then that is the cause to name.
+  const std::string raised = a.tightening.stability_margin > 0.0 ? " (raised from its declared value by the tightening for the uncertainty)" : "";
   double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const LoopCertificate& loop = cases[k].certificate;
@@ -354,10 +356,10 @@ void certify_inner_loop(const Site& site, const std::vector<CertifiedLoadCase>& 
       throw InputError(site.path + ": simulation.control_period: " + number_text(period, "%g") + " s is too long: the " +
                        gain + " sampled at it decays at " + number_text(loop.sampling_worst_rate, "%.3g") +
                        " 1/s at pitch " + number_text(loop.sampling_worst_theta3v / kDeg, "%.2f") +
-                       " deg" + payload + ", below compiler.stability_margin " + number_text(margin, "%g") + " 1/s");
+                       " deg" + payload + ", below compiler.stability_margin " + number_text(margin, "%g") + " 1/s" + raised);
     if (loop.certified.empty())
       throw InputError(site.path + (declared ? ": crane.payload_range: " : ": controller: ") + "the inner loop (" + gain +
-                       ") decays at compiler.stability_margin " + number_text(margin, "%g") + " 1/s at no pitch inside limits.pitch" +
+                       ") decays at compiler.stability_margin " + number_text(margin, "%g") + " 1/s" + raised + " at no pitch inside limits.pitch" +
                        payload + (declared ? " (narrow the range, or measure the payload better: crane.payload_accuracy)" : ""));
     a.load_cases[k].certified_pitch.clear();
     for (const PitchInterval& i : loop.certified) a.load_cases[k].certified_pitch.push_back({i.lo, i.hi});

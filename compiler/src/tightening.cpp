@@ -235,53 +235,39 @@ ConstraintTightening tightening_for(const Site& site) {
     // Drop the least damped pitches while any kept one exceeds a budget. The swing answer need
     // not fall as the damping rises (with integral action the least damped mode is the
     // integrator's), so where half of the limit keeps no pitch three quarters are tried.
-    // Between a kept grid pitch and a grid neighbour not kept (or the range's ceiling) the answer
-    // is sampled every 0.05 deg: it grows steeply towards the least damped pitches, and the 1 deg
-    // grid alone missed 6 % of the swing there. Those samples join the pool, and the margin is
-    // chosen again until none the margin keeps exceeds the budget.
-    std::vector<Sample> pool = samples;
-    std::vector<double> refined;
-    double budget = 0.0, margin = site.compiler.stability_margin;
-    for (int round = 0;; ++round) {
-      std::vector<Sample> by_decay = pool;
-      std::sort(by_decay.begin(), by_decay.end(), [](const Sample& a, const Sample& b) { return a.decay < b.decay; });
-      auto first_kept = [&](double swing_budget) {
-        for (std::size_t i = by_decay.size(); i-- > 0;)
-          if (by_decay[i].tip > tip_budget || by_decay[i].swing > swing_budget) return i + 1;
-        return std::size_t{0};
-      };
-      budget = half;
-      std::size_t first = swing_median <= half ? first_kept(half) : by_decay.size();
-      if (first == by_decay.size()) first = first_kept(budget = most);
-      if (first == by_decay.size())
-        throw InputError(site.path + ": uncertainty: the declared uncertainty leaves no pitch where the inner loop damps it enough "
-                         "(the best damped pitch still moves the boom's tip more than twice the median, or swings the load beyond the budget)");
-      margin = first > 0 ? 0.5 * (by_decay[first - 1].decay + by_decay[first].decay) : site.compiler.stability_margin;
-      bool over = false;
-      for (const Sample& g : samples) {
-        if (g.decay < margin) continue;
-        for (const double side : {-1.0, 1.0}) {
-          const double reach = side > 0.0 ? std::min(kDeg, ceiling - g.pitch) : std::min(kDeg, g.pitch - site.limits.pitch_min);
-          const bool neighbour_kept = std::any_of(samples.begin(), samples.end(), [&](const Sample& o) {
-            return std::abs(o.pitch - (g.pitch + side * kDeg)) < 1e-9 && o.decay >= margin;
-          });
-          if (reach <= 0.0 || (reach == kDeg && neighbour_kept)) continue;
-          for (double d = kRefineStep; d < reach + 1e-12; d += kRefineStep) {
-            const double q = g.pitch + side * d;
-            if (std::any_of(refined.begin(), refined.end(), [&](double r) { return std::abs(r - q) < 1e-9; })) continue;
-            refined.push_back(q);
-            const Sample r = sample_at(q);
-            if (r.decay < site.compiler.stability_margin) continue;
-            pool.push_back(r);
-            over |= r.decay >= margin && (r.tip > tip_budget || r.swing > budget);
-          }
-        }
+    std::vector<Sample> by_decay = samples;
+    std::sort(by_decay.begin(), by_decay.end(), [](const Sample& a, const Sample& b) { return a.decay < b.decay; });
+    auto first_kept = [&](double swing_budget) {
+      for (std::size_t i = by_decay.size(); i-- > 0;)
+        if (by_decay[i].tip > tip_budget || by_decay[i].swing > swing_budget) return i + 1;
+      return std::size_t{0};
+    };
+    std::size_t first = swing_median <= half ? first_kept(half) : by_decay.size();
+    if (first == by_decay.size()) first = first_kept(most);
+    if (first == by_decay.size())
+      throw InputError(site.path + ": uncertainty: the declared uncertainty leaves no pitch where the inner loop damps it enough "
+                       "(the best damped pitch still moves the boom's tip more than twice the median, or swings the load beyond the budget)");
+    if (first > 0) t.stability_margin = 0.5 * (by_decay[first - 1].decay + by_decay[first].decay);
+    const double margin = std::max(site.compiler.stability_margin, t.stability_margin);
+    // Every grid pitch the margin keeps, and between a kept one and a grid neighbour it does not
+    // keep (or the range's ceiling) every 0.05 deg it certifies: the answer grows steeply towards
+    // the least damped pitches, and the 1 deg grid alone missed 6 % of the swing there. These
+    // may exceed the budget a little; the margin is not raised again for them (where the answer
+    // lies near the budget at every pitch, as for 1 N on the paper's crane, that would climb to
+    // the best damped pitch), they only count in the tightening.
+    for (const Sample& g : samples) {
+      if (g.decay < margin) continue;
+      take(g);
+      for (const double side : {-1.0, 1.0}) {
+        const double reach = side > 0.0 ? std::min(kDeg, ceiling - g.pitch) : std::min(kDeg, g.pitch - site.limits.pitch_min);
+        const bool neighbour_kept = std::any_of(samples.begin(), samples.end(), [&](const Sample& o) {
+          return std::abs(o.pitch - (g.pitch + side * kDeg)) < 1e-9 && o.decay >= margin;
+        });
+        if (reach <= 0.0 || (reach == kDeg && neighbour_kept)) continue;
+        for (double d = kRefineStep; d < reach + 1e-12; d += kRefineStep)
+          if (const Sample r = sample_at(g.pitch + side * d); r.decay >= margin) take(r);
       }
-      if (!over || round == 8) break;
     }
-    if (margin > site.compiler.stability_margin) t.stability_margin = margin;
-    for (const Sample& s : pool)
-      if (s.decay >= margin) take(s);
   }
   // Noise on the angles adds its bound once: the governor may believe the swing that much smaller.
   t.swing = swing_any + noise;
