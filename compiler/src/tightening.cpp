@@ -80,8 +80,7 @@ std::vector<Gains> peak_gains(const ReferenceLoop& loop, const Inputs& inputs) {
 // pitch range (tests/test_tightening.cpp, APayloadErrorMovesTheNonlinearCrane...); 10 % is added.
 constexpr double kNonlinearAllowance = 0.1;
 
-// The pitch grid of the tightening's samples, and the finer one between a kept sample and one
-// the stability margin leaves out.
+// The finer pitch grid between a kept 1 deg sample and a neighbour the stability margin leaves out.
 constexpr double kRefineStep = 0.05 * kDeg;
 
 // What the declared uncertainty can do to that loop at applied pitch v3 (yaw 0), every source at
