@@ -20,11 +20,11 @@
 namespace boomgov {
 namespace {
 
-// Sanitized builds sweep the gust's frequency coarser (docs/robustness.md, "Sanitizers").
+// The gust frequency sweep's step [Hz]: coarser in sanitized builds (docs/robustness.md, "Sanitizers").
 #ifdef BOOMGOV_SANITIZED
-constexpr bool kSanitized = true;
+constexpr double kGustSweepStep = 0.03;
 #else
-constexpr bool kSanitized = false;
+constexpr double kGustSweepStep = 0.01;
 #endif
 
 Site paper() { return load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/mason_wall.yaml"); }
@@ -212,7 +212,7 @@ TEST(Tightening, AGustAtTheSwingFrequencyStaysWithinTheSwingMargin) {
       const Vector2 v(pitch, 0.0);
       double peak = 0.0;
       for (int axis = 0; axis < 2; ++axis)
-        for (double hz = 0.30; hz <= 0.60; hz += kSanitized ? 0.03 : 0.01) {
+        for (double hz = 0.30; hz <= 0.60; hz += kGustSweepStep) {
           Vector8 x = equilibrium_state(v);
           Vector2 u = Vector2::Zero(), xi = Vector2::Zero();
           constexpr double h = 2e-3;

@@ -28,7 +28,7 @@ namespace {
 struct CampaignOptions {
   campaign::CampaignSettings settings;
   std::vector<int> boxes{1, 8};
-  std::vector<double> mass_scale{1.0, 1.0}, rope_scale{1.0, 1.0}, gust_band{0.05, 1.0};
+  std::vector<double> mass_scale{1.0, 1.0}, rope_scale{1.0, 1.0}, gust_band{WindSettings{}.band_lo, WindSettings{}.band_hi};
   std::vector<double> pitch_deg;  // empty: the site's whole pitch range
   std::vector<double> torque_limit;  // U3 U4 [N m], empty: none
   double noise_angle_deg = 0.0, noise_rate_deg = 0.0, tighten_noise_deg = 0.0, tighten_noise_rate_deg = 0.0, tighten_rope_pct = 0.0;

@@ -48,7 +48,7 @@ struct CampaignSettings {
   // Disturbances, per maneuver: mean wind uniform in [0, wind] [N] towards a random azimuth, gust
   // bound `gust` [N]; noise bounds on the measured angles [rad] and rates [rad/s].
   double wind = 0.0, gust = 0.0;
-  double gust_band_lo = 0.05, gust_band_hi = 1.0;  // the gust's frequencies [Hz] (WindSettings)
+  double gust_band_lo = WindSettings{}.band_lo, gust_band_hi = WindSettings{}.band_hi;  // the gust's frequencies [Hz]
   double noise_angle = 0.0, noise_rate = 0.0;
   // The random sites declare this uncertainty (`uncertainty` of a site file) and the compiler
   // tightens their constraints for it (docs/robustness.md); the same maneuvers also run on the
@@ -78,7 +78,9 @@ struct CampaignSettings {
 // its sites get the pitch table whatever `pitch_table` says.
 inline bool uses_pitch_table(const CampaignSettings& s) { return s.pitch_table || s.predictive; }
 // The gust band's default is not written to the summary and shard files (they stay as they were).
-inline bool default_gust_band(const CampaignSettings& s) { return s.gust_band_lo == 0.05 && s.gust_band_hi == 1.0; }
+inline bool default_gust_band(const CampaignSettings& s) {
+  return s.gust_band_lo == WindSettings{}.band_lo && s.gust_band_hi == WindSettings{}.band_hi;
+}
 
 // The site as the campaign's governed runs compile it: declaring the uncertainty the settings
 // name (tighten_*), for which the compiler tightens the constraints (compiler/.../tightening.hpp).
