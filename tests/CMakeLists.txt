@@ -7,7 +7,7 @@ set(paper_artifact ${CMAKE_CURRENT_BINARY_DIR}/paper/mason_wall.artifact.json)
 add_test(NAME PaperArtifact.Compile COMMAND sh -c "mkdir -p '${CMAKE_CURRENT_BINARY_DIR}/paper' && \
   '$<TARGET_FILE:boomgov>' compile '${PROJECT_SOURCE_DIR}/sites/mason_wall.yaml' -o '${paper_artifact}' -q")
 set_tests_properties(PaperArtifact.Compile PROPERTIES FIXTURES_SETUP paper_artifact COST 1000)  # first: others wait on it
-set(paper_artifact_users artifact_validation constraint_set tracking_bound disturbance no_allocation paper_scenario planner predictive_margin reference_path verify)
+set(paper_artifact_users artifact_validation constraint_set navigation_field tracking_bound disturbance no_allocation paper_scenario planner predictive_margin reference_path verify)
 # Programs with tests of 40 s and more under the sanitizers: started first (ctest -j runs the
 # costliest first; a fresh clone has no measured costs), so that none of them ends the suite alone.
 set(slow_programs campaign campaign_assist campaign_shards plan_cli planner predictive_margin verify)
@@ -57,6 +57,7 @@ boomgov_add_test(artifact_validation LINK boomgov::campaign boomgov::compiler bo
 boomgov_add_test(artifact_trust_cli CLI LINK nlohmann_json::nlohmann_json boomgov::runtime)
 boomgov_add_test(cli CLI)
 boomgov_add_test(constraint_set LINK boomgov::compiler boomgov::runtime)
+boomgov_add_test(navigation_field LINK boomgov::simulation boomgov::runtime)
 boomgov_add_test(crane_model LINK boomgov::design boomgov::simulation boomgov::runtime)
 boomgov_add_test(no_allocation LINK boomgov::compiler boomgov::simulation boomgov::runtime)
 boomgov_add_test(torque_limits LINK boomgov::verify boomgov::report boomgov::compiler boomgov::simulation boomgov::runtime)

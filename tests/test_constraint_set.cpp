@@ -104,7 +104,8 @@ TEST(ConstraintSet, PolygonsLeftOutAreFartherThanTheRepulsionReaches) {
 
 // A piece's distance (the field's D_j and its direction) against every edge's segment, v
 // inside a piece included: the skipped edges (v well inside their line) never hold the nearest
-// point, and the one square root per piece changes no value.
+// point, and the one square root per piece changes no value. Its bound (disc and box, which the
+// field skips pieces on) never exceeds it.
 TEST(ConstraintSet, PolygonDistanceEqualsTheNearestSegment) {
   const Artifact& a = testing::paper_artifact();
   const ConstraintSet set(a);
@@ -128,6 +129,7 @@ TEST(ConstraintSet, PolygonDistanceEqualsTheNearestSegment) {
       }
       Vector2 away;
       const double distance = set.polygon_distance(j, v, away);
+      ASSERT_LE(set.polygon_distance_bound(j, v), distance) << "polygon " << j << " at v = " << v.transpose();
       if (distance == 0.0) {
         ++inside;
         continue;  // (inside by the half-planes, which the compiler draws through these corners)

@@ -105,9 +105,9 @@ TEST(PaperScenario, DefaultGainIsScheduledAndCertifiesTheStart) {
 // geometry, not its decomposition. The site compiled at a quarter of the embedding tolerance
 // (twice the pieces, each standing at most 0.13 deg outside the images instead of 0.52) reaches
 // both references too, and the path of v (the trace the field decides: vdot = Delta rho, the
-// margin sets only the speed along it) stays within kBound of the default one. Measured: 0.066
-// deg (Hausdorff, points 0.05 deg apart); with one repulsion per piece it was 0.465 deg and v
-// stalled 0.3 deg short of reference 2. kBound is measured, not derived: the two distance
+// margin sets only the speed along it) stays within kBound of the default one. Measured: 0.134
+// deg (Hausdorff, points 0.05 deg apart; 0.066 when first written); with one repulsion per piece
+// it was 0.465 deg and v stalled 0.3 deg short of reference 2. kBound is measured, not derived: the two distance
 // functions differ by at most the coarse excess (0.52 deg), but streamlines need not stay that
 // close. The times differ (the margin's edge lines move with the pieces: docs/erg.md).
 TEST(PaperScenario, ThePathOfVDoesNotDependOnTheDecomposition) {

@@ -149,10 +149,19 @@ ConstraintSet::ConstraintSet(const Artifact& artifact)
     polygons_.push_back({static_cast<int>(edges_.size()), static_cast<int>(p.edges.size()), static_cast<int>(vertices_.size())});
     for (const int e : p.edges) edges_.push_back(make(artifact.edges[static_cast<std::size_t>(e)], index++));
     vertices_.insert(vertices_.end(), p.vertices.begin(), p.vertices.end());
-    Disc disc;
-    for (const Vector2& vertex : p.vertices) disc.centre += vertex / static_cast<double>(p.vertices.size());
-    for (const Vector2& vertex : p.vertices) disc.radius = std::max(disc.radius, (vertex - disc.centre).norm());
-    discs_.push_back({disc.centre, disc.radius * (1.0 + 1e-12) + 1e-12});  // rounding: never above the distance
+    Bounds b;
+    b.lo = b.hi = p.vertices.front();
+    for (const Vector2& vertex : p.vertices) {
+      b.centre += vertex / static_cast<double>(p.vertices.size());
+      b.lo = b.lo.cwiseMin(vertex);
+      b.hi = b.hi.cwiseMax(vertex);
+    }
+    for (const Vector2& vertex : p.vertices) b.radius = std::max(b.radius, (vertex - b.centre).norm());
+    // Widened for rounding: never above the distance.
+    b.radius = b.radius * (1.0 + 1e-12) + 1e-12;
+    b.lo.array() -= 1e-12;
+    b.hi.array() += 1e-12;
+    bounds_.push_back(b);
   }
   if (use_table_) use_tables(artifact.lyapunov_tables);
   else shapes_per_node_ = static_cast<int>(shapes_.size());

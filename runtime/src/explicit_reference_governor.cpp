@@ -280,41 +280,62 @@ Vector2 ExplicitReferenceGovernor::navigation_field(const Vector2& requested, co
   }
   // The polygons near v, a group's pieces one after another (the others are farther than zeta).
   // The weight takes the group's distance D_g = min_j D_j; the direction is the mean of the
-  // pieces' directions weighted by exp(-(D_j - D_g) / kBlend) (the nearest piece's alone would
-  // flip where two pieces are equally near, and v would chatter there instead of coming to rest;
-  // pieces sharing the nearest point share its direction, so the mean does not count pieces).
+  // pieces' directions weighted by w_j = exp(-(D_j - D_g) / kBlend) - exp(-kBlendReach / kBlend),
+  // 0 from D_j = D_g + kBlendReach on (the nearest piece's direction alone would flip where two
+  // pieces are equally near, and v would chatter there instead of coming to rest; pieces sharing
+  // the nearest point share its direction, so the mean does not count pieces). The weights'
+  // compact support spares the exact distance of every piece whose bound lies beyond the reach:
+  // the step's cost follows the pieces near the group's nearest point, not the group's count
+  // (issue 15 item 6; docs/erg.md eq 28).
   constexpr double kBlend = 1.0 * 3.14159265358979323846 / 180.0;  // [rad]
+  constexpr double kBlendReach = 3.0 * kBlend;
+  const double floor_weight = std::exp(-kBlendReach / kBlend);
   const int n = static_cast<int>(stand_alone.size());
   const ConstraintSet::Evaluated near = constraints_.near(v);
+  auto bound_of = [&](const int* j) { return constraints_.polygon_distance_bound(static_cast<std::size_t>(*j), v); };
   for (const int* j = near.begin; j != near.end;) {
     const int group = constraints_.group(static_cast<std::size_t>(*j));
     // A group whose pieces all lie at least zeta away repels with weight 0: skipped on the
-    // pieces' distance bounds (one norm each) before any exact distance (the step's cost then
-    // follows the obstacles within zeta, not the near list's; issue 15 item 6).
-    const int* end = j;
-    double bound = std::numeric_limits<double>::infinity();
-    for (; end != near.end && constraints_.group(static_cast<std::size_t>(*end)) == group; ++end)
-      bound = std::min(bound, constraints_.polygon_distance_bound(static_cast<std::size_t>(*end), v));
-    if (bound >= erg_.zeta) {
-      j = end;
-      continue;
-    }
-    double nearest = std::numeric_limits<double>::infinity(), total = 0.0;
-    Vector2 away = Vector2::Zero();
-    int piece = -1;
-    for (; j != near.end && constraints_.group(static_cast<std::size_t>(*j)) == group; ++j) {
+    // pieces' distance bounds before any exact distance.
+    const int* begin = j;
+    const int* least = j;
+    double least_bound = std::numeric_limits<double>::infinity();
+    for (; j != near.end && constraints_.group(static_cast<std::size_t>(*j)) == group; ++j)
+      if (const double b = bound_of(j); b < least_bound) least_bound = b, least = j;
+    if (least_bound >= erg_.zeta) continue;
+    // The piece of least bound first (its distance is an upper bound of D_g), then every piece
+    // whose bound lies within the reach of the nearest distance so far. Their distances are kept
+    // for the weights, which need the final D_g; past kCached they are computed again.
+    struct Piece {
+      double distance;
       Vector2 direction;
-      const double distance = constraints_.polygon_distance(static_cast<std::size_t>(*j), v, direction);
-      if (distance < nearest) {  // rescale the sums to the new minimum (online, as a softmax)
-        const double scale = std::exp((distance - nearest) / kBlend);
-        total *= scale;
-        away *= scale;
-        nearest = distance;
-        piece = *j;
-      }
-      const double w = std::exp((nearest - distance) / kBlend);
-      total += w;
-      away += w * direction;
+    };
+    constexpr int kCached = 32;
+    Piece cache[kCached];
+    int cached = 0;
+    const int* uncached = nullptr;  // the first piece measured but not kept
+    double nearest = constraints_.polygon_distance(static_cast<std::size_t>(*least), v, cache[0].direction);
+    cache[cached++].distance = nearest;
+    int piece = *least;
+    for (const int* k = begin; k != j; ++k) {
+      if (k == least || bound_of(k) >= nearest + kBlendReach) continue;
+      Vector2 direction;
+      const double distance = constraints_.polygon_distance(static_cast<std::size_t>(*k), v, direction);
+      if (cached < kCached) cache[cached++] = {distance, direction};
+      else if (uncached == nullptr) uncached = k;
+      if (distance < nearest) nearest = distance, piece = *k;
+    }
+    double total = 0.0;
+    Vector2 away = Vector2::Zero();
+    auto blend = [&](double distance, const Vector2& direction) {
+      const double w = std::exp((nearest - distance) / kBlend) - floor_weight;
+      if (w > 0.0) total += w, away += w * direction;
+    };
+    for (int c = 0; c < cached; ++c) blend(cache[c].distance, cache[c].direction);
+    for (const int* k = uncached; k != nullptr && k != j; ++k) {
+      if (k == least || bound_of(k) >= nearest + kBlendReach) continue;
+      Vector2 direction;
+      blend(constraints_.polygon_distance(static_cast<std::size_t>(*k), v, direction), direction);
     }
     repel(nearest, away / total, n + piece);
   }

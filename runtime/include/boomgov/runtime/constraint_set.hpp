@@ -50,9 +50,12 @@ class ConstraintSet {
     int first_vertex = 0;
     double orientation = 1.0;  // +1: the vertices run counter-clockwise in (theta3, theta4), -1: clockwise
   };
-  struct Disc {
+  // Two cheap outer bounds of a polygon: the disc round its vertex centroid and its axis-aligned
+  // box (a thin diagonal piece is tighter in the first, a long axis-aligned one in the second).
+  struct Bounds {
     Vector2 centre = Vector2::Zero();
     double radius = 0.0;
+    Vector2 lo = Vector2::Zero(), hi = Vector2::Zero();
   };
 
   // Which polygons an evaluation looked at: a cell's list, or all of them (for margin(), all
@@ -75,11 +78,13 @@ class ConstraintSet {
   // nearest point to v. Never below max_l of the edges' distances, so a polygon left out of an
   // evaluation is at least near_distance() away.
   double polygon_distance(std::size_t j, const Vector2& v, Vector2& away) const noexcept;
-  // A lower bound of polygon_distance(j, v) at the cost of one norm: the distance to the disc
-  // around the polygon's vertex centroid that holds all its vertices (0 inside it).
+  // A lower bound of polygon_distance(j, v) at the cost of two norms: the larger of the
+  // distances to the disc round the polygon's vertex centroid that holds all its vertices and to
+  // its axis-aligned box (each 0 inside).
   double polygon_distance_bound(std::size_t j, const Vector2& v) const noexcept {
-    const Disc& d = discs_[j];
-    return std::max((v - d.centre).norm() - d.radius, 0.0);
+    const Bounds& b = bounds_[j];
+    const Vector2 outside = (b.lo - v).cwiseMax(v - b.hi).cwiseMax(0.0);
+    return std::max({(v - b.centre).norm() - b.radius, outside.norm(), 0.0});
   }
 
   // The polygons that may lie within near_distance() >= zeta of v (a cell's list; all of them
@@ -158,7 +163,7 @@ class ConstraintSet {
   std::size_t load_case_ = 0;
   std::vector<HalfPlane> constraints_, edges_;
   std::vector<Polygon> polygons_;
-  std::vector<Disc> discs_;  // per polygon, for polygon_distance_bound
+  std::vector<Bounds> bounds_;  // per polygon, for polygon_distance_bound
   // What the margin and the distances read of each edge, contiguous: a HalfPlane carries its
   // 8 x 8 and 10 x 10 P (1.4 kB), and walking edges_ missed the cache on a scanned site.
   struct EdgeTerm {
