@@ -192,7 +192,7 @@ TEST_F(Cli, CampaignWritesItsFilesAndRefusesBadRanges) {
   }
   r = boomgov("campaign --gust-band 1 0.5 -o " + (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("--gust-band: expected LO HI [Hz] with 0 < LO <= HI <= 100"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--gust-band: expected LO HI [Hz] with 0 < LO <= HI <= 100, got 1 0.5"), std::string::npos) << r.output;
   r = boomgov("campaign --tighten-wind 5 -o " + (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("the declared uncertainty swings the load"), std::string::npos) << r.output;

@@ -99,24 +99,34 @@ void run(CampaignOptions options) {
   for (const auto& [name, values] : numbers)
     for (const double v : values)
       if (!std::isfinite(v)) throw InputError(std::string(name) + ": must be a finite number, got " + std::to_string(v));
+  // What was given, for the range errors below: ", got 1 0.5".
+  auto got = [](const auto& values) {
+    std::string out = ", got";
+    for (const auto v : values) {
+      char number[32];
+      std::snprintf(number, sizeof number, " %g", static_cast<double>(v));
+      out += number;
+    }
+    return out;
+  };
   if (options.boxes.size() != 2 || options.boxes[0] < 0 || options.boxes[1] < options.boxes[0])
-    throw InputError("--boxes: expected MIN MAX with 0 <= MIN <= MAX");
+    throw InputError("--boxes: expected MIN MAX with 0 <= MIN <= MAX" + got(options.boxes));
   if (options.mass_scale.size() != 2 || options.mass_scale[0] <= 0.0 || options.mass_scale[1] < options.mass_scale[0])
-    throw InputError("--mass-scale: expected LO HI with 0 < LO <= HI");
+    throw InputError("--mass-scale: expected LO HI with 0 < LO <= HI" + got(options.mass_scale));
   if (options.rope_scale.size() != 2 || options.rope_scale[0] <= 0.0 || options.rope_scale[1] < options.rope_scale[0])
-    throw InputError("--rope-scale: expected LO HI with 0 < LO <= HI");
+    throw InputError("--rope-scale: expected LO HI with 0 < LO <= HI" + got(options.rope_scale));
   if (options.gust_band.size() != 2 || options.gust_band[0] <= 0.0 || options.gust_band[1] < options.gust_band[0] || options.gust_band[1] > 100.0)
-    throw InputError("--gust-band: expected LO HI [Hz] with 0 < LO <= HI <= 100");
+    throw InputError("--gust-band: expected LO HI [Hz] with 0 < LO <= HI <= 100" + got(options.gust_band));
   s.gust_band_lo = options.gust_band[0], s.gust_band_hi = options.gust_band[1];
   if (!options.pitch_deg.empty()) {
     if (options.pitch_deg.size() != 2 || !(options.pitch_deg[0] < options.pitch_deg[1]) || options.pitch_deg[0] < 0.0 ||
         options.pitch_deg[1] > 180.0)
-      throw InputError("--pitch: expected LO HI [deg] with 0 <= LO < HI <= 180");
+      throw InputError("--pitch: expected LO HI [deg] with 0 <= LO < HI <= 180" + got(options.pitch_deg));
     s.pitch_min = options.pitch_deg[0] * deg, s.pitch_max = options.pitch_deg[1] * deg;
   }
   if (!options.torque_limit.empty()) {
     if (options.torque_limit.size() != 2 || options.torque_limit[0] < 0.0 || options.torque_limit[1] < 0.0)
-      throw InputError("--torque-limit: expected U3 U4 [N m], each > 0 or 0 for none");
+      throw InputError("--torque-limit: expected U3 U4 [N m], each > 0 or 0 for none" + got(options.torque_limit));
     s.torque_u3 = options.torque_limit[0], s.torque_u4 = options.torque_limit[1];
   }
   s.min_boxes = options.boxes[0], s.max_boxes = options.boxes[1];
