@@ -15,6 +15,7 @@
 #include "boomgov/compiler/compile_site.hpp"
 #include "boomgov/compiler/site_loader.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
+#include "boomgov/runtime/integrator.hpp"
 #include "boomgov/runtime/predictive_margin.hpp"
 #include "boomgov/runtime/units.hpp"
 #include "integral_site.hpp"
@@ -96,6 +97,79 @@ TEST(PredictiveMargin, NeverAboveAPredictionWithATenTimesFinerStep) {
   }
   std::printf("%d finite of 60; largest (h margin - h/10 margin): %.3g (state %d)\n", finite, worst, worst_index);
   EXPECT_GE(finite, 50);
+}
+
+// The step's shortcuts change no margin: the grid's lists, each piece's kept slack at v, and the
+// edge loop that stops once a piece's term reaches the smallest so far (starting from the edge
+// that did so one sample earlier) give the margin of eqs (P1)-(P2) over every sample, every
+// constraint and every edge of every polygon, evaluated on the full half-plane records along
+// the same prediction. Short horizons from states moving away from rest (no early terminal state).
+TEST(PredictiveMargin, EqualsEveryConstraintAtEverySample) {
+  const Artifact a = predictive(testing::paper_artifact());
+  const ConstraintSet constraints(a);
+  const TorqueConstraintSet torque(a);
+  const Controller controller = a.controller();
+  const CraneModel model = a.design_model();
+  const PredictionLoop loop{constraints, torque, controller, model, a.limits.torque_max, Vector2::Zero()};
+  const double h = a.timing.plant_step;
+  const int every = a.timing.control_every, steps = 300;
+  auto term = [](double s, double s_v) {
+    const double at_rest = std::max(s_v, 0.0), used = std::min(s, at_rest);
+    return used * (2.0 * at_rest - used);
+  };
+  auto every_term = [&](const Vector8& x, const Vector2& v) {
+    const Vector8 xv = equilibrium_state(v);
+    auto slack = [&](const ConstraintSet::HalfPlane& c) { return c.d - c.beta.dot(x) - 0.5 * h * std::abs(c.beta.head<4>().dot(x.tail<4>())); };
+    double least = std::numeric_limits<double>::infinity();
+    for (const ConstraintSet::HalfPlane& c : constraints.constraints()) least = std::min(least, term(slack(c), c.d - c.beta.dot(xv)));
+    for (const ConstraintSet::Polygon& p : constraints.polygons()) {
+      double s = -std::numeric_limits<double>::infinity(), s_v = s;
+      for (int l = 0; l < p.edge_count; ++l) {
+        const ConstraintSet::HalfPlane& e = constraints.edges()[static_cast<std::size_t>(p.first_edge + l)];
+        s = std::max(s, slack(e));
+        s_v = std::max(s_v, e.d - e.beta.dot(xv));
+      }
+      least = std::min(least, term(s, s_v));
+    }
+    return least;
+  };
+  std::mt19937 random(21);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  auto away = [&] { return (3.0 + 5.0 * std::abs(unit(random))) * kDeg * (unit(random) < 0.0 ? -1.0 : 1.0); };
+  // v beside the obstacles' images (a random piece's vertex, 2-6 deg out), so that pieces set many
+  // of the margins.
+  int by_polygon = 0;
+  for (int i = 0; i < 60; ++i) {
+    const PolygonConstraint& piece = a.polygons[static_cast<std::size_t>(random()) % a.polygons.size()];
+    const Vector2 corner = piece.vertices[static_cast<std::size_t>(random()) % piece.vertices.size()];
+    const double angle = 3.14159265358979 * unit(random);
+    const Vector2 v = corner + (4.0 + 2.0 * unit(random)) * kDeg * Vector2(std::cos(angle), std::sin(angle));
+    if (v(0) < a.limits.theta3_min + 2 * kDeg || v(0) > a.limits.theta3_max - 2 * kDeg) continue;
+    Vector8 x = equilibrium_state(v + Vector2(away(), away()));
+    x(0) = 2 * kDeg * unit(random);
+    x(1) = 2 * kDeg * unit(random);
+    for (int k = 4; k < 8; ++k) x(k) = 5 * kDeg * unit(random);
+    int limit = -1;
+    const double margin = predictive_margin(loop, PredictionGrid{h, every, steps}, x, Vector2::Zero(), Vector2::Zero(), v, limit);
+    // The same prediction, by hand: the loop as predict() runs it (no integral action here).
+    Vector8 state = x;
+    Vector2 u = Vector2::Zero();
+    double expected = every_term(state, v);
+    bool finite = true;
+    for (int k = 0; k < steps && finite; ++k) {
+      if (k % every == 0) u = controller.torque(state, v).cwiseMax(-a.limits.torque_max).cwiseMin(a.limits.torque_max);
+      finite = rk4_step(model, state, u, h);
+      expected = std::min(expected, every_term(state, v));
+    }
+    if (!finite) continue;
+    ConstraintSet::Evaluated ignored;
+    int terminal = -1;
+    expected = std::min(expected, constraints.margin(state, Vector2::Zero(), v, terminal, ignored));
+    ASSERT_NEAR(margin, expected, 1e-12 * std::max(1.0, std::abs(expected))) << "state " << i;
+    by_polygon += limit >= static_cast<int>(constraints.constraints().size());
+  }
+  std::printf("%d of the margins set by a polygon\n", by_polygon);
+  EXPECT_GE(by_polygon, 10);
 }
 
 // With integral action (the paper's site with controller.integral, docs/erg.md): the prediction

@@ -173,6 +173,7 @@ ConstraintSet::ConstraintSet(const Artifact& artifact)
       area2 += a(0) * b(1) - a(1) * b(0);
       const HalfPlane& h = edges_[static_cast<std::size_t>(p.first_edge + l)];
       edge_terms_.push_back({h.beta_v, h.d, h.beta_v_norm, (b - a).norm(), {h.shape[0], h.shape[1]}, h.index});
+      edge_rows_.push_back({h.beta.head<4>(), h.d});
     }
     p.orientation = area2 < 0.0 ? -1.0 : 1.0;
   }

@@ -65,7 +65,7 @@ double predictive_margin(const PredictionLoop& loop, const PredictionGrid& grid,
                          const Vector2& xi_w, const Vector2& v, int& limiting) noexcept {
   const ConstraintSet& constraints = loop.constraints;
   const std::vector<ConstraintSet::HalfPlane>& stand_alone = constraints.constraints();
-  const std::vector<ConstraintSet::HalfPlane>& edges = constraints.edges();
+  const std::vector<ConstraintSet::AngleRow>& edge_rows = constraints.edge_rows();
   const std::vector<ConstraintSet::Polygon>& polygons = constraints.polygons();
   const int n = static_cast<int>(stand_alone.size());
   const int first_torque = n + static_cast<int>(polygons.size());
@@ -89,21 +89,60 @@ double predictive_margin(const PredictionLoop& loop, const PredictionGrid& grid,
   // at v, so a v just past the end of an edge (0.4 deg from its line, 24 deg from the polygon)
   // capped the polygon at (0.4 deg)^2 with the boom far from it, and v stopped there (yard_behind,
   // docs/erg.md "Predictive margin"). Where the term is >= 0 it is >= every edge's term.
-  auto polygon = [&](int j, const Vector8& x) {
-    const ConstraintSet::Polygon& p = polygons[static_cast<std::size_t>(j)];
-    double s = -std::numeric_limits<double>::infinity(), s_v = s;
-    for (int l = 0; l < p.edge_count; ++l) {
-      const ConstraintSet::HalfPlane& h = edges[static_cast<std::size_t>(p.first_edge + l)];
-      s = std::max(s, sampled_slack(h, x, half_step));
-      s_v = std::max(s_v, h.d - h.beta.dot(xv));
-    }
-    take(term(s, s_v), n + j);
+  // A polygon's slack at v, s_v: the largest over its edges (x_v is at rest, so beta^T x_v is
+  // the pitch and yaw part's). The same at every sample.
+  const Vector4 q_v(0.0, 0.0, v(0), v(1));
+  struct Piece {
+    double s_v;
+    int first;  // the edge to start at: the one that set the slack, or stopped the loop, last time
   };
+  auto piece = [&](int j) {
+    const ConstraintSet::Polygon& p = polygons[static_cast<std::size_t>(j)];
+    const ConstraintSet::AngleRow* row = edge_rows.data() + p.first_edge;
+    Piece out{-std::numeric_limits<double>::infinity(), 0};
+    for (int l = 0; l < p.edge_count; ++l) out.s_v = std::max(out.s_v, row[l].d - row[l].beta_q.dot(q_v));
+    return out;
+  };
+  // The slack at the sample, edge by edge, stopping once the term reaches the smallest so far:
+  // the term is non-decreasing in s, so the polygon's cannot lower it. The edge that stopped it
+  // (or set the slack) is tried first at the next sample, which the boom reaches 1 ms later: most
+  // pieces near v then stop at their first edge.
+  auto polygon = [&](int j, Piece& k, const Vector4& q, const Vector4& qdot) {
+    const ConstraintSet::Polygon& p = polygons[static_cast<std::size_t>(j)];
+    const ConstraintSet::AngleRow* row = edge_rows.data() + p.first_edge;
+    double s = -std::numeric_limits<double>::infinity();
+    int largest = k.first;
+    for (int c = 0, l = k.first; c < p.edge_count; ++c, l = l + 1 == p.edge_count ? 0 : l + 1) {
+      const double slack = row[l].d - row[l].beta_q.dot(q) - half_step * std::abs(row[l].beta_q.dot(qdot));
+      if (slack > s) s = slack, largest = l;
+      if (term(s, k.s_v) >= best) {
+        k.first = largest;
+        return;
+      }
+    }
+    k.first = largest;
+    take(term(s, k.s_v), n + j);
+  };
+  // v's list, which the samples near v visit, keeps its pieces' s_v and first edges (the first
+  // kKept of them; the others, and the other lists, start afresh).
+  constexpr int kKept = 256;
+  Piece kept[kKept];
+  const int near_count = static_cast<int>(near_v.end - near_v.begin);
+  for (int k = 0; k < std::min(near_count, kKept); ++k) kept[k] = piece(near_v.begin[k]);
   auto visit = [&](const ConstraintSet::Evaluated& list, const Vector8& x) {
+    const Vector4 q = x.head<4>(), qdot = x.tail<4>();
+    auto fresh = [&](int j) {
+      Piece k = piece(j);
+      polygon(j, k, q, qdot);
+    };
     if (list.all && list.begin == nullptr) {
-      for (int j = 0; j < static_cast<int>(polygons.size()); ++j) polygon(j, x);
+      for (int j = 0; j < static_cast<int>(polygons.size()); ++j) fresh(j);
+    } else if (list.begin == near_v.begin && list.end == near_v.end) {
+      for (int k = 0; k < near_count; ++k)
+        if (k < kKept) polygon(list.begin[k], kept[k], q, qdot);
+        else fresh(list.begin[k]);
     } else {
-      for (const int* j = list.begin; j != list.end; ++j) polygon(*j, x);
+      for (const int* j = list.begin; j != list.end; ++j) fresh(*j);
     }
   };
   auto sample = [&](const Vector8& x) {

@@ -174,6 +174,43 @@ void BM_GovernorResetAndStepTorqueLimited(benchmark::State& state) {
 }
 BENCHMARK(BM_GovernorResetAndStepTorqueLimited);
 
+// One predictive margin (erg.margin: predictive, erg.k 100, the 2 s horizon at the 1 ms plant
+// step: issue 15 item 6's "predictive step"), as the start's margin (reset), on the steps of the
+// predictive run of the paper's site and of its scan where v moves (at rest the prediction stops
+// early). A governor step makes one for the margin and one per candidate tried.
+struct PredictiveRun {
+  CompiledSite site;
+  std::vector<Sample> moving;
+};
+const PredictiveRun& predictive_run(int index) {
+  static const char* const kSites[] = {"mason_wall", "mason_wall_scan"};
+  static PredictiveRun runs[2];  // built once: each repetition calls the benchmark again
+  PredictiveRun& run = runs[index];
+  if (run.moving.empty()) {
+    Site site = load_site(std::string(BOOMGOV_SOURCE_DIR) + "/sites/" + kSites[index] + ".yaml");
+    site.erg.margin = SafetyMarginKind::predictive;
+    site.erg.k = 100.0;
+    CompileReport report;
+    run.site = compile_site(site, report);
+    for (const Sample& s : bench::governed_samples(run.site))
+      if (s.v != s.r) run.moving.push_back(s);
+  }
+  return run;
+}
+
+void BM_PredictiveMargin(benchmark::State& state) {
+  const PredictiveRun& run = predictive_run(static_cast<int>(state.range(0)));
+  const std::vector<Sample>& moving = run.moving;
+  ExplicitReferenceGovernor erg(run.site.artifact);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Sample& s = moving[i++ % moving.size()];
+    benchmark::DoNotOptimize(erg.reset(s.x, s.v));
+  }
+  state.SetLabel(run.site.artifact.site_name);
+}
+BENCHMARK(BM_PredictiveMargin)->DenseRange(0, 1)->Unit(benchmark::kMicrosecond);
+
 void BM_PaperScenarioGoverned(benchmark::State& state) {
   const Artifact& a = paper_artifact();
   const Controller controller = a.controller();

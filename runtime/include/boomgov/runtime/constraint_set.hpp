@@ -106,6 +106,14 @@ class ConstraintSet {
 
   const std::vector<HalfPlane>& constraints() const { return constraints_; }
   const std::vector<HalfPlane>& edges() const { return edges_; }
+  // Each edge's half-plane on the angles alone (the compiler's constraints act on nothing else:
+  // artifact validation), 40 bytes an edge instead of the 1.4 kB record: what the predictive
+  // margin reads at every sample of its horizon.
+  struct AngleRow {
+    Eigen::Vector4d beta_q;  // beta on (theta1, theta2, theta3, theta4)
+    double d;
+  };
+  const std::vector<AngleRow>& edge_rows() const { return edge_rows_; }
   const std::vector<Polygon>& polygons() const { return polygons_; }
   std::size_t polygon_count() const { return polygons_.size(); }
   int shape_count() const { return shapes_per_node_; }
@@ -174,6 +182,7 @@ class ConstraintSet {
     int index;
   };
   std::vector<EdgeTerm> edge_terms_;
+  std::vector<AngleRow> edge_rows_;
   std::vector<Vector2> vertices_;
   // Bound of V over every edge: sum_s max_scale[node][s] q_s + full_lambda |e|^2.
   std::vector<double> max_scale_;
