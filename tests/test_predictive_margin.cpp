@@ -30,6 +30,16 @@ Artifact predictive(Artifact a) {
   return a;
 }
 
+// The paper's site's prediction loop, built as the governor builds it (no integral action).
+struct PaperLoop {
+  const Artifact a = predictive(testing::paper_artifact());
+  const ConstraintSet constraints{a};
+  const TorqueConstraintSet torque{a};
+  const Controller controller = a.controller();
+  const CraneModel model = a.design_model();
+  const PredictionLoop loop{constraints, torque, controller, model, a.limits.torque_max, Vector2::Zero()};
+};
+
 // At rest at v the predicted trajectory stays at x_v: every slack is its Lyapunov threshold and V
 // is 0, so the two margins agree (the normalisation that lets k and the step law carry over).
 TEST(PredictiveMargin, AtRestItIsTheLyapunovMargin) {
@@ -65,12 +75,9 @@ TEST(PredictiveMargin, MovingItIsAboveTheLevelSetsBound) {
 // allowance h/2 |g'| at each sample covers the slack's dip between samples to second order in h
 // (docs/erg.md); what is left is the RK4 error of the terminal state, below kRk4 (rad^2).
 TEST(PredictiveMargin, NeverAboveAPredictionWithATenTimesFinerStep) {
-  const Artifact a = predictive(testing::paper_artifact());
-  const ConstraintSet constraints(a);
-  const TorqueConstraintSet torque(a);
-  const Controller controller = a.controller();
-  const CraneModel model = a.design_model();
-  const PredictionLoop loop{constraints, torque, controller, model, a.limits.torque_max, Vector2::Zero()};
+  const PaperLoop paper;
+  const Artifact& a = paper.a;
+  const PredictionLoop& loop = paper.loop;
   const PredictionGrid coarse{a.timing.plant_step, a.timing.control_every, 2000};
   const PredictionGrid fine{a.timing.plant_step / 10, a.timing.control_every * 10, 20000};
   constexpr double kRk4 = 1e-12;  // measured: 9e-15
@@ -105,12 +112,10 @@ TEST(PredictiveMargin, NeverAboveAPredictionWithATenTimesFinerStep) {
 // constraint and every edge of every polygon, evaluated on the full half-plane records along
 // the same prediction. Short horizons from states moving away from rest (no early terminal state).
 TEST(PredictiveMargin, EqualsEveryConstraintAtEverySample) {
-  const Artifact a = predictive(testing::paper_artifact());
-  const ConstraintSet constraints(a);
-  const TorqueConstraintSet torque(a);
-  const Controller controller = a.controller();
-  const CraneModel model = a.design_model();
-  const PredictionLoop loop{constraints, torque, controller, model, a.limits.torque_max, Vector2::Zero()};
+  const PaperLoop paper;
+  const Artifact& a = paper.a;
+  const ConstraintSet& constraints = paper.constraints;
+  const PredictionLoop& loop = paper.loop;
   const double h = a.timing.plant_step;
   const int every = a.timing.control_every, steps = 300;
   auto term = [](double s, double s_v) {
@@ -157,8 +162,8 @@ TEST(PredictiveMargin, EqualsEveryConstraintAtEverySample) {
     double expected = every_term(state, v);
     bool finite = true;
     for (int k = 0; k < steps && finite; ++k) {
-      if (k % every == 0) u = controller.torque(state, v).cwiseMax(-a.limits.torque_max).cwiseMin(a.limits.torque_max);
-      finite = rk4_step(model, state, u, h);
+      if (k % every == 0) u = paper.controller.torque(state, v).cwiseMax(-a.limits.torque_max).cwiseMin(a.limits.torque_max);
+      finite = rk4_step(paper.model, state, u, h);
       expected = std::min(expected, every_term(state, v));
     }
     if (!finite) continue;
