@@ -454,7 +454,7 @@ void expect_safe_and_reached(const SimulationResult& r, const Artifact& a) {
   for (const ReferenceOutcome& o : r.references) EXPECT_TRUE(o.reached) << o.target.transpose();
 }
 
-// The paper's scenario with the table: both references, no violation (33.41 s and 11.24 s
+// The paper's scenario with the table: both references, no violation (33.41 s and 11.25 s
 // measured, against 34.66 s and 11.61 s with the design-pitch P); with integral action too, whose
 // shapes are the augmented loop's 5 x 5 blocks.
 TEST(PitchTable, ThePaperScenarioIsSafeWithItWithAndWithoutIntegralAction) {
