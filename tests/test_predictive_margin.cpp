@@ -110,14 +110,16 @@ TEST(PredictiveMargin, NeverAboveAPredictionWithATenTimesFinerStep) {
 // edge loop that stops once a piece's term reaches the smallest so far (starting from the edge
 // that did so one sample earlier) give the margin of eqs (P1)-(P2) over every sample, every
 // constraint and every edge of every polygon, evaluated on the full half-plane records along
-// the same prediction. Short horizons from states moving away from rest (no early terminal state).
+// the same prediction over the whole 2 s horizon (where the step stops early at rest, the later
+// samples and the terminal state cannot lower its margin: checked too). A horizon too short to
+// reach rest leaves the terminal margin the smallest, and a wrong stop would not show.
 TEST(PredictiveMargin, EqualsEveryConstraintAtEverySample) {
   const PaperLoop paper;
   const Artifact& a = paper.a;
   const ConstraintSet& constraints = paper.constraints;
   const PredictionLoop& loop = paper.loop;
   const double h = a.timing.plant_step;
-  const int every = a.timing.control_every, steps = 300;
+  const int every = a.timing.control_every, steps = 2000;
   auto term = [](double s, double s_v) {
     const double at_rest = std::max(s_v, 0.0), used = std::min(s, at_rest);
     return used * (2.0 * at_rest - used);
@@ -140,20 +142,32 @@ TEST(PredictiveMargin, EqualsEveryConstraintAtEverySample) {
   };
   std::mt19937 random(21);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  auto away = [&] { return (3.0 + 5.0 * std::abs(unit(random))) * kDeg * (unit(random) < 0.0 ? -1.0 : 1.0); };
-  // v beside the obstacles' images (a random piece's vertex, 2-6 deg out), so that pieces set many
+  // v beside the obstacles' images (a random piece's vertex, 3-5 deg out), so that pieces set many
   // of the margins.
-  int by_polygon = 0;
-  for (int i = 0; i < 60; ++i) {
+  int by_polygon = 0, drawn = 0, positive = 0;
+  for (int i = 0; i < 900 && drawn < 40; ++i) {
     const PolygonConstraint& piece = a.polygons[static_cast<std::size_t>(random()) % a.polygons.size()];
     const Vector2 corner = piece.vertices[static_cast<std::size_t>(random()) % piece.vertices.size()];
     const double angle = 3.14159265358979 * unit(random);
-    const Vector2 v = corner + (4.0 + 2.0 * unit(random)) * kDeg * Vector2(std::cos(angle), std::sin(angle));
-    if (v(0) < a.limits.theta3_min + 2 * kDeg || v(0) > a.limits.theta3_max - 2 * kDeg) continue;
-    Vector8 x = equilibrium_state(v + Vector2(away(), away()));
-    x(0) = 2 * kDeg * unit(random);
-    x(1) = 2 * kDeg * unit(random);
-    for (int k = 4; k < 8; ++k) x(k) = 5 * kDeg * unit(random);
+    const Vector2 out(std::cos(angle), std::sin(angle));
+    const Vector2 v = corner + (4.0 + unit(random)) * kDeg * out;
+    // The boom 1-3 deg farther out, coming in at 5-10 deg/s: it overshoots v towards the piece, so
+    // the piece's term falls along the prediction and sets the margin part-way. Both
+    // at rest outside every piece and inside the stand-alone limits (the margin is not negative
+    // from the start).
+    const Vector2 boom = v + (2.0 + unit(random)) * kDeg * out;
+    auto clear = [&](const Vector2& p) {
+      Vector2 ignored;
+      for (std::size_t j = 0; j < constraints.polygon_count(); ++j)
+        if (constraints.polygon_distance(j, p, ignored) < 1.0 * kDeg) return false;
+      return constraints.admissible(equilibrium_state(p)) && every_term(equilibrium_state(p), p) > 0.0;
+    };
+    if (!clear(v) || !clear(boom)) continue;
+    Vector8 x = equilibrium_state(boom);
+    ++drawn;
+    x(0) = 0.3 * kDeg * unit(random);
+    x(1) = 0.3 * kDeg * unit(random);
+    x.segment<2>(6) = -(7.5 + 2.5 * unit(random)) * kDeg * out;
     int limit = -1;
     const double margin = predictive_margin(loop, PredictionGrid{h, every, steps}, x, Vector2::Zero(), Vector2::Zero(), v, limit);
     // The same prediction, by hand: the loop as predict() runs it (no integral action here).
@@ -170,10 +184,20 @@ TEST(PredictiveMargin, EqualsEveryConstraintAtEverySample) {
     ConstraintSet::Evaluated ignored;
     int terminal = -1;
     expected = std::min(expected, constraints.margin(state, Vector2::Zero(), v, terminal, ignored));
+    // Once the smallest term is negative the lists skip pieces on bounds that hold for terms >= 0
+    // only (the margin's sign is all the governor reads): the sign is exact, the value no lower.
+    if (expected < 0.0) {
+      EXPECT_LT(margin, 0.0) << "state " << i;
+      EXPECT_GE(margin, expected - 1e-12) << "state " << i;
+      continue;
+    }
     ASSERT_NEAR(margin, expected, 1e-12 * std::max(1.0, std::abs(expected))) << "state " << i;
-    by_polygon += limit >= static_cast<int>(constraints.constraints().size());
+    positive += margin > 0.0;
+    by_polygon += margin > 0.0 && limit >= static_cast<int>(constraints.constraints().size());
   }
-  std::printf("%d of the margins set by a polygon\n", by_polygon);
+  // Positive margins set by a piece: where a wrong stop (one that drops a piece whose term would
+  // lower the smallest so far) shows.
+  std::printf("%d states, %d margins positive, %d of them set by a polygon\n", drawn, positive, by_polygon);
   EXPECT_GE(by_polygon, 10);
 }
 
