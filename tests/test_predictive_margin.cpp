@@ -152,9 +152,9 @@ TEST(PredictiveMargin, EqualsEveryConstraintAtEverySample) {
     const Vector2 out(std::cos(angle), std::sin(angle));
     const Vector2 v = corner + (4.0 + unit(random)) * kDeg * out;
     // The boom 1-3 deg farther out, coming in at 5-10 deg/s: it overshoots v towards the piece, so
-    // the piece's term falls along the prediction and sets the margin part-way. Both
-    // at rest outside every piece and inside the stand-alone limits (the margin is not negative
-    // from the start).
+    // the piece's term falls along the prediction and sets the margin part-way. v and the boom
+    // both lie outside every piece and inside the stand-alone limits (no margin negative from the
+    // start).
     const Vector2 boom = v + (2.0 + unit(random)) * kDeg * out;
     auto clear = [&](const Vector2& p) {
       Vector2 ignored;
