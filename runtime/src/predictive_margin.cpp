@@ -26,10 +26,8 @@ double term(double s, double s_v) noexcept {
 // every instant of the prediction lies within h/2 of a sample, and to second order in h the
 // slack between two samples is no lower than the nearer sample's less h/2 its rate (docs/erg.md).
 // The compiler's constraints act on the angles only (artifact validation), so g' = -beta_q^T qdot.
-double sampled_slack(const ConstraintSet::HalfPlane& h, const Vector8& x, double half_step) noexcept {
-  const double slack = h.d - h.beta.dot(x);
-  const double rate = h.beta.head<4>().dot(x.tail<4>());
-  return slack - half_step * std::abs(rate);
+double sampled_slack(const Vector4& beta_q, double d, const Vector4& q, const Vector4& qdot, double half_step) noexcept {
+  return d - beta_q.dot(q) - half_step * std::abs(beta_q.dot(qdot));
 }
 
 constexpr int kTerminalEvery = 50;  // controller samples between checks for an early terminal state
@@ -113,7 +111,7 @@ double predictive_margin(const PredictionLoop& loop, const PredictionGrid& grid,
     double s = -std::numeric_limits<double>::infinity();
     int largest = k.first;
     for (int c = 0, l = k.first; c < p.edge_count; ++c, l = l + 1 == p.edge_count ? 0 : l + 1) {
-      const double slack = row[l].d - row[l].beta_q.dot(q) - half_step * std::abs(row[l].beta_q.dot(qdot));
+      const double slack = sampled_slack(row[l].beta_q, row[l].d, q, qdot, half_step);
       if (slack > s) s = slack, largest = l;
       if (term(s, k.s_v) >= best) {
         k.first = largest;
@@ -148,7 +146,7 @@ double predictive_margin(const PredictionLoop& loop, const PredictionGrid& grid,
   auto sample = [&](const Vector8& x) {
     for (int i = 0; i < n; ++i) {
       const ConstraintSet::HalfPlane& h = stand_alone[static_cast<std::size_t>(i)];
-      take(term(sampled_slack(h, x, half_step), h.d - h.beta.dot(xv)), i);
+      take(term(sampled_slack(h.beta.head<4>(), h.d, x.head<4>(), x.tail<4>(), half_step), h.d - h.beta.dot(xv)), i);
     }
     if (polygons.empty()) return;
     // Which polygons to evaluate (the grid's lists, ConstraintSet): with a the distance of the
