@@ -38,6 +38,7 @@ struct PaperLoop {
   const Controller controller = a.controller();
   const CraneModel model = a.design_model();
   const PredictionLoop loop{constraints, torque, controller, model, a.limits.torque_max, Vector2::Zero()};
+  PredictionScratch scratch{constraints};
 };
 
 // At rest at v the predicted trajectory stays at x_v: every slack is its Lyapunov threshold and V
@@ -75,7 +76,7 @@ TEST(PredictiveMargin, MovingItIsAboveTheLevelSetsBound) {
 // allowance h/2 |g'| at each sample covers the slack's dip between samples to second order in h
 // (docs/erg.md); what is left is the RK4 error of the terminal state, below kRk4 (rad^2).
 TEST(PredictiveMargin, NeverAboveAPredictionWithATenTimesFinerStep) {
-  const PaperLoop paper;
+  PaperLoop paper;
   const Artifact& a = paper.a;
   const PredictionLoop& loop = paper.loop;
   const PredictionGrid coarse{a.timing.plant_step, a.timing.control_every, 2000};
@@ -92,8 +93,8 @@ TEST(PredictiveMargin, NeverAboveAPredictionWithATenTimesFinerStep) {
     x(1) = 2 * kDeg * unit(random);
     for (int k = 4; k < 8; ++k) x(k) = 5 * kDeg * unit(random);
     int limit = -1;
-    const double m = predictive_margin(loop, coarse, x, Vector2::Zero(), Vector2::Zero(), v, limit);
-    const double f = predictive_margin(loop, fine, x, Vector2::Zero(), Vector2::Zero(), v, limit);
+    const double m = predictive_margin(loop, coarse, paper.scratch, x, Vector2::Zero(), Vector2::Zero(), v, limit);
+    const double f = predictive_margin(loop, fine, paper.scratch, x, Vector2::Zero(), Vector2::Zero(), v, limit);
     if (!std::isfinite(m) || !std::isfinite(f)) {
       EXPECT_EQ(m, f) << "state " << i;  // both leave the model's domain, or neither
       continue;
@@ -106,15 +107,15 @@ TEST(PredictiveMargin, NeverAboveAPredictionWithATenTimesFinerStep) {
   EXPECT_GE(finite, 50);
 }
 
-// The step's shortcuts change no margin: the grid's lists, each piece's kept slack at v, and the
-// edge loop that stops once a piece's term reaches the smallest so far (starting from the edge
-// that did so one sample earlier) give the margin of eqs (P1)-(P2) over every sample, every
-// constraint and every edge of every polygon, evaluated on the full half-plane records along
-// the same prediction over the whole 2 s horizon (where the step stops early at rest, the later
-// samples and the terminal state cannot lower its margin: checked too). A horizon too short to
-// reach rest leaves the terminal margin the smallest, and a wrong stop would not show.
+// The step's shortcut changes no margin: evaluating a polygon again only once the path the boom
+// has come since could bring its term down to the smallest so far gives the margin of eqs
+// (P1)-(P2) over every sample, every constraint and every edge of every polygon, evaluated on
+// the full half-plane records along the same prediction over the whole 2 s horizon (where the
+// step stops early at rest, the later samples and the terminal state cannot lower its margin:
+// checked too), negative margins included. A horizon too short to reach rest leaves the
+// terminal margin the smallest, and a polygon wrongly left out would not show.
 TEST(PredictiveMargin, EqualsEveryConstraintAtEverySample) {
-  const PaperLoop paper;
+  PaperLoop paper;
   const Artifact& a = paper.a;
   const ConstraintSet& constraints = paper.constraints;
   const PredictionLoop& loop = paper.loop;
@@ -151,11 +152,11 @@ TEST(PredictiveMargin, EqualsEveryConstraintAtEverySample) {
     const double angle = 3.14159265358979 * unit(random);
     const Vector2 out(std::cos(angle), std::sin(angle));
     const Vector2 v = corner + (4.0 + unit(random)) * kDeg * out;
-    // The boom 1-3 deg farther out, coming in at 5-10 deg/s: it overshoots v towards the piece, so
-    // the piece's term falls along the prediction and sets the margin part-way. v and the boom
-    // both lie outside every piece and inside the stand-alone limits (no margin negative from the
-    // start).
-    const Vector2 boom = v + (2.0 + unit(random)) * kDeg * out;
+    // The boom 1-3 deg farther out (every other draw 8-12 deg, where it passes many pieces on its
+    // way), coming in at 5-10 deg/s: it overshoots v towards the piece, so the piece's term falls
+    // along the prediction and sets the margin part-way. v and the boom both lie outside every
+    // piece and inside the stand-alone limits (no margin negative from the start).
+    const Vector2 boom = v + ((drawn % 2 == 0 ? 2.0 : 10.0) + (drawn % 2 == 0 ? 1.0 : 2.0) * unit(random)) * kDeg * out;
     auto clear = [&](const Vector2& p) {
       Vector2 ignored;
       for (std::size_t j = 0; j < constraints.polygon_count(); ++j)
@@ -169,7 +170,7 @@ TEST(PredictiveMargin, EqualsEveryConstraintAtEverySample) {
     x(1) = 0.3 * kDeg * unit(random);
     x.segment<2>(6) = -(7.5 + 2.5 * unit(random)) * kDeg * out;
     int limit = -1;
-    const double margin = predictive_margin(loop, PredictionGrid{h, every, steps}, x, Vector2::Zero(), Vector2::Zero(), v, limit);
+    const double margin = predictive_margin(loop, PredictionGrid{h, every, steps}, paper.scratch, x, Vector2::Zero(), Vector2::Zero(), v, limit);
     // The same prediction, by hand: the loop as predict() runs it (no integral action here).
     Vector8 state = x;
     Vector2 u = Vector2::Zero();
@@ -184,19 +185,11 @@ TEST(PredictiveMargin, EqualsEveryConstraintAtEverySample) {
     ConstraintSet::Evaluated ignored;
     int terminal = -1;
     expected = std::min(expected, constraints.margin(state, Vector2::Zero(), v, terminal, ignored));
-    // Once the smallest term is negative the lists skip pieces on bounds that hold for terms >= 0
-    // only (the margin's sign is all the governor reads): the sign is exact, the value no lower.
-    if (expected < 0.0) {
-      EXPECT_LT(margin, 0.0) << "state " << i;
-      EXPECT_GE(margin, expected - 1e-12) << "state " << i;
-      continue;
-    }
     ASSERT_NEAR(margin, expected, 1e-12 * std::max(1.0, std::abs(expected))) << "state " << i;
     positive += margin > 0.0;
     by_polygon += margin > 0.0 && limit >= static_cast<int>(constraints.constraints().size());
   }
-  // Positive margins set by a piece: where a wrong stop (one that drops a piece whose term would
-  // lower the smallest so far) shows.
+  // Positive margins set by a piece: where a piece wrongly left out shows.
   std::printf("%d states, %d margins positive, %d of them set by a polygon\n", drawn, positive, by_polygon);
   EXPECT_GE(by_polygon, 10);
 }

@@ -82,22 +82,26 @@ Vector4 gravity_from(const CraneParameters& p, const LoadTerms& t) {
   return g;
 }
 
-// M^-1 b for the symmetric positive definite 4x4 M: an unrolled Cholesky factorisation, a third
-// of the instructions of Eigen's general one at this size (the plant step's largest cost).
+// M^-1 b for the symmetric positive definite 4x4 M (its lower triangle) by its 2x2 blocks, the
+// swing's A and the boom's C: x_boom = S^-1 (b_boom - B^T A^-1 b_swing) with the Schur complement
+// S = C - B^T A^-1 B, then x_swing = A^-1 (b_swing - B x_boom), each 2x2 inverse explicit. Two
+// divisions on the dependency chain where a Cholesky factorisation has four square roots and four
+// divisions (the plant step's largest cost). Both blocks are well conditioned: A = m l^2 (I + w w^T)
+// and S is the boom's inertia with the load swinging freely.
 Vector4 solve_spd4(const Matrix4& M, const Vector4& b) {
-  const double l00 = std::sqrt(M(0, 0));
-  const double l10 = M(1, 0) / l00, l20 = M(2, 0) / l00, l30 = M(3, 0) / l00;
-  const double l11 = std::sqrt(M(1, 1) - l10 * l10);
-  const double l21 = (M(2, 1) - l20 * l10) / l11, l31 = (M(3, 1) - l30 * l10) / l11;
-  const double l22 = std::sqrt(M(2, 2) - l20 * l20 - l21 * l21);
-  const double l32 = (M(3, 2) - l30 * l20 - l31 * l21) / l22;
-  const double l33 = std::sqrt(M(3, 3) - l30 * l30 - l31 * l31 - l32 * l32);
-  // L y = b, then L^T x = y.
-  const double y0 = b(0) / l00, y1 = (b(1) - l10 * y0) / l11, y2 = (b(2) - l20 * y0 - l21 * y1) / l22;
-  const double y3 = (b(3) - l30 * y0 - l31 * y1 - l32 * y2) / l33;
-  const double x3 = y3 / l33, x2 = (y2 - l32 * x3) / l22, x1 = (y1 - l21 * x2 - l31 * x3) / l11;
-  const double x0 = (y0 - l10 * x1 - l20 * x2 - l30 * x3) / l00;
-  return {x0, x1, x2, x3};
+  const double a00 = M(0, 0), a10 = M(1, 0), a11 = M(1, 1);
+  const double b00 = M(2, 0), b01 = M(3, 0), b10 = M(2, 1), b11 = M(3, 1);  // B = M(0:1, 2:3)
+  const double inverse_a = 1.0 / (a00 * a11 - a10 * a10);
+  // G = A^-1 B and h = A^-1 b_swing.
+  const double g00 = inverse_a * (a11 * b00 - a10 * b10), g01 = inverse_a * (a11 * b01 - a10 * b11);
+  const double g10 = inverse_a * (a00 * b10 - a10 * b00), g11 = inverse_a * (a00 * b11 - a10 * b01);
+  const double h0 = inverse_a * (a11 * b(0) - a10 * b(1)), h1 = inverse_a * (a00 * b(1) - a10 * b(0));
+  const double s00 = M(2, 2) - (b00 * g00 + b10 * g10), s10 = M(3, 2) - (b01 * g00 + b11 * g10);
+  const double s11 = M(3, 3) - (b01 * g01 + b11 * g11);
+  const double t0 = b(2) - (b00 * h0 + b10 * h1), t1 = b(3) - (b01 * h0 + b11 * h1);
+  const double inverse_s = 1.0 / (s00 * s11 - s10 * s10);
+  const double x2 = inverse_s * (s11 * t0 - s10 * t1), x3 = inverse_s * (s00 * t1 - s10 * t0);
+  return {h0 - (g00 * x2 + g01 * x3), h1 - (g10 * x2 + g11 * x3), x2, x3};
 }
 
 bool in_domain(const CraneModel& model, const Vector8& x) {
@@ -161,27 +165,50 @@ namespace {
 bool derivative(const CraneModel& model, const Vector8& x, const Vector2& u, const Vector3* load_force, Vector8& xdot) {
   if (!in_domain(model, x) || !u.allFinite()) return false;
   const CraneParameters& p = model.parameters;
+  const double L = p.boom_length, l = p.rope_length, m = p.payload_mass;
   // M, C qd and g do not depend on the yaw (rotating about the vertical keeps J^T J, J^T Jdot qd
-  // and J^T e_z): evaluate them at theta4 = 0 and save a sine and a cosine per call.
-  const Vector4 q(x(0), x(1), x(2), 0.0), qd = x.tail<4>();
-  const LoadTerms t = load_terms(model, q, qd);
-  const Matrix4 M = mass_matrix_from(p, t);
-  // C(q, qd) qd: the load's m J^T Jdot qd plus the boom's gyroscopic terms.
-  Vector4 coriolis = p.payload_mass * t.J.transpose() * t.Jdot_qd;
-  const double dJb = yaw_inertia_derivative(p, t.s3, t.c3);
-  coriolis(2) -= 0.5 * dJb * qd(3) * qd(3);
-  coriolis(3) += dJb * qd(2) * qd(3);
-  Vector4 rhs = -coriolis - gravity_from(p, t);
-  rhs(2) += u(0);
-  rhs(3) += u(1);
+  // and J^T e_z): they are load_terms' at theta4 = 0, where e_r, e_t, e_z are the axes, written out
+  // entry by entry (the prediction's largest cost: 4 of these per RK4 step, 2000 steps a
+  // prediction). There J's columns are (l, 0, l w1), (0, l, l w2), (L c3, 0, -L s3), (-b, a, 0).
+  const SwingHeight h = swing_height(model.kinematics, x(0), x(1));
+  const double s3 = std::sin(x(2)), c3 = std::cos(x(2));
+  const double qd0 = x(4), qd1 = x(5), qd2 = x(6), omega = x(7);
+  const double a = L * s3 + l * x(0), b = l * x(1);
+  const double a_dot = l * qd0 + L * c3 * qd2, b_dot = l * qd1;
+  // Jdot qd, the load's velocity-product acceleration, along the axes.
+  const double w_quadratic = h.w11 * qd0 * qd0 + 2.0 * h.w12 * qd0 * qd1 + h.w22 * qd1 * qd1;
+  const double jx = -L * s3 * qd2 * qd2 - 2.0 * b_dot * omega - a * omega * omega;
+  const double jy = 2.0 * a_dot * omega - b * omega * omega;
+  const double jz = -L * c3 * qd2 * qd2 + l * w_quadratic;
+  // M = m J^T J + diag(0, 0, Iy, Jb(theta3)).
+  Matrix4 M;
+  M(0, 0) = m * l * l * (1.0 + h.w1 * h.w1);
+  M(1, 0) = m * l * l * h.w1 * h.w2;
+  M(2, 0) = m * l * L * (c3 - h.w1 * s3);
+  M(3, 0) = -m * l * b;
+  M(1, 1) = m * l * l * (1.0 + h.w2 * h.w2);
+  M(2, 1) = -m * l * L * h.w2 * s3;
+  M(3, 1) = m * l * a;
+  M(2, 2) = m * L * L + p.inertia_y;
+  M(3, 2) = -m * L * b * c3;
+  M(3, 3) = m * (a * a + b * b) + yaw_inertia(p, s3, c3);
+  // J^T of a force (fx, fy, fz) along the axes.
+  auto generalised = [&](double fx, double fy, double fz) {
+    return Vector4(l * (fx + h.w1 * fz), l * (fy + h.w2 * fz), L * (c3 * fx - s3 * fz), a * fy - b * fx);
+  };
+  // rhs = u - C qd - g: the load's m J^T (Jdot qd + g e_z), the boom's gyroscopic terms and the
+  // boom's and ballast's gravity V = g (M L/2 - M1 L1/2) cos theta3.
+  Vector4 rhs = -m * generalised(jx, jy, jz + p.gravity);
+  const double dJb = yaw_inertia_derivative(p, s3, c3);
+  rhs(2) += 0.5 * dJb * omega * omega + p.gravity * (0.5 * p.boom_mass * L - 0.5 * p.ballast_mass * p.ballast_length) * s3 + u(0);
+  rhs(3) += -dJb * qd2 * omega + u(1);
   if (load_force != nullptr) {
-    // J was evaluated at theta4 = 0: the force goes into that frame, rotated by -theta4.
+    // The force in the frame at theta4 = 0: rotated by -theta4.
     const double s4 = std::sin(x(3)), c4 = std::cos(x(3));
     const Vector3& F = *load_force;
-    const Vector3 local(c4 * F(0) + s4 * F(1), -s4 * F(0) + c4 * F(1), F(2));
-    rhs += t.J.transpose() * local;
+    rhs += generalised(c4 * F(0) + s4 * F(1), -s4 * F(0) + c4 * F(1), F(2));
   }
-  xdot.head<4>() = qd;
+  xdot.head<4>() = x.segment<4>(4);
   xdot.tail<4>() = solve_spd4(M, rhs);
   return xdot.allFinite();
 }

@@ -33,6 +33,7 @@ ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact)
 
 ExplicitReferenceGovernor::ExplicitReferenceGovernor(const Artifact& artifact, const CraneModel& prediction_model)
     : constraints_(artifact),
+      prediction_scratch_(constraints_),
       torque_(artifact),
       torque_max_(artifact.limits.torque_max),
       payload_accuracy_(artifact.payload_accuracy),
@@ -377,7 +378,7 @@ double ExplicitReferenceGovernor::step_margin(const Vector8& x, const Vector2& x
   loop.side_lo = side_lo, loop.side_hi = side_hi;
   // A prediction that leaves the model's domain is no certificate: the lowest finite margin (the
   // trajectory CSV and its readers take finite numbers only).
-  const double margin = erg_.k * predictive_margin(loop, horizon_, x, xi, xi_w, v, limiting);
+  const double margin = erg_.k * predictive_margin(loop, horizon_, prediction_scratch_, x, xi, xi_w, v, limiting);
   return std::isfinite(margin) ? margin : std::numeric_limits<double>::lowest();
 }
 

@@ -59,18 +59,33 @@ double lyapunov_margin(const PredictionLoop& loop, const Vector8& x, const Vecto
 
 }  // namespace
 
-double predictive_margin(const PredictionLoop& loop, const PredictionGrid& grid, const Vector8& x0, const Vector2& xi0,
-                         const Vector2& xi_w, const Vector2& v, int& limiting) noexcept {
+PredictionScratch::PredictionScratch(const ConstraintSet& constraints) {
+  const std::vector<ConstraintSet::AngleRow>& rows = constraints.edge_rows();
+  const bool angles_only = std::all_of(rows.begin(), rows.end(), [](const ConstraintSet::AngleRow& r) {
+    return r.beta_q(0) == 0.0 && r.beta_q(1) == 0.0;
+  });
+  if (angles_only) metric = Vector4(0.0, 0.0, 1.0, 1.0);
+  for (const ConstraintSet::Polygon& p : constraints.polygons()) {
+    double largest = 0.0;
+    for (int l = 0; l < p.edge_count; ++l)
+      largest = std::max(largest, metric.cwiseProduct(rows[static_cast<std::size_t>(p.first_edge + l)].beta_q).norm());
+    lipschitz.push_back(largest);
+  }
+  slack_at_v.resize(constraints.polygon_count());
+  due.resize(constraints.polygon_count());
+}
+
+double predictive_margin(const PredictionLoop& loop, const PredictionGrid& grid, PredictionScratch& scratch, const Vector8& x0,
+                         const Vector2& xi0, const Vector2& xi_w, const Vector2& v, int& limiting) noexcept {
   const ConstraintSet& constraints = loop.constraints;
   const std::vector<ConstraintSet::HalfPlane>& stand_alone = constraints.constraints();
   const std::vector<ConstraintSet::AngleRow>& edge_rows = constraints.edge_rows();
   const std::vector<ConstraintSet::Polygon>& polygons = constraints.polygons();
   const int n = static_cast<int>(stand_alone.size());
-  const int first_torque = n + static_cast<int>(polygons.size());
+  const int polygon_count = static_cast<int>(polygons.size());
+  const int first_torque = n + polygon_count;
   const double half_step = 0.5 * grid.plant_step;
   const Vector8 xv = equilibrium_state(v);
-  const double near = constraints.near_distance();
-  const ConstraintSet::Evaluated near_v = constraints.near(v);
 
   double best = std::numeric_limits<double>::infinity();
   limiting = -1;
@@ -90,75 +105,60 @@ double predictive_margin(const PredictionLoop& loop, const PredictionGrid& grid,
   // A polygon's slack at v, s_v: the largest over its edges (x_v is at rest, so beta^T x_v is
   // the pitch and yaw part's). The same at every sample.
   const Vector4 q_v(0.0, 0.0, v(0), v(1));
-  struct Piece {
-    double s_v;
-    int first;  // the edge to start at: the one that set the slack, or stopped the loop, last time
-  };
-  auto piece = [&](int j) {
+  for (int j = 0; j < polygon_count; ++j) {
     const ConstraintSet::Polygon& p = polygons[static_cast<std::size_t>(j)];
     const ConstraintSet::AngleRow* row = edge_rows.data() + p.first_edge;
-    Piece out{-std::numeric_limits<double>::infinity(), 0};
-    for (int l = 0; l < p.edge_count; ++l) out.s_v = std::max(out.s_v, row[l].d - row[l].beta_q.dot(q_v));
-    return out;
-  };
-  // The slack at the sample, edge by edge, stopping once the term reaches the smallest so far:
-  // the term is non-decreasing in s, so the polygon's cannot lower it. The edge that stopped it
-  // (or set the slack) is tried first at the next sample, which the boom reaches 1 ms later: most
-  // pieces near v then stop at their first edge.
-  auto polygon = [&](int j, Piece& k, const Vector4& q, const Vector4& qdot) {
+    double s_v = -std::numeric_limits<double>::infinity();
+    for (int l = 0; l < p.edge_count; ++l) s_v = std::max(s_v, row[l].d - row[l].beta_q.dot(q_v));
+    scratch.slack_at_v[static_cast<std::size_t>(j)] = s_v;
+  }
+  // A polygon is evaluated at the first sample and then only once the boom may have come near
+  // enough to lower the smallest term so far. The path length S (the sum of |q(t_k+1) - q(t_k)|
+  // in the scratch's metric) bounds how far the angles have moved, so at a later sample every
+  // edge's slack is at least its slack s where the polygon was last evaluated less
+  // B (S_now - S_then + h/2 |qdot_now|), B the polygon's largest |beta_q| (the allowance
+  // h/2 |beta_q^T qdot| is at most B h/2 |qdot|). The term rises with the slack, so it stays at
+  // or above the smallest so far while that bound is at least the slack `need` at which the term
+  // equals it; and the smallest so far only falls, and `need` with it. So the polygon is due again
+  // once S_now + h/2 |qdot_now| passes S_then + (s - need) / B, less a guard for rounding.
+  const std::vector<double>& lipschitz = scratch.lipschitz;
+  PredictionScratch::Due* const due = scratch.due.data();
+  auto later = [](const PredictionScratch::Due& a, const PredictionScratch::Due& b) { return a.at > b.at; };
+  double path = 0.0;
+  Vector4 q_before = x0.head<4>();
+  auto evaluate = [&](int j, const Vector4& q, const Vector4& qdot) {
     const ConstraintSet::Polygon& p = polygons[static_cast<std::size_t>(j)];
     const ConstraintSet::AngleRow* row = edge_rows.data() + p.first_edge;
     double s = -std::numeric_limits<double>::infinity();
-    int largest = k.first;
-    for (int c = 0, l = k.first; c < p.edge_count; ++c, l = l + 1 == p.edge_count ? 0 : l + 1) {
-      const double slack = sampled_slack(row[l].beta_q, row[l].d, q, qdot, half_step);
-      if (slack > s) s = slack, largest = l;
-      if (term(s, k.s_v) >= best) {
-        k.first = largest;
-        return;
-      }
-    }
-    k.first = largest;
-    take(term(s, k.s_v), n + j);
-  };
-  // v's list, which the samples near v visit, keeps its pieces' s_v and first edges (the first
-  // kKept of them; the others, and the other lists, start afresh).
-  constexpr int kKept = 256;
-  Piece kept[kKept];
-  const int near_count = static_cast<int>(near_v.end - near_v.begin);
-  for (int k = 0; k < std::min(near_count, kKept); ++k) kept[k] = piece(near_v.begin[k]);
-  auto visit = [&](const ConstraintSet::Evaluated& list, const Vector8& x) {
-    const Vector4 q = x.head<4>(), qdot = x.tail<4>();
-    auto fresh = [&](int j) {
-      Piece k = piece(j);
-      polygon(j, k, q, qdot);
-    };
-    if (list.all && list.begin == nullptr) {
-      for (int j = 0; j < static_cast<int>(polygons.size()); ++j) fresh(j);
-    } else if (list.begin == near_v.begin && list.end == near_v.end) {
-      for (int k = 0; k < near_count; ++k)
-        if (k < kKept) polygon(list.begin[k], kept[k], q, qdot);
-        else fresh(list.begin[k]);
-    } else {
-      for (const int* j = list.begin; j != list.end; ++j) fresh(*j);
-    }
+    for (int l = 0; l < p.edge_count; ++l) s = std::max(s, sampled_slack(row[l].beta_q, row[l].d, q, qdot, half_step));
+    const double s_v = scratch.slack_at_v[static_cast<std::size_t>(j)];
+    take(term(s, s_v), n + j);
+    // The slack at which the term equals best: s_v^ - sqrt(s_v^2 - best), s_v^ = max(s_v, 0),
+    // written without the cancellation (best <= the term just taken <= s_v^2).
+    const double at_rest = std::max(s_v, 0.0), root = std::sqrt(std::max(at_rest * at_rest - best, 0.0));
+    const double need = at_rest + root > 0.0 ? best / (at_rest + root) : 0.0;
+    const double room = (s - need) - 1e-12 * (1.0 + std::abs(s));
+    const double b = lipschitz[static_cast<std::size_t>(j)];
+    return b > 0.0 ? path + room / b : (room >= 0.0 ? std::numeric_limits<double>::infinity() : path);
   };
   auto sample = [&](const Vector8& x) {
     for (int i = 0; i < n; ++i) {
       const ConstraintSet::HalfPlane& h = stand_alone[static_cast<std::size_t>(i)];
       take(term(sampled_slack(h.beta.head<4>(), h.d, x.head<4>(), x.tail<4>(), half_step), h.d - h.beta.dot(xv)), i);
     }
-    if (polygons.empty()) return;
-    // Which polygons to evaluate (the grid's lists, ConstraintSet): with a the distance of the
-    // state's (theta3, theta4) from v, grown by the allowance, a polygon that v's cell does not
-    // list has an edge with s_v >= near, so its term is >= near^2 - a^2; one that the state's
-    // cell does not list has an edge with s >= near there, so its term is >= (near - a)^2. A
-    // bound >= the smallest term so far cannot set the margin: those polygons are skipped.
-    const double a = Vector2(x(2) - v(0), x(3) - v(1)).norm() + half_step * Vector2(x(6), x(7)).norm();
-    if (near * near - a * a >= best) return visit(near_v, x);
-    if (a < near && (near - a) * (near - a) >= best) return visit(constraints.near(Vector2(x(2), x(3))), x);
-    visit({nullptr, nullptr, true}, x);
+    if (polygon_count == 0) return;
+    const Vector4 q = x.head<4>(), qdot = x.tail<4>();
+    path += scratch.metric.cwiseProduct(q - q_before).norm();
+    q_before = q;
+    const double reach = path + half_step * scratch.metric.cwiseProduct(qdot).norm();
+    // Every polygon due at this sample leaves the heap, is evaluated, and goes back in.
+    int size = polygon_count;
+    while (size > 0 && due[0].at < reach) std::pop_heap(due, due + size--, later);
+    for (int i = size; i < polygon_count; ++i) due[i].at = evaluate(due[i].polygon, q, qdot);
+    while (size < polygon_count) std::push_heap(due, due + ++size, later);
   };
+  for (int j = 0; j < polygon_count; ++j) due[j] = {-std::numeric_limits<double>::infinity(), j};
+
   // The torque rows at the commanded torque, which changes only at the controller's samples (no
   // allowance), normalised by sqrt(b^T P^-1 b), b = -sign K_i, as Gamma_t is.
   const std::vector<TorqueConstraintSet::Row>& rows = loop.torque.rows();

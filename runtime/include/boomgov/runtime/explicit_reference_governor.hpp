@@ -115,6 +115,9 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   Vector2 actuator_torque(const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept;
 
   ConstraintSet constraints_;
+  // The predictive margin's working memory (step_margin is const: the prediction's bookkeeping
+  // is no part of the governor's state).
+  mutable PredictionScratch prediction_scratch_;
   TorqueConstraintSet torque_;
   Vector2 torque_max_;
   std::vector<std::string> names_;

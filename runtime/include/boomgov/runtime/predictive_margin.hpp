@@ -9,6 +9,7 @@
 // kMaxHorizonSteps.
 
 #include <limits>
+#include <vector>
 
 #include "boomgov/runtime/constraint_set.hpp"
 #include "boomgov/runtime/controller.hpp"
@@ -52,13 +53,31 @@ struct PredictionLoop {
   double side_hi = std::numeric_limits<double>::infinity();
 };
 
+// The prediction's working memory for one constraint set, sized once (the governor holds one) so
+// that a prediction allocates nothing. Not shared between predictions running at the same time.
+struct PredictionScratch {
+  explicit PredictionScratch(const ConstraintSet& constraints);
+  // The path's metric: weight 1 on the angles some polygon edge acts on (pitch and yaw on every
+  // compiled site), 0 on the others; and per polygon the largest |beta_q| of its edges in it.
+  Vector4 metric = Vector4::Ones();
+  std::vector<double> lipschitz;
+  // For the prediction under way: each polygon's slack at v, and the path length at which it is
+  // next evaluated (a min-heap on `at`).
+  struct Due {
+    double at;
+    int polygon;
+  };
+  std::vector<double> slack_at_v;
+  std::vector<Due> due;
+};
+
 // The margin without the gain k: min(min over the samples and constraints of s |s|, the terminal
 // state's Lyapunov margin), s a constraint's slack at a sample less the discretisation allowance
 // (docs/erg.md). xi is the loop's integrator at x, xi_w its equilibrium for v (eq I7): the
 // prediction advances xi, the terminal margin takes xi(T) - xi_w. limiting as
 // ExplicitReferenceGovernor::safety_margin() numbers it. A prediction that leaves the model's
 // domain gives -infinity.
-double predictive_margin(const PredictionLoop& loop, const PredictionGrid& grid, const Vector8& x, const Vector2& xi,
-                         const Vector2& xi_w, const Vector2& v, int& limiting) noexcept;
+double predictive_margin(const PredictionLoop& loop, const PredictionGrid& grid, PredictionScratch& scratch, const Vector8& x,
+                         const Vector2& xi, const Vector2& xi_w, const Vector2& v, int& limiting) noexcept;
 
 }  // namespace boomgov
