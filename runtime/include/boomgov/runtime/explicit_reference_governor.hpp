@@ -116,7 +116,8 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
 
   ConstraintSet constraints_;
   // The predictive margin's working memory (step_margin is const: the prediction's bookkeeping
-  // is no part of the governor's state).
+  // is no part of the governor's state). With erg.margin predictive, step_margin and
+  // start_problem write it: not to be called from two threads at once (docs/api.md, "Threads").
   mutable PredictionScratch prediction_scratch_;
   TorqueConstraintSet torque_;
   Vector2 torque_max_;
