@@ -112,8 +112,11 @@ TEST(PredictiveMargin, NeverAboveAPredictionWithATenTimesFinerStep) {
 // (P1)-(P2) over every sample, every constraint and every edge of every polygon, evaluated on
 // the full half-plane records along the same prediction over the whole 2 s horizon (where the
 // step stops early at rest, the later samples and the terminal state cannot lower its margin:
-// checked too), negative margins included. A horizon too short to reach rest leaves the
-// terminal margin the smallest, and a polygon wrongly left out would not show.
+// checked too). A negative margin's sign is exact and its value no lower: once the smallest term
+// is negative the early terminal state (a Lyapunov margin >= it, near rest at v) can end the
+// prediction before a later sample lowers it further (session 19's red team). A horizon too short
+// to reach rest leaves the terminal margin the smallest, and a polygon wrongly left out would not
+// show.
 TEST(PredictiveMargin, EqualsEveryConstraintAtEverySample) {
   PaperLoop paper;
   const Artifact& a = paper.a;
@@ -185,6 +188,11 @@ TEST(PredictiveMargin, EqualsEveryConstraintAtEverySample) {
     ConstraintSet::Evaluated ignored;
     int terminal = -1;
     expected = std::min(expected, constraints.margin(state, Vector2::Zero(), v, terminal, ignored));
+    if (expected < 0.0) {
+      EXPECT_LT(margin, 0.0) << "state " << i;
+      EXPECT_GE(margin, expected - 1e-12) << "state " << i;
+      continue;
+    }
     ASSERT_NEAR(margin, expected, 1e-12 * std::max(1.0, std::abs(expected))) << "state " << i;
     positive += margin > 0.0;
     by_polygon += margin > 0.0 && limit >= static_cast<int>(constraints.constraints().size());
