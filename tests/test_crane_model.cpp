@@ -2,11 +2,13 @@
 // the reproduction of the paper's LQR gain.
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <utility>
 
 #include "boomgov/runtime/crane_model.hpp"
 #include "boomgov/compiler/lqr.hpp"
@@ -91,6 +93,30 @@ TEST_P(BothKinematics, CoriolisMatrixMatchesTheDynamics) {
     const Vector4 residual = mass_matrix(model, q) * xdot.tail<4>() + coriolis_matrix(model, q, qd) * qd +
                              gravity_vector(model, q) - Bu;
     EXPECT_LT(residual.norm(), 1e-9 * (1.0 + Bu.norm()));
+  }
+}
+
+// As the rope comes level with the boom tip the exact kinematics' swing block m l^2 (I + w w^T),
+// w = theta / r, grows nearly singular: the solve must stay within about cond(M) eps of the
+// matrices' own solution (session 19's red team: a solve by 2x2 blocks with an explicit 2x2
+// determinant read 4e-8 at 89.9 deg and 4e-5 at 89.99 deg).
+TEST(CraneModel, TheSolveKeepsItsAccuracyAsTheRopeComesLevel) {
+  const CraneModel model{CraneParameters{}, PlantModel::exact};
+  for (const auto& [swing_deg, bound] : {std::pair{89.0, 1e-10}, std::pair{89.9, 1e-8}, std::pair{89.99, 1e-6}}) {
+    const double s = std::sin(swing_deg * kDeg);
+    Vector8 x;
+    x << s * std::cos(0.7), s * std::sin(0.7), 60 * kDeg, 0.5, 0.3, -0.2, 0.1, 0.25;
+    const Vector2 u(-40.0, 3.0);
+    Vector8 xdot;
+    ASSERT_TRUE(state_derivative(model, x, u, xdot)) << swing_deg;
+    const Vector4 q = x.head<4>(), qd = x.tail<4>();
+    Vector4 rhs = -coriolis_matrix(model, q, qd) * qd - gravity_vector(model, q);
+    rhs(2) += u(0), rhs(3) += u(1);
+    using Matrix4l = Eigen::Matrix<long double, 4, 4>;
+    using Vector4l = Eigen::Matrix<long double, 4, 1>;
+    const Vector4l reference = Matrix4l(mass_matrix(model, q).cast<long double>()).llt().solve(Vector4l(rhs.cast<long double>()));
+    const double error = static_cast<double>((xdot.tail<4>().cast<long double>() - reference).norm() / reference.norm());
+    EXPECT_LT(error, bound) << "swing " << swing_deg << " deg";
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <limits>
 
 namespace boomgov {
 namespace {
@@ -82,26 +83,37 @@ Vector4 gravity_from(const CraneParameters& p, const LoadTerms& t) {
   return g;
 }
 
-// M^-1 b for the symmetric positive definite 4x4 M (its lower triangle) by its 2x2 blocks, the
-// swing's A and the boom's C: x_boom = S^-1 (b_boom - B^T A^-1 b_swing) with the Schur complement
-// S = C - B^T A^-1 B, then x_swing = A^-1 (b_swing - B x_boom), each 2x2 inverse explicit. Two
-// divisions on the dependency chain where a Cholesky factorisation has four square roots and four
-// divisions (the plant step's largest cost). Both blocks are well conditioned: A = m l^2 (I + w w^T)
-// and S is the boom's inertia with the load swinging freely.
+// M^-1 b for the symmetric positive definite 4x4 M (its lower triangle): an unrolled L D L^T
+// factorisation, backward stable as a Cholesky one but with no square root on the dependency
+// chain, and one reciprocal per pivot (the plant step's largest cost). A pivot that is not
+// positive (M numerically singular, e.g. the exact kinematics' rope almost level) gives NaN, which
+// state_derivative reports as leaving the model's domain. (Session 19's first version solved by
+// 2x2 blocks: 30 % faster, but its explicit 2x2 determinant cancels as the rope comes level,
+// 4e-8 of qdd at 89.9 deg against 6e-10, and it returned finite garbage for a singular M.)
 Vector4 solve_spd4(const Matrix4& M, const Vector4& b) {
-  const double a00 = M(0, 0), a10 = M(1, 0), a11 = M(1, 1);
-  const double b00 = M(2, 0), b01 = M(3, 0), b10 = M(2, 1), b11 = M(3, 1);  // B = M(0:1, 2:3)
-  const double inverse_a = 1.0 / (a00 * a11 - a10 * a10);
-  // G = A^-1 B and h = A^-1 b_swing.
-  const double g00 = inverse_a * (a11 * b00 - a10 * b10), g01 = inverse_a * (a11 * b01 - a10 * b11);
-  const double g10 = inverse_a * (a00 * b10 - a10 * b00), g11 = inverse_a * (a00 * b11 - a10 * b01);
-  const double h0 = inverse_a * (a11 * b(0) - a10 * b(1)), h1 = inverse_a * (a00 * b(1) - a10 * b(0));
-  const double s00 = M(2, 2) - (b00 * g00 + b10 * g10), s10 = M(3, 2) - (b01 * g00 + b11 * g10);
-  const double s11 = M(3, 3) - (b01 * g01 + b11 * g11);
-  const double t0 = b(2) - (b00 * h0 + b10 * h1), t1 = b(3) - (b01 * h0 + b11 * h1);
-  const double inverse_s = 1.0 / (s00 * s11 - s10 * s10);
-  const double x2 = inverse_s * (s11 * t0 - s10 * t1), x3 = inverse_s * (s00 * t1 - s10 * t0);
-  return {h0 - (g00 * x2 + g01 * x3), h1 - (g10 * x2 + g11 * x3), x2, x3};
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double d0 = M(0, 0);
+  if (!(d0 > 0.0)) return Vector4::Constant(nan);
+  const double i0 = 1.0 / d0;
+  const double l10 = M(1, 0) * i0, l20 = M(2, 0) * i0, l30 = M(3, 0) * i0;
+  const double d1 = M(1, 1) - l10 * M(1, 0);
+  if (!(d1 > 0.0)) return Vector4::Constant(nan);
+  const double i1 = 1.0 / d1;
+  const double e21 = M(2, 1) - l20 * M(1, 0), e31 = M(3, 1) - l30 * M(1, 0);  // L_i1 d1
+  const double l21 = e21 * i1, l31 = e31 * i1;
+  const double d2 = M(2, 2) - l20 * M(2, 0) - l21 * e21;
+  if (!(d2 > 0.0)) return Vector4::Constant(nan);
+  const double i2 = 1.0 / d2;
+  const double e32 = M(3, 2) - l30 * M(2, 0) - l31 * e21;  // L_32 d2
+  const double l32 = e32 * i2;
+  const double d3 = M(3, 3) - l30 * M(3, 0) - l31 * e31 - l32 * e32;
+  if (!(d3 > 0.0)) return Vector4::Constant(nan);
+  const double i3 = 1.0 / d3;
+  // L z = b, then L^T x = D^-1 z.
+  const double z0 = b(0), z1 = b(1) - l10 * z0, z2 = b(2) - l20 * z0 - l21 * z1, z3 = b(3) - l30 * z0 - l31 * z1 - l32 * z2;
+  const double x3 = z3 * i3, x2 = z2 * i2 - l32 * x3, x1 = z1 * i1 - l21 * x2 - l31 * x3;
+  const double x0 = z0 * i0 - l10 * x1 - l20 * x2 - l30 * x3;
+  return {x0, x1, x2, x3};
 }
 
 bool in_domain(const CraneModel& model, const Vector8& x) {
