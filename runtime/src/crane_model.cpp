@@ -88,8 +88,8 @@ Vector4 gravity_from(const CraneParameters& p, const LoadTerms& t) {
 // chain, and one reciprocal per pivot (the plant step's largest cost). A pivot that is not
 // positive (M numerically singular, e.g. the exact kinematics' rope almost level) gives NaN, which
 // state_derivative reports as leaving the model's domain. (Session 19's first version solved by
-// 2x2 blocks: 30 % faster, but its explicit 2x2 determinant cancels as the rope comes level,
-// 4e-8 of qdd at 89.9 deg against 6e-10, and it returned finite garbage for a singular M.)
+// 2x2 blocks, as fast, but its explicit 2x2 determinant cancels as the rope comes level, 4e-8 of
+// qdd at 89.9 deg against 6e-10, and it returned finite garbage for a singular M.)
 Vector4 solve_spd4(const Matrix4& M, const Vector4& b) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double d0 = M(0, 0);

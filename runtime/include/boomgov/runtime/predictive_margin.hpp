@@ -54,7 +54,8 @@ struct PredictionLoop {
 };
 
 // The prediction's working memory for one constraint set, sized once (the governor holds one) so
-// that a prediction allocates nothing. Not shared between predictions running at the same time.
+// that a prediction allocates nothing; predictive_margin takes it with the loop of that same
+// constraint set. Not shared between predictions running at the same time.
 struct PredictionScratch {
   explicit PredictionScratch(const ConstraintSet& constraints);
   // The path's metric: weight 1 on the angles some polygon edge acts on (pitch and yaw on every
