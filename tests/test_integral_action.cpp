@@ -222,6 +222,45 @@ TEST(IntegralAction, NoSteadyOffsetUnderAPayloadError) {
   }
 }
 
+// What integral action cannot do: a load far from the one the feed-forward holds, taken up at
+// rest with v held, swings by the loop's answer alone before any governor could act (v is held;
+// docs/robustness.md, "The payload unknown over 0.5-1.5 x"). The paper's crane and gains: twice
+// the feed-forward's payload swings the load past the 5 deg limit at 60 deg, 1.5 x sags the
+// boom 15 deg, half of it past the limit at 100 deg; 10 % off swings it under 1 deg.
+TEST(IntegralAction, ALoadFarFromTheFeedForwardsSwingsPastTheLimitAtLiftOff) {
+  const CompiledSite& site = testing::integral_site();
+  const Artifact& a = site.artifact;
+  auto lift_off = [&](double mass_scale, double pitch_deg) -> Vector2 {
+    CraneParameters p = a.crane;
+    p.payload_mass *= mass_scale;
+    const CraneModel plant{p, PlantModel::exact};
+    const Vector2 v(pitch_deg * kDeg, 0.0);
+    const Scenario hold{"hold", equilibrium_state(v), {{v, ReferenceTrigger::at_time, 0.0}}, 20.0};
+    const SimulationResult r = simulate(plant, a.controller(), hold, a.limits, site.simulation, nullptr, {});
+    double swing = 0.0, pitch = 0.0;
+    for (const auto& sample : r.samples) {
+      swing = std::max({swing, std::abs(sample.x(0)), std::abs(sample.x(1))});
+      pitch = std::max(pitch, std::abs(sample.x(2) - v(0)));
+    }
+    return Vector2(swing, pitch) / kDeg;
+  };
+  for (const double scale : {0.5, 0.9, 1.1, 1.5, 2.0}) {
+    std::printf("payload x%.1f of the feed-forward's, peak swing / pitch offset [deg] at applied pitch:", scale);
+    for (const double pitch : {30.0, 60.0, 80.0, 100.0, 120.0}) {
+      const Vector2 peak = lift_off(scale, pitch);
+      std::printf("  %.0f: %.2f / %.1f", pitch, peak(0), peak(1));
+    }
+    std::printf("\n");
+  }
+  EXPECT_GT(lift_off(2.0, 60.0)(0), a.limits.swing_limit / kDeg);
+  EXPECT_GT(lift_off(0.5, 100.0)(0), a.limits.swing_limit / kDeg);
+  EXPECT_GT(lift_off(1.5, 60.0)(1), 15.0);
+  for (const double pitch : {30.0, 60.0, 80.0, 100.0, 120.0}) {
+    EXPECT_LT(lift_off(1.1, pitch)(0), 1.0) << pitch;
+    EXPECT_LT(lift_off(0.9, pitch)(0), 1.0) << pitch;
+  }
+}
+
 TEST(IntegralAction, NoSteadyOffsetUnderAConstantWind) {
   // 1 N towards the boom's side (tangential: yaw) and outwards (radial: pitch).
   for (const double deg : {50.0, 110.0}) {
