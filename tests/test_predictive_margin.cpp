@@ -107,6 +107,23 @@ TEST(PredictiveMargin, NeverAboveAPredictionWithATenTimesFinerStep) {
   EXPECT_GE(finite, 50);
 }
 
+// A scratch built for another constraint set is refused (no certificate) rather than read out of
+// its bounds.
+TEST(PredictiveMargin, AScratchOfAnotherConstraintSetGivesNoCertificate) {
+  PaperLoop paper;
+  Artifact fewer = paper.a;
+  fewer.polygons.resize(fewer.polygons.size() / 2);
+  const ConstraintSet other{fewer};
+  PredictionScratch scratch{other};
+  const PredictionGrid grid{paper.a.timing.plant_step, paper.a.timing.control_every, 2000};
+  const Vector2 v(60 * kDeg, 0.0);
+  int limiting = 7;
+  EXPECT_GT(predictive_margin(paper.loop, grid, paper.scratch, equilibrium_state(v), Vector2::Zero(), Vector2::Zero(), v, limiting), 0.0);
+  EXPECT_EQ(predictive_margin(paper.loop, grid, scratch, equilibrium_state(v), Vector2::Zero(), Vector2::Zero(), v, limiting),
+            -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(limiting, -1);
+}
+
 // The step's shortcut changes no margin: evaluating a polygon again only once the path the boom
 // has come since could bring its term down to the smallest so far gives the margin of eqs
 // (P1)-(P2) over every sample, every constraint and every edge of every polygon, evaluated on

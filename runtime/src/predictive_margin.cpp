@@ -86,6 +86,12 @@ double predictive_margin(const PredictionLoop& loop, const PredictionGrid& grid,
   const int first_torque = n + polygon_count;
   const double half_step = 0.5 * grid.plant_step;
   const Vector8 xv = equilibrium_state(v);
+  // A scratch sized for another constraint set would be read out of bounds: no certificate.
+  const std::size_t pieces = polygons.size();
+  if (scratch.lipschitz.size() != pieces || scratch.slack_at_v.size() != pieces || scratch.due.size() != pieces) {
+    limiting = -1;
+    return -std::numeric_limits<double>::infinity();
+  }
 
   double best = std::numeric_limits<double>::infinity();
   limiting = -1;

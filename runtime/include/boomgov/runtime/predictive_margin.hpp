@@ -77,7 +77,8 @@ struct PredictionScratch {
 // (docs/erg.md). xi is the loop's integrator at x, xi_w its equilibrium for v (eq I7): the
 // prediction advances xi, the terminal margin takes xi(T) - xi_w. limiting as
 // ExplicitReferenceGovernor::safety_margin() numbers it. A prediction that leaves the model's
-// domain gives -infinity.
+// domain gives -infinity, and so does a scratch sized for another constraint set (one of the same
+// size is not detected: build the scratch from the loop's own set).
 double predictive_margin(const PredictionLoop& loop, const PredictionGrid& grid, PredictionScratch& scratch, const Vector8& x,
                          const Vector2& xi, const Vector2& xi_w, const Vector2& v, int& limiting) noexcept;
 
