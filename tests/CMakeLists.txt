@@ -65,7 +65,7 @@ boomgov_add_test(paper_scenario LINK boomgov::compiler boomgov::simulation boomg
 boomgov_add_test(pitch_table LINK boomgov::compiler boomgov::simulation boomgov::runtime)
 boomgov_add_test(tracking_bound LINK boomgov::compiler boomgov::simulation boomgov::runtime)
 boomgov_add_test(predictive_margin LINK boomgov::compiler boomgov::simulation boomgov::runtime)
-boomgov_add_test(payload CLI LINK boomgov::campaign boomgov::compiler boomgov::runtime)
+boomgov_add_test(payload CLI LINK boomgov::campaign boomgov::report boomgov::compiler boomgov::runtime)
 boomgov_add_test(riccati LINK boomgov::design)
 boomgov_add_test(site_loader LINK boomgov::compiler)
 boomgov_add_test(maxdet_lmi LINK boomgov::design)

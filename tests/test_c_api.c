@@ -91,6 +91,9 @@ int main(int argc, char** argv) {
   }
   CHECK(moved > 100);
   CHECK(strlen(boomgov_governor_limiting(g)) > 0);
+  /* A payload once the crane was still for a second, NaN before; NULL reads NaN. */
+  CHECK(isnan(boomgov_governor_payload_at_rest(g)) || boomgov_governor_payload_at_rest(g) > 0.0);
+  CHECK(isnan(boomgov_governor_payload_at_rest(NULL)));
 
   /* Invalid input: NaN, NULL; the governor keeps working afterwards. */
   double bad[8];

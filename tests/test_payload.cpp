@@ -7,10 +7,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "boomgov/campaign/campaign.hpp"
 #include "boomgov/compiler/load_cases.hpp"
 #include "boomgov/compiler/loop_certificate.hpp"
+#include "boomgov/report/run_report.hpp"
 #include "boomgov/runtime/explicit_reference_governor.hpp"
 #include "boomgov/runtime/units.hpp"
 #include "cli_runner.hpp"
@@ -189,6 +191,84 @@ TEST(Payload, AHeavyPayloadMeasuredExactlyLeavesNoSteadyPitchOffset) {
   std::printf("steady pitch offset with 1.3 x payload: %.4f deg measured, %.2f deg at the nominal payload\n", told / kDeg, untold / kDeg);
   EXPECT_LT(std::abs(told), 0.01 * kDeg);
   EXPECT_GT(std::abs(untold), 2.0 * kDeg);
+}
+
+// The governor weighs the payload at rest from the pitch torque the loop commands: to 0.1 % of
+// the plant's payload whatever it was told (every reading of the run to 0.5 %), with or without
+// integral action, both sides of 90 deg (docs/erg.md, "The payload weighed at rest"). It reads
+// nothing before the crane has been still for a second, nor near a vertical boom.
+const CompiledSite& payload_integral_site() {
+  static const CompiledSite compiled = [] {
+    Site site = testing::payload_paper_site_description();
+    site.controller.weights.integral = kDefaultIntegralWeights;
+    CompileReport report;
+    return compile_site(site, report);
+  }();
+  return compiled;
+}
+
+SimulationResult weighed_hold(const CompiledSite& site, double plant_payload, double told, double pitch_deg, double seconds = 20.0) {
+  const Artifact& a = site.artifact;
+  ExplicitReferenceGovernor erg(a);
+  EXPECT_EQ(erg.set_payload(told, 0.0), PayloadStatus::ok);
+  const Vector2 v(pitch_deg * kDeg, 0.3);
+  const Scenario hold{"hold", equilibrium_state(v), {{v, ReferenceTrigger::at_time, 0.0}}, seconds};
+  CraneModel plant{a.crane, PlantModel::exact};
+  plant.parameters.payload_mass = plant_payload;
+  return simulate(plant, erg.controller(), hold, a.limits, site.simulation, &erg);
+}
+
+TEST(Payload, TheGovernorWeighsThePayloadAtRest) {
+  int weighed = 0;
+  for (const CompiledSite* site : {&testing::payload_paper_site(), &payload_integral_site()}) {
+    for (const double pitch : {20.0, 60.0, 110.0}) {
+      for (const double truth : {3.0, 3.43, 3.5, 4.0}) {
+        const SimulationResult r = weighed_hold(*site, truth, 3.5, pitch);
+        ASSERT_FALSE(r.plant_failed) << r.failure;
+        std::printf("%s, %.0f deg: carrying %.2f kg, told 3.5 kg: weighed %.4f kg (%.4f .. %.4f over the run)\n",
+                    site->artifact.integral.enabled ? "integral action" : "proportional", pitch, truth, r.payload_at_rest,
+                    r.payload_at_rest_min, r.payload_at_rest_max);
+        // A proportional loop 14 % lighter than told at 110 deg drifts to 90 deg for the whole run
+        // (at 1 deg/s): never still, never weighed.
+        if (!site->artifact.integral.enabled && pitch == 110.0 && truth == 3.0) {
+          EXPECT_TRUE(std::isnan(r.payload_at_rest));
+          continue;
+        }
+        ++weighed;
+        EXPECT_NEAR(r.payload_at_rest, truth, 0.001 * truth) << pitch;
+        EXPECT_NEAR(r.payload_at_rest_min, truth, 0.005 * truth) << pitch;
+        EXPECT_NEAR(r.payload_at_rest_max, truth, 0.005 * truth) << pitch;
+      }
+    }
+  }
+  EXPECT_EQ(weighed, 23);
+  // Not before a second at rest: the start is at rest, but not yet holding the payload.
+  EXPECT_TRUE(std::isnan(weighed_hold(testing::payload_paper_site(), 4.0, 3.5, 60.0, 0.5).payload_at_rest));
+  // Not where the load's lever is under 5 cm (the boom within about 2 deg of vertical).
+  EXPECT_TRUE(std::isnan(weighed_hold(testing::payload_paper_site(), 3.5, 3.5, 89.5).payload_at_rest));
+}
+
+// A run whose plant carries another payload than the runtime was told says so: the weighing at
+// rest lies outside what the told payload and its accuracy stand for (summary.json `payload`,
+// the run table's WARNING).
+TEST(Payload, AWrongPayloadInputIsReported) {
+  const SimulationResult heavier = weighed_hold(testing::payload_paper_site(), 4.0, 3.5, 60.0);
+  report::RunDescription run;
+  run.payload = 3.5;
+  EXPECT_FALSE(report::payload_consistent(run, heavier));
+  const std::string table = report::terminal_table(run, heavier);
+  EXPECT_NE(table.find("WARNING: the boom's torque at rest holds 4.000 kg, 14.3 % from the payload the runtime was told"), std::string::npos)
+      << table;
+  EXPECT_EQ(nlohmann::json::parse(report::summary_json(run, heavier))["payload"]["consistent"], false);
+  run.payload_accuracy = 0.15;  // 3.5 kg to 15 % stands for 3.04 .. 4.12 kg
+  EXPECT_TRUE(report::payload_consistent(run, heavier));
+  run.payload_accuracy = 0.0;
+  const SimulationResult told = weighed_hold(testing::payload_paper_site(), 3.5, 3.5, 60.0);
+  EXPECT_TRUE(report::payload_consistent(run, told));
+  EXPECT_EQ(report::terminal_table(run, told).find("WARNING"), std::string::npos);
+  const nlohmann::json summary = nlohmann::json::parse(report::summary_json(run, told));
+  EXPECT_NEAR(summary["payload"]["at_rest"].get<double>(), 3.5, 1e-9);
+  EXPECT_EQ(summary["payload"]["consistent"], true);
 }
 
 TEST(Payload, RunRefusesAPayloadOutsideTheRangeInOneLine) {

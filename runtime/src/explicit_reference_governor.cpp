@@ -115,6 +115,8 @@ PayloadStatus ExplicitReferenceGovernor::set_payload(double mass, double accurac
   tracking_[case_].compute(controllers_[case_]);
   prediction_model_.parameters.payload_mass = mass;          // the one-step prediction
   disturbance_.setZero();  // the integral disturbance estimate was of the previous load
+  rest_time_ = 0.0, weighed_sum_ = 0.0, weighed_count_ = 0;
+  weighed_ = std::numeric_limits<double>::quiet_NaN();
   return PayloadStatus::ok;
 }
 
@@ -351,6 +353,39 @@ Vector2 ExplicitReferenceGovernor::navigation_field(const Vector2& requested, co
   return field;
 }
 
+// At rest (no acceleration) the commanded pitch torque is the plant's gravity torque at its
+// state, which is affine in the payload: u3 = G3(q; 0) + m (G3(q; 1) - G3(q; 0)) on the model's
+// geometry, so m = (u3 - G3(q; 0)) / (G3(q; 1) - G3(q; 0)). Read only where the load's lever is
+// 5 cm or more (near a vertical boom the pitch torque hardly depends on the payload) and the
+// actuator is not saturated; averaged over the rest, whose residual swing and rates (within the
+// stillness bounds below) the mean smooths. Wind on the load adds its own torque, and a rope off
+// its compiled length moves the lever: not told apart here (docs/erg.md, "The payload weighed
+// at rest").
+void ExplicitReferenceGovernor::weigh(const Vector8& x, const Vector2& xi) noexcept {
+  // Still: swing under 1 deg and every rate under 0.1 deg/s, wherever the boom rests (a loop
+  // without integral action rests off v by the payload's error). A boom drifting at 1 deg/s
+  // (a proportional loop beyond 90 deg, 14 % lighter than told) read 1.4 % off.
+  const bool still = x.head<2>().cwiseAbs().maxCoeff() <= 1.0 * kDeg && x.tail<4>().cwiseAbs().maxCoeff() <= 0.1 * kDeg;
+  if (!still) {
+    rest_time_ = 0.0, weighed_sum_ = 0.0, weighed_count_ = 0;  // weighed_ keeps the last rest's
+    return;
+  }
+  rest_time_ += governor_period_;
+  if (rest_time_ < kWeighSettle - 1e-9) return;
+  const double commanded = controller().torque(x, applied_, xi)(0);
+  if (std::abs(commanded) >= torque_max_(0)) return;
+  CraneModel model = prediction_model_;
+  model.parameters.payload_mass = 0.0;
+  const Vector4 q = x.head<4>();
+  const double unloaded = gravity_vector(model, q)(2);
+  model.parameters.payload_mass = 1.0;
+  const double per_kg = gravity_vector(model, q)(2) - unloaded;
+  if (!(std::abs(per_kg) >= 0.05 * model.parameters.gravity)) return;
+  weighed_sum_ += (commanded - unloaded) / per_kg;
+  ++weighed_count_;
+  weighed_ = weighed_sum_ / weighed_count_;
+}
+
 Vector2 ExplicitReferenceGovernor::actuator_torque(const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept {
   // With integral action the model also gets the estimated disturbance (0 without).
   return (controller().torque(x, v, xi) + disturbance_).cwiseMax(-torque_max_).cwiseMin(torque_max_);
@@ -424,6 +459,8 @@ GovernorOutput ExplicitReferenceGovernor::reset(const Vector8& x0, const Vector2
   applied_ = v0;
   disturbance_.setZero();
   still_time_ = 0.0;
+  rest_time_ = 0.0, weighed_sum_ = 0.0, weighed_count_ = 0;
+  weighed_ = std::numeric_limits<double>::quiet_NaN();
   int limiting = -1;
   const bool finite = x0.allFinite() && v0.allFinite();
   const double margin = finite ? start_margin(x0, v0, limiting) : -1.0;
@@ -456,6 +493,7 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
 GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& xi, const Vector2& requested) noexcept {
   if (infeasible_) return {applied_, GovernorStatus::infeasible_start, 0.0, -1};
   if (!x.allFinite() || !xi.allFinite() || !requested.allFinite()) return {applied_, GovernorStatus::invalid_input, 0.0, -1};
+  weigh(x, xi);
   // At rest at v the integral torque is what the model misses: the disturbance estimate.
   if (controller().integral.enabled && at_rest(x, applied_)) disturbance_ = controller().integral_gain_at(applied_(0)) * xi;
   int limiting = -1, repelling = -1;
@@ -511,7 +549,7 @@ GovernorOutput ExplicitReferenceGovernor::step(const Vector8& x, const Vector2& 
   else
     still_time_ = 0.0;
   if (still_time_ >= erg_.stall_time) status = GovernorStatus::stalled;
-  return {applied_, status, margin, limiting, halvings, repelling, halvings == kStepHeld ? refused_by : -1};
+  return {applied_, status, margin, limiting, halvings, repelling, halvings == kStepHeld ? refused_by : -1, weighed_};
 }
 
 }  // namespace boomgov

@@ -115,6 +115,19 @@ def test_governor_carries_the_integrator_with_integral_action(tmp_path):
     assert np.all(g.integrator() == 0)
 
 
+def test_governor_weighs_the_payload_at_rest(paper):
+    """Still for a second at v, the commanded pitch torque holds the told 3.5 kg (docs/erg.md, W1)."""
+    g = boomgov.Governor(paper)
+    x = np.array([0, 0, 60 * DEG, 30 * DEG, 0, 0, 0, 0])
+    g.reset(x, x[2:4])
+    assert math.isnan(g.payload_at_rest)
+    for _ in range(150):
+        g.step(x, x[2:4])
+    assert abs(g.payload_at_rest - 3.5) < 1e-9
+    g.reset(x, x[2:4])
+    assert math.isnan(g.payload_at_rest)
+
+
 def test_set_payload_refuses_what_the_artifact_does_not_cover(paper):
     g = boomgov.Governor(paper)
     g.set_payload(3.5)  # the paper's site declares no payload range: its nominal payload, exactly

@@ -87,6 +87,7 @@ void run(const RunOptions& options) {
   if (options.gain_schedule) description.governor += " (gain scheduled)";
   if (governor != nullptr) description.governor_period = artifact.timing.governor_period();
   description.predictive_margin = artifact.erg.margin == SafetyMarginKind::predictive;
+  if (erg || assisted) description.payload = payload, description.payload_accuracy = accuracy;
   if (erg) description.stalled_constraint = erg->describe(result.stalled_constraint);
   if (erg) description.stalled_repelling = erg->describe(result.stalled_repelling);
   if (erg) description.stalled_refused = erg->describe(result.stalled_refused);

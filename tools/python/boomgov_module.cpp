@@ -85,6 +85,7 @@ class PyGovernor {
     if (erg_.set_payload(mass, accuracy) != PayloadStatus::ok) throw InputError("set_payload: " + a.payload_problem(mass, accuracy));
   }
   std::string describe(int limiting) const { return erg_.describe(limiting); }
+  double payload_at_rest() const { return erg_.payload_at_rest(); }
 
  private:
   static py::tuple result(const GovernorOutput& o) {
@@ -225,7 +226,9 @@ PYBIND11_MODULE(boomgov, m) {
       .def_property_readonly("governor_period", &PyGovernor::governor_period, "The governor's period Ts [s]")
       .def("set_payload", &PyGovernor::set_payload, py::arg("mass"), py::arg("accuracy") = 0.0,
            "The payload measured at the start of a lift [kg] and its relative accuracy (0.05 = 5 %); then reset")
-      .def("describe", &PyGovernor::describe, py::arg("limiting_constraint"), "Name of a constraint index");
+      .def("describe", &PyGovernor::describe, py::arg("limiting_constraint"), "Name of a constraint index")
+      .def_property_readonly("payload_at_rest", &PyGovernor::payload_at_rest,
+                             "The payload the boom's torque held while the crane was still for a second or more [kg]; NaN before");
 
   m.def("simulate", &simulate_scenario, py::arg("artifact"), py::arg("scenario") = "paper", py::arg("governor") = "erg",
         py::arg("plant") = "exact", "Simulate a scenario as `boomgov run` does: a dict of numpy arrays");

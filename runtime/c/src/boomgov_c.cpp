@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <new>
 #include <string>
 #include <vector>
@@ -187,6 +188,10 @@ int boomgov_governor_limits(const boomgov_governor* g, boomgov_limits* limits) {
 const char* boomgov_governor_limiting(const boomgov_governor* g) {
   if (!g || g->limiting < 0 || g->limiting >= static_cast<int>(g->names.size())) return "";
   return g->names[static_cast<std::size_t>(g->limiting)].c_str();
+}
+
+double boomgov_governor_payload_at_rest(const boomgov_governor* g) {
+  return g ? g->governor.payload_at_rest() : std::numeric_limits<double>::quiet_NaN();
 }
 
 // An int, not the enum: a value outside the enum's range would be undefined behaviour in C++.

@@ -203,6 +203,11 @@ SimulationResult simulate(const CraneModel& plant, const Controller& controller,
         result.governor_step_seconds.push_back(
             std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
         if (governed.status == GovernorStatus::holding) ++result.governor_holding_steps;
+        if (std::isfinite(governed.payload_at_rest)) {  // fmin and fmax take the reading over the NaN of none yet
+          result.payload_at_rest = governed.payload_at_rest;
+          result.payload_at_rest_min = std::fmin(result.payload_at_rest_min, governed.payload_at_rest);
+          result.payload_at_rest_max = std::fmax(result.payload_at_rest_max, governed.payload_at_rest);
+        }
         if (governed.safety_margin < 0.0) {
           ++result.governor_negative_margin_steps;
           if (negative_since < 0.0) negative_since = t;

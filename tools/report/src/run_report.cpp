@@ -66,6 +66,13 @@ std::string trajectory_csv(const SimulationResult& result) {
   return out;
 }
 
+bool payload_consistent(const RunDescription& run, const SimulationResult& result) {
+  if (!(run.payload > 0.0) || std::isnan(result.payload_at_rest_min)) return true;
+  const double lo = run.payload / (1.0 + run.payload_accuracy) * (1.0 - kWeighAllowance);
+  const double hi = run.payload / (1.0 - run.payload_accuracy) * (1.0 + kWeighAllowance);
+  return result.payload_at_rest_min >= lo && result.payload_at_rest_max <= hi;
+}
+
 std::string summary_json(const RunDescription& run, const SimulationResult& result) {
   nlohmann::json j;
   j["format"] = "boomgov-summary/1";
@@ -122,6 +129,12 @@ std::string summary_json(const RunDescription& run, const SimulationResult& resu
                   {"margin_set_by", run.stalled_constraint}};
   }
   const double worst = steps.empty() ? 0.0 : *std::max_element(steps.begin(), steps.end());
+  const bool weighed = !std::isnan(result.payload_at_rest);
+  j["payload"] = {{"told", run.payload > 0.0 ? nlohmann::json(run.payload) : nlohmann::json(nullptr)},
+                  {"accuracy", run.payload_accuracy},
+                  {"at_rest", weighed ? nlohmann::json(result.payload_at_rest) : nlohmann::json(nullptr)},
+                  {"at_rest_range", weighed ? nlohmann::json({result.payload_at_rest_min, result.payload_at_rest_max}) : nlohmann::json(nullptr)},
+                  {"consistent", payload_consistent(run, result)}};
   j["governor_step"] = {{"count", steps.size()}, {"median", median(steps)}, {"max", worst}};
   if (run.governor_period > 0.0) {
     j["governor_step"]["period"] = run.governor_period;
@@ -329,6 +342,19 @@ std::string terminal_table(const RunDescription& run, const SimulationResult& re
                 ? " s): the prediction from the state with v held broke a constraint, left v's side of the gap or ended outside a"
                   " level set, where the governor's argument does not hold\n"
                 : " s): the state was outside a level set at v, where the governor's argument does not hold\n");
+  if (!std::isnan(result.payload_at_rest)) {
+    out << "  payload weighed at rest: " << fixed(result.payload_at_rest, 3) << " kg (" << fixed(result.payload_at_rest_min, 3) << " .. "
+        << fixed(result.payload_at_rest_max, 3) << " over the run)";
+    if (run.payload > 0.0) {
+      out << ", told " << fixed(run.payload, 3) << " kg +- " << fixed(100.0 * run.payload_accuracy, 1) << " %";
+      if (!payload_consistent(run, result))
+        out << "\n  WARNING: the boom's torque at rest holds " << fixed(result.payload_at_rest, 3) << " kg, "
+            << fixed(100.0 * (result.payload_at_rest / run.payload - 1.0), 1)
+            << " % from the payload the runtime was told, beyond its accuracy: the governor's certificate assumes the told payload"
+               " (check the load cell, --payload, or wind on the load)";
+    }
+    out << "\n";
+  }
   const auto& steps = result.governor_step_seconds;
   if (!steps.empty()) {
     const double worst = *std::max_element(steps.begin(), steps.end());

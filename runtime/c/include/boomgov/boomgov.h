@@ -92,6 +92,10 @@ double boomgov_control_period(const boomgov_governor* governor);
 int boomgov_governor_limits(const boomgov_governor* governor, boomgov_limits* limits);
 /* The constraint that set the last margin ("wall (polygon 3)", "swing_radial_max", ...) or "". */
 const char* boomgov_governor_limiting(const boomgov_governor* governor);
+/* The payload the boom's pitch torque held while the crane was still for a second or more [kg]
+ * (the current or the last rest, since the last reset or set_payload); NaN before, or for NULL.
+ * Far from the payload given to boomgov_governor_set_payload, the load cell is wrong. */
+double boomgov_governor_payload_at_rest(const boomgov_governor* governor);
 
 /* "ok", "holding", ...; "unknown" for any other int (a status read back from a PLC register). */
 const char* boomgov_status_string(int status);

@@ -30,6 +30,10 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   // accuracy worse than it was certified for. Call before reset(), between lifts.
   PayloadStatus set_payload(double mass, double accuracy) noexcept;
   double payload() const noexcept { return payload_; }
+  // The payload the boom's torque holds at rest (GovernorOutput::payload_at_rest), NaN before
+  // the crane has been still for kWeighSettle since reset() or set_payload().
+  double payload_at_rest() const noexcept { return weighed_; }
+  static constexpr double kWeighSettle = 1.0;  // [s] still before the boom's torque is read
   // The inner loop of the current payload (the one the one-step prediction assumes).
   const Controller& controller() const noexcept { return controllers_[case_]; }
 
@@ -111,6 +115,9 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   // (tracking_bound.hpp) and, with gap_side_term, the gap side (s = gap_side(v3)).
   double with_tracking(double geometric, const Vector8& x, const Vector2& xi, const Vector2& v, bool gap_side_term,
                        int& limiting) const noexcept;
+  // Still for kWeighSettle or more: the payload the commanded pitch torque holds against
+  // gravity at the state x (weighed_: the mean over this rest).
+  void weigh(const Vector8& x, const Vector2& xi) noexcept;
   // The inner loop's torque as the plant's actuators deliver it: saturated at limits.torque_max.
   Vector2 actuator_torque(const Vector8& x, const Vector2& xi, const Vector2& v) const noexcept;
 
@@ -141,6 +148,11 @@ class ExplicitReferenceGovernor final : public ReferenceGovernor {
   // whenever the crane is at rest at v (docs/erg.md, "Integral action"); 0 from reset on.
   Vector2 disturbance_ = Vector2::Zero();
   double still_time_ = 0.0;
+  // The weighing at rest: how long the crane has been still, the sum and count of this rest's
+  // readings, and the payload they give (NaN before the first rest).
+  double rest_time_ = 0.0, weighed_sum_ = 0.0;
+  int weighed_count_ = 0;
+  double weighed_ = std::numeric_limits<double>::quiet_NaN();
   bool infeasible_ = false;
 };
 

@@ -2,6 +2,7 @@
 // The seam between the simulator (or a real crane's control loop) and whatever shapes the
 // applied reference v: nothing (v = r) or the Explicit Reference Governor.
 
+#include <limits>
 #include <string>
 
 #include "boomgov/runtime/crane_model.hpp"
@@ -37,6 +38,10 @@ struct GovernorOutput {
   // A held step (halvings kStepHeld): the constraint whose check refused the last length tried
   // (the same numbering, the gap side's row included; -1 otherwise, or where no check ran).
   int refused_constraint = -1;
+  // The payload the boom's pitch torque holds [kg], weighed while the crane has rested (still) for
+  // a second or more (ExplicitReferenceGovernor, docs/erg.md "The payload weighed at rest"): the
+  // mean over the current rest, else the last rest's; NaN before the first.
+  double payload_at_rest = std::numeric_limits<double>::quiet_NaN();
 };
 
 class ReferenceGovernor {

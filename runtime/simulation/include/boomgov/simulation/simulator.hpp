@@ -3,6 +3,7 @@
 // reference governor; deterministic, inputs held over each control period.
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,11 @@ struct SimulationResult {
   Vector2 stalled_applied = Vector2::Zero();    // where v stopped [rad]
   Vector2 stalled_requested = Vector2::Zero();  // the reference r it was held short of [rad]
   double stalled_distance = 0.0;                // |r - v| then [rad]
+  // The payload the governor weighed at rest (GovernorOutput::payload_at_rest) [kg]: the last
+  // reading, and the smallest and largest of the run; NaN where it never rested long enough.
+  double payload_at_rest = std::numeric_limits<double>::quiet_NaN();
+  double payload_at_rest_min = std::numeric_limits<double>::quiet_NaN();
+  double payload_at_rest_max = std::numeric_limits<double>::quiet_NaN();
   // The run ended early at rest (SimulationSettings::stop_at_rest): within kAtRest of one state
   // (angles [rad], rates [rad/s]), integrator and v for that long.
   bool stopped_at_rest = false;

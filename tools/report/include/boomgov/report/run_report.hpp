@@ -20,7 +20,17 @@ struct RunDescription {
   std::string stalled_gap{};        // "gap crossing (LO .. HI deg)" where v stalled waiting to cross a gap, else empty
   std::string stalled_refused{};    // name of the constraint whose check refused v's last held step before the stall ("none")
   bool predictive_margin = false;   // erg.margin: predictive (what a negative margin means differs)
+  // The payload the runtime was told [kg] and its accuracy (fraction): the weighing at rest is
+  // checked against it (payload 0: not checked).
+  double payload = 0.0, payload_accuracy = 0.0;
 };
+
+// How far the weighing at rest may read from the plant's payload and still say nothing of the
+// told one (docs/erg.md, "The payload weighed at rest": 0.1 % measured on the exact plant).
+inline constexpr double kWeighAllowance = 0.01;
+// Whether every payload the run weighed at rest lies in what the told payload stands for,
+// [m / (1 + a), m / (1 - a)] widened by kWeighAllowance; true when nothing was weighed or checked.
+bool payload_consistent(const RunDescription& run, const SimulationResult& result);
 
 std::string trajectory_csv(const SimulationResult& result);
 std::string summary_json(const RunDescription& run, const SimulationResult& result);
