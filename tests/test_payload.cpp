@@ -257,8 +257,8 @@ TEST(Payload, AWrongPayloadInputIsReported) {
   run.payload = 3.5;
   EXPECT_FALSE(report::payload_consistent(run, heavier));
   const std::string table = report::terminal_table(run, heavier);
-  EXPECT_NE(table.find("WARNING: the boom's torque at rest holds 4.000 kg, 14.3 % from the payload the runtime was told"), std::string::npos)
-      << table;
+  EXPECT_NE(table.find("WARNING: the boom's torque at rest held 4.00"), std::string::npos) << table;
+  EXPECT_NE(table.find(" kg, 14.3 % from the payload the runtime was told, beyond its accuracy"), std::string::npos) << table;
   EXPECT_EQ(nlohmann::json::parse(report::summary_json(run, heavier))["payload"]["consistent"], false);
   run.payload_accuracy = 0.15;  // 3.5 kg to 15 % stands for 3.04 .. 4.12 kg
   EXPECT_TRUE(report::payload_consistent(run, heavier));

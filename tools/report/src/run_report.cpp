@@ -347,9 +347,12 @@ std::string terminal_table(const RunDescription& run, const SimulationResult& re
         << fixed(result.payload_at_rest_max, 3) << " over the run)";
     if (run.payload > 0.0) {
       out << ", told " << fixed(run.payload, 3) << " kg +- " << fixed(100.0 * run.payload_accuracy, 1) << " %";
+      // The reading farthest from the told payload: the one that disagrees most.
+      const double lo = result.payload_at_rest_min, hi = result.payload_at_rest_max;
+      const double farthest = std::abs(hi / run.payload - 1.0) >= std::abs(lo / run.payload - 1.0) ? hi : lo;
       if (!payload_consistent(run, result))
-        out << "\n  WARNING: the boom's torque at rest holds " << fixed(result.payload_at_rest, 3) << " kg, "
-            << fixed(100.0 * (result.payload_at_rest / run.payload - 1.0), 1)
+        out << "\n  WARNING: the boom's torque at rest held " << fixed(farthest, 3) << " kg, "
+            << fixed(100.0 * (farthest / run.payload - 1.0), 1)
             << " % from the payload the runtime was told, beyond its accuracy: the governor's certificate assumes the told payload"
                " (check the load cell, --payload, or wind on the load)";
     }
