@@ -6,6 +6,8 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <utility>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <random>
@@ -244,20 +246,22 @@ TEST(IntegralAction, ALoadFarFromTheFeedForwardsSwingsPastTheLimitAtLiftOff) {
     }
     return Vector2(swing, pitch) / kDeg;
   };
+  // Every cell simulated once: the table printed, then the claims read from it.
+  std::map<std::pair<double, double>, Vector2> peak;
   for (const double scale : {0.5, 0.9, 1.1, 1.5, 2.0}) {
     std::printf("payload x%.1f of the feed-forward's, peak swing / pitch offset [deg] at applied pitch:", scale);
     for (const double pitch : {30.0, 60.0, 80.0, 100.0, 120.0}) {
-      const Vector2 peak = lift_off(scale, pitch);
-      std::printf("  %.0f: %.2f / %.1f", pitch, peak(0), peak(1));
+      const Vector2& p = peak[{scale, pitch}] = lift_off(scale, pitch);
+      std::printf("  %.0f: %.2f / %.1f", pitch, p(0), p(1));
     }
     std::printf("\n");
   }
-  EXPECT_GT(lift_off(2.0, 60.0)(0), a.limits.swing_limit / kDeg);
-  EXPECT_GT(lift_off(0.5, 100.0)(0), a.limits.swing_limit / kDeg);
-  EXPECT_GT(lift_off(1.5, 60.0)(1), 15.0);
+  EXPECT_GT(peak.at({2.0, 60.0})(0), a.limits.swing_limit / kDeg);
+  EXPECT_GT(peak.at({0.5, 100.0})(0), a.limits.swing_limit / kDeg);
+  EXPECT_GT(peak.at({1.5, 60.0})(1), 15.0);
   for (const double pitch : {30.0, 60.0, 80.0, 100.0, 120.0}) {
-    EXPECT_LT(lift_off(1.1, pitch)(0), 1.0) << pitch;
-    EXPECT_LT(lift_off(0.9, pitch)(0), 1.0) << pitch;
+    EXPECT_LT(peak.at({1.1, pitch})(0), 1.0) << pitch;
+    EXPECT_LT(peak.at({0.9, pitch})(0), 1.0) << pitch;
   }
 }
 
